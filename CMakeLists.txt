@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.16)
+# ParaView's CMake machinery needs C enabled as well as C++.
+project(UVR VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+option(UVR_USE_PARAVIEW "Build against ParaView (and its VTK); OFF builds against a plain VTK >= 9.1" ON)
+option(UVR_WRAP_PYTHON "Build the Python package 'uvr'" ON)
+option(BUILD_TESTING "Build the tests" ON)
+option(BUILD_SHARED_LIBS "Build the UVR modules as shared libraries (the plugin and Python share them)" ON)
+option(UVR_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if (UVR_ENABLE_SANITIZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
+
+set(uvr_vtk_components
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonSystem
+  FiltersCore FiltersGeneral FiltersGeometry
+  IOLegacy IOXML IOParallelXML IOExodus IOImage
+  ImagingCore
+  RenderingCore RenderingVolume RenderingVolumeOpenGL2 RenderingOpenGL2
+  TestingRendering)
+
+if (UVR_USE_PARAVIEW)
+  # Only the components UVR uses: each one pulls its own external dependencies into the configure.
+  find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingViews VTKExtensionsCore)
+  find_package(VTK REQUIRED COMPONENTS ${uvr_vtk_components} OPTIONAL_COMPONENTS Python WrappingPythonCore)
+  # find_package(ParaView) brings in ParaView's own VTK and vtk_module_* commands.
+  if (NOT TARGET VTK::CommonCore)
+    message(FATAL_ERROR "ParaView was found but its VTK modules were not.")
+  endif ()
+else ()
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${uvr_vtk_components} OPTIONAL_COMPONENTS Python WrappingPythonCore)
+endif ()
+
+find_package(TetGen REQUIRED)
+find_package(CGAL REQUIRED)
+
+# Plain C++ kernels: no vtkObject, unit-tested on their own; the VTK modules link them privately.
+# They live beside the VTK classes that call them (Filters/Kernels, Rendering/Kernels).
+file(GLOB uvr_kernel_sources CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Kernels/*.cxx"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Kernels/*.cxx")
+add_library(uvrKernels STATIC ${uvr_kernel_sources})
+target_include_directories(uvrKernels PUBLIC
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Kernels"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Kernels")
+target_link_libraries(uvrKernels PUBLIC TetGen::TetGen CGAL::CGAL)
+
+vtk_module_scan(
+  MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
+                    "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
+  REQUEST_MODULES   UVR::Filters UVR::Rendering
+  PROVIDES_MODULES  uvr_modules
+  ENABLE_TESTS      OFF)
+
+vtk_module_build(
+  MODULES             ${uvr_modules}
+  INSTALL_HEADERS     ON
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/uvr"
+  TEST_DIRECTORY_NAME NONE)
+
+if (UVR_WRAP_PYTHON)
+  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
+  set(UVR_PYTHON_DESTINATION "python")
+  vtk_module_wrap_python(
+    MODULES             ${uvr_modules}
+    TARGET              UVR::Python
+    PYTHON_PACKAGE      uvr
+    MODULE_DESTINATION  "${UVR_PYTHON_DESTINATION}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    INSTALL_HEADERS     OFF
+    BUILD_STATIC        OFF)
+  add_subdirectory(Python)
+endif ()
+
+add_subdirectory(Apps)
+
+if (UVR_USE_PARAVIEW)
+  add_subdirectory(Plugin)
+endif ()
+
+if (BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(Testing)
+endif ()

@@ -1,0 +1,10 @@
+"""UVR: exact unstructured volume rendering for VTK and ParaView.
+
+The VTK classes of the modules uvrFilters and uvrRendering are importable
+from here; uvr.data loads every file format UVR ships test data in, and
+uvr.scene sets up the standard transfer functions and camera of the tests.
+"""
+from .uvrFilters import *  # noqa: F401,F403
+from .uvrRendering import *  # noqa: F401,F403
+
+__version__ = "0.1.0"

@@ -1,0 +1,285 @@
+"""Loading every file format UVR ships test data in, as a vtkUnstructuredGrid.
+
+load(path) reads .vtu, .pvtu, legacy .vtk, Exodus II (.ex2, .exo, .e), PLOT3D
+pairs (a *xyz.bin grid whose solution *q.bin sits beside it) and AVS UCD
+(.inp), and returns an unstructured grid with only its 3D cells. Problems are
+raised as LoadError with a one-line message that names the file and the
+problem; nothing here crashes on bad input.
+"""
+import math
+import os
+
+from vtkmodules.vtkCommonDataModel import (
+    vtkDataObject, vtkDataSet, vtkImageData, vtkRectilinearGrid, vtkStructuredGrid,
+    vtkUnstructuredGrid, vtkCompositeDataSet, vtkCellTypes)
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
+from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+
+
+class LoadError(RuntimeError):
+    """A file UVR cannot render, with the reason."""
+
+
+def _read_xml(path, parallel):
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+    if parallel:
+        from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridReader
+        reader = vtkXMLPUnstructuredGridReader()
+    else:
+        reader = vtkXMLUnstructuredGridReader()
+    if not reader.CanReadFile(path):
+        raise LoadError("%s: not a readable VTK XML unstructured grid" % path)
+    reader.SetFileName(path)
+    reader.Update()
+    return reader.GetOutputDataObject(0)
+
+
+def _read_legacy(path):
+    from vtkmodules.vtkIOLegacy import vtkDataSetReader
+    reader = vtkDataSetReader()
+    reader.SetFileName(path)
+    reader.ReadAllScalarsOn()
+    reader.ReadAllVectorsOn()
+    reader.ReadAllFieldsOn()
+    if not reader.IsFileValid("unstructured_grid") and reader.OpenVTKFile() == 0:
+        raise LoadError("%s: not a readable legacy VTK file" % path)
+    reader.Update()
+    output = reader.GetOutput()
+    if output is None:
+        raise LoadError("%s: not a readable legacy VTK file" % path)
+    return output
+
+
+def _read_exodus(path):
+    from vtkmodules.vtkIOExodus import vtkExodusIIReader
+    reader = vtkExodusIIReader()
+    if not reader.CanReadFile(path):
+        raise LoadError("%s: not a readable Exodus II file" % path)
+    reader.SetFileName(path)
+    reader.UpdateInformation()
+    for kind in (vtkExodusIIReader.NODAL, vtkExodusIIReader.ELEM_BLOCK):
+        for i in range(reader.GetNumberOfObjectArrays(kind)):
+            reader.SetObjectArrayStatus(kind, i, 1)
+    reader.Update()
+    return reader.GetOutputDataObject(0)
+
+
+def _read_plot3d(path):
+    from vtkmodules.vtkIOParallel import vtkMultiBlockPLOT3DReader
+    directory, name = os.path.split(path)
+    if name.endswith("xyz.bin"):
+        grid, solution = path, os.path.join(directory, name[:-len("xyz.bin")] + "q.bin")
+    else:
+        grid, solution = os.path.join(directory, name[:-len("q.bin")] + "xyz.bin"), path
+    if not os.path.exists(grid):
+        raise LoadError("%s: the PLOT3D grid file %s is missing" % (path, grid))
+    reader = vtkMultiBlockPLOT3DReader()
+    reader.SetXYZFileName(grid)
+    if os.path.exists(solution):
+        reader.SetQFileName(solution)
+    reader.AutoDetectFormatOn()
+    # Density can be constant in a PLOT3D solution: pressure is always informative.
+    reader.SetScalarFunctionNumber(110)
+    reader.SetVectorFunctionNumber(200)
+    reader.AddFunction(153)
+    reader.Update()
+    return reader.GetOutput()
+
+
+def read_avs_ucd(path):
+    """AVS UCD text (.inp), read directly: VTK's vtkAVSucdReader was seen to crash on SPX."""
+    from vtkmodules.vtkCommonCore import vtkPoints, vtkDoubleArray, vtkIdList
+    from vtkmodules.vtkCommonDataModel import VTK_TETRA, VTK_HEXAHEDRON, VTK_WEDGE, VTK_PYRAMID
+    types = {"tet": (VTK_TETRA, 4), "hex": (VTK_HEXAHEDRON, 8), "prism": (VTK_WEDGE, 6),
+             "pyr": (VTK_PYRAMID, 5)}
+    with open(path) as stream:
+        tokens = iter(stream.read().split("\n"))
+        lines = [line for line in tokens if line.strip() and not line.startswith("#")]
+    try:
+        header = lines[0].split()
+        npoints, ncells, nnode_data, ncell_data = (int(v) for v in header[:4])
+        points = vtkPoints()
+        points.SetDataTypeToDouble()
+        index = {}
+        for k in range(npoints):
+            fields = lines[1 + k].split()
+            index[int(fields[0])] = k
+            points.InsertNextPoint(float(fields[1]), float(fields[2]), float(fields[3]))
+        grid = vtkUnstructuredGrid()
+        grid.SetPoints(points)
+        ids = vtkIdList()
+        skipped = 0
+        for k in range(ncells):
+            fields = lines[1 + npoints + k].split()
+            kind = fields[2]
+            if kind not in types:
+                skipped += 1
+                continue
+            cell_type, count = types[kind]
+            ids.Reset()
+            for value in fields[3:3 + count]:
+                ids.InsertNextId(index[int(value)])
+            grid.InsertNextCell(cell_type, ids)
+        row = 1 + npoints + ncells
+        if nnode_data > 0:
+            counts = [int(v) for v in lines[row].split()]
+            names = [lines[row + 1 + c].split(",")[0].strip() for c in range(counts[0])]
+            row += 1 + counts[0]
+            arrays = []
+            for c, name in enumerate(names):
+                array = vtkDoubleArray()
+                array.SetName(name)
+                array.SetNumberOfComponents(counts[1 + c])
+                array.SetNumberOfTuples(npoints)
+                arrays.append(array)
+            for k in range(npoints):
+                values = [float(v) for v in lines[row + k].split()[1:]]
+                offset = 0
+                for c, array in enumerate(arrays):
+                    width = counts[1 + c]
+                    for j in range(width):
+                        array.SetComponent(index[int(lines[row + k].split()[0])], j, values[offset + j])
+                    offset += width
+            for array in arrays:
+                grid.GetPointData().AddArray(array)
+            grid.GetPointData().SetActiveScalars(names[0])
+    except (IndexError, ValueError, KeyError) as error:
+        raise LoadError("%s: malformed AVS UCD file (%s)" % (path, error))
+    return grid
+
+
+def _to_unstructured(data, path):
+    """Any dataset or composite of datasets, merged into one vtkUnstructuredGrid."""
+    if data is None:
+        raise LoadError("%s: the reader returned nothing" % path)
+    if isinstance(data, vtkUnstructuredGrid):
+        return data
+    if data.IsA("vtkCompositeDataSet"):
+        append = vtkAppendFilter()
+        append.MergePointsOn()
+        iterator = data.NewIterator()
+        iterator.InitTraversal()
+        blocks = 0
+        while not iterator.IsDoneWithTraversal():
+            block = iterator.GetCurrentDataObject()
+            if block is not None and block.IsA("vtkDataSet") and block.GetNumberOfCells() > 0:
+                append.AddInputData(block)
+                blocks += 1
+            iterator.GoToNextItem()
+        if blocks == 0:
+            raise LoadError("%s: no cells in any block" % path)
+        append.Update()
+        return append.GetOutput()
+    if data.IsA("vtkDataSet"):
+        append = vtkAppendFilter()
+        append.AddInputData(data)
+        append.Update()
+        return append.GetOutput()
+    raise LoadError("%s: holds a %s, not a dataset" % (path, data.GetClassName()))
+
+
+def read(path):
+    """The file as VTK's readers give it, merged into one unstructured grid (all cell types)."""
+    if not os.path.exists(path):
+        raise LoadError("%s: no such file" % path)
+    lower = path.lower()
+    if lower.endswith(".vtu"):
+        data = _read_xml(path, parallel=False)
+    elif lower.endswith(".pvtu"):
+        data = _read_xml(path, parallel=True)
+    elif lower.endswith(".vtk"):
+        data = _read_legacy(path)
+    elif lower.endswith((".ex2", ".exo", ".e", ".exii", ".g")):
+        data = _read_exodus(path)
+    elif lower.endswith(("xyz.bin", "q.bin")):
+        data = _read_plot3d(path)
+    elif lower.endswith(".inp"):
+        data = read_avs_ucd(path)
+    else:
+        raise LoadError("%s: unknown format (expected .vtu, .pvtu, .vtk, .ex2/.exo, "
+                        "PLOT3D *xyz.bin/*q.bin or .inp)" % path)
+    return _to_unstructured(data, path)
+
+
+def volume_cells_only(grid):
+    """Keep the 3D cells; returns (grid, number of lower-dimensional cells dropped)."""
+    keep = [c for c in range(grid.GetNumberOfCells()) if grid.GetCell(c).GetCellDimension() == 3]
+    dropped = grid.GetNumberOfCells() - len(keep)
+    if dropped == 0:
+        return grid, 0
+    from vtkmodules.vtkCommonCore import vtkIdList
+    from vtkmodules.vtkFiltersExtraction import vtkExtractCells
+    ids = vtkIdList()
+    for c in keep:
+        ids.InsertNextId(c)
+    extract = vtkExtractCells()
+    extract.SetInputData(grid)
+    extract.SetCellList(ids)
+    extract.Update()
+    return extract.GetOutput(), dropped
+
+
+def is_tetrahedral(grid):
+    types = vtkCellTypes()
+    grid.GetCellTypes(types)
+    from vtkmodules.vtkCommonDataModel import VTK_TETRA
+    return types.GetNumberOfTypes() == 1 and types.GetCellType(0) == VTK_TETRA
+
+
+def tetrahedralize(grid):
+    """Split every 3D cell into tetrahedra (VTK's vtkDataSetTriangleFilter until UVR's filter lands)."""
+    if is_tetrahedral(grid):
+        return grid
+    split = vtkDataSetTriangleFilter()
+    split.SetInputData(grid)
+    split.TetrahedraOnlyOn()
+    split.Update()
+    return split.GetOutput()
+
+
+def pick_array(grid, name=None):
+    """(array name, 'point' or 'cell') of the scalar to render; LoadError when there is none."""
+    pd, cd = grid.GetPointData(), grid.GetCellData()
+    if name:
+        if pd.GetArray(name) is not None:
+            return name, "point"
+        if cd.GetArray(name) is not None:
+            return name, "cell"
+        available = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())] + \
+                    [cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())]
+        raise LoadError("no array named '%s' (available: %s)" % (name, ", ".join(
+            a for a in available if a) or "none"))
+    if pd.GetScalars() is not None and pd.GetScalars().GetName():
+        return pd.GetScalars().GetName(), "point"
+    for i in range(pd.GetNumberOfArrays()):
+        array = pd.GetArray(i)
+        if array is not None and array.GetName() and not array.GetName().startswith("vtk"):
+            return array.GetName(), "point"
+    for i in range(cd.GetNumberOfArrays()):
+        array = cd.GetArray(i)
+        if array is not None and array.GetName() and not array.GetName().startswith(("vtk", "Object")):
+            return array.GetName(), "cell"
+    raise LoadError("no scalar array to render")
+
+
+def load(path, array=None):
+    """(tetrahedral grid with the chosen array active, array name, association).
+
+    The grid holds only tetrahedra; raises LoadError when the file has no 3D
+    cells or no usable scalar array.
+    """
+    grid = read(path)
+    if grid.GetNumberOfCells() == 0:
+        raise LoadError("%s: no cells" % path)
+    grid, _ = volume_cells_only(grid)
+    if grid.GetNumberOfCells() == 0:
+        raise LoadError("%s: no 3D (volume) cells" % path)
+    name, association = pick_array(grid, array)
+    grid = tetrahedralize(grid)
+    data = grid.GetPointData() if association == "point" else grid.GetCellData()
+    data.SetActiveScalars(name)
+    scalars = data.GetArray(name)
+    lo, hi = scalars.GetRange(-1 if scalars.GetNumberOfComponents() > 1 else 0)
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise LoadError("%s: array '%s' has no finite values" % (path, name))
+    return grid, name, association

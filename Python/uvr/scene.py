@@ -1,0 +1,217 @@
+"""The standard scene of UVR's tests and benchmark (see DESIGN.md, section 1).
+
+Colour ramp (0.23,0.30,0.75) -> (0.87,0.87,0.87) -> (0.71,0.02,0.15) over the
+scalar range, or uniform red; opacity "uniform", "two-point" (0 to 0.3) or
+"five-point" (0, 0.02, 0.15, 0.05, 0.6 at 0, 0.3, 0.6, 0.8, 1 of the range);
+ScalarOpacityUnitDistance = bounding-box diagonal / 50; white background;
+camera ResetCamera, Azimuth 30, Elevation 20.
+"""
+import math
+import time
+
+from vtkmodules.vtkCommonCore import vtkObject
+from vtkmodules.vtkRenderingCore import (
+    vtkCamera, vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
+    vtkVolumeProperty, vtkWindowToImageFilter)
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL render window)
+import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401  (registers OpenGL volume mappers)
+
+OPACITY_FUNCTIONS = ("uniform", "two-point", "five-point")
+
+
+def diagonal(bounds):
+    return math.sqrt(sum((bounds[2 * a + 1] - bounds[2 * a]) ** 2 for a in range(3)))
+
+
+def scalar_range(grid, name=None):
+    data = grid.GetPointData()
+    array = data.GetArray(name) if name else data.GetScalars()
+    if array is None:
+        data = grid.GetCellData()
+        array = data.GetArray(name) if name else data.GetScalars()
+    lo, hi = array.GetRange(0)
+    if hi <= lo:
+        hi = lo + 1.0
+    return lo, hi
+
+
+def make_property(value_range, opacity="two-point", color="ramp", unit_distance=1.0):
+    lo, hi = value_range
+    ctf = vtkColorTransferFunction()
+    if color == "red":
+        ctf.AddRGBPoint(lo, 1.0, 0.0, 0.0)
+        ctf.AddRGBPoint(hi, 1.0, 0.0, 0.0)
+    else:
+        ctf.AddRGBPoint(lo, 0.23, 0.30, 0.75)
+        ctf.AddRGBPoint(0.5 * (lo + hi), 0.87, 0.87, 0.87)
+        ctf.AddRGBPoint(hi, 0.71, 0.02, 0.15)
+    otf = vtkPiecewiseFunction()
+    if opacity == "uniform":
+        otf.AddPoint(lo, 0.3)
+        otf.AddPoint(hi, 0.3)
+    elif opacity == "two-point":
+        otf.AddPoint(lo, 0.0)
+        otf.AddPoint(hi, 0.3)
+    elif opacity == "five-point":
+        for fraction, value in zip((0, 0.3, 0.6, 0.8, 1.0), (0, 0.02, 0.15, 0.05, 0.6)):
+            otf.AddPoint(lo + fraction * (hi - lo), value)
+    else:
+        raise ValueError("opacity must be one of %s" % (OPACITY_FUNCTIONS,))
+    prop = vtkVolumeProperty()
+    prop.SetColor(ctf)
+    prop.SetScalarOpacity(otf)
+    prop.SetScalarOpacityUnitDistance(unit_distance)
+    prop.ShadeOff()
+    prop.SetInterpolationTypeToLinear()
+    return prop
+
+
+def standard_property(grid, opacity="two-point", color="ramp", name=None):
+    return make_property(scalar_range(grid, name), opacity, color, diagonal(grid.GetBounds()) / 50.0)
+
+
+def standard_camera(bounds, azimuth=30.0, elevation=20.0, parallel=False, zoom=1.0):
+    """The camera of VTK's ResetCamera on bounds, turned by azimuth and elevation."""
+    renderer = vtkRenderer()
+    camera = renderer.GetActiveCamera()
+    camera.SetParallelProjection(parallel)
+    renderer.ResetCamera(bounds)
+    camera.Azimuth(azimuth)
+    camera.Elevation(elevation)
+    camera.OrthogonalizeViewUp()
+    camera.Zoom(zoom)
+    renderer.ResetCameraClippingRange(bounds)
+    result = vtkCamera()
+    result.DeepCopy(camera)
+    return result
+
+
+def make_vtk_mapper(name):
+    """One of VTK's own unstructured mappers by its short name: pt, raycast, zsweep."""
+    from vtkmodules.vtkRenderingVolume import (
+        vtkProjectedTetrahedraMapper, vtkUnstructuredGridVolumeRayCastMapper,
+        vtkUnstructuredGridVolumeZSweepMapper)
+    mappers = {"pt": vtkProjectedTetrahedraMapper,
+               "raycast": vtkUnstructuredGridVolumeRayCastMapper,
+               "zsweep": vtkUnstructuredGridVolumeZSweepMapper}
+    if name not in mappers:
+        raise ValueError("unknown mapper '%s' (one of %s)" % (name, ", ".join(sorted(mappers))))
+    return mappers[name]()
+
+
+class Window:
+    """An off-screen render window holding one volume, for tests and the benchmark."""
+
+    def __init__(self, grid, mapper, prop, size=(128, 128), background=(1.0, 1.0, 1.0),
+                 array=None, association="point"):
+        self.mapper = mapper
+        mapper.SetInputData(grid)
+        if array:
+            mapper.SelectScalarArray(array)
+            if association == "cell":
+                mapper.SetScalarModeToUseCellFieldData()
+            else:
+                mapper.SetScalarModeToUsePointFieldData()
+        self.volume = vtkVolume()
+        self.volume.SetMapper(mapper)
+        self.volume.SetProperty(prop)
+        self.renderer = vtkRenderer()
+        self.renderer.SetBackground(*background)
+        self.renderer.AddVolume(self.volume)
+        self.window = vtkRenderWindow()
+        self.window.SetOffScreenRendering(1)
+        self.window.SetSize(*size)
+        self.window.AddRenderer(self.renderer)
+        self.window.SetMultiSamples(0)
+
+    def render(self, camera):
+        self.renderer.GetActiveCamera().DeepCopy(camera)
+        start = time.perf_counter()
+        self.window.Render()
+        return time.perf_counter() - start
+
+    def image(self):
+        grab = vtkWindowToImageFilter()
+        grab.SetInput(self.window)
+        grab.SetInputBufferTypeToRGB()
+        grab.ReadFrontBufferOff()
+        grab.Update()
+        from vtkmodules.vtkCommonDataModel import vtkImageData
+        image = vtkImageData()
+        image.DeepCopy(grab.GetOutput())
+        return image
+
+    def close(self):
+        self.window.Finalize()
+
+
+def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None):
+    """The marched reference image (vtkMarchedVolumeReference) of the scene."""
+    from uvr import vtkMarchedVolumeReference
+    marcher = vtkMarchedVolumeReference()
+    marcher.SetInputData(grid)
+    marcher.SetVolumeProperty(prop)
+    marcher.SetCamera(camera)
+    marcher.SetSize(*size)
+    marcher.SetStepsPerDiagonal(steps)
+    if array:
+        marcher.SetArrayName(array)
+    if not marcher.Render():
+        raise RuntimeError("the marched reference failed")
+    return marcher.GetOutput()
+
+
+def coverage(reference_image):
+    return reference_image.GetPointData().GetArray("Coverage")
+
+
+def psnr(reference_image, image, covered=True):
+    from uvr import vtkVolumeImageComparison
+    mask = coverage(reference_image) if covered else None
+    return vtkVolumeImageComparison.ComputePSNR(reference_image, image, mask)
+
+
+def mean_error(reference_image, image, covered=True):
+    from uvr import vtkVolumeImageComparison
+    mask = coverage(reference_image) if covered else None
+    return vtkVolumeImageComparison.ComputeMeanDifference(reference_image, image, mask)
+
+
+def wavelet(n, tetrahedralize=True):
+    """vtkRTAnalyticSource on n^3 cells, as an unstructured grid (tets when asked)."""
+    from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+    from vtkmodules.vtkFiltersCore import vtkAppendFilter
+    from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+    half = n // 2
+    source = vtkRTAnalyticSource()
+    source.SetWholeExtent(-half, n - half, -half, n - half, -half, n - half)
+    if tetrahedralize:
+        split = vtkDataSetTriangleFilter()
+        split.SetInputConnection(source.GetOutputPort())
+        split.Update()
+        return split.GetOutput()
+    append = vtkAppendFilter()
+    append.SetInputConnection(source.GetOutputPort())
+    append.Update()
+    return append.GetOutput()
+
+
+def write_png(image, path):
+    """Write an RGB image (unsigned char, or float in [0, 1] as the reference gives) to PNG."""
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    from vtkmodules.vtkImagingCore import vtkImageShiftScale
+    source = image
+    scalars = image.GetPointData().GetScalars()
+    if scalars.GetDataType() != 3:  # VTK_UNSIGNED_CHAR
+        scale = vtkImageShiftScale()
+        scale.SetInputData(image)
+        scale.SetScale(255.0)
+        scale.SetOutputScalarTypeToUnsignedChar()
+        scale.ClampOverflowOn()
+        scale.Update()
+        source = scale.GetOutput()
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(source)
+    writer.Write()

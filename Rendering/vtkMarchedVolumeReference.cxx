@@ -1,0 +1,388 @@
+#include "vtkMarchedVolumeReference.h"
+
+#include "vtkCamera.h"
+#include "vtkCell.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkDataSet.h"
+#include "vtkFloatArray.h"
+#include "vtkGenericCell.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+#include "vtkStaticCellLocator.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkMarchedVolumeReference);
+
+vtkMarchedVolumeReference::vtkMarchedVolumeReference() = default;
+vtkMarchedVolumeReference::~vtkMarchedVolumeReference() = default;
+
+void vtkMarchedVolumeReference::SetInputData(vtkDataSet* input)
+{
+  this->Input = input;
+  this->Modified();
+}
+vtkDataSet* vtkMarchedVolumeReference::GetInput()
+{
+  return this->Input;
+}
+void vtkMarchedVolumeReference::SetVolumeProperty(vtkVolumeProperty* property)
+{
+  this->VolumeProperty = property;
+  this->Modified();
+}
+vtkVolumeProperty* vtkMarchedVolumeReference::GetVolumeProperty()
+{
+  return this->VolumeProperty;
+}
+void vtkMarchedVolumeReference::SetCamera(vtkCamera* camera)
+{
+  this->Camera = camera;
+  this->Modified();
+}
+vtkCamera* vtkMarchedVolumeReference::GetCamera()
+{
+  return this->Camera;
+}
+void vtkMarchedVolumeReference::SetOpaqueDistance(vtkImageData* distances)
+{
+  this->OpaqueDistance = distances;
+  this->Modified();
+}
+vtkImageData* vtkMarchedVolumeReference::GetOutput()
+{
+  return this->Output;
+}
+
+namespace
+{
+struct MarchRows
+{
+  vtkDataSet* Mesh;
+  vtkStaticCellLocator* Locator;
+  vtkDataArray* Scalars;
+  bool CellScalars;
+  int Component;
+  vtkColorTransferFunction* Color;
+  vtkPiecewiseFunction* Opacity;
+  double UnitDistance;
+  double Step;
+  double Bounds[6];
+  double Background[3];
+  int Width, Height;
+  const double* NDCToWorld; // row-major 4x4
+  vtkDataArray* OpaqueDistance;
+  float* RGB;
+  float* Alpha;
+  float* Coverage;
+  vtkSMPThreadLocalObject<vtkGenericCell> Cells;
+
+  double ScalarOf(vtkIdType id) const
+  {
+    if (this->Component >= 0 || this->Scalars->GetNumberOfComponents() == 1)
+    {
+      return this->Scalars->GetComponent(id, std::max(this->Component, 0));
+    }
+    double sum = 0;
+    for (int c = 0; c < this->Scalars->GetNumberOfComponents(); ++c)
+    {
+      const double v = this->Scalars->GetComponent(id, c);
+      sum += v * v;
+    }
+    return std::sqrt(sum);
+  }
+
+  void Unproject(double x, double y, double z, double out[3]) const
+  {
+    const double* m = this->NDCToWorld;
+    double h[4];
+    for (int r = 0; r < 4; ++r)
+    {
+      h[r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
+    }
+    for (int r = 0; r < 3; ++r)
+    {
+      out[r] = h[r] / h[3];
+    }
+  }
+
+  // Slab test: the part [t0, t1] of origin + t * direction inside the bounds.
+  bool ClipToBounds(const double o[3], const double d[3], double& t0, double& t1) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const double lo = this->Bounds[2 * a], hi = this->Bounds[2 * a + 1];
+      if (std::fabs(d[a]) < 1e-300)
+      {
+        if (o[a] < lo || o[a] > hi)
+        {
+          return false;
+        }
+        continue;
+      }
+      double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+      if (ta > tb)
+      {
+        std::swap(ta, tb);
+      }
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    return t0 < t1;
+  }
+
+  void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
+  {
+    vtkGenericCell* cell = this->Cells.Local();
+    std::vector<double> weights(VTK_CELL_SIZE);
+    for (vtkIdType j = rowBegin; j < rowEnd; ++j)
+    {
+      for (int i = 0; i < this->Width; ++i)
+      {
+        const vtkIdType pixel = i + j * static_cast<vtkIdType>(this->Width);
+        const double x = 2.0 * (i + 0.5) / this->Width - 1.0;
+        const double y = 2.0 * (j + 0.5) / this->Height - 1.0;
+        double nearPoint[3], farPoint[3], direction[3];
+        this->Unproject(x, y, -1.0, nearPoint);
+        this->Unproject(x, y, 1.0, farPoint);
+        double length = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          direction[a] = farPoint[a] - nearPoint[a];
+          length += direction[a] * direction[a];
+        }
+        length = std::sqrt(length);
+        for (double& component : direction)
+        {
+          component /= length;
+        }
+        double t0 = 0.0, t1 = length;
+        if (this->OpaqueDistance)
+        {
+          t1 = std::min(t1, this->OpaqueDistance->GetComponent(pixel, 0));
+        }
+        double color[3] = { 0, 0, 0 };
+        double transmittance = 1.0;
+        bool covered = false;
+        if (this->ClipToBounds(nearPoint, direction, t0, t1))
+        {
+          const int steps = static_cast<int>(std::ceil((t1 - t0) / this->Step));
+          const double h = (t1 - t0) / steps;
+          vtkIdType lastCell = -1;
+          for (int s = 0; s < steps && transmittance > 1e-6; ++s)
+          {
+            const double t = t0 + (s + 0.5) * h;
+            double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
+              nearPoint[2] + t * direction[2] };
+            double pcoords[3], closest[3], dist2;
+            int subId;
+            vtkIdType cellId = -1;
+            // Most samples fall in the cell of the previous one: try it before the locator.
+            if (lastCell >= 0)
+            {
+              this->Mesh->GetCell(lastCell, cell);
+              if (cell->EvaluatePosition(p, closest, subId, pcoords, dist2, weights.data()) == 1)
+              {
+                cellId = lastCell;
+              }
+            }
+            if (cellId < 0)
+            {
+              cellId = this->Locator->FindCell(p, 0.0, cell, subId, pcoords, weights.data());
+            }
+            lastCell = cellId;
+            if (cellId < 0)
+            {
+              continue;
+            }
+            covered = true;
+            double scalar = 0;
+            if (this->CellScalars)
+            {
+              scalar = this->ScalarOf(cellId);
+            }
+            else
+            {
+              for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k)
+              {
+                scalar += weights[k] * this->ScalarOf(cell->GetPointId(k));
+              }
+            }
+            if (!std::isfinite(scalar))
+            {
+              continue; // NaN and infinite scalars are transparent
+            }
+            const double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
+            if (tau <= 0)
+            {
+              continue;
+            }
+            double rgb[3];
+            this->Color->GetColor(scalar, rgb);
+            const double alpha = 1.0 - std::exp(-tau * h);
+            for (int c = 0; c < 3; ++c)
+            {
+              color[c] += transmittance * alpha * rgb[c];
+            }
+            transmittance *= 1.0 - alpha;
+          }
+        }
+        for (int c = 0; c < 3; ++c)
+        {
+          this->RGB[3 * pixel + c] = static_cast<float>(color[c] + transmittance * this->Background[c]);
+        }
+        this->Alpha[pixel] = static_cast<float>(1.0 - transmittance);
+        this->Coverage[pixel] = covered ? 1.0f : 0.0f;
+      }
+    }
+  }
+  void Initialize() {}
+  void Reduce() {}
+};
+}
+
+bool vtkMarchedVolumeReference::Render()
+{
+  if (!this->Input || this->Input->GetNumberOfCells() == 0)
+  {
+    vtkErrorMacro("No input, or an input with no cells.");
+    return false;
+  }
+  if (!this->VolumeProperty || !this->Camera)
+  {
+    vtkErrorMacro("A volume property and a camera are required.");
+    return false;
+  }
+  vtkDataArray* scalars = nullptr;
+  bool cellScalars = false;
+  if (!this->ArrayName.empty())
+  {
+    scalars = this->Input->GetPointData()->GetArray(this->ArrayName.c_str());
+    if (!scalars)
+    {
+      scalars = this->Input->GetCellData()->GetArray(this->ArrayName.c_str());
+      cellScalars = scalars != nullptr;
+    }
+  }
+  else
+  {
+    scalars = this->Input->GetPointData()->GetScalars();
+    if (!scalars)
+    {
+      scalars = this->Input->GetCellData()->GetScalars();
+      cellScalars = scalars != nullptr;
+    }
+  }
+  if (!scalars)
+  {
+    vtkErrorMacro("No scalar array '" << this->ArrayName << "' on the input.");
+    return false;
+  }
+  if (this->ArrayComponent >= scalars->GetNumberOfComponents())
+  {
+    vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "")
+                            << "' has no component " << this->ArrayComponent << ".");
+    return false;
+  }
+
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(this->Input);
+  locator->BuildLocator();
+
+  const int width = this->Size[0], height = this->Size[1];
+  vtkNew<vtkMatrix4x4> ndcToWorld;
+  ndcToWorld->DeepCopy(this->Camera->GetCompositeProjectionTransformMatrix(
+    static_cast<double>(width) / height, -1.0, 1.0));
+  ndcToWorld->Invert();
+
+  this->Output = vtkSmartPointer<vtkImageData>::New();
+  this->Output->SetDimensions(width, height, 1);
+  const vtkIdType pixels = static_cast<vtkIdType>(width) * height;
+  vtkNew<vtkFloatArray> rgb;
+  rgb->SetName("RGB");
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(pixels);
+  vtkNew<vtkFloatArray> alpha;
+  alpha->SetName("Alpha");
+  alpha->SetNumberOfTuples(pixels);
+  vtkNew<vtkFloatArray> coverage;
+  coverage->SetName("Coverage");
+  coverage->SetNumberOfTuples(pixels);
+  this->Output->GetPointData()->SetScalars(rgb);
+  this->Output->GetPointData()->AddArray(alpha);
+  this->Output->GetPointData()->AddArray(coverage);
+
+  vtkDataArray* opaque = nullptr;
+  if (this->OpaqueDistance)
+  {
+    opaque = this->OpaqueDistance->GetPointData()->GetScalars();
+    if (!opaque || opaque->GetNumberOfTuples() != pixels)
+    {
+      vtkErrorMacro("OpaqueDistance must hold one value per pixel.");
+      return false;
+    }
+  }
+
+  MarchRows march;
+  march.Mesh = this->Input;
+  march.Locator = locator;
+  march.Scalars = scalars;
+  march.CellScalars = cellScalars;
+  march.Component = this->ArrayComponent;
+  march.Color = this->VolumeProperty->GetRGBTransferFunction(0);
+  march.Opacity = this->VolumeProperty->GetScalarOpacity(0);
+  march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
+  this->Input->GetBounds(march.Bounds);
+  const double diagonal = std::sqrt(std::pow(march.Bounds[1] - march.Bounds[0], 2) +
+    std::pow(march.Bounds[3] - march.Bounds[2], 2) + std::pow(march.Bounds[5] - march.Bounds[4], 2));
+  march.Step = diagonal / this->StepsPerDiagonal;
+  std::copy(this->Background, this->Background + 3, march.Background);
+  march.Width = width;
+  march.Height = height;
+  march.NDCToWorld = &ndcToWorld->GetData()[0];
+  march.OpaqueDistance = opaque;
+  march.RGB = rgb->GetPointer(0);
+  march.Alpha = alpha->GetPointer(0);
+  march.Coverage = coverage->GetPointer(0);
+  if (march.UnitDistance <= 0)
+  {
+    vtkErrorMacro("ScalarOpacityUnitDistance must be positive.");
+    return false;
+  }
+  // The transfer functions build their internal state lazily: do it before threads read them.
+  double unused[3];
+  march.Color->GetColor(0.0, unused);
+  march.Opacity->GetValue(0.0);
+  // Also the mesh's lazily built links and cell types, read by GetCell from every thread.
+  vtkNew<vtkGenericCell> warm;
+  this->Input->GetCell(0, warm);
+
+  vtkSMPTools::For(0, height, 1, march);
+  return true;
+}
+
+void vtkMarchedVolumeReference::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Input: " << this->Input.Get() << "\n";
+  os << indent << "VolumeProperty: " << this->VolumeProperty.Get() << "\n";
+  os << indent << "Camera: " << this->Camera.Get() << "\n";
+  os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
+  os << indent << "StepsPerDiagonal: " << this->StepsPerDiagonal << "\n";
+  os << indent << "Background: " << this->Background[0] << ", " << this->Background[1] << ", "
+     << this->Background[2] << "\n";
+  os << indent << "ArrayName: " << this->ArrayName << "\n";
+  os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
+  os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
+}
