@@ -8,12 +8,16 @@
 #include "vtkDataSet.h"
 #include "vtkFloatArray.h"
 #include "vtkGenericCell.h"
+#include "vtkGeometryFilter.h"
+#include "vtkIdList.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkStaticCellLocator.h"
@@ -71,6 +75,10 @@ struct MarchRows
 {
   vtkDataSet* Mesh;
   vtkStaticCellLocator* Locator;
+  vtkStaticCellLocator* SurfaceLocator; // the mesh's boundary faces
+  vtkSMPThreadLocalObject<vtkPoints> Crossings;
+  vtkSMPThreadLocalObject<vtkIdList> CrossedFaces;
+  vtkSMPThreadLocalObject<vtkGenericCell> SurfaceCells;
   vtkDataArray* Scalars;
   bool CellScalars;
   int Component;
@@ -146,6 +154,7 @@ struct MarchRows
   {
     vtkGenericCell* cell = this->Cells.Local();
     std::vector<double> weights(VTK_CELL_SIZE);
+    std::vector<double> breakpoints;
     for (vtkIdType j = rowBegin; j < rowEnd; ++j)
     {
       for (int i = 0; i < this->Width; ++i)
@@ -177,65 +186,99 @@ struct MarchRows
         bool covered = false;
         if (this->ClipToBounds(nearPoint, direction, t0, t1))
         {
-          const int steps = static_cast<int>(std::ceil((t1 - t0) / this->Step));
-          const double h = (t1 - t0) / steps;
-          vtkIdType lastCell = -1;
-          for (int s = 0; s < steps && transmittance > 1e-6; ++s)
+          // Split the ray where it crosses the boundary surface, so that no step straddles
+          // the boundary and the midpoint rule stays second order everywhere.
+          std::vector<double>& breaks = breakpoints;
+          breaks.assign(1, t0);
+          const double a[3] = { nearPoint[0] + t0 * direction[0], nearPoint[1] + t0 * direction[1],
+            nearPoint[2] + t0 * direction[2] };
+          const double b[3] = { nearPoint[0] + t1 * direction[0], nearPoint[1] + t1 * direction[1],
+            nearPoint[2] + t1 * direction[2] };
+          vtkPoints* crossings = this->Crossings.Local();
+          vtkIdList* faces = this->CrossedFaces.Local();
+          crossings->Reset();
+          faces->Reset();
+          this->SurfaceLocator->IntersectWithLine(a, b, 0.0, crossings, faces, this->SurfaceCells.Local());
+          for (vtkIdType k = 0; k < crossings->GetNumberOfPoints(); ++k)
           {
-            const double t = t0 + (s + 0.5) * h;
-            double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
-              nearPoint[2] + t * direction[2] };
-            double pcoords[3], closest[3], dist2;
-            int subId;
-            vtkIdType cellId = -1;
-            // Most samples fall in the cell of the previous one: try it before the locator.
-            if (lastCell >= 0)
+            double x[3];
+            crossings->GetPoint(k, x);
+            const double t = (x[0] - nearPoint[0]) * direction[0] + (x[1] - nearPoint[1]) * direction[1] +
+              (x[2] - nearPoint[2]) * direction[2];
+            if (t > t0 && t < t1)
             {
-              this->Mesh->GetCell(lastCell, cell);
-              if (cell->EvaluatePosition(p, closest, subId, pcoords, dist2, weights.data()) == 1)
-              {
-                cellId = lastCell;
-              }
+              breaks.push_back(t);
             }
-            if (cellId < 0)
-            {
-              cellId = this->Locator->FindCell(p, 0.0, cell, subId, pcoords, weights.data());
-            }
-            lastCell = cellId;
-            if (cellId < 0)
+          }
+          breaks.push_back(t1);
+          std::sort(breaks.begin(), breaks.end());
+          vtkIdType lastCell = -1;
+          for (std::size_t piece = 0; piece + 1 < breaks.size() && transmittance > 1e-6; ++piece)
+          {
+            const double begin = breaks[piece], end = breaks[piece + 1];
+            if (end - begin <= 0)
             {
               continue;
             }
-            covered = true;
-            double scalar = 0;
-            if (this->CellScalars)
+            const int steps = static_cast<int>(std::ceil((end - begin) / this->Step));
+            const double h = (end - begin) / steps;
+            for (int s = 0; s < steps && transmittance > 1e-6; ++s)
             {
-              scalar = this->ScalarOf(cellId);
-            }
-            else
-            {
-              for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k)
+              const double t = begin + (s + 0.5) * h;
+              double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
+                nearPoint[2] + t * direction[2] };
+              double pcoords[3], closest[3], dist2;
+              int subId;
+              vtkIdType cellId = -1;
+              // Most samples fall in the cell of the previous one: try it before the locator.
+              if (lastCell >= 0)
               {
-                scalar += weights[k] * this->ScalarOf(cell->GetPointId(k));
+                this->Mesh->GetCell(lastCell, cell);
+                if (cell->EvaluatePosition(p, closest, subId, pcoords, dist2, weights.data()) == 1)
+                {
+                  cellId = lastCell;
+                }
               }
+              if (cellId < 0)
+              {
+                cellId = this->Locator->FindCell(p, 0.0, cell, subId, pcoords, weights.data());
+              }
+              lastCell = cellId;
+              if (cellId < 0)
+              {
+                continue;
+              }
+              covered = true;
+              double scalar = 0;
+              if (this->CellScalars)
+              {
+                scalar = this->ScalarOf(cellId);
+              }
+              else
+              {
+                for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k)
+                {
+                  scalar += weights[k] * this->ScalarOf(cell->GetPointId(k));
+                }
+              }
+              if (!std::isfinite(scalar))
+              {
+                continue; // NaN and infinite scalars are transparent
+              }
+              const double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
+              if (tau <= 0)
+              {
+                continue;
+              }
+              double rgb[3];
+              this->Color->GetColor(scalar, rgb);
+              const double alpha = 1.0 - std::exp(-tau * h);
+              for (int c = 0; c < 3; ++c)
+              {
+                color[c] += transmittance * alpha * rgb[c];
+              }
+              transmittance *= 1.0 - alpha;
             }
-            if (!std::isfinite(scalar))
-            {
-              continue; // NaN and infinite scalars are transparent
-            }
-            const double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
-            if (tau <= 0)
-            {
-              continue;
-            }
-            double rgb[3];
-            this->Color->GetColor(scalar, rgb);
-            const double alpha = 1.0 - std::exp(-tau * h);
-            for (int c = 0; c < 3; ++c)
-            {
-              color[c] += transmittance * alpha * rgb[c];
-            }
-            transmittance *= 1.0 - alpha;
           }
         }
         for (int c = 0; c < 3; ++c)
@@ -299,6 +342,12 @@ bool vtkMarchedVolumeReference::Render()
   vtkNew<vtkStaticCellLocator> locator;
   locator->SetDataSet(this->Input);
   locator->BuildLocator();
+  vtkNew<vtkGeometryFilter> boundary;
+  boundary->SetInputData(this->Input);
+  boundary->Update();
+  vtkNew<vtkStaticCellLocator> surfaceLocator;
+  surfaceLocator->SetDataSet(boundary->GetOutput());
+  surfaceLocator->BuildLocator();
 
   const int width = this->Size[0], height = this->Size[1];
   vtkNew<vtkMatrix4x4> ndcToWorld;
@@ -337,6 +386,7 @@ bool vtkMarchedVolumeReference::Render()
   MarchRows march;
   march.Mesh = this->Input;
   march.Locator = locator;
+  march.SurfaceLocator = surfaceLocator;
   march.Scalars = scalars;
   march.CellScalars = cellScalars;
   march.Component = this->ArrayComponent;

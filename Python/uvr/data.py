@@ -83,7 +83,10 @@ def _read_plot3d(path):
     reader.SetVectorFunctionNumber(200)
     reader.AddFunction(153)
     reader.Update()
-    return reader.GetOutput()
+    output = reader.GetOutput()
+    if output.GetNumberOfBlocks() == 1:
+        return output.GetBlock(0)  # keep the structured grid: it splits with the parity rule
+    return output
 
 
 def read_avs_ucd(path):
@@ -178,8 +181,11 @@ def _to_unstructured(data, path):
     raise LoadError("%s: holds a %s, not a dataset" % (path, data.GetClassName()))
 
 
-def read(path):
-    """The file as VTK's readers give it, merged into one unstructured grid (all cell types)."""
+def read(path, keep_structured=False):
+    """The file as VTK's readers give it, merged into one unstructured grid (all cell types).
+
+    With keep_structured, a structured dataset (a PLOT3D grid) is returned as it is.
+    """
     if not os.path.exists(path):
         raise LoadError("%s: no such file" % path)
     lower = path.lower()
@@ -198,6 +204,9 @@ def read(path):
     else:
         raise LoadError("%s: unknown format (expected .vtu, .pvtu, .vtk, .ex2/.exo, "
                         "PLOT3D *xyz.bin/*q.bin or .inp)" % path)
+    if keep_structured and data is not None and data.IsA("vtkDataSet") and \
+            not data.IsA("vtkUnstructuredGrid") and not data.IsA("vtkPolyData"):
+        return data
     return _to_unstructured(data, path)
 
 
@@ -220,15 +229,13 @@ def volume_cells_only(grid):
 
 
 def is_tetrahedral(grid):
-    types = vtkCellTypes()
-    grid.GetCellTypes(types)
     from vtkmodules.vtkCommonDataModel import VTK_TETRA
-    return types.GetNumberOfTypes() == 1 and types.GetCellType(0) == VTK_TETRA
+    return grid.IsHomogeneous() and grid.GetNumberOfCells() > 0 and grid.GetCellType(0) == VTK_TETRA
 
 
 def tetrahedralize(grid):
     """Split every 3D cell into tetrahedra (VTK's vtkDataSetTriangleFilter until UVR's filter lands)."""
-    if is_tetrahedral(grid):
+    if grid.IsA("vtkUnstructuredGrid") and is_tetrahedral(grid):
         return grid
     split = vtkDataSetTriangleFilter()
     split.SetInputData(grid)
@@ -268,7 +275,10 @@ def load(path, array=None):
     The grid holds only tetrahedra; raises LoadError when the file has no 3D
     cells or no usable scalar array.
     """
-    grid = read(path)
+    grid = read(path, keep_structured=True)
+    if not grid.IsA("vtkUnstructuredGrid"):
+        # Structured grids split with VTK's alternating-parity rule (5 tets a hexahedron).
+        grid = _to_unstructured(tetrahedralize(grid), path)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no cells" % path)
     grid, _ = volume_cells_only(grid)

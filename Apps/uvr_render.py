@@ -1,0 +1,102 @@
+"""uvr-render: render an unstructured volume file to a PNG.
+
+With no FILE it renders UVR's bundled default dataset (the tornado). Prints the
+time it took. Unusable input gives a one-line error and exit status 1.
+"""
+import argparse
+import os
+import sys
+import time
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(
+        prog="uvr-render", description="Render an unstructured volume (tetrahedral, hexahedral or mixed) to PNG.")
+    parser.add_argument("file", nargs="?", help="input: .vtu .pvtu .vtk .ex2/.exo PLOT3D *xyz.bin .inp; "
+                        "default: the bundled tornado")
+    parser.add_argument("--array", help="scalar array to render (point data first, then cell data)")
+    parser.add_argument("--mapper", default="reference",
+                        help="reference (UVR's marched reference, exact and slow, no display needed), "
+                             "pt, raycast, zsweep (VTK's own mappers; need an X display)")
+    parser.add_argument("--size", nargs=2, type=int, default=(256, 256), metavar=("W", "H"))
+    parser.add_argument("--azimuth", type=float, default=30.0)
+    parser.add_argument("--elevation", type=float, default=20.0)
+    parser.add_argument("--parallel", action="store_true", help="parallel projection")
+    parser.add_argument("--opacity", default="two-point", choices=("uniform", "two-point", "five-point"),
+                        help="standard opacity function over the array's range")
+    parser.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"),
+                        help="transfer-function range (default: the array's range)")
+    parser.add_argument("--color", default="ramp", choices=("ramp", "red"))
+    parser.add_argument("--unit-distance", type=float,
+                        help="ScalarOpacityUnitDistance (default: bounding-box diagonal / 50)")
+    parser.add_argument("--steps", type=int, default=1000, help="reference: steps per bounding-box diagonal")
+    parser.add_argument("--resolution", type=int, default=6, help="tornado: cubes along each axis")
+    parser.add_argument("-o", "--output", default="uvr-render.png")
+    return parser.parse_args(argv)
+
+
+def fail(message):
+    print("uvr-render: error: %s" % message, file=sys.stderr)
+    return 1
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    from vtkmodules.vtkCommonCore import vtkObject
+    import uvr
+    from uvr import data, scene
+
+    if min(args.size) < 1 or max(args.size) > 16384:
+        return fail("--size must be between 1 and 16384")
+    start = time.perf_counter()
+    if args.file:
+        vtkObject.GlobalWarningDisplayOff()  # our one-line error says what went wrong
+        try:
+            grid, name, association = data.load(args.file, args.array)
+        except data.LoadError as error:
+            return fail(str(error))
+        finally:
+            vtkObject.GlobalWarningDisplayOn()
+        label = args.file
+    else:
+        source = uvr.vtkTornadoSource()
+        source.SetResolution(args.resolution)
+        source.Update()
+        grid = source.GetOutput()
+        try:
+            name, association = data.pick_array(grid, args.array)
+        except data.LoadError as error:
+            return fail(str(error))
+        label = "tornado (%d tets)" % grid.GetNumberOfCells()
+    loaded = time.perf_counter()
+
+    value_range = tuple(args.range) if args.range else scene.scalar_range(grid, name)
+    unit = args.unit_distance or scene.diagonal(grid.GetBounds()) / 50.0
+    prop = scene.make_property(value_range, args.opacity, args.color, unit)
+    camera = scene.standard_camera(grid.GetBounds(), args.azimuth, args.elevation, args.parallel)
+    size = tuple(args.size)
+
+    if args.mapper == "reference":
+        image = scene.reference(grid, prop, camera, size, args.steps, array=name)
+    else:
+        if not os.environ.get("DISPLAY"):
+            return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
+                        "or use --mapper reference)" % args.mapper)
+        try:
+            mapper = scene.make_vtk_mapper(args.mapper)
+        except ValueError as error:
+            return fail(str(error))
+        window = scene.Window(grid, mapper, prop, size, array=name, association=association)
+        window.render(camera)
+        image = window.image()
+        window.close()
+    rendered = time.perf_counter()
+    scene.write_png(image, args.output)
+    print("uvr-render: %s, array '%s' (%s data), %d cells, mapper %s, %dx%d: load %.2f s, render %.2f s -> %s"
+          % (label, name, association, grid.GetNumberOfCells(), args.mapper, size[0], size[1],
+             loaded - start, rendered - loaded, os.path.abspath(args.output)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
