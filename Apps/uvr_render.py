@@ -35,6 +35,9 @@ def parse(argv):
     return parser.parse_args(argv)
 
 
+MAPPERS = ("reference", "pt", "raycast", "zsweep")
+
+
 def fail(message):
     print("uvr-render: error: %s" % message, file=sys.stderr)
     return 1
@@ -46,6 +49,8 @@ def main(argv=None):
     import uvr
     from uvr import data, scene
 
+    if args.mapper not in MAPPERS:
+        return fail("unknown mapper '%s' (one of %s)" % (args.mapper, ", ".join(MAPPERS)))
     if min(args.size) < 1 or max(args.size) > 16384:
         return fail("--size must be between 1 and 16384")
     start = time.perf_counter()

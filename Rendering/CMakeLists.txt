@@ -1,7 +1,11 @@
 set(classes
+  vtkCellWalkRayCaster
   vtkMarchedVolumeReference
-  vtkVolumeImageComparison)
+  vtkVolumeImageComparison
+  vtkVolumeImageRenderer)
 
 vtk_module_add_module(UVR::Rendering
-  CLASSES ${classes})
+  CLASSES ${classes}
+  SOURCES uvrVTKTransferFunction.cxx
+  PRIVATE_HEADERS uvrVTKTransferFunction.h)
 vtk_module_link(UVR::Rendering PRIVATE uvrKernels)

@@ -24,6 +24,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <vector>
 
@@ -32,41 +33,11 @@ vtkStandardNewMacro(vtkMarchedVolumeReference);
 vtkMarchedVolumeReference::vtkMarchedVolumeReference() = default;
 vtkMarchedVolumeReference::~vtkMarchedVolumeReference() = default;
 
-void vtkMarchedVolumeReference::SetInputData(vtkDataSet* input)
-{
-  this->Input = input;
-  this->Modified();
-}
-vtkDataSet* vtkMarchedVolumeReference::GetInput()
-{
-  return this->Input;
-}
-void vtkMarchedVolumeReference::SetVolumeProperty(vtkVolumeProperty* property)
-{
-  this->VolumeProperty = property;
-  this->Modified();
-}
-vtkVolumeProperty* vtkMarchedVolumeReference::GetVolumeProperty()
-{
-  return this->VolumeProperty;
-}
-void vtkMarchedVolumeReference::SetCamera(vtkCamera* camera)
-{
-  this->Camera = camera;
-  this->Modified();
-}
-vtkCamera* vtkMarchedVolumeReference::GetCamera()
-{
-  return this->Camera;
-}
+
 void vtkMarchedVolumeReference::SetOpaqueDistance(vtkImageData* distances)
 {
   this->OpaqueDistance = distances;
   this->Modified();
-}
-vtkImageData* vtkMarchedVolumeReference::GetOutput()
-{
-  return this->Output;
 }
 
 namespace
@@ -81,7 +52,6 @@ struct MarchRows
   vtkSMPThreadLocalObject<vtkGenericCell> SurfaceCells;
   vtkDataArray* Scalars;
   bool CellScalars;
-  int Component;
   vtkColorTransferFunction* Color;
   vtkPiecewiseFunction* Opacity;
   double UnitDistance;
@@ -96,20 +66,7 @@ struct MarchRows
   float* Coverage;
   vtkSMPThreadLocalObject<vtkGenericCell> Cells;
 
-  double ScalarOf(vtkIdType id) const
-  {
-    if (this->Component >= 0 || this->Scalars->GetNumberOfComponents() == 1)
-    {
-      return this->Scalars->GetComponent(id, std::max(this->Component, 0));
-    }
-    double sum = 0;
-    for (int c = 0; c < this->Scalars->GetNumberOfComponents(); ++c)
-    {
-      const double v = this->Scalars->GetComponent(id, c);
-      sum += v * v;
-    }
-    return std::sqrt(sum);
-  }
+  std::function<double(vtkIdType)> ScalarOf;
 
   void Unproject(double x, double y, double z, double out[3]) const
   {
@@ -295,50 +252,9 @@ struct MarchRows
 };
 }
 
-bool vtkMarchedVolumeReference::Render()
+bool vtkMarchedVolumeReference::RenderImage(
+  vtkDataArray* scalars, bool cellScalars, float* rgbOut, float* alphaOut)
 {
-  if (!this->Input || this->Input->GetNumberOfCells() == 0)
-  {
-    vtkErrorMacro("No input, or an input with no cells.");
-    return false;
-  }
-  if (!this->VolumeProperty || !this->Camera)
-  {
-    vtkErrorMacro("A volume property and a camera are required.");
-    return false;
-  }
-  vtkDataArray* scalars = nullptr;
-  bool cellScalars = false;
-  if (!this->ArrayName.empty())
-  {
-    scalars = this->Input->GetPointData()->GetArray(this->ArrayName.c_str());
-    if (!scalars)
-    {
-      scalars = this->Input->GetCellData()->GetArray(this->ArrayName.c_str());
-      cellScalars = scalars != nullptr;
-    }
-  }
-  else
-  {
-    scalars = this->Input->GetPointData()->GetScalars();
-    if (!scalars)
-    {
-      scalars = this->Input->GetCellData()->GetScalars();
-      cellScalars = scalars != nullptr;
-    }
-  }
-  if (!scalars)
-  {
-    vtkErrorMacro("No scalar array '" << this->ArrayName << "' on the input.");
-    return false;
-  }
-  if (this->ArrayComponent >= scalars->GetNumberOfComponents())
-  {
-    vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "")
-                            << "' has no component " << this->ArrayComponent << ".");
-    return false;
-  }
-
   vtkNew<vtkStaticCellLocator> locator;
   locator->SetDataSet(this->Input);
   locator->BuildLocator();
@@ -354,22 +270,10 @@ bool vtkMarchedVolumeReference::Render()
   ndcToWorld->DeepCopy(this->Camera->GetCompositeProjectionTransformMatrix(
     static_cast<double>(width) / height, -1.0, 1.0));
   ndcToWorld->Invert();
-
-  this->Output = vtkSmartPointer<vtkImageData>::New();
-  this->Output->SetDimensions(width, height, 1);
   const vtkIdType pixels = static_cast<vtkIdType>(width) * height;
-  vtkNew<vtkFloatArray> rgb;
-  rgb->SetName("RGB");
-  rgb->SetNumberOfComponents(3);
-  rgb->SetNumberOfTuples(pixels);
-  vtkNew<vtkFloatArray> alpha;
-  alpha->SetName("Alpha");
-  alpha->SetNumberOfTuples(pixels);
   vtkNew<vtkFloatArray> coverage;
   coverage->SetName("Coverage");
   coverage->SetNumberOfTuples(pixels);
-  this->Output->GetPointData()->SetScalars(rgb);
-  this->Output->GetPointData()->AddArray(alpha);
   this->Output->GetPointData()->AddArray(coverage);
 
   vtkDataArray* opaque = nullptr;
@@ -389,7 +293,7 @@ bool vtkMarchedVolumeReference::Render()
   march.SurfaceLocator = surfaceLocator;
   march.Scalars = scalars;
   march.CellScalars = cellScalars;
-  march.Component = this->ArrayComponent;
+  march.ScalarOf = [this, scalars](vtkIdType id) { return this->ScalarValue(scalars, id); };
   march.Color = this->VolumeProperty->GetRGBTransferFunction(0);
   march.Opacity = this->VolumeProperty->GetScalarOpacity(0);
   march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
@@ -402,14 +306,9 @@ bool vtkMarchedVolumeReference::Render()
   march.Height = height;
   march.NDCToWorld = &ndcToWorld->GetData()[0];
   march.OpaqueDistance = opaque;
-  march.RGB = rgb->GetPointer(0);
-  march.Alpha = alpha->GetPointer(0);
+  march.RGB = rgbOut;
+  march.Alpha = alphaOut;
   march.Coverage = coverage->GetPointer(0);
-  if (march.UnitDistance <= 0)
-  {
-    vtkErrorMacro("ScalarOpacityUnitDistance must be positive.");
-    return false;
-  }
   // The transfer functions build their internal state lazily: do it before threads read them.
   double unused[3];
   march.Color->GetColor(0.0, unused);
@@ -425,14 +324,6 @@ bool vtkMarchedVolumeReference::Render()
 void vtkMarchedVolumeReference::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Input: " << this->Input.Get() << "\n";
-  os << indent << "VolumeProperty: " << this->VolumeProperty.Get() << "\n";
-  os << indent << "Camera: " << this->Camera.Get() << "\n";
-  os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
   os << indent << "StepsPerDiagonal: " << this->StepsPerDiagonal << "\n";
-  os << indent << "Background: " << this->Background[0] << ", " << this->Background[1] << ", "
-     << this->Background[2] << "\n";
-  os << indent << "ArrayName: " << this->ArrayName << "\n";
-  os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
   os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
 }

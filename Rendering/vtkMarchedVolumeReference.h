@@ -28,38 +28,14 @@
 #define vtkMarchedVolumeReference_h
 
 #include "uvrRenderingModule.h"
-#include "vtkObject.h"
-#include "vtkSmartPointer.h"
+#include "vtkVolumeImageRenderer.h"
 
-#include <string>
-
-class vtkCamera;
-class vtkDataSet;
-class vtkImageData;
-class vtkVolumeProperty;
-
-class UVRRENDERING_EXPORT vtkMarchedVolumeReference : public vtkObject
+class UVRRENDERING_EXPORT vtkMarchedVolumeReference : public vtkVolumeImageRenderer
 {
 public:
   static vtkMarchedVolumeReference* New();
-  vtkTypeMacro(vtkMarchedVolumeReference, vtkObject);
+  vtkTypeMacro(vtkMarchedVolumeReference, vtkVolumeImageRenderer);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  /// The mesh: any vtkDataSet with 3D cells.
-  void SetInputData(vtkDataSet* input);
-  vtkDataSet* GetInput();
-
-  void SetVolumeProperty(vtkVolumeProperty* property);
-  vtkVolumeProperty* GetVolumeProperty();
-
-  void SetCamera(vtkCamera* camera);
-  vtkCamera* GetCamera();
-
-  ///@{
-  /// Image size in pixels. Default 128 x 128.
-  vtkSetVector2Macro(Size, int);
-  vtkGetVector2Macro(Size, int);
-  ///@}
 
   ///@{
   /// Steps along the bounding-box diagonal; the step is diagonal / this. Default 1000.
@@ -67,47 +43,17 @@ public:
   vtkGetMacro(StepsPerDiagonal, int);
   ///@}
 
-  ///@{
-  /// Background colour the volume is composited over. Default white.
-  vtkSetVector3Macro(Background, double);
-  vtkGetVector3Macro(Background, double);
-  ///@}
-
-  ///@{
-  /// The scalar array (point data first, then cell data); empty uses the active point scalars.
-  vtkSetStdStringFromCharMacro(ArrayName);
-  vtkGetCharFromStdStringMacro(ArrayName);
-  ///@}
-
-  ///@{
-  /// Component of a multi-component array; -1 uses the magnitude. Default 0.
-  vtkSetMacro(ArrayComponent, int);
-  vtkGetMacro(ArrayComponent, int);
-  ///@}
-
   /// Per-pixel distances where opaque geometry stops each ray (see the class comment); nullptr for none.
   void SetOpaqueDistance(vtkImageData* distances);
-
-  /// March every ray. Returns false, with an error, on unusable input.
-  bool Render();
-
-  /// The image of the last Render().
-  vtkImageData* GetOutput();
 
 protected:
   vtkMarchedVolumeReference();
   ~vtkMarchedVolumeReference() override;
 
-  vtkSmartPointer<vtkDataSet> Input;
-  vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
-  vtkSmartPointer<vtkCamera> Camera;
+  bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) override;
+
   vtkSmartPointer<vtkImageData> OpaqueDistance;
-  vtkSmartPointer<vtkImageData> Output;
-  int Size[2] = { 128, 128 };
   int StepsPerDiagonal = 1000;
-  double Background[3] = { 1.0, 1.0, 1.0 };
-  std::string ArrayName;
-  int ArrayComponent = 0;
 
 private:
   vtkMarchedVolumeReference(const vtkMarchedVolumeReference&) = delete;

@@ -1,1 +1,59 @@
+# Unit tests of the plain C++ kernels: standalone programs, no VTK.
+set(uvr_unit_tests
+  TestCellSplit
+  TestCellWalkRayCaster
+  TestFaceAdjacency
+  TestMPVOSort
+  TestPolyhedronTetrahedralizer
+  TestRayIntegration
+  TestTetMeshVerifier)
+foreach (test IN LISTS uvr_unit_tests)
+  add_executable(${test} Cxx/Unit/${test}.cxx)
+  target_link_libraries(${test} PRIVATE uvrKernels)
+  add_test(NAME unit.${test} COMMAND ${test})
+  set_tests_properties(unit.${test} PROPERTIES LABELS "unit")
+endforeach ()
 
+if (NOT UVR_WRAP_PYTHON)
+  return ()
+endif ()
+
+# Python tests: /usr/bin/python3 with this build's uvr package. Tests that draw
+# with OpenGL run under a private Xvfb (with-xvfb.sh); the others need no display.
+set(uvr_python_env
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/${UVR_PYTHON_DESTINATION}:${CMAKE_CURRENT_SOURCE_DIR}/Python"
+  "UVR_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/Data"
+  "UVR_BINARY_DIR=${CMAKE_BINARY_DIR}"
+  "UVR_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/Output")
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/Output")
+
+function (uvr_add_python_test name)
+  cmake_parse_arguments(arg "DISPLAY" "TIMEOUT" "" ${ARGN})
+  set(command "${UVR_PYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/${name}.py")
+  if (arg_DISPLAY)
+    list(PREPEND command "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh")
+  endif ()
+  add_test(NAME python.${name} COMMAND ${command})
+  if (NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 600)
+  endif ()
+  set_tests_properties(python.${name} PROPERTIES
+    ENVIRONMENT "${uvr_python_env}" TIMEOUT ${arg_TIMEOUT} LABELS "python")
+endfunction ()
+
+uvr_add_python_test(TestTornadoSource)
+uvr_add_python_test(TestReferenceAnalytic)
+uvr_add_python_test(TestReferenceConvergence)
+uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
+uvr_add_python_test(TestBaselineImages)
+uvr_add_python_test(TestRenderCommand)
+
+# import uvr from the two interpreters users have.
+add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")
+set_tests_properties(python.ImportUVR PROPERTIES ENVIRONMENT "${uvr_python_env}")
+find_program(UVR_PVPYTHON_EXECUTABLE pvpython)
+if (UVR_PVPYTHON_EXECUTABLE)
+  add_test(NAME pvpython.ImportUVR COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh"
+    "${UVR_PVPYTHON_EXECUTABLE}" --force-offscreen-rendering -c "import uvr; print(uvr.vtkTornadoSource)")
+  set_tests_properties(pvpython.ImportUVR PROPERTIES ENVIRONMENT "${uvr_python_env}")
+endif ()

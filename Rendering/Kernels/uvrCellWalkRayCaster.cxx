@@ -1,0 +1,813 @@
+#include "uvrCellWalkRayCaster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace uvr
+{
+namespace
+{
+double Dot(const double* a, const double* b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+void Cross(const double* a, const double* b, double* out)
+{
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+bool Normalize(double* v)
+{
+  const double n = std::sqrt(Dot(v, v));
+  if (!(n > 0.0) || !std::isfinite(n))
+  {
+    return false;
+  }
+  v[0] /= n;
+  v[1] /= n;
+  v[2] /= n;
+  return true;
+}
+
+void TwoSum(double a, double b, double& s, double& e)
+{
+  s = a + b;
+  const double bv = s - a;
+  const double av = s - bv;
+  e = (a - av) + (b - bv);
+}
+
+// Exact sign of px*qy - py*qx. A floating-point filter decides almost always; otherwise the four
+// exact terms (products split by fma) are summed into a non-overlapping expansion (Shewchuk 1997),
+// whose most significant non-zero component carries the sign. Exactness is what keeps the walk
+// consistent: rounded signs can make a tet have one crossed face, or three.
+int ExactSignDet2(double px, double py, double qx, double qy)
+{
+  const double a = px * qy;
+  const double b = py * qx;
+  const double d = a - b;
+  const double bound = 4.0e-16 * (std::abs(a) + std::abs(b));
+  if (d > bound)
+  {
+    return 1;
+  }
+  if (d < -bound)
+  {
+    return -1;
+  }
+  const double terms[4] = { std::fma(px, qy, -a), -std::fma(py, qx, -b), a, -b };
+  double expansion[4];
+  int n = 0;
+  for (double term : terms)
+  {
+    double q = term;
+    for (int k = 0; k < n; ++k)
+    {
+      double s;
+      double e;
+      TwoSum(q, expansion[k], s, e);
+      expansion[k] = e;
+      q = s;
+    }
+    expansion[n++] = q;
+  }
+  for (int k = n - 1; k >= 0; --k)
+  {
+    if (expansion[k] != 0.0)
+    {
+      return expansion[k] > 0.0 ? 1 : -1;
+    }
+  }
+  return 0;
+}
+}
+
+struct CellWalkRayCaster::Ray
+{
+  double O[3];
+  double D[3]; ///< unit direction; distances along it are the ray parameter
+  double E1[3];
+  double E2[3]; ///< (E1, E2, D) is a right-handed orthonormal frame
+  double TNear;
+  double TFar;
+  std::size_t Bin;
+};
+
+struct CellWalkRayCaster::Entry
+{
+  double T;
+  double S;
+  std::int64_t Tet;
+  int Face;
+};
+
+/// A point projected onto the ray's orthogonal plane (the ray passes through X = Y = 0), with its depth.
+struct CellWalkRayCaster::Vertex
+{
+  std::int64_t Id;
+  double X;
+  double Y;
+  double T;
+  double S;
+};
+
+namespace
+{
+
+template <typename Vtx>
+void Project(const double* points, const double* scalars, std::int64_t id, const double* o, const double* d,
+  const double* e1, const double* e2, Vtx& v)
+{
+  const double* p = points + 3 * id;
+  const double q[3] = { p[0] - o[0], p[1] - o[1], p[2] - o[2] };
+  v.Id = id;
+  v.X = Dot(q, e1);
+  v.Y = Dot(q, e2);
+  v.T = Dot(q, d);
+  v.S = scalars ? scalars[id] : 0.0;
+}
+
+// Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity (Edelsbrunner
+// and Muecke 1990): each point is perturbed in the plane, lower ids more, the ray point not at all.
+template <typename Vtx>
+int SoSOrient(const Vtx& p, const Vtx& q)
+{
+  const int s = ExactSignDet2(p.X, p.Y, q.X, q.Y);
+  if (s != 0)
+  {
+    return s;
+  }
+  if (q.Y != 0.0)
+  {
+    return q.Y > 0.0 ? 1 : -1;
+  }
+  if (q.X != 0.0)
+  {
+    return q.X > 0.0 ? -1 : 1;
+  }
+  if (p.Y != 0.0)
+  {
+    return p.Y > 0.0 ? -1 : 1;
+  }
+  return -1;
+}
+
+// Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
+template <typename Vtx>
+int EdgeSign(const Vtx& a, const Vtx& b)
+{
+  return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
+}
+
+template <typename Vtx>
+double EdgeDet(const Vtx& a, const Vtx& b)
+{
+  return a.Id < b.Id ? a.X * b.Y - a.Y * b.X : -(b.X * a.Y - b.Y * a.X);
+}
+
+template <typename Vtx>
+bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
+{
+  if (a.Id == b.Id || b.Id == c.Id || c.Id == a.Id)
+  {
+    return false;
+  }
+  const int s1 = EdgeSign(a, b);
+  if (EdgeSign(b, c) != s1 || EdgeSign(c, a) != s1)
+  {
+    return false;
+  }
+  sign = s1;
+  return true;
+}
+
+// Where the ray crosses face (a, b, c), known to be hit with orientation `sign`. A face seen exactly
+// edge-on contains a piece of the ray: an entry takes its near end, an exit its far end, so that the
+// walk's lengths telescope to the full chord.
+template <typename Vtx>
+void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, double& t, double& s)
+{
+  const double wa = std::max(0.0, sign * EdgeDet(b, c));
+  const double wb = std::max(0.0, sign * EdgeDet(c, a));
+  const double wc = std::max(0.0, sign * EdgeDet(a, b));
+  const double sum = wa + wb + wc;
+  const double size2 = std::max({ a.X * a.X + a.Y * a.Y, b.X * b.X + b.Y * b.Y, c.X * c.X + c.Y * c.Y });
+  if (sum > 1e-12 * size2)
+  {
+    t = (wa * a.T + wb * b.T + wc * c.T) / sum;
+    s = (wa * a.S + wb * b.S + wc * c.S) / sum;
+    return;
+  }
+  // Edge-on: the projected points lie on a line through the ray; intersect the ray with the triangle
+  // inside its own plane, using the coordinate along that line.
+  const Vtx* v[3] = { &a, &b, &c };
+  int far = 0;
+  for (int k = 1; k < 3; ++k)
+  {
+    if (v[k]->X * v[k]->X + v[k]->Y * v[k]->Y > v[far]->X * v[far]->X + v[far]->Y * v[far]->Y)
+    {
+      far = k;
+    }
+  }
+  const double lx = v[far]->X;
+  const double ly = v[far]->Y;
+  double xi[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    xi[k] = v[k]->X * lx + v[k]->Y * ly;
+  }
+  bool found = false;
+  double bestT = 0.0;
+  double bestS = 0.0;
+  auto consider = [&](double tt, double ss) {
+    if (!found || (farEnd ? tt > bestT : tt < bestT))
+    {
+      bestT = tt;
+      bestS = ss;
+      found = true;
+    }
+  };
+  for (int k = 0; k < 3; ++k)
+  {
+    const int m = (k + 1) % 3;
+    if (xi[k] == 0.0)
+    {
+      consider(v[k]->T, v[k]->S);
+    }
+    if ((xi[k] < 0.0 && xi[m] > 0.0) || (xi[k] > 0.0 && xi[m] < 0.0))
+    {
+      const double w = xi[k] / (xi[k] - xi[m]);
+      consider(v[k]->T + w * (v[m]->T - v[k]->T), v[k]->S + w * (v[m]->S - v[k]->S));
+    }
+  }
+  if (!found)
+  {
+    // All on one side: the perturbation alone put the ray inside; the nearest point stands in.
+    int near = 0;
+    for (int k = 1; k < 3; ++k)
+    {
+      if (std::abs(xi[k]) < std::abs(xi[near]))
+      {
+        near = k;
+      }
+    }
+    consider(v[near]->T, v[near]->S);
+  }
+  t = bestT;
+  s = bestS;
+}
+
+// The local face of `tet` opposite the vertex that is not in `ids`, or -1.
+int FaceOpposite(const std::int64_t* tetIds, const std::int64_t ids[3])
+{
+  for (int k = 0; k < 4; ++k)
+  {
+    if (tetIds[k] != ids[0] && tetIds[k] != ids[1] && tetIds[k] != ids[2])
+    {
+      return k;
+    }
+  }
+  return -1;
+}
+}
+
+void CellWalkRayCaster::SetMesh(
+  const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars)
+{
+  this->Mesh = mesh;
+  this->Neighbors = &neighbors;
+  this->Scalars = pointScalars;
+  this->BoundaryFaces.clear();
+  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets))
+  {
+    this->Mesh = TetMeshView{};
+    return;
+  }
+  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  {
+    const std::int64_t* ids = mesh.Tets + 4 * t;
+    bool valid = true;
+    for (int k = 0; k < 4; ++k)
+    {
+      valid = valid && ids[k] >= 0 && ids[k] < mesh.NumberOfPoints;
+    }
+    if (!valid)
+    {
+      continue;
+    }
+    for (int f = 0; f < 4; ++f)
+    {
+      if (neighbors[4 * t + f] < 0)
+      {
+        this->BoundaryFaces.push_back(BoundaryFace{ t, f });
+      }
+    }
+  }
+}
+
+void CellWalkRayCaster::SetBackground(double r, double g, double b)
+{
+  this->Background[0] = r;
+  this->Background[1] = g;
+  this->Background[2] = b;
+}
+
+bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
+{
+  this->Width = 0;
+  this->Height = 0;
+  this->BinStart.clear();
+  this->BinFaces.clear();
+  this->EveryBinFaces.clear();
+  if (width <= 0 || height <= 0)
+  {
+    return false;
+  }
+  double d[3] = { camera.FocalPoint[0] - camera.Position[0], camera.FocalPoint[1] - camera.Position[1],
+    camera.FocalPoint[2] - camera.Position[2] };
+  if (!Normalize(d))
+  {
+    return false;
+  }
+  double r[3];
+  Cross(d, camera.ViewUp, r);
+  if (!Normalize(r))
+  {
+    return false;
+  }
+  double u[3];
+  Cross(r, d, u);
+  const double aspect = static_cast<double>(width) / height;
+  this->Parallel = camera.ParallelProjection;
+  if (this->Parallel)
+  {
+    this->HalfHeight = camera.ParallelScale;
+  }
+  else
+  {
+    const double angle = camera.ViewAngle * 3.14159265358979323846 / 180.0;
+    if (!(angle > 0.0 && angle < 3.14159265358979323846))
+    {
+      return false;
+    }
+    this->HalfHeight = std::tan(0.5 * angle);
+  }
+  if (!(this->HalfHeight > 0.0))
+  {
+    return false;
+  }
+  this->HalfWidth = this->HalfHeight * aspect;
+  for (int k = 0; k < 3; ++k)
+  {
+    this->Eye[k] = camera.Position[k];
+    this->Dir[k] = d[k];
+    this->Right[k] = r[k];
+    this->Up[k] = u[k];
+  }
+  this->Near = camera.ClippingRange[0];
+  this->Far = camera.ClippingRange[1];
+  this->Width = width;
+  this->Height = height;
+
+  // Project every boundary face to pixel-centre coordinates (pixel i at x = i). Perspective maps a
+  // point behind the eye onto the pixel whose line contains it, so only faces cut by the eye plane
+  // have no bounded footprint; every ray tests those.
+  const std::size_t nFaces = this->BoundaryFaces.size();
+  std::vector<int> range(4 * nFaces, -1); // i0, i1, j0, j1 in pixels; i0 = -1 marks "not binned"
+  double sideSum = 0.0;
+  std::int64_t sideCount = 0;
+  const double margin = 1e-3;
+  for (std::size_t f = 0; f < nFaces; ++f)
+  {
+    const BoundaryFace& bf = this->BoundaryFaces[f];
+    const std::int64_t* ids = this->Mesh.Tets + 4 * bf.Tet;
+    double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
+    double hi[2] = { -lo[0], -lo[1] };
+    int depthSign = 0;
+    bool straddles = false;
+    bool finite = true;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double* p = this->Mesh.Points + 3 * ids[kTetFaceVertices[bf.Face][k]];
+      const double q[3] = { p[0] - this->Eye[0], p[1] - this->Eye[1], p[2] - this->Eye[2] };
+      double x = Dot(q, r);
+      double y = Dot(q, u);
+      if (!this->Parallel)
+      {
+        const double depth = Dot(q, d);
+        const int sgn = depth > 1e-12 * std::sqrt(Dot(q, q)) ? 1 : (depth < -1e-12 * std::sqrt(Dot(q, q)) ? -1 : 0);
+        if (sgn == 0 || (depthSign != 0 && sgn != depthSign))
+        {
+          straddles = true;
+        }
+        depthSign = sgn;
+        x /= depth;
+        y /= depth;
+      }
+      const double px = (x / this->HalfWidth + 1.0) * 0.5 * width - 0.5;
+      const double py = (y / this->HalfHeight + 1.0) * 0.5 * height - 0.5;
+      finite = finite && std::isfinite(px) && std::isfinite(py);
+      lo[0] = std::min(lo[0], px);
+      hi[0] = std::max(hi[0], px);
+      lo[1] = std::min(lo[1], py);
+      hi[1] = std::max(hi[1], py);
+    }
+    if (straddles)
+    {
+      this->EveryBinFaces.push_back(static_cast<std::int64_t>(f));
+      continue;
+    }
+    if (!finite)
+    {
+      continue;
+    }
+    const double m0 = margin * (1.0 + std::abs(lo[0]) * 1e-6);
+    const double i0 = std::ceil(lo[0] - m0);
+    const double i1 = std::floor(hi[0] + m0);
+    const double j0 = std::ceil(lo[1] - m0);
+    const double j1 = std::floor(hi[1] + m0);
+    if (i1 < 0.0 || j1 < 0.0 || i0 > width - 1.0 || j0 > height - 1.0 || i0 > i1 || j0 > j1)
+    {
+      continue;
+    }
+    int* rr = &range[4 * f];
+    rr[0] = static_cast<int>(std::max(i0, 0.0));
+    rr[1] = static_cast<int>(std::min(i1, width - 1.0));
+    rr[2] = static_cast<int>(std::max(j0, 0.0));
+    rr[3] = static_cast<int>(std::min(j1, height - 1.0));
+    sideSum += 0.5 * (rr[1] - rr[0] + rr[3] - rr[2] + 2);
+    ++sideCount;
+  }
+  // Bins about as large as a typical face footprint: fewer duplicates, still few candidates per ray.
+  const double meanSide = sideCount ? sideSum / sideCount : 1.0;
+  this->BinSize = std::max(1, std::min(16, static_cast<int>(meanSide)));
+  this->BinsX = (width + this->BinSize - 1) / this->BinSize;
+  this->BinsY = (height + this->BinSize - 1) / this->BinSize;
+  const std::size_t nBins = static_cast<std::size_t>(this->BinsX) * this->BinsY;
+  this->BinStart.assign(nBins + 1, 0);
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    std::vector<std::int64_t> cursor;
+    if (pass == 1)
+    {
+      for (std::size_t b = 0; b < nBins; ++b)
+      {
+        this->BinStart[b + 1] += this->BinStart[b];
+      }
+      this->BinFaces.resize(static_cast<std::size_t>(this->BinStart[nBins]));
+      cursor.assign(this->BinStart.begin(), this->BinStart.end() - 1);
+    }
+    for (std::size_t f = 0; f < nFaces; ++f)
+    {
+      const int* rr = &range[4 * f];
+      if (rr[0] < 0)
+      {
+        continue;
+      }
+      for (int by = rr[2] / this->BinSize; by <= rr[3] / this->BinSize; ++by)
+      {
+        for (int bx = rr[0] / this->BinSize; bx <= rr[1] / this->BinSize; ++bx)
+        {
+          const std::size_t bin = static_cast<std::size_t>(by) * this->BinsX + bx;
+          if (pass == 0)
+          {
+            ++this->BinStart[bin + 1];
+          }
+          else
+          {
+            this->BinFaces[static_cast<std::size_t>(cursor[bin]++)] = static_cast<std::int64_t>(f);
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
+{
+  const double x = 2.0 * (i + 0.5) / this->Width - 1.0;
+  const double y = 2.0 * (j + 0.5) / this->Height - 1.0;
+  const double ox = x * this->HalfWidth;
+  const double oy = y * this->HalfHeight;
+  if (this->Parallel)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ray.O[k] = this->Eye[k] + ox * this->Right[k] + oy * this->Up[k];
+      ray.D[k] = this->Dir[k];
+    }
+    ray.TNear = this->Near;
+    ray.TFar = this->Far;
+  }
+  else
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ray.O[k] = this->Eye[k];
+      ray.D[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
+    }
+    // The unnormalised direction has unit view depth, so its length converts depth to distance.
+    const double len = std::sqrt(Dot(ray.D, ray.D));
+    for (double& c : ray.D)
+    {
+      c /= len;
+    }
+    ray.TNear = this->Near * len;
+    ray.TFar = this->Far * len;
+  }
+  ray.Bin = static_cast<std::size_t>(j / this->BinSize) * this->BinsX + i / this->BinSize;
+  const double rd = Dot(this->Right, ray.D);
+  for (int k = 0; k < 3; ++k)
+  {
+    ray.E1[k] = this->Right[k] - rd * ray.D[k];
+  }
+  Normalize(ray.E1);
+  Cross(ray.D, ray.E1, ray.E2);
+}
+
+void CellWalkRayCaster::ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const
+{
+  const std::int64_t* ids = this->Mesh.Tets + 4 * tet;
+  for (int k = 0; k < 4; ++k)
+  {
+    Project(this->Mesh.Points, this->Scalars, ids[k], ray.O, ray.D, ray.E1, ray.E2, v[k]);
+  }
+}
+
+bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const
+{
+  // A boundary crossing enters the mesh when the walk into its tet moves forward along the ray. Only
+  // where that walk does not advance (flat tets, edge-on faces) is anything else needed.
+  const std::vector<std::int64_t>& nbrs = *this->Neighbors;
+  std::int64_t cur = tet;
+  int in = face;
+  Vertex v[4];
+  for (int step = 0; step < 8; ++step)
+  {
+    this->ProjectTet(ray, cur, v);
+    int out = -1;
+    int sign = 0;
+    for (int f = 0; f < 4 && out < 0; ++f)
+    {
+      const int* fv = kTetFaceVertices[f];
+      if (f != in && FaceHit(v[fv[0]], v[fv[1]], v[fv[2]], sign))
+      {
+        out = f;
+      }
+    }
+    if (out < 0)
+    {
+      return false;
+    }
+    const int* fv = kTetFaceVertices[out];
+    double t;
+    double s;
+    FacePoint(v[fv[0]], v[fv[1]], v[fv[2]], sign, true, t, s);
+    // Depths of coplanar points differ by rounding only: a flat tet must not decide by that noise.
+    double tMin = v[0].T;
+    double tMax = v[0].T;
+    for (int k = 1; k < 4; ++k)
+    {
+      tMin = std::min(tMin, v[k].T);
+      tMax = std::max(tMax, v[k].T);
+    }
+    const double tol = 1e-9 * (tMax - tMin) + 4e-16 * (std::abs(tMin) + std::abs(tMax));
+    if (std::abs(t - tFace) > tol)
+    {
+      return t > tFace;
+    }
+    if (step == 0)
+    {
+      // Geometry decides when it can: the face's outward normal against the ray direction.
+      const std::int64_t* ids = this->Mesh.Tets + 4 * tet;
+      const int* bv = kTetFaceVertices[face];
+      const double* a = this->Mesh.Points + 3 * ids[bv[0]];
+      const double* b = this->Mesh.Points + 3 * ids[bv[1]];
+      const double* c = this->Mesh.Points + 3 * ids[bv[2]];
+      const double* p = this->Mesh.Points + 3 * ids[face];
+      const double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double ac[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      const double ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+      double n[3];
+      Cross(ab, ac, n);
+      const double side = Dot(n, ap);
+      const double facing = Dot(n, ray.D);
+      const double nn = std::sqrt(Dot(n, n));
+      if (std::abs(side) > 1e-9 * nn * std::sqrt(Dot(ap, ap)) && std::abs(facing) > 1e-9 * nn)
+      {
+        // Entering means moving towards the opposite vertex's side of the face.
+        return (side > 0.0) == (facing > 0.0);
+      }
+    }
+    const std::int64_t nb = nbrs[4 * cur + out];
+    if (nb < 0 || nb >= this->Mesh.NumberOfTets)
+    {
+      return false;
+    }
+    const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
+    in = FaceOpposite(this->Mesh.Tets + 4 * nb, shared);
+    if (in < 0)
+    {
+      return false;
+    }
+    cur = nb;
+  }
+  return false;
+}
+
+RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const
+{
+  ++stats.Rays;
+  RGBA acc;
+  if (this->Width <= 0 || this->BoundaryFaces.empty() || !(ray.TFar > ray.TNear))
+  {
+    return acc;
+  }
+  const std::vector<std::int64_t>& nbrs = *this->Neighbors;
+
+  entries.clear();
+  auto test = [&](std::int64_t f) {
+    const BoundaryFace& bf = this->BoundaryFaces[static_cast<std::size_t>(f)];
+    const std::int64_t* ids = this->Mesh.Tets + 4 * bf.Tet;
+    const int* fv = kTetFaceVertices[bf.Face];
+    Vertex v[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      Project(this->Mesh.Points, this->Scalars, ids[fv[k]], ray.O, ray.D, ray.E1, ray.E2, v[k]);
+    }
+    int sign = 0;
+    if (!FaceHit(v[0], v[1], v[2], sign))
+    {
+      return;
+    }
+    double t;
+    double s;
+    FacePoint(v[0], v[1], v[2], sign, false, t, s);
+    if (t < ray.TFar && this->ClassifyEntry(ray, bf.Tet, bf.Face, t))
+    {
+      entries.push_back(Entry{ t, s, bf.Tet, bf.Face });
+    }
+  };
+  for (std::int64_t k = this->BinStart[ray.Bin]; k < this->BinStart[ray.Bin + 1]; ++k)
+  {
+    test(this->BinFaces[static_cast<std::size_t>(k)]);
+  }
+  for (std::int64_t f : this->EveryBinFaces)
+  {
+    test(f);
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
+
+  const std::int64_t maxSteps = this->Mesh.NumberOfTets + 16;
+  double lastExit = -std::numeric_limits<double>::infinity();
+  Vertex v[4];
+  for (const Entry& e : entries)
+  {
+    if (e.T < lastExit)
+    {
+      continue;
+    }
+    if (e.T >= ray.TFar)
+    {
+      break;
+    }
+    ++stats.Entries;
+    std::int64_t cur = e.Tet;
+    int in = e.Face;
+    double t0 = e.T;
+    double s0 = e.S;
+    for (std::int64_t step = 0;; ++step)
+    {
+      if (step > maxSteps)
+      {
+        ++stats.GuardHits;
+        return acc;
+      }
+      this->ProjectTet(ray, cur, v);
+      int out = -1;
+      int sign = 0;
+      for (int f = 0; f < 4 && out < 0; ++f)
+      {
+        const int* fv = kTetFaceVertices[f];
+        if (f != in && FaceHit(v[fv[0]], v[fv[1]], v[fv[2]], sign))
+        {
+          out = f;
+        }
+      }
+      if (out < 0)
+      {
+        ++stats.DeadEnds;
+        lastExit = t0;
+        break;
+      }
+      ++stats.Steps;
+      const int* fv = kTetFaceVertices[out];
+      double t1;
+      double s1;
+      FacePoint(v[fv[0]], v[fv[1]], v[fv[2]], sign, true, t1, s1);
+      t1 = std::max(t1, t0);
+      const double a = std::max(t0, ray.TNear);
+      const double b = std::min(t1, ray.TFar);
+      if (b > a)
+      {
+        const double span = t1 - t0;
+        const double sa = s0 + (s1 - s0) * ((a - t0) / span);
+        const double sb = s0 + (s1 - s0) * ((b - t0) / span);
+        CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode));
+        if (acc.A >= this->TerminationAlpha)
+        {
+          ++stats.EarlyTerminations;
+          return acc;
+        }
+      }
+      if (t1 >= ray.TFar)
+      {
+        return acc;
+      }
+      const std::int64_t nb = nbrs[4 * cur + out];
+      if (nb < 0 || nb >= this->Mesh.NumberOfTets)
+      {
+        lastExit = t1;
+        break;
+      }
+      const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
+      in = FaceOpposite(this->Mesh.Tets + 4 * nb, shared);
+      if (in < 0)
+      {
+        ++stats.DeadEnds;
+        lastExit = t1;
+        break;
+      }
+      cur = nb;
+      t0 = t1;
+      s0 = s1;
+    }
+  }
+  return acc;
+}
+
+RGBA CellWalkRayCaster::CastPixel(int i, int j, RayCastStats* stats) const
+{
+  RayCastStats local;
+  std::vector<Entry> entries;
+  RGBA out;
+  if (this->Width > 0 && i >= 0 && j >= 0 && i < this->Width && j < this->Height)
+  {
+    Ray ray;
+    this->MakeRay(i, j, ray);
+    out = this->Cast(ray, local, entries);
+  }
+  if (stats)
+  {
+    stats->Add(local);
+  }
+  return out;
+}
+
+RayCastStats CellWalkRayCaster::RenderRows(int rowBegin, int rowEnd, float* image, float* volume) const
+{
+  RayCastStats stats;
+  std::vector<Entry> entries;
+  rowBegin = std::max(rowBegin, 0);
+  rowEnd = std::min(rowEnd, this->Height);
+  for (int j = rowBegin; j < rowEnd; ++j)
+  {
+    for (int i = 0; i < this->Width; ++i)
+    {
+      Ray ray;
+      this->MakeRay(i, j, ray);
+      const RGBA c = this->Cast(ray, stats, entries);
+      const std::size_t px = 4 * (static_cast<std::size_t>(j) * this->Width + i);
+      const double bgw = 1.0 - c.A;
+      image[px + 0] = static_cast<float>(c.R + bgw * this->Background[0]);
+      image[px + 1] = static_cast<float>(c.G + bgw * this->Background[1]);
+      image[px + 2] = static_cast<float>(c.B + bgw * this->Background[2]);
+      image[px + 3] = static_cast<float>(c.A);
+      if (volume)
+      {
+        volume[px + 0] = static_cast<float>(c.R);
+        volume[px + 1] = static_cast<float>(c.G);
+        volume[px + 2] = static_cast<float>(c.B);
+        volume[px + 3] = static_cast<float>(c.A);
+      }
+    }
+  }
+  return stats;
+}
+
+RayCastStats CellWalkRayCaster::Render(std::vector<float>& image, std::vector<float>* volume) const
+{
+  const std::size_t n = 4 * static_cast<std::size_t>(std::max(this->Width, 0)) * std::max(this->Height, 0);
+  image.assign(n, 0.0f);
+  if (volume)
+  {
+    volume->assign(n, 0.0f);
+  }
+  return this->RenderRows(0, this->Height, image.data(), volume ? volume->data() : nullptr);
+}
+}

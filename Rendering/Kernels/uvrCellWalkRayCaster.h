@@ -1,0 +1,139 @@
+// uvrCellWalkRayCaster: ray casting of a tetrahedral mesh by walking from cell to cell along each ray
+// (Garrity 1990), with exact segment integration (uvrRayIntegration).
+//
+// Per frame, the boundary faces are binned into a screen-space grid of their projected bounding boxes.
+// Each pixel's ray (as a full line, also behind the eye) is tested against the faces in its bin; every
+// boundary crossing that enters the mesh starts a walk, in order of distance, so rays that leave and
+// re-enter a non-convex mesh are exact. Only the part of the line between the near and far clipping
+// planes is integrated, which is also how an eye inside the mesh (or a near plane cutting it) is
+// handled: the walk starts where the line enters the mesh behind the eye; no point location is needed.
+//
+// Robustness: for one ray all point coordinates are projected once onto the plane orthogonal to it; a
+// face is crossed when the ray's point lies inside its projected triangle, decided by the signs of
+// the three edge orientations (the Pluecker sidedness of ray and edge). A zero sign is resolved by
+// simulation of simplicity on the point ids, so a ray exactly through a vertex or an edge crosses
+// exactly one of the faces around it, from both cells alike: the walk neither stops nor skips cells.
+// Tet orientation does not matter (all-negative meshes such as SPX render the same).
+// Limits: zero-volume tets pass with zero length; a walk is cut after NumberOfTets + 16 steps
+// (counted in RayCastStats::GuardHits); the mesh arrays, neighbours and scalars are not copied and
+// must outlive the caster's use of them.
+#ifndef uvrCellWalkRayCaster_h
+#define uvrCellWalkRayCaster_h
+
+#include "uvrRayIntegration.h"
+#include "uvrTetMesh.h"
+#include "uvrTransferFunction.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace uvr
+{
+/// The parts of a vtkCamera the caster needs, in model coordinates.
+struct Camera
+{
+  double Position[3] = { 0.0, 0.0, 1.0 };
+  double FocalPoint[3] = { 0.0, 0.0, 0.0 };
+  double ViewUp[3] = { 0.0, 1.0, 0.0 };
+  double ViewAngle = 30.0; ///< vertical, degrees (perspective)
+  bool ParallelProjection = false;
+  double ParallelScale = 1.0; ///< half the viewport height in world units (parallel)
+  double ClippingRange[2] = { 0.01, 1000.01 }; ///< near, far distances along the view direction
+};
+
+/// Counters summed over the rays of a RenderRows call.
+struct RayCastStats
+{
+  std::int64_t Rays = 0;
+  std::int64_t Steps = 0;        ///< tets walked through
+  std::int64_t Entries = 0;      ///< walks started at a boundary face
+  std::int64_t GuardHits = 0;    ///< walks cut by the step limit
+  std::int64_t DeadEnds = 0;     ///< tets with no exit face found (must stay 0 on valid meshes)
+  std::int64_t EarlyTerminations = 0;
+
+  void Add(const RayCastStats& o)
+  {
+    this->Rays += o.Rays;
+    this->Steps += o.Steps;
+    this->Entries += o.Entries;
+    this->GuardHits += o.GuardHits;
+    this->DeadEnds += o.DeadEnds;
+    this->EarlyTerminations += o.EarlyTerminations;
+  }
+};
+
+class CellWalkRayCaster
+{
+public:
+  /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per point.
+  /// Collects the boundary faces. Not copied: the arrays must stay alive while rendering.
+  void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars);
+  void SetTransferFunction(const TransferFunction& tf) { this->TF = tf; }
+  void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
+  void SetBackground(double r, double g, double b);
+  /// A ray stops once its opacity reaches this (default 0.995).
+  void SetTerminationAlpha(double a) { this->TerminationAlpha = a; }
+
+  /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for a
+  /// degenerate camera or image size.
+  bool SetCamera(const Camera& camera, int width, int height);
+  int GetWidth() const { return this->Width; }
+  int GetHeight() const { return this->Height; }
+  std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
+
+  /// Renders rows [rowBegin, rowEnd) (row 0 at the bottom). image: 4 floats per pixel, Width * Height
+  /// pixels, RGB = volume composited over the background, A = volume opacity. volume (may be null):
+  /// the premultiplied volume RGBA before the background. Writes only those rows and changes no
+  /// member: threads may render disjoint row ranges concurrently.
+  RayCastStats RenderRows(int rowBegin, int rowEnd, float* image, float* volume = nullptr) const;
+  /// Serial driver: resizes the buffers and renders every row.
+  RayCastStats Render(std::vector<float>& image, std::vector<float>* volume = nullptr) const;
+  /// One pixel's premultiplied volume RGBA.
+  RGBA CastPixel(int i, int j, RayCastStats* stats = nullptr) const;
+
+private:
+  struct BoundaryFace
+  {
+    std::int64_t Tet;
+    int Face;
+  };
+  struct Ray;
+  struct Entry;
+  struct Vertex;
+  void MakeRay(int i, int j, Ray& ray) const;
+  RGBA Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const;
+  void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
+  bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
+
+  TetMeshView Mesh;
+  const std::vector<std::int64_t>* Neighbors = nullptr;
+  const double* Scalars = nullptr;
+  TransferFunction TF;
+  IntegrationMode Mode = IntegrationMode::Exact;
+  double Background[3] = { 0.0, 0.0, 0.0 };
+  double TerminationAlpha = 0.995;
+  std::vector<BoundaryFace> BoundaryFaces;
+
+  // Per frame.
+  int Width = 0;
+  int Height = 0;
+  bool Parallel = false;
+  double Eye[3] = { 0, 0, 0 };
+  double Dir[3] = { 0, 0, -1 };
+  double Right[3] = { 1, 0, 0 };
+  double Up[3] = { 0, 1, 0 };
+  double HalfWidth = 1.0;  ///< perspective: tan(angle/2) * aspect; parallel: scale * aspect
+  double HalfHeight = 1.0;
+  double Near = 0.0;
+  double Far = 0.0;
+  int BinSize = 8;
+  int BinsX = 0;
+  int BinsY = 0;
+  std::vector<std::int64_t> BinStart; ///< CSR over bins into BinFaces
+  std::vector<std::int64_t> BinFaces; ///< indices into BoundaryFaces
+  std::vector<std::int64_t> EveryBinFaces; ///< faces cut by the eye plane: tested by every ray
+};
+}
+
+#endif

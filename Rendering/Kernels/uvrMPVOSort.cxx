@@ -1,0 +1,312 @@
+#include "uvrMPVOSort.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+#include <thread>
+
+namespace uvr
+{
+namespace
+{
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kToleranceFactor = 8.0;
+constexpr unsigned kBoundaryBit = 16;
+
+// Depth along the view: larger is farther. Squared distance for perspective keeps the order
+// of distances without a square root.
+struct DepthMeasure
+{
+  double V[3];
+  bool Parallel;
+  double operator()(const double p[3]) const
+  {
+    if (this->Parallel)
+      return p[0] * this->V[0] + p[1] * this->V[1] + p[2] * this->V[2];
+    const double dx = p[0] - this->V[0], dy = p[1] - this->V[1], dz = p[2] - this->V[2];
+    return dx * dx + dy * dy + dz * dz;
+  }
+};
+
+double CellDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency, const DepthMeasure& depth,
+  std::int64_t t)
+{
+  if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
+    return std::numeric_limits<double>::infinity(); // its points cannot be read: draw it first
+  double c[3] = { 0.0, 0.0, 0.0 };
+  for (int i = 0; i < 4; ++i)
+  {
+    const double* p = mesh.Points + 3 * mesh.Tets[4 * t + i];
+    for (int k = 0; k < 3; ++k)
+      c[k] += 0.25 * p[k];
+  }
+  return depth(c);
+}
+
+// The farthest boundary face: a cell seen across empty space sits behind the gap by the
+// depth of the face that borders the gap, not by its centroid.
+double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const DepthMeasure& depth, std::int64_t t)
+{
+  if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
+    return std::numeric_limits<double>::infinity();
+  double best = -std::numeric_limits<double>::infinity();
+  for (int f = 0; f < 4; ++f)
+  {
+    if (adjacency.Neighbor(t, f) >= 0)
+      continue;
+    double c[3] = { 0.0, 0.0, 0.0 };
+    for (int i = 0; i < 3; ++i)
+    {
+      const double* p = mesh.Points + 3 * mesh.Tets[4 * t + kTetFaceVertices[f][i]];
+      for (int k = 0; k < 3; ++k)
+        c[k] += p[k] / 3.0;
+    }
+    best = std::max(best, depth(c));
+  }
+  return best;
+}
+
+// Max-heap on depth; among equal depths the smaller cell id comes out first.
+bool HeapLess(const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y)
+{
+  return x.first != y.first ? x.first < y.first : x.second > y.second;
+}
+
+// Splits [0, n) into `threads` contiguous ranges run concurrently; small inputs stay serial.
+template <typename Body>
+void ParallelRanges(std::int64_t n, int threads, const Body& body)
+{
+  constexpr std::int64_t kMinPerThread = 1 << 15;
+  const std::int64_t useful = std::max<std::int64_t>(1, n / kMinPerThread);
+  const int count = static_cast<int>(std::min<std::int64_t>(std::max(threads, 1), useful));
+  if (count <= 1)
+  {
+    body(0, n);
+    return;
+  }
+  std::vector<std::thread> workers;
+  std::int64_t begin = 0;
+  for (int i = 0; i < count - 1; ++i)
+  {
+    const std::int64_t end = n * (i + 1) / count;
+    try
+    {
+      workers.emplace_back([&body, begin, end]() { body(begin, end); });
+    }
+    catch (const std::system_error&)
+    {
+      body(begin, end); // no thread to be had: do this range here
+    }
+    begin = end;
+  }
+  body(begin, n);
+  for (std::thread& w : workers)
+    w.join();
+}
+
+void CheckAdjacency(const TetMeshView& mesh, const FaceAdjacency& adjacency)
+{
+  if (adjacency.GetNumberOfTets() != mesh.NumberOfTets)
+    throw std::invalid_argument("uvr::MPVOSort: the face adjacency was built for another mesh");
+}
+}
+
+void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
+  bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder)
+{
+  const double e[3] = { viewPoint[0], viewPoint[1], viewPoint[2] };
+  const double eNorm = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  // Per frame, the tolerance of a face depends only on its error exponent: tabulate it.
+  double a, d;
+  if (parallel)
+  {
+    a = eNorm;
+    d = eNorm;
+  }
+  else
+  {
+    const double* c = adjacency.GetBoundsCenter();
+    const double dx = e[0] - c[0], dy = e[1] - c[1], dz = e[2] - c[2];
+    a = eNorm + adjacency.GetMaxPointNorm();
+    d = std::sqrt(dx * dx + dy * dy + dz * dz) + adjacency.GetBoundsRadius();
+  }
+  double tolerance[256];
+  for (int k = 0; k < 256; ++k)
+    tolerance[k] = kToleranceFactor * kEps * (a + std::ldexp(d, k));
+
+  const FacePlane* planes = adjacency.InteriorFacePlanes().data();
+  const std::uint8_t* exponents = adjacency.InteriorFaceErrorExponents().data();
+  // The normal points from A into B. Perspective: s > 0 puts the eye on B's side, B nearer.
+  // Parallel: the eye is at -infinity along e, so n.e < 0 puts it on B's side.
+  const double flip = parallel ? -1.0 : 1.0;
+  const double offsetScale = parallel ? 0.0 : 1.0;
+  for (std::int64_t i = begin; i < end; ++i)
+  {
+    const FacePlane& p = planes[i];
+    const double s = flip *
+      (p.Normal[0] * e[0] + p.Normal[1] * e[1] + p.Normal[2] * e[2] - offsetScale * p.Offset);
+    const double tol = tolerance[exponents[i]];
+    faceOrder[i] = s > tol ? AFirst : (s < -tol ? BFirst : NoOrder);
+  }
+}
+
+void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
+  this->FaceOrders.resize(nf);
+  std::uint8_t* faceOrder = this->FaceOrders.data();
+  ParallelRanges(nf, this->NumberOfThreads, [&](std::int64_t begin, std::int64_t end) {
+    MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, begin, end, faceOrder);
+  });
+  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
+  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+  this->OrderCells(mesh, adjacency, this->FaceOrders.data(), viewPoint, parallel, orderBackToFront);
+}
+
+void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  const std::int64_t nt = mesh.NumberOfTets;
+  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
+  const std::int32_t* neighbors = adjacency.Neighbors32().data();
+  const DepthMeasure depth = { { viewPoint[0], viewPoint[1], viewPoint[2] }, parallel };
+  const bool seedByDepth = this->SortMode != MPVO;
+  const bool deferBoundary = this->SortMode == MPVONCDeferBoundary;
+  this->NumberOfCycleBreaks = 0;
+
+  // A tet's face r = 2 * face + side: the tet goes first across it when the face's
+  // FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it when it is 2 - side.
+  // One pass over the tets turns this into per-tet state, so the sort below reads no face
+  // data. kRelation[2 * FaceOrder + side] is bit 0: waits, bit 1: goes first.
+  static constexpr std::uint8_t kRelation[8] = { 0, 0, 2, 1, 1, 2, 0, 0 };
+  this->Cells.resize(nt);
+  CellState* cells = this->Cells.data();
+  ParallelRanges(nt, this->NumberOfThreads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t t = begin; t < end; ++t)
+    {
+      const std::int32_t* r = refs + 4 * t;
+      unsigned rel[4];
+      unsigned boundary = 0;
+      for (int f = 0; f < 4; ++f)
+      {
+        if (r[f] < 0)
+        {
+          rel[f] = 0;
+          boundary = kBoundaryBit;
+        }
+        else
+          rel[f] = kRelation[((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1)]; // 3: none
+      }
+      cells[t].InDegree = static_cast<std::int8_t>((rel[0] & 1) + (rel[1] & 1) + (rel[2] & 1) + (rel[3] & 1));
+      cells[t].Info = static_cast<std::uint8_t>(boundary | (rel[0] >> 1) | ((rel[1] >> 1) << 1) |
+        ((rel[2] >> 1) << 2) | ((rel[3] >> 1) << 3));
+    }
+  });
+
+  std::vector<std::int64_t>& ready = this->Ready;
+  std::vector<std::pair<double, std::int64_t>>& heap = this->Heap;
+  ready.clear();
+  heap.clear();
+  auto makeReady = [&](std::int64_t t, bool byDepth) {
+    if (byDepth && (cells[t].Info & kBoundaryBit))
+    {
+      heap.emplace_back(BoundaryDepth(mesh, adjacency, depth, t), t);
+      std::push_heap(heap.begin(), heap.end(), HeapLess);
+    }
+    else
+      ready.push_back(t);
+  };
+  for (std::int64_t t = nt - 1; t >= 0; --t) // reversed: the stack pops low ids first
+    if (cells[t].InDegree == 0)
+      makeReady(t, seedByDepth);
+
+  orderBackToFront.clear();
+  orderBackToFront.reserve(nt);
+  std::size_t remainingCursor = 0;
+  bool remainingBuilt = false;
+  while (static_cast<std::int64_t>(orderBackToFront.size()) < nt)
+  {
+    std::int64_t t;
+    if (!ready.empty())
+    {
+      t = ready.back();
+      ready.pop_back();
+    }
+    else if (!heap.empty())
+    {
+      std::pop_heap(heap.begin(), heap.end(), HeapLess);
+      t = heap.back().second;
+      heap.pop_back();
+    }
+    else
+    {
+      // Every unplaced cell waits on another: a cycle. Sort the unplaced cells by depth once;
+      // later breaks take the farthest one still unplaced.
+      if (!remainingBuilt)
+      {
+        this->Remaining.clear();
+        for (std::int64_t u = 0; u < nt; ++u)
+          if (cells[u].InDegree > 0)
+            this->Remaining.emplace_back(CellDepth(mesh, adjacency, depth, u), u);
+        std::sort(this->Remaining.begin(), this->Remaining.end(),
+          [](const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y) {
+            return HeapLess(y, x);
+          });
+        remainingBuilt = true;
+      }
+      while (cells[this->Remaining[remainingCursor].second].InDegree < 0)
+        ++remainingCursor;
+      t = this->Remaining[remainingCursor++].second;
+      ++this->NumberOfCycleBreaks;
+    }
+
+    cells[t].InDegree = -1; // placed; relations still pointing at it are ignored
+    orderBackToFront.push_back(t);
+    const unsigned first = cells[t].Info;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (!(first & (1 << f)))
+        continue;
+      const std::int64_t u = neighbors[4 * t + f];
+      if (cells[u].InDegree > 0 && --cells[u].InDegree == 0)
+        makeReady(u, deferBoundary);
+    }
+  }
+}
+
+std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
+  std::vector<std::uint8_t> faceOrder(nf);
+  MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, 0, nf, faceOrder.data());
+  std::vector<std::int64_t> position(mesh.NumberOfTets, -1);
+  for (std::size_t i = 0; i < orderBackToFront.size(); ++i)
+  {
+    const std::int64_t t = orderBackToFront[i];
+    if (t >= 0 && t < mesh.NumberOfTets)
+      position[t] = static_cast<std::int64_t>(i);
+  }
+  const std::vector<std::int64_t>& cells = adjacency.InteriorFaceCells();
+  std::int64_t violations = 0;
+  for (std::int64_t i = 0; i < nf; ++i)
+  {
+    const std::int64_t pa = position[cells[2 * i]], pb = position[cells[2 * i + 1]];
+    if (pa < 0 || pb < 0)
+      ++violations;
+    else if (faceOrder[i] == MPVOSort::AFirst)
+      violations += pa > pb;
+    else if (faceOrder[i] == MPVOSort::BFirst)
+      violations += pb > pa;
+  }
+  return violations;
+}
+}

@@ -1,0 +1,120 @@
+// uvrMPVOSort: a back-to-front visibility order of the tets of a mesh for one viewpoint,
+// by Williams' Meshed Polyhedra Visibility Ordering (MPVO, ACM TOG 1992).
+//
+// For every interior face shared by cells A and B, the side of the face plane the eye lies on
+// says which cell is nearer: that one must be drawn later. A topological sort (Kahn) of these
+// relations gives the order. Limits:
+// - Exact for convex, connected meshes whose relation graph is acyclic (Delaunay meshes are
+//   acyclic from every viewpoint). An eye inside the mesh is fine.
+// - Non-convex or disconnected meshes: mode MPVO may put a cell before one it hides across
+//   empty space. Mode MPVONC (the default) lowers that risk without making it exact: the
+//   sources (cells that wait on none) with a boundary face go into a priority queue, keyed by
+//   the depth of their farthest boundary face centroid, and the farthest is released whenever
+//   no other cell is ready. Disconnected parts thus come out farthest part first.
+//   MPVONCDeferBoundary queues every boundary cell that becomes ready, not only the sources:
+//   better for connected non-convex meshes (a U seen across its gap), but the depth-ordered
+//   releases scatter the memory accesses (about 2x slower on a 1M-tet block).
+// - Cycles (possible in non-Delaunay, folded or duplicated cells): when no cell is ready, the
+//   remaining cell whose centroid is farthest goes next; GetNumberOfCycleBreaks() counts these.
+// - Degenerate tets (see uvrFaceAdjacency.h) have no relations and come out by their depth.
+//
+// Edge-on faces and the tolerance. With unit normal n and offset o of a face, the eye e is on
+// the side of s = n.e - o (perspective) or of -n.d for the direction of projection d (parallel).
+// The computed s differs from the exact distance of e to the exact face plane by at most about
+//   eps * [ c1 (|e| + M) + c2 2^k D ]      (perspective),  eps * |d| * [ c1 + c2 2^k ] (parallel)
+// where M = max |p| over the points (rounding in the products and in the offset), 2^k bounds
+// M (|e1| + |e2|) / |e1 x e2| for the face's edges e1, e2 (the rounding of the edge vectors
+// tilts the normal by about eps 2^k), and D = |e - centre| + radius of the bounding sphere
+// bounds the distance of the eye from any face point. Faces with |s| <= 8 eps [...] are taken
+// as seen edge-on and add no relation: then the eye is (almost) in the plane, both cells project
+// on either side of one line, and either order is right. Wrong signs from rounding, the usual
+// source of false cycles (Kraus and Ertl 2001), are thereby excluded.
+#ifndef uvrMPVOSort_h
+#define uvrMPVOSort_h
+
+#include "uvrFaceAdjacency.h"
+#include "uvrTetMesh.h"
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace uvr
+{
+class MPVOSort
+{
+public:
+  enum Mode
+  {
+    MPVO,               ///< plain Kahn order from the face relations
+    MPVONC,             ///< Williams' MPVONC: boundary sources released by depth, farthest first
+    MPVONCDeferBoundary ///< also every boundary cell that becomes ready later (slower)
+  };
+
+  /// Per interior face of a frame: which of its cells goes first.
+  enum FaceOrder : std::uint8_t
+  {
+    NoOrder = 0,   ///< seen edge-on, or a face whose side cannot be decided
+    AFirst = 1,    ///< draw cell A before cell B (B is nearer the eye)
+    BFirst = 2     ///< draw cell B before cell A
+  };
+
+  void SetMode(Mode mode) { this->SortMode = mode; }
+  Mode GetMode() const { return this->SortMode; }
+
+  /// Threads for the two passes of Sort that split into independent ranges (the face tests,
+  /// then the per-tet relation counts); the topological sort itself is serial. Default 1.
+  void SetNumberOfThreads(int n) { this->NumberOfThreads = n < 1 ? 1 : n; }
+  int GetNumberOfThreads() const { return this->NumberOfThreads; }
+
+  /// Back-to-front order of all mesh.NumberOfTets cells, each exactly once.
+  /// viewPoint: the eye position in model coordinates (perspective), or, with parallel true,
+  /// the direction of projection (from the eye towards the focal point; any length > 0).
+  /// `adjacency` must have been built from this mesh (throws std::invalid_argument if its
+  /// number of tets differs).
+  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::vector<std::int64_t>& orderBackToFront);
+
+  /// The two steps of Sort, for callers that split the first over threads or supply their own
+  /// face relations. ComputeFaceOrder writes FaceOrder values for interior faces [begin, end)
+  /// into faceOrder[begin..end); it touches nothing else, so ranges may run concurrently.
+  static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
+  /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
+  /// mode's seeding and the cycle breaks.
+  void OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+    const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
+
+  /// Of the last Sort or OrderCells.
+  std::int64_t GetNumberOfCycleBreaks() const { return this->NumberOfCycleBreaks; }
+  /// Of the last Sort: interior faces that gave a relation, and those that did not.
+  std::int64_t GetNumberOfOrderedFaces() const { return this->NumberOfOrderedFaces; }
+  std::int64_t GetNumberOfEdgeOnFaces() const { return this->NumberOfEdgeOnFaces; }
+
+private:
+  Mode SortMode = MPVONC;
+  int NumberOfThreads = 1;
+  std::int64_t NumberOfCycleBreaks = 0;
+  std::int64_t NumberOfOrderedFaces = 0;
+  std::int64_t NumberOfEdgeOnFaces = 0;
+  // Scratch kept between frames so a frame allocates nothing once warmed up.
+  std::vector<std::uint8_t> FaceOrders;
+  struct CellState
+  {
+    std::int8_t InDegree; ///< relations still to wait on; -1 once placed
+    std::uint8_t Info;    ///< bit f: goes first across face f; bit 4: has a boundary face
+  };
+  std::vector<CellState> Cells;
+  std::vector<std::int64_t> Ready;
+  std::vector<std::pair<double, std::int64_t>> Heap;
+  std::vector<std::pair<double, std::int64_t>> Remaining;
+};
+
+/// Interior faces whose relation (as ComputeFaceOrder decides it) `order` violates, plus
+/// interior faces with a cell missing from `order`. 0 for a correct MPVO order.
+std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront);
+}
+
+#endif

@@ -1,0 +1,156 @@
+#include "vtkVolumeImageRenderer.h"
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDataSet.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkTimerLog.h"
+#include "vtkVolumeProperty.h"
+
+#include <cmath>
+
+vtkVolumeImageRenderer::vtkVolumeImageRenderer() = default;
+vtkVolumeImageRenderer::~vtkVolumeImageRenderer() = default;
+
+void vtkVolumeImageRenderer::SetInputData(vtkDataSet* input)
+{
+  this->Input = input;
+  this->Modified();
+}
+vtkDataSet* vtkVolumeImageRenderer::GetInput()
+{
+  return this->Input;
+}
+void vtkVolumeImageRenderer::SetVolumeProperty(vtkVolumeProperty* property)
+{
+  this->VolumeProperty = property;
+  this->Modified();
+}
+vtkVolumeProperty* vtkVolumeImageRenderer::GetVolumeProperty()
+{
+  return this->VolumeProperty;
+}
+void vtkVolumeImageRenderer::SetCamera(vtkCamera* camera)
+{
+  this->Camera = camera;
+  this->Modified();
+}
+vtkCamera* vtkVolumeImageRenderer::GetCamera()
+{
+  return this->Camera;
+}
+vtkImageData* vtkVolumeImageRenderer::GetOutput()
+{
+  return this->Output;
+}
+
+double vtkVolumeImageRenderer::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
+{
+  if (this->ArrayComponent >= 0 || scalars->GetNumberOfComponents() == 1)
+  {
+    return scalars->GetComponent(id, this->ArrayComponent < 0 ? 0 : this->ArrayComponent);
+  }
+  double sum = 0;
+  for (int c = 0; c < scalars->GetNumberOfComponents(); ++c)
+  {
+    const double v = scalars->GetComponent(id, c);
+    sum += v * v;
+  }
+  return std::sqrt(sum);
+}
+
+bool vtkVolumeImageRenderer::Render()
+{
+  if (!this->Input || this->Input->GetNumberOfCells() == 0)
+  {
+    vtkErrorMacro("No input, or an input with no cells.");
+    return false;
+  }
+  if (!this->VolumeProperty || !this->Camera)
+  {
+    vtkErrorMacro("A volume property and a camera are required.");
+    return false;
+  }
+  if (this->Size[0] < 1 || this->Size[1] < 1)
+  {
+    vtkErrorMacro("Size must be at least 1 x 1, not " << this->Size[0] << " x " << this->Size[1]);
+    return false;
+  }
+  if (this->VolumeProperty->GetScalarOpacityUnitDistance(0) <= 0)
+  {
+    vtkErrorMacro("ScalarOpacityUnitDistance must be positive.");
+    return false;
+  }
+  vtkDataArray* scalars = nullptr;
+  bool cellScalars = false;
+  vtkPointData* pd = this->Input->GetPointData();
+  vtkCellData* cd = this->Input->GetCellData();
+  if (!this->ArrayName.empty())
+  {
+    scalars = pd->GetArray(this->ArrayName.c_str());
+    if (!scalars)
+    {
+      scalars = cd->GetArray(this->ArrayName.c_str());
+      cellScalars = scalars != nullptr;
+    }
+  }
+  else
+  {
+    scalars = pd->GetScalars();
+    if (!scalars)
+    {
+      scalars = cd->GetScalars();
+      cellScalars = scalars != nullptr;
+    }
+  }
+  if (!scalars)
+  {
+    vtkErrorMacro("No scalar array " << (this->ArrayName.empty() ? "(no active scalars)" : this->ArrayName)
+                                     << " on the input.");
+    return false;
+  }
+  if (this->ArrayComponent >= scalars->GetNumberOfComponents())
+  {
+    vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "") << "' has no component "
+                            << this->ArrayComponent << ".");
+    return false;
+  }
+
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(this->Size[0], this->Size[1], 1);
+  const vtkIdType pixels = static_cast<vtkIdType>(this->Size[0]) * this->Size[1];
+  vtkNew<vtkFloatArray> rgb;
+  rgb->SetName("RGB");
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(pixels);
+  vtkNew<vtkFloatArray> alpha;
+  alpha->SetName("Alpha");
+  alpha->SetNumberOfTuples(pixels);
+  image->GetPointData()->SetScalars(rgb);
+  image->GetPointData()->AddArray(alpha);
+  this->Output = image;
+  const bool ok = this->RenderImage(scalars, cellScalars, rgb->GetPointer(0), alpha->GetPointer(0));
+  timer->StopTimer();
+  this->LastRenderTime = timer->GetElapsedTime();
+  return ok;
+}
+
+void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Input: " << this->Input.Get() << "\n";
+  os << indent << "VolumeProperty: " << this->VolumeProperty.Get() << "\n";
+  os << indent << "Camera: " << this->Camera.Get() << "\n";
+  os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
+  os << indent << "Background: " << this->Background[0] << ", " << this->Background[1] << ", "
+     << this->Background[2] << "\n";
+  os << indent << "ArrayName: " << this->ArrayName << "\n";
+  os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+}

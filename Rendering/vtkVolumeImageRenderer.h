@@ -1,0 +1,104 @@
+/**
+ * @class   vtkVolumeImageRenderer
+ * @brief   Base of UVR's CPU renderers: an image of an unstructured volume, no render window.
+ *
+ * Holds what every CPU renderer of UVR needs: the mesh, the volume property,
+ * the camera, the image size, the background and the scalar array; Render()
+ * checks them and calls the subclass. Output: a vtkImageData of Size with
+ * point scalars "RGB" (float, composited over Background) and "Alpha" (the
+ * volume's accumulated opacity); row 0 is the bottom row, as VTK reads back a
+ * render window. No OpenGL and no X server are involved, so these renderers
+ * run with no display at all.
+ *
+ * Subclasses: vtkMarchedVolumeReference (the slow oracle), vtkCellWalkRayCaster (exact, fast).
+ */
+#ifndef vtkVolumeImageRenderer_h
+#define vtkVolumeImageRenderer_h
+
+#include "uvrRenderingModule.h"
+#include "vtkObject.h"
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkCamera;
+class vtkDataArray;
+class vtkDataSet;
+class vtkImageData;
+class vtkVolumeProperty;
+
+class UVRRENDERING_EXPORT vtkVolumeImageRenderer : public vtkObject
+{
+public:
+  vtkTypeMacro(vtkVolumeImageRenderer, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The mesh: any vtkDataSet with 3D cells (a subclass may ask for tetrahedra).
+  void SetInputData(vtkDataSet* input);
+  vtkDataSet* GetInput();
+
+  void SetVolumeProperty(vtkVolumeProperty* property);
+  vtkVolumeProperty* GetVolumeProperty();
+
+  void SetCamera(vtkCamera* camera);
+  vtkCamera* GetCamera();
+
+  ///@{
+  /// Image size in pixels. Default 128 x 128.
+  vtkSetVector2Macro(Size, int);
+  vtkGetVector2Macro(Size, int);
+  ///@}
+
+  ///@{
+  /// Background colour the volume is composited over. Default white.
+  vtkSetVector3Macro(Background, double);
+  vtkGetVector3Macro(Background, double);
+  ///@}
+
+  ///@{
+  /// The scalar array (point data first, then cell data); empty uses the active point scalars.
+  vtkSetStdStringFromCharMacro(ArrayName);
+  vtkGetCharFromStdStringMacro(ArrayName);
+  ///@}
+
+  ///@{
+  /// Component of a multi-component array; -1 uses the magnitude. Default 0.
+  vtkSetMacro(ArrayComponent, int);
+  vtkGetMacro(ArrayComponent, int);
+  ///@}
+
+  /// Render the image. Returns false, with an error message, on unusable input.
+  bool Render();
+
+  /// The image of the last successful Render().
+  vtkImageData* GetOutput();
+
+  /// Seconds the last Render() took.
+  vtkGetMacro(LastRenderTime, double);
+
+protected:
+  vtkVolumeImageRenderer();
+  ~vtkVolumeImageRenderer() override;
+
+  /// The subclass's work: fill rgb (3 floats a pixel) and alpha (1 a pixel) of the output.
+  virtual bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) = 0;
+
+  /// A scalar value of the array at an id, honouring ArrayComponent.
+  double ScalarValue(vtkDataArray* scalars, vtkIdType id) const;
+
+  vtkSmartPointer<vtkDataSet> Input;
+  vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
+  vtkSmartPointer<vtkCamera> Camera;
+  vtkSmartPointer<vtkImageData> Output;
+  int Size[2] = { 128, 128 };
+  double Background[3] = { 1.0, 1.0, 1.0 };
+  std::string ArrayName;
+  int ArrayComponent = 0;
+  double LastRenderTime = 0.0;
+
+private:
+  vtkVolumeImageRenderer(const vtkVolumeImageRenderer&) = delete;
+  void operator=(const vtkVolumeImageRenderer&) = delete;
+};
+
+#endif

@@ -1,0 +1,90 @@
+"""uvr-render on every file in Testing/Data and on broken input.
+
+Every dataset must give a PNG (exit 0); every broken input a single line
+"uvr-render: error: ..." on stderr, exit status 1, and no traceback. The
+table printed at the end is the list quoted in the closing notes.
+"""
+import os
+import subprocess
+import tempfile
+
+import uvrtesting as T
+
+BIN = os.path.join(os.environ["UVR_BINARY_DIR"], "bin", "uvr-render")
+OUT = os.environ.get("UVR_TEST_OUTPUT", tempfile.mkdtemp())
+env = dict(os.environ)
+env.pop("DISPLAY", None)  # the default renderer needs no display
+
+
+def run(*args):
+    return subprocess.run([BIN] + list(args), capture_output=True, text=True, env=env, timeout=900)
+
+
+datasets = sorted(f for f in os.listdir(T.DATA)
+                  if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin", ".pvtu")))
+datasets.append(os.path.join("blood_vessels", "T0000000500.pvtu"))
+rows = []
+for name in datasets:
+    png = os.path.join(OUT, "render-" + os.path.basename(name).replace(".", "_") + ".png")
+    if os.path.exists(png):
+        os.remove(png)
+    result = run(T.data(name), "--size", "48", "48", "-o", png)
+    ok = result.returncode == 0 and os.path.getsize(png) > 100 if os.path.exists(png) else False
+    rows.append((name, "PNG" if ok else "error", (result.stdout + result.stderr).strip().splitlines()[-1:]))
+    T.check(ok, "%s renders to a PNG" % name)
+
+result = run("--size", "32", "32", "-o", os.path.join(OUT, "render-tornado.png"))
+T.check(result.returncode == 0 and os.path.exists(os.path.join(OUT, "render-tornado.png")),
+        "no FILE renders the bundled tornado")
+T.check("render" in result.stdout and " s" in result.stdout, "it prints the time it took")
+
+scratch = tempfile.mkdtemp()
+empty_vtu = os.path.join(scratch, "empty.vtu")
+surface_vtk = os.path.join(scratch, "surface.vtk")
+noscalar_vtu = os.path.join(scratch, "noscalars.vtu")
+text_file = os.path.join(scratch, "notes.vtu")
+with open(text_file, "w") as stream:
+    stream.write("this is not VTK XML\n")
+from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+import uvr
+writer = vtkXMLUnstructuredGridWriter()
+writer.SetInputData(vtkUnstructuredGrid())
+writer.SetFileName(empty_vtu)
+writer.Write()
+sphere = vtkSphereSource()
+legacy = vtkPolyDataWriter()
+legacy.SetInputConnection(sphere.GetOutputPort())
+legacy.SetFileName(surface_vtk)
+legacy.Write()
+tornado = uvr.vtkTornadoSource()
+tornado.Update()
+bare = vtkUnstructuredGrid()
+bare.CopyStructure(tornado.GetOutput())
+writer.SetInputData(bare)
+writer.SetFileName(noscalar_vtu)
+writer.Write()
+
+bad = [("missing file", [os.path.join(scratch, "nothing.vtu")], "no such file"),
+       ("unknown format", [T.data("PROVENANCE.md")], "unknown format"),
+       ("unreadable file", [text_file], "not a readable"),
+       ("no cells", [empty_vtu], "no cells"),
+       ("no 3D cells", [surface_vtk], "no 3D"),
+       ("no scalar array", [noscalar_vtu], "no scalar array"),
+       ("array that does not exist", [T.data("SPX.vtu"), "--array", "pressure"], "no array named 'pressure'"),
+       ("unknown mapper", [T.data("SPX.vtu"), "--mapper", "magic"], "mapper")]
+for label, args, words in bad:
+    result = run(*(args + ["-o", os.path.join(scratch, "bad.png")]))
+    lines = [line for line in result.stderr.strip().splitlines() if line.strip()]
+    T.check(result.returncode == 1, "%s: exit status 1 (got %d)" % (label, result.returncode))
+    T.check(len(lines) == 1 and lines[0].startswith("uvr-render: error:") and words in lines[0],
+            "%s: one clear line naming '%s' (got %r)" % (label, words, lines))
+    T.check("Traceback" not in result.stderr, "%s: no traceback" % label)
+    rows.append((label, "error", lines[:1]))
+
+print("\nuvr-render on each input:")
+for name, outcome, message in rows:
+    print("  %-42s %-6s %s" % (name, outcome, message[0] if message else ""))
+T.finish()
