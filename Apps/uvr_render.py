@@ -15,8 +15,9 @@ def parse(argv):
     parser.add_argument("file", nargs="?", help="input: .vtu .pvtu .vtk .ex2/.exo PLOT3D *xyz.bin .inp; "
                         "default: the bundled tornado")
     parser.add_argument("--array", help="scalar array to render (point data first, then cell data)")
-    parser.add_argument("--mapper", default="reference",
-                        help="reference (UVR's marched reference, exact and slow, no display needed), "
+    parser.add_argument("--mapper", default="cellwalk",
+                        help="cellwalk (UVR's exact CPU ray caster, the default; no display needed), "
+                             "reference (UVR's marched reference: exact, slow, no display needed), "
                              "pt, raycast, zsweep (VTK's own mappers; need an X display)")
     parser.add_argument("--size", nargs=2, type=int, default=(256, 256), metavar=("W", "H"))
     parser.add_argument("--azimuth", type=float, default=30.0)
@@ -35,7 +36,8 @@ def parse(argv):
     return parser.parse_args(argv)
 
 
-MAPPERS = ("reference", "pt", "raycast", "zsweep")
+MAPPERS = ("cellwalk", "reference", "pt", "raycast", "zsweep")
+CPU_MAPPERS = ("cellwalk", "reference")
 
 
 def fail(message):
@@ -83,10 +85,12 @@ def main(argv=None):
 
     if args.mapper == "reference":
         image = scene.reference(grid, prop, camera, size, args.steps, array=name)
+    elif args.mapper == "cellwalk":
+        image = scene.cellwalk(grid, prop, camera, size, array=name)[0]
     else:
         if not os.environ.get("DISPLAY"):
             return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
-                        "or use --mapper reference)" % args.mapper)
+                        "or use --mapper cellwalk)" % args.mapper)
         try:
             mapper = scene.make_vtk_mapper(args.mapper)
         except ValueError as error:

@@ -121,22 +121,17 @@ struct RenderRowRanges
 
 bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha)
 {
-  if (cellScalars)
-  {
-    vtkErrorMacro("Cell scalars are not supported yet by the cell walk: use point data "
-                  "(vtkCellDataToPointData).");
-    return false;
-  }
   if (!this->UpdateMesh())
   {
     return false;
   }
   MeshCache& cache = *this->Cache;
   const vtkIdType npoints = this->Input->GetNumberOfPoints();
-  cache.Scalars.resize(npoints);
-  for (vtkIdType p = 0; p < npoints; ++p)
+  const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : npoints;
+  cache.Scalars.resize(nvalues);
+  for (vtkIdType id = 0; id < nvalues; ++id)
   {
-    cache.Scalars[p] = this->ScalarValue(scalars, p);
+    cache.Scalars[id] = this->ScalarValue(scalars, id);
   }
   uvr::TransferFunction tf;
   bool approximated = false;
@@ -153,7 +148,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   uvr::CellWalkRayCaster caster;
   uvr::TetMeshView view{ cache.Points.data(), npoints, cache.Tets.data(),
     static_cast<std::int64_t>(cache.Tets.size() / 4) };
-  caster.SetMesh(view, cache.Adjacency.Neighbors(), cache.Scalars.data());
+  caster.SetMesh(view, cache.Adjacency.Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
+  caster.SetCellScalars(cellScalars ? cache.Scalars.data() : nullptr);
   caster.SetTransferFunction(tf);
   caster.SetIntegrationMode(
     this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);

@@ -13,8 +13,8 @@
  * near plane, so a camera inside the volume works. Threads: vtkSMPTools over
  * rows. No OpenGL and no display.
  *
- * Input: a vtkUnstructuredGrid of tetrahedra with point scalars (split other
- * cells first). The face adjacency is built once per mesh and kept until the
+ * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with
+ * point scalars (linear in each tet) or cell scalars (constant in each tet). The face adjacency is built once per mesh and kept until the
  * input changes.
  */
 #ifndef vtkCellWalkRayCaster_h

@@ -217,7 +217,7 @@ def volume_cells_only(grid):
     if dropped == 0:
         return grid, 0
     from vtkmodules.vtkCommonCore import vtkIdList
-    from vtkmodules.vtkFiltersExtraction import vtkExtractCells
+    from vtkmodules.vtkFiltersCore import vtkExtractCells
     ids = vtkIdList()
     for c in keep:
         ids.InsertNextId(c)

@@ -162,6 +162,22 @@ def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None):
     return marcher.GetOutput()
 
 
+def cellwalk(grid, prop, camera, size=(128, 128), array=None, mode="exact"):
+    """UVR's exact CPU ray caster (vtkCellWalkRayCaster): (image, seconds, caster)."""
+    from uvr import vtkCellWalkRayCaster
+    caster = vtkCellWalkRayCaster()
+    caster.SetInputData(grid)
+    caster.SetVolumeProperty(prop)
+    caster.SetCamera(camera)
+    caster.SetSize(*size)
+    caster.SetIntegrationMode(caster.AVERAGED if mode == "averaged" else caster.EXACT)
+    if array:
+        caster.SetArrayName(array)
+    if not caster.Render():
+        raise RuntimeError("the cell-walk ray caster failed")
+    return caster.GetOutput(), caster.GetLastRenderTime(), caster
+
+
 def coverage(reference_image):
     return reference_image.GetPointData().GetArray("Coverage")
 

@@ -716,8 +716,16 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       if (b > a)
       {
         const double span = t1 - t0;
-        const double sa = s0 + (s1 - s0) * ((a - t0) / span);
-        const double sb = s0 + (s1 - s0) * ((b - t0) / span);
+        double sa, sb;
+        if (this->CellScalars)
+        {
+          sa = sb = this->CellScalars[cur];
+        }
+        else
+        {
+          sa = s0 + (s1 - s0) * ((a - t0) / span);
+          sb = s0 + (s1 - s0) * ((b - t0) / span);
+        }
         CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode));
         if (acc.A >= this->TerminationAlpha)
         {

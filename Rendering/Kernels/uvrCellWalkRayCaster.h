@@ -69,6 +69,8 @@ public:
   /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per point.
   /// Collects the boundary faces. Not copied: the arrays must stay alive while rendering.
   void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars);
+  /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
+  void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
   void SetTransferFunction(const TransferFunction& tf) { this->TF = tf; }
   void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
   void SetBackground(double r, double g, double b);
@@ -109,6 +111,7 @@ private:
   TetMeshView Mesh;
   const std::vector<std::int64_t>* Neighbors = nullptr;
   const double* Scalars = nullptr;
+  const double* CellScalars = nullptr;
   TransferFunction TF;
   IntegrationMode Mode = IntegrationMode::Exact;
   double Background[3] = { 0.0, 0.0, 0.0 };

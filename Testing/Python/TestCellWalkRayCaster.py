@@ -1,0 +1,113 @@
+"""UVR's exact CPU ray caster (vtkCellWalkRayCaster) against the marched reference.
+
+PSNR >= 50 dB over the covered pixels on SPX, Blunt Fin, Combustor and a 20^3
+wavelet, two-point and five-point opacity, perspective and parallel views,
+including axis-aligned views of the grid-derived meshes where rays pass exactly
+through vertices and edges; the quadratic bracket (cell scalars, split into
+linear tets); non-convex meshes (SPX, a block with holes, two separate
+blocks); the camera inside the volume. Every walk must end at the boundary:
+no dead ends, no walk cut by the step limit.
+"""
+import uvrtesting as T
+import uvr
+from uvr import data, scene
+from vtkmodules.vtkCommonCore import vtkObject, vtkIdList
+from vtkmodules.vtkFiltersCore import vtkExtractCells
+
+vtkObject.GlobalWarningDisplayOff()
+THRESHOLD = 50.0
+
+
+def compare(label, grid, name, opacity, camera):
+    prop = scene.standard_property(grid, opacity, name=name)
+    reference = scene.reference(grid, prop, camera, array=name)
+    image, seconds, caster = scene.cellwalk(grid, prop, camera, array=name)
+    psnr = scene.psnr(reference, image)
+    covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(reference, scene.coverage(reference))
+    alpha = reference.GetPointData().GetArray("Alpha")
+    mean_alpha = sum(alpha.GetValue(p) for p in range(alpha.GetNumberOfTuples())) / alpha.GetNumberOfTuples()
+    T.check(covered > 500 and mean_alpha > 0.01, "%s: the volume covers %d pixels, mean opacity %.3f"
+            % (label, covered, mean_alpha))
+    T.figure("%s: PSNR (dB)" % label, psnr)
+    T.check(psnr >= THRESHOLD, "%s: %.1f dB >= %.0f" % (label, psnr, THRESHOLD))
+    T.check(caster.GetNumberOfDeadEnds() == 0 and caster.GetNumberOfGuardHits() == 0,
+            "%s: no dead ends (%d), no guard hits (%d)" % (label, caster.GetNumberOfDeadEnds(),
+                                                            caster.GetNumberOfGuardHits()))
+
+
+def holes(resolution=8):
+    """The tornado mesh with cubes removed: cavities, tunnels and a notch make it non-convex."""
+    source = uvr.vtkTornadoSource()
+    source.SetResolution(resolution)
+    source.Update()
+    grid = source.GetOutput()
+    keep = vtkIdList()
+    for c in range(grid.GetNumberOfCells()):
+        cube = c // 6
+        i, j, k = cube % resolution, (cube // resolution) % resolution, cube // (resolution * resolution)
+        tunnel = 2 <= i <= 4 and 2 <= j <= 4            # a vertical shaft through the block
+        cavity = 5 <= i <= 6 and 1 <= j <= 2 and 3 <= k <= 5  # an enclosed void
+        notch = i >= 6 and k >= 6                         # a step on the outside
+        if not (tunnel or cavity or notch):
+            keep.InsertNextId(c)
+    extract = vtkExtractCells()
+    extract.SetInputData(grid)
+    extract.SetCellList(keep)
+    extract.Update()
+    return extract.GetOutput()
+
+
+def two_blocks():
+    grid = holes(6)
+    keep = vtkIdList()
+    for c in range(grid.GetNumberOfCells()):
+        center = [0.0, 0.0, 0.0]
+        cell = grid.GetCell(c)
+        for k in range(4):
+            p = grid.GetPoint(cell.GetPointId(k))
+            center = [center[a] + p[a] / 4 for a in range(3)]
+        if abs(center[2] - 0.5) > 0.2:  # two slabs with a gap between them
+            keep.InsertNextId(c)
+    extract = vtkExtractCells()
+    extract.SetInputData(grid)
+    extract.SetCellList(keep)
+    extract.Update()
+    return extract.GetOutput()
+
+
+cases = [("SPX", data.load(T.data("SPX.vtu"))[:2]),
+         ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[:2]),
+         ("Combustor", data.load(T.data("combxyz.bin"))[:2]),
+         ("wavelet 20^3", (scene.wavelet(20), "RTData"))]
+for label, (grid, name) in cases:
+    for opacity in ("two-point", "five-point"):
+        for parallel in (False, True):
+            camera = scene.standard_camera(grid.GetBounds(), 30, 20, parallel)
+            compare("%s %s %s" % (label, opacity, "parallel" if parallel else "perspective"),
+                    grid, name, opacity, camera)
+    if label in ("Blunt Fin", "wavelet 20^3"):
+        for azimuth, elevation in ((0, 0), (90, 0), (0, 90)):
+            camera = scene.standard_camera(grid.GetBounds(), azimuth, elevation, True)
+            compare("%s axis-aligned parallel az %d el %d" % (label, azimuth, elevation),
+                    grid, name, "two-point", camera)
+        compare("%s axis-aligned perspective" % label, grid, name, "five-point",
+                scene.standard_camera(grid.GetBounds(), 0, 0, False))
+
+bracket, bracket_array, association = data.load(T.data("bracket_quadratic_tets.vtu"))
+T.check(association == "cell", "the bracket's stress is cell data")
+compare("bracket (cell scalars) two-point", bracket, bracket_array, "two-point",
+        scene.standard_camera(bracket.GetBounds()))
+
+for label, grid in (("block with holes", holes()), ("two separate blocks", two_blocks())):
+    for azimuth, elevation in ((30, 20), (0, 0), (10, 80)):
+        compare("%s az %d el %d" % (label, azimuth, elevation), grid, "VelocityMagnitude", "five-point",
+                scene.standard_camera(grid.GetBounds(), azimuth, elevation, False))
+
+# The camera inside the volume: rays start at the near plane.
+grid = scene.wavelet(20)
+camera = scene.standard_camera(grid.GetBounds())
+camera.SetPosition(2.0, 1.0, 3.0)
+camera.SetFocalPoint(-5.0, -3.0, -2.0)
+camera.SetClippingRange(0.05, 100.0)
+compare("wavelet, camera inside", grid, "RTData", "five-point", camera)
+T.finish()
