@@ -6,7 +6,8 @@ set(uvr_unit_tests
   TestMPVOSort
   TestPolyhedronTetrahedralizer
   TestRayIntegration
-  TestTetMeshVerifier)
+  TestTetMeshVerifier
+  TestTetProjection)
 foreach (test IN LISTS uvr_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
   target_link_libraries(${test} PRIVATE uvrKernels)
@@ -47,6 +48,8 @@ uvr_add_python_test(TestReferenceConvergence)
 uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
 uvr_add_python_test(TestBaselineImages)
 uvr_add_python_test(TestRenderCommand)
+uvr_add_python_test(TestCellWalkRayCaster)
+uvr_add_python_test(TestHeadless)
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

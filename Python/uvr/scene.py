@@ -7,6 +7,7 @@ ScalarOpacityUnitDistance = bounding-box diagonal / 50; white background;
 camera ResetCamera, Azimuth 30, Elevation 20.
 """
 import math
+import os
 import time
 
 from vtkmodules.vtkCommonCore import vtkObject
@@ -231,3 +232,5 @@ def write_png(image, path):
     writer.SetFileName(path)
     writer.SetInputData(source)
     writer.Write()
+    if writer.GetErrorCode() != 0 or not os.path.exists(path):
+        raise IOError("could not write %s" % path)

@@ -288,25 +288,42 @@ void TestSyntheticCycle()
   CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) == 0);
 }
 
-// Threads split only the two range passes: the order must not change with them.
-void TestThreadsSameOrder()
+// The kernel is serial; callers with threads split ComputeFaceOrder over face ranges. Uneven
+// ranges in any order must give the face relations, and so the order, of one Sort.
+void TestRangesSameOrder()
 {
-  const int n[3] = { 24, 24, 24 }; // 82944 tets: large enough to be split
+  const int n[3] = { 24, 24, 24 }; // 82944 tets
   const double origin[3] = { 0, 0, 0 };
   const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, -1);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  const double eye[3] = { -9, 31, 40 };
-  uvr::MPVOSort serial, threaded;
-  threaded.SetNumberOfThreads(3);
-  CHECK(threaded.GetNumberOfThreads() == 3);
-  std::vector<std::int64_t> a, b;
-  serial.Sort(m.View(), adj, eye, false, a);
-  threaded.Sort(m.View(), adj, eye, false, b);
-  CHECK(a == b);
-  CHECK(uvrtest::IsPermutation(b, adj.GetNumberOfTets()));
-  CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, b) == 0);
-  CHECK(threaded.GetNumberOfOrderedFaces() == serial.GetNumberOfOrderedFaces());
+  const std::int64_t nf = adj.GetNumberOfInteriorFaces();
+  const double eye[3] = { -9, 31, 40 }, dir[3] = { 0.3, -0.8, 0.5 };
+  for (int parallel = 0; parallel < 2; ++parallel)
+  {
+    const double* v = parallel ? dir : eye;
+    for (uvr::MPVOSort::Mode mode : kModes)
+    {
+      uvr::MPVOSort whole, split;
+      whole.SetMode(mode);
+      split.SetMode(mode);
+      std::vector<std::int64_t> a, b;
+      whole.Sort(m.View(), adj, v, parallel != 0, a);
+      std::vector<std::uint8_t> one(nf), ranges(nf, 255);
+      uvr::MPVOSort::ComputeFaceOrder(adj, v, parallel != 0, 0, nf, one.data());
+      // the last range first, then the rest, with a few empty and one-face ranges
+      const std::int64_t cuts[] = { 0, 0, 1, 1000, 1001, nf / 3, nf / 3, nf - 7, nf };
+      const int ncuts = static_cast<int>(sizeof(cuts) / sizeof(cuts[0]));
+      for (int i = ncuts - 2; i >= 0; --i)
+        uvr::MPVOSort::ComputeFaceOrder(adj, v, parallel != 0, cuts[i], cuts[i + 1], ranges.data());
+      CHECK(one == ranges);
+      split.OrderCells(m.View(), adj, ranges.data(), v, parallel != 0, b);
+      CHECK(a == b);
+      CHECK(uvrtest::IsPermutation(b, adj.GetNumberOfTets()));
+      CHECK(uvr::CountOrderViolations(m.View(), adj, v, parallel != 0, b) == 0);
+      CHECK(split.GetNumberOfCycleBreaks() == whole.GetNumberOfCycleBreaks());
+    }
+  }
 }
 
 // Degenerate tets inside a block: no crash, no endless loop, every cell once.
@@ -376,13 +393,10 @@ void Bench()
   auto t1 = std::chrono::steady_clock::now();
   std::printf("Build %lld tets: %.1f ms\n", static_cast<long long>(adj.GetNumberOfTets()),
     1e3 * std::chrono::duration<double>(t1 - t0).count());
-  for (int run = 0; run < 4; ++run)
+  for (uvr::MPVOSort::Mode mode : kModes)
   {
-    const uvr::MPVOSort::Mode mode = kModes[run < 3 ? run : 1];
-    const int threads = run < 3 ? 1 : 2;
     uvr::MPVOSort sort;
     sort.SetMode(mode);
-    sort.SetNumberOfThreads(threads);
     std::vector<std::int64_t> order;
     const double views[4][3] = { { -40, 100, 130 }, { 28.3, 27.9, 29.1 }, { 0.3, -0.5, 0.8 },
       { 1, 0, 0 } };
@@ -397,8 +411,8 @@ void Bench()
         t1 = std::chrono::steady_clock::now();
         best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
       }
-      std::printf("%s, %d thread(s), view %d (%s): %.2f ms, %lld cycle breaks, %lld face violations\n",
-        kModeNames[mode], threads, v, parallel ? "parallel" : "perspective", 1e3 * best,
+      std::printf("%s, view %d (%s): %.2f ms, %lld cycle breaks, %lld face violations\n",
+        kModeNames[mode], v, parallel ? "parallel" : "perspective", 1e3 * best,
         static_cast<long long>(sort.GetNumberOfCycleBreaks()),
         static_cast<long long>(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order)));
     }
@@ -417,7 +431,7 @@ int main()
   TestDuplicateTetCycle();
   TestSyntheticCycle();
   TestDegenerate();
-  TestThreadsSameOrder();
+  TestRangesSameOrder();
   const char* bench = std::getenv("UVR_BENCH");
   if (bench && bench[0] == '1')
     Bench();
