@@ -31,9 +31,8 @@ def check(name, image):
         T.check(False, "wrote %s for review: nothing compared" % png)
         return
     testing = vtkTesting()
-    testing.AddArgument("-T")
-    testing.AddArgument(OUT)
-    testing.SetValidImageFileName(os.path.join(BASELINES, name))
+    for argument in ("-D", os.path.abspath(T.DATA), "-T", OUT, "-V", os.path.join("Baseline", name)):
+        testing.AddArgument(argument)
     result = testing.RegressionTest(png, THRESHOLD)
     T.figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
     T.check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
