@@ -72,6 +72,8 @@ vtk_module_build(
 
 if (UVR_WRAP_PYTHON)
   find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
+  # The Python that sees the VTK we build against; on Debian that is /usr/bin/python3.
+  set(UVR_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "Python interpreter for the tools and tests")
   set(UVR_PYTHON_DESTINATION "python")
   vtk_module_wrap_python(
     MODULES             ${uvr_modules}
@@ -84,7 +86,9 @@ if (UVR_WRAP_PYTHON)
   add_subdirectory(Python)
 endif ()
 
-add_subdirectory(Apps)
+if (UVR_WRAP_PYTHON)
+  add_subdirectory(Apps)
+endif ()
 
 if (UVR_USE_PARAVIEW)
   add_subdirectory(Plugin)

@@ -1,0 +1,201 @@
+"""uvr-bench: UVR's mappers beside VTK's, one process, identical scene, one table.
+
+For each dataset: every mapper renders the same transfer function (the standard
+two-point ramp unless --opacity says otherwise) at the same window size from
+--views camera positions (azimuth 30 + k 360/views, elevation 20). Columns:
+first-frame seconds (includes each mapper's set-up), median seconds over the
+views, median seconds in a 16 x 16 window (where fill costs nothing: the
+CPU-side cost per frame of the OpenGL mappers), and PSNR over the covered
+pixels at --reference-size against UVR's marched reference and against VTK's
+ray caster. The machine is noisy: compare ratios within one run.
+"""
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="uvr-bench", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--datasets", nargs="+", default=["spx", "bluntfin", "combustor", "wavelet60"],
+                        help="spx, bluntfin, combustor, tornado, tornadoN, waveletN (N^3 cells: 60 gives 1.08M "
+                             "tets), all (every dataset file in Testing/Data), or file paths")
+    parser.add_argument("--mappers", nargs="+", default=None,
+                        help="pt raycast zsweep cellwalk uvr (default: all available; zsweep only below "
+                             "300k tets)")
+    parser.add_argument("--size", type=int, default=512)
+    parser.add_argument("--views", type=int, default=5)
+    parser.add_argument("--reference-size", type=int, default=128)
+    parser.add_argument("--no-psnr", action="store_true", help="skip the fidelity columns")
+    parser.add_argument("--opacity", default="two-point", choices=("uniform", "two-point", "five-point"))
+    parser.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                                                       "Testing", "Data"))
+    return parser.parse_args(argv)
+
+
+def load_dataset(key, data_dir):
+    import uvr
+    from uvr import data, scene
+    named = {"spx": "SPX.vtu", "bluntfin": "bluntfinxyz.bin", "combustor": "combxyz.bin"}
+    if key in named:
+        grid, name, association = data.load(os.path.join(data_dir, named[key]))
+        return key, grid, name, association
+    if key.startswith("wavelet"):
+        n = int(key[len("wavelet"):] or 60)
+        return key, scene.wavelet(n), "RTData", "point"
+    if key.startswith("tornado"):
+        source = uvr.vtkTornadoSource()
+        source.SetResolution(int(key[len("tornado"):] or 6))
+        source.Update()
+        return key, source.GetOutput(), "VelocityMagnitude", "point"
+    grid, name, association = data.load(key)
+    return os.path.basename(key), grid, name, association
+
+
+def expand(keys, data_dir):
+    result = []
+    for key in keys:
+        if key == "all":
+            result += sorted(os.path.join(data_dir, f) for f in os.listdir(data_dir)
+                             if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin")))
+        else:
+            result.append(key)
+    return result
+
+
+class CPURenderer:
+    """The cell-walk ray caster behind the same interface as scene.Window."""
+
+    def __init__(self, grid, prop, size, name):
+        import uvr
+        self.caster = uvr.vtkCellWalkRayCaster()
+        self.caster.SetInputData(grid)
+        self.caster.SetVolumeProperty(prop)
+        self.caster.SetSize(size, size)
+        self.caster.SetArrayName(name)
+
+    def render(self, camera):
+        self.caster.SetCamera(camera)
+        start = time.perf_counter()
+        if not self.caster.Render():
+            raise RuntimeError("cell walk failed")
+        return time.perf_counter() - start
+
+    def image(self):
+        return self.caster.GetOutput()
+
+    def close(self):
+        pass
+
+
+def make(mapper, grid, prop, size, name, association):
+    from uvr import scene
+    import uvr
+    if mapper == "cellwalk":
+        return CPURenderer(grid, prop, size, name)
+    if mapper == "uvr":
+        return scene.Window(grid, uvr.vtkMPVOProjectedTetrahedraMapper(), prop, (size, size), array=name,
+                            association=association)
+    return scene.Window(grid, scene.make_vtk_mapper(mapper), prop, (size, size), array=name,
+                        association=association)
+
+
+def gl_info():
+    try:
+        from vtkmodules.vtkRenderingCore import vtkRenderWindow
+        window = vtkRenderWindow()
+        window.SetOffScreenRendering(1)
+        window.SetSize(8, 8)
+        window.Render()
+        info = window.ReportCapabilities().splitlines()
+        window.Finalize()
+        return "; ".join(line.strip() for line in info if "renderer" in line.lower() or "version" in line.lower())
+    except Exception as error:  # the table is still useful without it
+        return "unknown (%s)" % error
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    from vtkmodules.vtkCommonCore import vtkObject
+    import uvr
+    from uvr import scene
+    vtkObject.GlobalWarningDisplayOff()
+    available = ["pt", "raycast", "zsweep", "cellwalk"]
+    if hasattr(uvr, "vtkMPVOProjectedTetrahedraMapper"):
+        available.append("uvr")
+    mappers = args.mappers or available
+    for mapper in mappers:
+        if mapper not in available:
+            print("uvr-bench: error: mapper '%s' not available (have: %s)" % (mapper, ", ".join(available)),
+                  file=sys.stderr)
+            return 1
+    gl_needed = any(m in ("pt", "raycast", "zsweep", "uvr") for m in mappers)
+    if gl_needed and not os.environ.get("DISPLAY"):
+        print("uvr-bench: error: VTK's mappers need an X display: run under Testing/with-xvfb.sh",
+              file=sys.stderr)
+        return 1
+
+    cpu = "unknown CPU"
+    if os.path.exists("/proc/cpuinfo"):
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    print("uvr-bench: %s, %d cores, %s" % (cpu, os.cpu_count(), platform.platform()))
+    if gl_needed:
+        print("OpenGL: %s" % gl_info())
+    print("window %dx%d, %d views, %s opacity, PSNR at %dx%d over the covered pixels"
+          % (args.size, args.size, args.views, args.opacity, args.reference_size, args.reference_size))
+    header = "%-14s %9s %-9s %9s %9s %10s %9s %9s" % ("dataset", "cells", "mapper", "first s", "median s",
+                                                      "16x16 s", "PSNR ref", "PSNR VTKrc")
+    print(header)
+    print("-" * len(header))
+    sys.stdout.flush()
+    for key in expand(args.datasets, args.data):
+        label, grid, name, association = load_dataset(key, args.data)
+        cells = grid.GetNumberOfCells()
+        prop = scene.standard_property(grid, args.opacity, name=name)
+        bounds = grid.GetBounds()
+        views = [scene.standard_camera(bounds, 30.0 + k * 360.0 / args.views, 20.0) for k in range(args.views)]
+        reference = rc_image = None
+        if not args.no_psnr:
+            small = (args.reference_size, args.reference_size)
+            reference = scene.reference(grid, prop, views[0], small, array=name)
+            if "raycast" in mappers:
+                window = make("raycast", grid, prop, args.reference_size, name, association)
+                window.render(views[0])
+                rc_image = window.image()
+                window.close()
+        for mapper in mappers:
+            if mapper == "zsweep" and cells > 300000 and args.mappers is None:
+                continue
+            renderer = make(mapper, grid, prop, args.size, name, association)
+            first = renderer.render(views[0])
+            times = [renderer.render(view) for view in views]
+            renderer.close()
+            tiny = "-"
+            if mapper != "cellwalk":
+                renderer = make(mapper, grid, prop, 16, name, association)
+                renderer.render(views[0])
+                tiny = "%.4f" % statistics.median(renderer.render(view) for view in views)
+                renderer.close()
+            psnr_ref = psnr_rc = "-"
+            if reference is not None:
+                renderer = make(mapper, grid, prop, args.reference_size, name, association)
+                renderer.render(views[0])
+                image = renderer.image()
+                renderer.close()
+                psnr_ref = "%.1f" % scene.psnr(reference, image)
+                if rc_image is not None and mapper != "raycast":
+                    psnr_rc = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(
+                        rc_image, image, scene.coverage(reference))
+            print("%-14s %9d %-9s %9.3f %9.3f %10s %9s %9s" % (label, cells, mapper, first,
+                                                               statistics.median(times), tiny, psnr_ref, psnr_rc))
+            sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

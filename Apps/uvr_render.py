@@ -62,6 +62,8 @@ def main(argv=None):
             grid, name, association = data.load(args.file, args.array)
         except data.LoadError as error:
             return fail(str(error))
+        except Exception as error:  # a reader's own failure: still one line, no traceback
+            return fail("%s: could not be read (%s: %s)" % (args.file, type(error).__name__, error))
         finally:
             vtkObject.GlobalWarningDisplayOn()
         label = args.file

@@ -23,7 +23,7 @@ class LoadError(RuntimeError):
 def _read_xml(path, parallel):
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
     if parallel:
-        from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridReader
+        from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader
         reader = vtkXMLPUnstructuredGridReader()
     else:
         reader = vtkXMLUnstructuredGridReader()
@@ -284,7 +284,10 @@ def load(path, array=None):
     grid, _ = volume_cells_only(grid)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no 3D (volume) cells" % path)
-    name, association = pick_array(grid, array)
+    try:
+        name, association = pick_array(grid, array)
+    except LoadError as error:
+        raise LoadError("%s: %s" % (path, error))
     grid = tetrahedralize(grid)
     data = grid.GetPointData() if association == "point" else grid.GetCellData()
     data.SetActiveScalars(name)

@@ -23,6 +23,8 @@ def run(*args):
 datasets = sorted(f for f in os.listdir(T.DATA)
                   if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin", ".pvtu")))
 datasets.append(os.path.join("blood_vessels", "T0000000500.pvtu"))
+# These two files hold no data array at all: the right answer is the clear error.
+NO_ARRAYS = ("mesh_fs8.exo", "polyhedron2pieces.vtu")
 rows = []
 for name in datasets:
     png = os.path.join(OUT, "render-" + os.path.basename(name).replace(".", "_") + ".png")
@@ -31,7 +33,12 @@ for name in datasets:
     result = run(T.data(name), "--size", "48", "48", "-o", png)
     ok = result.returncode == 0 and os.path.getsize(png) > 100 if os.path.exists(png) else False
     rows.append((name, "PNG" if ok else "error", (result.stdout + result.stderr).strip().splitlines()[-1:]))
-    T.check(ok, "%s renders to a PNG" % name)
+    if name in NO_ARRAYS:
+        lines = result.stderr.strip().splitlines()
+        T.check(result.returncode == 1 and len(lines) == 1 and "no scalar array" in lines[0],
+                "%s (no data arrays): one clear error line (got %r)" % (name, lines))
+    else:
+        T.check(ok, "%s renders to a PNG" % name)
 
 result = run("--size", "32", "32", "-o", os.path.join(OUT, "render-tornado.png"))
 T.check(result.returncode == 0 and os.path.exists(os.path.join(OUT, "render-tornado.png")),

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# UVR set-up on Debian 12: installs every package the build and the tests need (by name, only
+# those missing), configures and builds in ./build, then renders the bundled tornado to a PNG.
+# Run from the checkout as root (or a user with sudo). Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  # compilers and build tools
+  g++ cmake ninja-build
+  # ParaView 5.11 and the VTK 9.2 inside it, with Python
+  paraview paraview-dev python3-paraview python3-dev python3-numpy
+  # what find_package(ParaView) needs beyond paraview-dev
+  qtbase5-dev libqt5opengl5-dev qttools5-dev libqt5svg5-dev
+  mpi-default-bin mpi-default-dev libopenmpi-dev
+  libglew-dev libtiff-dev liblz4-dev libdouble-conversion-dev libutfcpp-dev
+  libeigen3-dev libboost-dev libfreetype-dev libjpeg-dev libpng-dev zlib1g-dev
+  libx11-dev libexpat1-dev liblzma-dev libxml2-dev
+  # TetGen (AGPL-3.0) and CGAL (GPL-3.0+), with CGAL's number types
+  libtet1.5-dev libcgal-dev libgmp-dev libmpfr-dev
+  # headless OpenGL: Xvfb with Mesa's llvmpipe
+  libosmesa6-dev libgl1-mesa-dri xvfb xauth
+)
+
+missing=()
+for package in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  as_root=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: run as root (or install sudo)" >&2; exit 1; }
+    as_root=(sudo)
+  fi
+  "${as_root[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+BUILD_DIR=${UVR_BUILD_DIR:-build}
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD_DIR"
+
+if [ "${UVR_SETUP_SKIP_RENDER:-0}" != 1 ]; then
+  "$BUILD_DIR/bin/uvr-render" -o "$BUILD_DIR/tornado.png"
+fi
