@@ -15,7 +15,8 @@ PACKAGES=(
   mpi-default-bin mpi-default-dev libopenmpi-dev
   libglew-dev libtiff-dev liblz4-dev libdouble-conversion-dev libutfcpp-dev
   libeigen3-dev libboost-dev libfreetype-dev libjpeg-dev libpng-dev zlib1g-dev
-  libx11-dev libexpat1-dev liblzma-dev libxml2-dev
+  libx11-dev libxt-dev libxext-dev libxrender-dev libxfixes-dev libxft-dev libxss-dev libxcomposite-dev
+  libsm-dev libice-dev libfontconfig-dev libexpat1-dev liblzma-dev libxml2-dev
   # TetGen (AGPL-3.0) and CGAL (GPL-3.0+), with CGAL's number types
   libtet1.5-dev libcgal-dev libgmp-dev libmpfr-dev
   # headless OpenGL: Xvfb with Mesa's llvmpipe
@@ -40,7 +41,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_DIR=${UVR_BUILD_DIR:-build}
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+# /usr/bin/python3 is the interpreter ParaView's VTK was built for; another python3 may come first on PATH.
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 cmake --build "$BUILD_DIR"
 
 if [ "${UVR_SETUP_SKIP_RENDER:-0}" != 1 ]; then
