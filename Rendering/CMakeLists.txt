@@ -1,6 +1,7 @@
 set(classes
   vtkCellWalkRayCaster
   vtkMarchedVolumeReference
+  vtkMPVOVisibilitySort
   vtkVolumeImageComparison
   vtkVolumeImageRenderer)
 

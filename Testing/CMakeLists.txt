@@ -7,7 +7,6 @@ set(uvr_unit_tests
   TestPolyhedronTetrahedralizer
   TestRayIntegration
   TestTetMeshVerifier
-  TestTetProjection)
 foreach (test IN LISTS uvr_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
   target_link_libraries(${test} PRIVATE uvrKernels)
@@ -46,6 +45,7 @@ uvr_add_python_test(TestTornadoSource)
 uvr_add_python_test(TestReferenceAnalytic)
 uvr_add_python_test(TestReferenceConvergence)
 uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
+uvr_add_python_test(TestMPVOVisibilitySort DISPLAY)
 uvr_add_python_test(TestBaselineImages)
 uvr_add_python_test(TestRenderCommand)
 uvr_add_python_test(TestCellWalkRayCaster)

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <system_error>
-#include <thread>
 
 namespace uvr
 {
@@ -75,38 +73,6 @@ bool HeapLess(const std::pair<double, std::int64_t>& x, const std::pair<double, 
   return x.first != y.first ? x.first < y.first : x.second > y.second;
 }
 
-// Splits [0, n) into `threads` contiguous ranges run concurrently; small inputs stay serial.
-template <typename Body>
-void ParallelRanges(std::int64_t n, int threads, const Body& body)
-{
-  constexpr std::int64_t kMinPerThread = 1 << 15;
-  const std::int64_t useful = std::max<std::int64_t>(1, n / kMinPerThread);
-  const int count = static_cast<int>(std::min<std::int64_t>(std::max(threads, 1), useful));
-  if (count <= 1)
-  {
-    body(0, n);
-    return;
-  }
-  std::vector<std::thread> workers;
-  std::int64_t begin = 0;
-  for (int i = 0; i < count - 1; ++i)
-  {
-    const std::int64_t end = n * (i + 1) / count;
-    try
-    {
-      workers.emplace_back([&body, begin, end]() { body(begin, end); });
-    }
-    catch (const std::system_error&)
-    {
-      body(begin, end); // no thread to be had: do this range here
-    }
-    begin = end;
-  }
-  body(begin, n);
-  for (std::thread& w : workers)
-    w.join();
-}
-
 void CheckAdjacency(const TetMeshView& mesh, const FaceAdjacency& adjacency)
 {
   if (adjacency.GetNumberOfTets() != mesh.NumberOfTets)
@@ -160,9 +126,7 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
   const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
   this->FaceOrders.resize(nf);
   std::uint8_t* faceOrder = this->FaceOrders.data();
-  ParallelRanges(nf, this->NumberOfThreads, [&](std::int64_t begin, std::int64_t end) {
-    MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, begin, end, faceOrder);
-  });
+  MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, 0, nf, faceOrder);
   this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
   this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
   this->OrderCells(mesh, adjacency, this->FaceOrders.data(), viewPoint, parallel, orderBackToFront);
@@ -188,27 +152,25 @@ void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacenc
   static constexpr std::uint8_t kRelation[8] = { 0, 0, 2, 1, 1, 2, 0, 0 };
   this->Cells.resize(nt);
   CellState* cells = this->Cells.data();
-  ParallelRanges(nt, this->NumberOfThreads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t t = begin; t < end; ++t)
+  for (std::int64_t t = 0; t < nt; ++t)
+  {
+    const std::int32_t* r = refs + 4 * t;
+    unsigned rel[4];
+    unsigned boundary = 0;
+    for (int f = 0; f < 4; ++f)
     {
-      const std::int32_t* r = refs + 4 * t;
-      unsigned rel[4];
-      unsigned boundary = 0;
-      for (int f = 0; f < 4; ++f)
+      if (r[f] < 0)
       {
-        if (r[f] < 0)
-        {
-          rel[f] = 0;
-          boundary = kBoundaryBit;
-        }
-        else
-          rel[f] = kRelation[((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1)]; // 3: none
+        rel[f] = 0;
+        boundary = kBoundaryBit;
       }
-      cells[t].InDegree = static_cast<std::int8_t>((rel[0] & 1) + (rel[1] & 1) + (rel[2] & 1) + (rel[3] & 1));
-      cells[t].Info = static_cast<std::uint8_t>(boundary | (rel[0] >> 1) | ((rel[1] >> 1) << 1) |
-        ((rel[2] >> 1) << 2) | ((rel[3] >> 1) << 3));
+      else
+        rel[f] = kRelation[((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1)]; // 3: none
     }
-  });
+    cells[t].InDegree = static_cast<std::int8_t>((rel[0] & 1) + (rel[1] & 1) + (rel[2] & 1) + (rel[3] & 1));
+    cells[t].Info = static_cast<std::uint8_t>(boundary | (rel[0] >> 1) | ((rel[1] >> 1) << 1) |
+      ((rel[2] >> 1) << 2) | ((rel[3] >> 1) << 3));
+  }
 
   std::vector<std::int64_t>& ready = this->Ready;
   std::vector<std::pair<double, std::int64_t>>& heap = this->Heap;

@@ -62,11 +62,6 @@ public:
   void SetMode(Mode mode) { this->SortMode = mode; }
   Mode GetMode() const { return this->SortMode; }
 
-  /// Threads for the two passes of Sort that split into independent ranges (the face tests,
-  /// then the per-tet relation counts); the topological sort itself is serial. Default 1.
-  void SetNumberOfThreads(int n) { this->NumberOfThreads = n < 1 ? 1 : n; }
-  int GetNumberOfThreads() const { return this->NumberOfThreads; }
-
   /// Back-to-front order of all mesh.NumberOfTets cells, each exactly once.
   /// viewPoint: the eye position in model coordinates (perspective), or, with parallel true,
   /// the direction of projection (from the eye towards the focal point; any length > 0).
@@ -75,9 +70,10 @@ public:
   void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
     bool parallel, std::vector<std::int64_t>& orderBackToFront);
 
-  /// The two steps of Sort, for callers that split the first over threads or supply their own
-  /// face relations. ComputeFaceOrder writes FaceOrder values for interior faces [begin, end)
-  /// into faceOrder[begin..end); it touches nothing else, so ranges may run concurrently.
+  /// The two steps of Sort. Sort is serial; a caller with threads (vtkMPVOVisibilitySort, with
+  /// vtkSMPTools) splits the first over face ranges, or supplies its own face relations.
+  /// ComputeFaceOrder writes FaceOrder values for interior faces [begin, end) into
+  /// faceOrder[begin..end); it touches nothing else, so ranges may run concurrently.
   static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
     bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
   /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
@@ -88,13 +84,12 @@ public:
 
   /// Of the last Sort or OrderCells.
   std::int64_t GetNumberOfCycleBreaks() const { return this->NumberOfCycleBreaks; }
-  /// Of the last Sort: interior faces that gave a relation, and those that did not.
+  /// Of the last Sort (not OrderCells): interior faces that gave a relation, and those that did not.
   std::int64_t GetNumberOfOrderedFaces() const { return this->NumberOfOrderedFaces; }
   std::int64_t GetNumberOfEdgeOnFaces() const { return this->NumberOfEdgeOnFaces; }
 
 private:
   Mode SortMode = MPVONC;
-  int NumberOfThreads = 1;
   std::int64_t NumberOfCycleBreaks = 0;
   std::int64_t NumberOfOrderedFaces = 0;
   std::int64_t NumberOfEdgeOnFaces = 0;

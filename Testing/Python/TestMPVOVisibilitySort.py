@@ -1,0 +1,285 @@
+"""vtkMPVOVisibilitySort: the MPVO order against VTK's vtkCellCenterDepthSort.
+
+1. Face order. On SPX, Blunt Fin, Combustor, a 20^3 and a 60^3 wavelet (1.08M tets), 3
+   perspective and 2 parallel views: the MPVO order puts no interior face's cells the wrong
+   way round (at most the cycle-break count where there are breaks), counted by the kernel and
+   recounted independently from the drained GetNextCells batches; vtkCellCenterDepthSort's
+   order has many such faces on every mesh. FRONT_TO_BACK is the reverse; a model transform
+   moves the eye into model coordinates (the order is right for the untransformed view).
+2. Bad input: a non-tetrahedral cell is an error naming the cell, and no cells come back;
+   duplicate points and non-manifold faces are warned about once per mesh; degenerate tets
+   are ordered without a word.
+3. VTK's vtkProjectedTetrahedraMapper with this sort (SetVisibilitySort) against the marched
+   reference, SPX, Blunt Fin, Combustor, 128x128, standard view, two-point opacity, beside the
+   same mapper with its default vtkCellCenterDepthSort. The orders differ on thousands of faces,
+   yet the images differ by at most 2/255 per channel and the PSNRs by under 0.1 dB either way
+   (adjacent thin cells of low opacity commute almost exactly in the over operator): what is
+   asserted is that MPVO is within 0.5 dB on each, and the images within 3/255.
+"""
+import numpy as np
+
+import uvrtesting as T
+import uvr
+from uvr import data, scene
+from vtkmodules.util import numpy_support
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
+from vtkmodules.vtkCommonCore import vtkCommand, vtkObject, vtkPoints, vtkSMPTools
+from vtkmodules.vtkCommonDataModel import VTK_TETRA, VTK_TRIANGLE, vtkUnstructuredGrid
+from vtkmodules.vtkCommonTransforms import vtkTransform
+from vtkmodules.vtkRenderingCore import vtkCamera, vtkCellCenterDepthSort
+from vtkmodules.vtkRenderingVolume import vtkProjectedTetrahedraMapper
+
+Sort = uvr.vtkMPVOVisibilitySort
+VIEWS = ((30.0, 20.0, False), (120.0, -40.0, False), (-60.0, 70.0, False),
+         (200.0, 35.0, True), (-75.0, -15.0, True))
+
+
+def drain(sort):
+    """Every id from GetNextCells (InitTraversal already called), as one numpy array."""
+    parts = []
+    batch = sort.GetNextCells()
+    while batch is not None:
+        parts.append(numpy_support.vtk_to_numpy(batch).copy())
+        batch = sort.GetNextCells()
+    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+
+
+def as_id_array(values):
+    return numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(values, dtype=np.int64), deep=1)
+
+
+def eye_of(camera):
+    """What the order is relative to, in model coordinates with an identity model transform."""
+    if camera.GetParallelProjection():
+        return camera.GetDirectionOfProjection()
+    return camera.GetPosition()
+
+
+def violations(grid, order, camera):
+    return Sort.CountOrderViolationsOf(grid, as_id_array(order), eye_of(camera),
+                                       bool(camera.GetParallelProjection()))
+
+
+class Messages:
+    """Collects the error and warning messages an object sends, instead of printing them."""
+
+    def __init__(self, obj):
+        self.errors, self.warnings = [], []
+        obj.AddObserver(vtkCommand.ErrorEvent, self._error)
+        obj.AddObserver(vtkCommand.WarningEvent, self._warning)
+
+    # vtkCommand passes the text only to callbacks marked with its type.
+    @calldata_type(VTK_STRING)
+    def _error(self, caller, event, message=None):
+        self.errors.append(str(message))
+
+    @calldata_type(VTK_STRING)
+    def _warning(self, caller, event, message=None):
+        self.warnings.append(str(message))
+
+
+# 1. Face order on real meshes, with the face tests on threads.
+vtkSMPTools.SetBackend("STDThread")
+meshes = [("SPX", data.load(T.data("SPX.vtu"))[0]),
+          ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[0]),
+          ("Combustor", data.load(T.data("combxyz.bin"))[0]),
+          ("wavelet 20^3", scene.wavelet(20)),
+          ("wavelet 60^3", scene.wavelet(60))]
+for label, grid in meshes:
+    mpvo = Sort()
+    mpvo.SetInput(grid)
+    mpvo.SetMaxCellsReturned(1000)
+    ccds = vtkCellCenterDepthSort()
+    ccds.SetInput(grid)
+    ccds.SetMaxCellsReturned(1000)
+    ncells = grid.GetNumberOfCells()
+    total_ccds, worst, exact, permutations, build = 0, 0, True, True, None
+    for az, el, parallel in VIEWS:
+        camera = scene.standard_camera(grid.GetBounds(), az, el, parallel=parallel)
+        mpvo.SetCamera(camera)
+        mpvo.InitTraversal()
+        order = drain(mpvo)
+        build = mpvo.GetAdjacencyBuildTime() if build is None else build  # 0 once cached
+        breaks = mpvo.GetNumberOfCycleBreaks()
+        own = mpvo.CountOrderViolations()
+        recount = violations(grid, order, camera)
+        permutations &= len(order) == ncells and len(np.unique(order)) == ncells
+        exact &= own == recount and own <= breaks
+        worst = max(worst, own)
+        ccds.SetCamera(camera)
+        ccds.InitTraversal()
+        vtk_order = drain(ccds)
+        vtk_violations = violations(grid, vtk_order, camera)
+        total_ccds += vtk_violations
+        view = "%s az %g el %g %s" % (label, az, el, "parallel" if parallel else "perspective")
+        T.figure("%s: MPVO face violations (cycle breaks %d)" % (view, breaks), own)
+        T.figure("%s: vtkCellCenterDepthSort face violations" % view, vtk_violations)
+    T.figure("%s: MPVO adjacency build (s), %d tets" % (label, ncells), build)
+    T.figure("%s: MPVO sort, last view (s)" % label, mpvo.GetLastSortTime())
+    T.check(permutations, "%s: every MPVO order is a permutation of the %d cells" % (label, ncells))
+    T.check(exact, "%s: MPVO face violations (max %d over %d views) are 0 or at most the cycle breaks, "
+            "and an independent recount of the drained batches agrees" % (label, worst, len(VIEWS)))
+    T.check(total_ccds > 100 * (worst + 1),
+            "%s: vtkCellCenterDepthSort has many face violations (%d over %d views, MPVO at most %d per view)"
+            % (label, total_ccds, len(VIEWS), worst))
+
+# The face tests split over vtkSMPTools threads: the order must not depend on the backend.
+grid = meshes[-1][1]
+camera = scene.standard_camera(grid.GetBounds())
+by_backend = {}
+for backend in ("Sequential", "STDThread"):
+    vtkSMPTools.SetBackend(backend)
+    sort = Sort()
+    sort.SetInput(grid)
+    sort.SetCamera(camera)
+    sort.InitTraversal()
+    by_backend[backend] = (drain(sort), sort.GetNumberOfEdgeOnFaces(), vtkSMPTools.GetEstimatedNumberOfThreads())
+T.check(np.array_equal(by_backend["Sequential"][0], by_backend["STDThread"][0])
+        and by_backend["Sequential"][1] == by_backend["STDThread"][1],
+        "%s: the same order and edge-on count with Sequential and STDThread (%d threads)"
+        % (meshes[-1][0], by_backend["STDThread"][2]))
+
+# FRONT_TO_BACK is the reverse; batches respect MaxCellsReturned.
+grid = meshes[0][1]
+camera = scene.standard_camera(grid.GetBounds())
+sort = Sort()
+sort.SetInput(grid)
+sort.SetCamera(camera)
+sort.SetMaxCellsReturned(777)
+sort.InitTraversal()
+sizes = []
+batch = sort.GetNextCells()
+back_to_front = []
+while batch is not None:
+    sizes.append(batch.GetNumberOfTuples())
+    back_to_front.extend(batch.GetValue(i) for i in range(batch.GetNumberOfTuples()))
+    batch = sort.GetNextCells()
+T.check(max(sizes) == 777 and sum(sizes) == grid.GetNumberOfCells(),
+        "batches of at most MaxCellsReturned (%d batches, largest %d)" % (len(sizes), max(sizes)))
+sort.SetDirectionToFrontToBack()
+sort.InitTraversal()
+front_to_back = drain(sort)
+T.check(list(front_to_back) == back_to_front[::-1], "FRONT_TO_BACK gives the reverse order")
+T.check(sort.GetNextCells() is None, "GetNextCells gives None once drained")
+
+# A model transform: sorting in model coordinates with the camera moved along with the model
+# gives an order right for the untransformed view.
+transform = vtkTransform()
+transform.Translate(3.0, -1.0, 2.0)
+transform.RotateWXYZ(37.0, 0.3, 0.8, -0.5)
+transform.Scale(2.0, 0.5, 1.5)  # non-uniform: directions must go through the inverse's linear part
+model = transform.GetMatrix()
+for parallel in (False, True):
+    camera = scene.standard_camera(grid.GetBounds(), 50.0, 30.0, parallel=parallel)
+    moved = vtkCamera()
+    moved.DeepCopy(camera)
+    moved.SetPosition(transform.TransformPoint(camera.GetPosition()))
+    moved.SetFocalPoint(transform.TransformPoint(camera.GetFocalPoint()))
+    sort = Sort()
+    sort.SetInput(grid)
+    sort.SetModelTransform(model)
+    sort.SetCamera(moved)
+    sort.InitTraversal()
+    count = violations(grid, drain(sort), camera)
+    T.check(count == 0, "model transform, %s: the order has %d face violations in model coordinates"
+            % ("parallel" if parallel else "perspective", count))
+
+
+# 2. Bad input.
+def tet_grid(points, tets, extra_cell=None):
+    grid = vtkUnstructuredGrid()
+    pts = vtkPoints()
+    for p in points:
+        pts.InsertNextPoint(*p)
+    grid.SetPoints(pts)
+    grid.Allocate(len(tets) + 1)
+    for tet in tets:
+        grid.InsertNextCell(VTK_TETRA, 4, tet)
+    if extra_cell:
+        grid.InsertNextCell(extra_cell[0], len(extra_cell[1]), extra_cell[1])
+    return grid
+
+
+def traverse(grid, times=2):
+    sort = Sort()
+    messages = Messages(sort)
+    sort.SetInput(grid)
+    sort.SetCamera(scene.standard_camera(grid.GetBounds()))
+    orders = []
+    for _ in range(times):
+        sort.InitTraversal()
+        orders.append(drain(sort))
+    return sort, messages, orders
+
+
+vtkObject.GlobalWarningDisplayOn()  # the observers see the messages only while this is on
+base = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.2, 0.2, 1), (0.3, 0.3, -1)]
+sort, messages, orders = traverse(tet_grid(base, [(3, 0, 1, 2), (1, 2, 0, 4)], (VTK_TRIANGLE, (0, 1, 2))))
+T.check(len(orders[-1]) == 0, "a triangle among the tets: no cells returned")
+T.check(len(messages.errors) >= 1 and "Cell 2" in messages.errors[0] and "vtkTriangle" in messages.errors[0],
+        "a triangle among the tets: the error names cell 2 and its type (%s)"
+        % (messages.errors[0].strip().splitlines()[-1] if messages.errors else "no error"))
+hexes = scene.wavelet(3, tetrahedralize=False)
+sort, messages, orders = traverse(hexes, 1)
+T.check(len(orders[-1]) == 0 and len(messages.errors) == 1 and "Cell 0" in messages.errors[0],
+        "hexahedral input: one error naming cell 0, no cells")
+
+# Two tets glued by coordinates but not by ids: warned once, and again after the mesh changes.
+duplicated = tet_grid(base + [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(3, 0, 1, 2), (6, 7, 5, 4)])
+sort, messages, orders = traverse(duplicated, 3)
+T.check(len(messages.warnings) == 1 and "2 boundary faces coincide" in messages.warnings[0]
+        and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
+        "duplicate points: one warning over 3 traversals, counting 2 coincident boundary faces")
+T.check(all(sorted(o) == [0, 1] for o in orders), "duplicate points: both cells still returned")
+duplicated.GetPoints().SetPoint(0, 0.0, 0.0, 0.0)
+duplicated.GetPoints().Modified()
+sort.InitTraversal()
+T.check(len(messages.warnings) == 2 and sort.GetAdjacencyBuildTime() > 0,
+        "duplicate points: the adjacency is rebuilt, and the warning repeated, once the points change")
+sort.InitTraversal()
+T.check(sort.GetAdjacencyBuildTime() == 0, "an unchanged mesh keeps its adjacency")
+
+# Three tets on one triangle: non-manifold, warned once.
+sort, messages, orders = traverse(tet_grid(base + [(0.1, 0.1, 2)], [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 2, 5)]), 2)
+T.check(len(messages.warnings) == 1 and sort.GetNumberOfNonManifoldFaces() == 1
+        and "more than two tets" in messages.warnings[0],
+        "non-manifold face: one warning over 2 traversals")
+T.check(sorted(orders[-1]) == [0, 1, 2], "non-manifold face: every cell returned")
+
+# Degenerate tets: flat, repeated ids. No message, every cell once.
+# (0.5, 0.1, 0.5) lies in the face (0, 1, 3) of the first tet: a flat tet glued to it.
+sort, messages, orders = traverse(tet_grid(base + [(0.5, 0.1, 0.5)],
+                                           [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 3, 5), (0, 0, 1, 3)]), 1)
+T.check(not messages.errors and not messages.warnings and sorted(orders[-1]) == [0, 1, 2, 3],
+        "degenerate tets: no message, every cell returned once")
+vtkObject.GlobalWarningDisplayOff()
+
+# 3. VTK's projected tetrahedra with either sort, against the marched reference.
+for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
+    grid, name, association = data.load(T.data(filename))
+    camera = scene.standard_camera(grid.GetBounds())
+    prop = scene.standard_property(grid, "two-point", name=name)
+    reference = scene.reference(grid, prop, camera, array=name)
+    results, pixels = {}, {}
+    mpvo = Sort()
+    for sort_name in ("vtkCellCenterDepthSort", "MPVO"):
+        mapper = vtkProjectedTetrahedraMapper()
+        if sort_name == "MPVO":
+            mapper.SetVisibilitySort(mpvo)
+        window = scene.Window(grid, mapper, prop, array=name, association=association)
+        window.render(camera)
+        image = window.image()
+        window.close()
+        results[sort_name] = scene.psnr(reference, image)
+        pixels[sort_name] = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()).astype(int)
+        T.figure("%s two-point, VTK PT with %s: PSNR (dB)" % (label, sort_name), results[sort_name])
+    difference = int(np.abs(pixels["MPVO"] - pixels["vtkCellCenterDepthSort"]).max())
+    gain = results["MPVO"] - results["vtkCellCenterDepthSort"]
+    T.figure("%s two-point, VTK PT: PSNR with MPVO minus with vtkCellCenterDepthSort (dB)" % label, gain)
+    T.figure("%s two-point, VTK PT: largest pixel difference between the two sorts (/255)" % label, difference)
+    T.check(mpvo.CountOrderViolations() == 0 and mpvo.GetNumberOfCycleBreaks() == 0,
+            "%s: the mapper drove the MPVO sort, and its last order has no face violations" % label)
+    T.check(gain > -0.5, "%s: VTK PT with MPVO within 0.5 dB of vtkCellCenterDepthSort (%+.3f dB)" % (label, gain))
+    T.check(difference <= 3, "%s: the two sorts' images differ by at most 3/255 (%d)" % (label, difference))
+T.finish()
