@@ -6,7 +6,7 @@ set(uvr_unit_tests
   TestMPVOSort
   TestPolyhedronTetrahedralizer
   TestRayIntegration
-  TestTetMeshVerifier
+  TestTetMeshVerifier)
 foreach (test IN LISTS uvr_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
   target_link_libraries(${test} PRIVATE uvrKernels)
