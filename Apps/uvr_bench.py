@@ -111,7 +111,8 @@ def gl_info():
         window.Render()
         info = window.ReportCapabilities().splitlines()
         window.Finalize()
-        return "; ".join(line.strip() for line in info if "renderer" in line.lower() or "version" in line.lower())
+        return "; ".join(line.split("string:", 1)[1].strip() for line in info
+                         if line.startswith(("OpenGL renderer string", "OpenGL version string")))
     except Exception as error:  # the table is still useful without it
         return "unknown (%s)" % error
 
