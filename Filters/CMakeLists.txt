@@ -1,4 +1,6 @@
 set(classes
+  vtkCrackFreeTetrahedralize
+  vtkTetMeshVerifier
   vtkTornadoSource)
 
 vtk_module_add_module(UVR::Filters

@@ -48,6 +48,7 @@ uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
 uvr_add_python_test(TestMPVOVisibilitySort DISPLAY)
 uvr_add_python_test(TestBaselineImages)
 uvr_add_python_test(TestRenderCommand)
+uvr_add_python_test(TestCrackFreeTetrahedralize)
 uvr_add_python_test(TestCellWalkRayCaster)
 uvr_add_python_test(TestHeadless)
 

@@ -13,7 +13,6 @@ from vtkmodules.vtkCommonDataModel import (
     vtkDataObject, vtkDataSet, vtkImageData, vtkRectilinearGrid, vtkStructuredGrid,
     vtkUnstructuredGrid, vtkCompositeDataSet, vtkCellTypes)
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
-from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
 
 
 class LoadError(RuntimeError):
@@ -233,15 +232,46 @@ def is_tetrahedral(grid):
     return grid.IsHomogeneous() and grid.GetNumberOfCells() > 0 and grid.GetCellType(0) == VTK_TETRA
 
 
-def tetrahedralize(grid):
-    """Split every 3D cell into tetrahedra (VTK's vtkDataSetTriangleFilter until UVR's filter lands)."""
-    if grid.IsA("vtkUnstructuredGrid") and is_tetrahedral(grid):
-        return grid
-    split = vtkDataSetTriangleFilter()
+def tetrahedralize(grid, merge_points=False):
+    """Split every 3D cell into positively oriented tetrahedra, crack-free (vtkCrackFreeTetrahedralize).
+
+    Any vtkDataSet; structured grids take the filter's fast path. 2D/1D/0D cells are dropped.
+    With merge_points, coincident points are merged first, so duplicated seams close.
+    """
+    from uvr import vtkCrackFreeTetrahedralize
+    split = vtkCrackFreeTetrahedralize()
     split.SetInputData(grid)
-    split.TetrahedraOnlyOn()
+    split.SetMergePoints(merge_points)
     split.Update()
     return split.GetOutput()
+
+
+def verify_report(grid_tets, original=None):
+    """One paragraph on a tetrahedral grid, from vtkTetMeshVerifier (original: the unsplit input)."""
+    from uvr import vtkTetMeshVerifier
+    verifier = vtkTetMeshVerifier()
+    clean = verifier.Verify(grid_tets, original)
+    if not clean and original is not None and verifier.GetCoincidentBoundaryTriangles() == 0 \
+            and verifier.GetBoundaryMismatch() > 0:
+        # A MergePoints split numbers seams by their merged ids: compare through coincident points.
+        merged = vtkTetMeshVerifier()
+        merged.SetMergeCoincidentPoints(True)
+        if merged.Verify(grid_tets, original):
+            verifier, clean = merged, True
+    text = "Mesh check: %s." % verifier.GetSummary()
+    if original is not None:
+        text += " Its boundary was compared triangle by triangle with the input's boundary (%d triangles);" \
+                " %d cracks, %d uncovered input triangles." % (
+                    verifier.GetOriginalBoundaryTriangles(), verifier.GetCracks(), verifier.GetUncoveredBoundary())
+    if verifier.GetCoincidentBoundaryTriangles():
+        text += " %d boundary triangles lie on other boundary triangles through duplicated points:" \
+                " an unmerged seam, which renders as a crack (split with merge_points=True)." % \
+                verifier.GetCoincidentBoundaryTriangles()
+    if verifier.GetNonManifoldTriangles() or verifier.GetSameSideTriangles():
+        text += " Some tets overlap (%d non-manifold, %d same-side triangles), usually from self-intersecting" \
+                " input cells." % (verifier.GetNonManifoldTriangles(), verifier.GetSameSideTriangles())
+    text += " Verdict: %s." % ("conforming, positively oriented, crack-free" if clean else "NOT clean")
+    return text
 
 
 def pick_array(grid, name=None):
@@ -277,7 +307,7 @@ def load(path, array=None):
     """
     grid = read(path, keep_structured=True)
     if not grid.IsA("vtkUnstructuredGrid"):
-        # Structured grids split with VTK's alternating-parity rule (5 tets a hexahedron).
+        # Structured grids take the splitter's fast path (6 tets a cube, the smallest-id rule).
         grid = _to_unstructured(tetrahedralize(grid), path)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no cells" % path)
