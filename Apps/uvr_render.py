@@ -32,6 +32,10 @@ def parse(argv):
                         help="ScalarOpacityUnitDistance (default: bounding-box diagonal / 50)")
     parser.add_argument("--steps", type=int, default=1000, help="reference: steps per bounding-box diagonal")
     parser.add_argument("--resolution", type=int, default=6, help="tornado: cubes along each axis")
+    parser.add_argument("--merge-points", action="store_true",
+                        help="merge coincident points before splitting into tets (closes duplicated seams)")
+    parser.add_argument("--verify", action="store_true",
+                        help="print the tetrahedral mesh check (cracks, overlaps, orientation, volume)")
     parser.add_argument("-o", "--output", default="uvr-render.png")
     return parser.parse_args(argv)
 
@@ -58,8 +62,9 @@ def main(argv=None):
     start = time.perf_counter()
     if args.file:
         vtkObject.GlobalWarningDisplayOff()  # our one-line error says what went wrong
+        original = []
         try:
-            grid, name, association = data.load(args.file, args.array)
+            grid, name, association = data.load(args.file, args.array, args.merge_points, original)
         except data.LoadError as error:
             return fail(str(error))
         except Exception as error:  # a reader's own failure: still one line, no traceback
@@ -67,6 +72,8 @@ def main(argv=None):
         finally:
             vtkObject.GlobalWarningDisplayOn()
         label = args.file
+        if args.verify:
+            print("uvr-render: %s" % data.verify_report(grid, original[0]))
     else:
         source = uvr.vtkTornadoSource()
         source.SetResolution(args.resolution)
@@ -77,6 +84,8 @@ def main(argv=None):
         except data.LoadError as error:
             return fail(str(error))
         label = "tornado (%d tets)" % grid.GetNumberOfCells()
+        if args.verify:
+            print("uvr-render: %s" % data.verify_report(grid))
     loaded = time.perf_counter()
 
     value_range = tuple(args.range) if args.range else scene.scalar_range(grid, name)

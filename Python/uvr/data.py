@@ -299,16 +299,20 @@ def pick_array(grid, name=None):
     raise LoadError("no scalar array to render")
 
 
-def load(path, array=None):
+def load(path, array=None, merge_points=False, original=None):
     """(tetrahedral grid with the chosen array active, array name, association).
 
     The grid holds only tetrahedra; raises LoadError when the file has no 3D
-    cells or no usable scalar array.
+    cells or no usable scalar array. merge_points merges coincident points
+    before the split (closes duplicated seams). A list passed as original
+    receives the grid before the split, for vtkTetMeshVerifier.
     """
     grid = read(path, keep_structured=True)
+    if original is not None:
+        original.append(grid)
     if not grid.IsA("vtkUnstructuredGrid"):
         # Structured grids take the splitter's fast path (6 tets a cube, the smallest-id rule).
-        grid = _to_unstructured(tetrahedralize(grid), path)
+        grid = _to_unstructured(tetrahedralize(grid, merge_points), path)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no cells" % path)
     grid, _ = volume_cells_only(grid)
@@ -318,7 +322,7 @@ def load(path, array=None):
         name, association = pick_array(grid, array)
     except LoadError as error:
         raise LoadError("%s: %s" % (path, error))
-    grid = tetrahedralize(grid)
+    grid = tetrahedralize(grid, merge_points)
     data = grid.GetPointData() if association == "point" else grid.GetCellData()
     data.SetActiveScalars(name)
     scalars = data.GetArray(name)
