@@ -141,95 +141,6 @@ const QuadraticTetTables& QuadraticTables()
   return tables;
 }
 
-// uvr::CellSplitter::Split without its per-call face-table allocations (the tables are built once):
-// the same face fans and the same call of SplitTriangulatedCell, hence the same tets.
-struct FaceTables
-{
-  std::array<std::vector<int>, 7> Nodes, Offsets;
-  FaceTables()
-  {
-    for (int t = 0; t < 7; ++t)
-    {
-      uvr::CellSplitter::GetFaces(static_cast<uvr::LinearCellType>(VTK_TETRA + t), this->Nodes[t], this->Offsets[t]);
-    }
-  }
-};
-
-const FaceTables& Faces()
-{
-  static const FaceTables tables;
-  return tables;
-}
-
-uvr::CellSplitReport SplitLinearCell(const uvr::CellSplitter& splitter, uvr::LinearCellType type,
-  const std::int64_t* ids, const double* points, std::vector<std::int64_t>& tets,
-  std::vector<uvr::SteinerPoint>& steiner)
-{
-  if (type == uvr::LinearCellType::Tetra)
-  {
-    uvr::CellSplitReport report;
-    std::array<std::int64_t, 4> t = { ids[0], ids[1], ids[2], ids[3] };
-    const int sg = uvr::Orient3D(points + 3 * t[0], points + 3 * t[1], points + 3 * t[2], points + 3 * t[3]);
-    if (sg == 0)
-    {
-      report.ZeroVolumeDropped = 1;
-      return report;
-    }
-    if (sg < 0)
-    {
-      std::swap(t[1], t[2]);
-      report.InvertedFixed = 1;
-      report.Mirrored = true;
-    }
-    tets.insert(tets.end(), t.begin(), t.end());
-    report.TetsAppended = 1;
-    return report;
-  }
-  static constexpr int kHexFromVoxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
-  const int n = uvr::NumberOfCellNodes(type);
-  std::array<std::int64_t, 12> cellIds;
-  uvr::LinearCellType faceType = type;
-  if (type == uvr::LinearCellType::Voxel)
-  {
-    for (int k = 0; k < 8; ++k)
-    {
-      cellIds[k] = ids[kHexFromVoxel[k]];
-    }
-    faceType = uvr::LinearCellType::Hexahedron;
-  }
-  else
-  {
-    std::copy(ids, ids + n, cellIds.begin());
-  }
-  const int index = static_cast<int>(faceType) - VTK_TETRA;
-  const std::vector<int>& nodes = Faces().Nodes[index];
-  const std::vector<int>& offsets = Faces().Offsets[index];
-  std::array<int, 72> triangles;
-  int count = 0;
-  for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
-  {
-    const int* face = nodes.data() + offsets[f];
-    const int m = offsets[f + 1] - offsets[f];
-    int start = 0;
-    for (int j = 1; j < m; ++j)
-    {
-      if (cellIds[face[j]] < cellIds[face[start]])
-      {
-        start = j;
-      }
-    }
-    for (int t = 1; t + 1 < m; ++t)
-    {
-      triangles[3 * count] = face[start];
-      triangles[3 * count + 1] = face[(start + t) % m];
-      triangles[3 * count + 2] = face[(start + t + 1) % m];
-      ++count;
-    }
-  }
-  return splitter.SplitTriangulatedCell(cellIds.data(), n, triangles.data(), count, points, tets, steiner,
-    faceType == uvr::LinearCellType::Hexahedron);
-}
-
 class SplitWorker
 {
 public:
@@ -373,7 +284,7 @@ private:
   {
     const std::size_t nt = block.Tets.size(), ns = block.Steiner.size();
     const uvr::CellSplitReport report =
-      SplitLinearCell(this->Splitter, type, ids, this->Points, block.Tets, block.Steiner);
+      this->Splitter.Split(type, ids, this->Points, block.Tets, block.Steiner);
     if (!report.Ok)
     {
       ++block.Count.Failed;

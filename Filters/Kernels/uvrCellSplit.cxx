@@ -230,6 +230,29 @@ bool CellSplitter::AppendBoundaryTriangles(
   return true;
 }
 
+namespace
+{
+// The face lists of every cell type, built once: Split runs per cell on large meshes.
+struct FaceLists
+{
+  std::array<std::vector<int>, 7> Nodes, Offsets;
+  FaceLists()
+  {
+    for (int t = 0; t < 7; ++t)
+    {
+      CellSplitter::GetFaces(static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t),
+        this->Nodes[t], this->Offsets[t]);
+    }
+  }
+};
+
+const FaceLists& CachedFaceLists()
+{
+  static const FaceLists lists;
+  return lists;
+}
+}
+
 CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids, const double* points,
   std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
 {
@@ -279,8 +302,10 @@ CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids
     std::copy(ids, ids + n, cellIds.begin());
   }
 
-  std::vector<int> nodes, offsets;
-  GetFaces(faceType, nodes, offsets);
+  const FaceLists& faces = CachedFaceLists();
+  const std::vector<int>& nodes = faces.Nodes[static_cast<int>(faceType) - static_cast<int>(LinearCellType::Tetra)];
+  const std::vector<int>& offsets =
+    faces.Offsets[static_cast<int>(faceType) - static_cast<int>(LinearCellType::Tetra)];
   std::array<int, 3 * kMaxTriangles> triangles;
   int numberOfTriangles = 0;
   for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
