@@ -140,11 +140,67 @@ double Erfcx(double x)
   return sum / (x * kSqrtPi);
 }
 
+namespace
+{
+constexpr double kThinDepth = 0.3;
+constexpr int kThinTerms = 8;
+
+// c[n][j] = (-1)^n C(n,j) / (n! (n + j + 1)): the integral over [0,1] of (-(a u + k u^2))^n / n!
+// is the sum over j of c[n][j] a^(n-j) k^j.
+struct ThinSeries
+{
+  double C[kThinTerms][kThinTerms] = {};
+  ThinSeries()
+  {
+    double factorial = 1.0;
+    for (int n = 0; n < kThinTerms; ++n)
+    {
+      factorial *= n > 0 ? n : 1;
+      double binomial = 1.0;
+      for (int j = 0; j <= n; ++j)
+      {
+        this->C[n][j] = (n % 2 ? -1.0 : 1.0) * binomial / (factorial * (n + j + 1));
+        binomial = binomial * (n - j) / (j + 1);
+      }
+    }
+  }
+};
+
+const ThinSeries& ThinSeriesCoefficients()
+{
+  static const ThinSeries series;
+  return series;
+}
+}
+
 double Psi(double a, double b)
 {
   a = a > 0.0 ? a : 0.0;
   b = b > 0.0 ? b : 0.0;
   const double k = 0.5 * (b - a);
+  if (a <= kThinDepth && b <= kThinDepth)
+  {
+    // Optically thin (most cells of real meshes): the Taylor series of exp(-x), x = a u + k u^2,
+    // integrated term by term, sum over n, j of c[n][j] a^(n-j) k^j; |x| <= 0.3 so 8 terms leave
+    // an error below 0.3^8 / 8! = 2e-9. No erfcx, no Dawson, no exp.
+    const ThinSeries& series = ThinSeriesCoefficients();
+    double aPower[kThinTerms], kPower[kThinTerms];
+    aPower[0] = kPower[0] = 1.0;
+    for (int p = 1; p < kThinTerms; ++p)
+    {
+      aPower[p] = aPower[p - 1] * a;
+      kPower[p] = kPower[p - 1] * k;
+    }
+    double sum = 0.0;
+    for (int n = 0; n < kThinTerms; ++n)
+    {
+      for (int j = 0; j <= n; ++j)
+      {
+        sum += series.C[n][j] * aPower[n - j] * kPower[j];
+      }
+    }
+    return sum;
+  }
   if (std::abs(k) < 1e-4)
   {
     // exp(-k u^2) expanded: the closed forms below divide by sqrt|k|. Truncation error < k^4 / 216.
