@@ -1,12 +1,13 @@
 set(classes
   vtkCellWalkRayCaster
   vtkMarchedVolumeReference
+  vtkMPVOProjectedTetrahedraMapper
   vtkMPVOVisibilitySort
   vtkVolumeImageComparison
   vtkVolumeImageRenderer)
 
 vtk_module_add_module(UVR::Rendering
   CLASSES ${classes}
-  SOURCES uvrVTKTransferFunction.cxx
-  PRIVATE_HEADERS uvrVTKTransferFunction.h)
+  SOURCES uvrVTKTetMesh.cxx uvrVTKTransferFunction.cxx
+  PRIVATE_HEADERS uvrVTKTetMesh.h uvrVTKTransferFunction.h)
 vtk_module_link(UVR::Rendering PRIVATE uvrKernels)

@@ -1,21 +1,15 @@
 #include "vtkCellWalkRayCaster.h"
 
 #include "uvrCellWalkRayCaster.h"
-#include "uvrFaceAdjacency.h"
+#include "uvrVTKTetMesh.h"
 #include "uvrVTKTransferFunction.h"
 
 #include "vtkCamera.h"
-#include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
-#include "vtkCellType.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkObjectFactory.h"
-#include "vtkPoints.h"
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
-#include "vtkTimerLog.h"
-#include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 
 #include <cmath>
@@ -25,11 +19,7 @@ vtkStandardNewMacro(vtkCellWalkRayCaster);
 
 struct vtkCellWalkRayCaster::MeshCache
 {
-  vtkUnstructuredGrid* Grid = nullptr;
-  vtkMTimeType Time = 0;
-  std::vector<double> Points;
-  std::vector<std::int64_t> Tets;
-  uvr::FaceAdjacency Adjacency;
+  uvr::VTKTetMesh Mesh;
   std::vector<double> Scalars;
 };
 
@@ -42,65 +32,17 @@ vtkCellWalkRayCaster::~vtkCellWalkRayCaster() = default;
 
 bool vtkCellWalkRayCaster::UpdateMesh()
 {
-  auto* grid = vtkUnstructuredGrid::SafeDownCast(this->Input);
-  if (!grid)
+  uvr::VTKTetMesh& mesh = this->Cache->Mesh;
+  if (!mesh.Update(this->Input))
   {
-    vtkErrorMacro("Input is a " << this->Input->GetClassName()
-                                << ", not a vtkUnstructuredGrid of tetrahedra; split it first "
-                                   "(vtkDataSetTriangleFilter).");
+    vtkErrorMacro(<< mesh.Error());
     return false;
   }
-  MeshCache& cache = *this->Cache;
-  const vtkMTimeType time = std::max(grid->GetMTime(), grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0);
-  if (cache.Grid == grid && cache.Time == time)
+  this->AdjacencyBuildTime = mesh.GetAdjacencyBuildTime();
+  if (mesh.WasRebuilt() && !mesh.Warnings().empty())
   {
-    this->AdjacencyBuildTime = 0.0;
-    return true;
+    vtkWarningMacro(<< mesh.Warnings());
   }
-  const vtkIdType cells = grid->GetNumberOfCells();
-  cache.Tets.resize(4 * static_cast<std::size_t>(cells));
-  vtkCellArray* connectivity = grid->GetCells();
-  auto iterator = vtk::TakeSmartPointer(connectivity->NewIterator());
-  vtkIdType c = 0;
-  for (iterator->GoToFirstCell(); !iterator->IsDoneWithTraversal(); iterator->GoToNextCell(), ++c)
-  {
-    vtkIdType npts;
-    const vtkIdType* ids;
-    iterator->GetCurrentCell(npts, ids);
-    if (grid->GetCellType(c) != VTK_TETRA || npts != 4)
-    {
-      vtkErrorMacro("Cell " << c << " is of type " << grid->GetCellType(c)
-                            << ", not a tetrahedron: split the mesh into tetrahedra first.");
-      cache.Grid = nullptr;
-      return false;
-    }
-    std::copy(ids, ids + 4, cache.Tets.begin() + 4 * c);
-  }
-  const vtkIdType npoints = grid->GetNumberOfPoints();
-  cache.Points.resize(3 * static_cast<std::size_t>(npoints));
-  for (vtkIdType p = 0; p < npoints; ++p)
-  {
-    grid->GetPoint(p, cache.Points.data() + 3 * p);
-  }
-  vtkNew<vtkTimerLog> timer;
-  timer->StartTimer();
-  uvr::TetMeshView view{ cache.Points.data(), npoints, cache.Tets.data(), cells };
-  cache.Adjacency.Build(view);
-  timer->StopTimer();
-  this->AdjacencyBuildTime = timer->GetElapsedTime();
-  if (cache.Adjacency.GetNumberOfNonManifoldFaces() > 0)
-  {
-    vtkWarningMacro(<< cache.Adjacency.GetNumberOfNonManifoldFaces()
-                    << " faces are used by more than two tets; they are treated as boundary.");
-  }
-  if (cache.Adjacency.HasDuplicatePoints())
-  {
-    vtkWarningMacro(<< cache.Adjacency.GetNumberOfDuplicateBoundaryFaces()
-                    << " boundary faces coincide with another one (duplicate, unmerged points): "
-                       "the mesh is cracked there. Merge its points (vtkStaticCleanUnstructuredGrid).");
-  }
-  cache.Grid = grid;
-  cache.Time = time;
   return true;
 }
 
@@ -126,7 +68,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     return false;
   }
   MeshCache& cache = *this->Cache;
-  const vtkIdType npoints = this->Input->GetNumberOfPoints();
+  const uvr::TetMeshView view = cache.Mesh.View();
+  const vtkIdType npoints = view.NumberOfPoints;
   const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : npoints;
   cache.Scalars.resize(nvalues);
   for (vtkIdType id = 0; id < nvalues; ++id)
@@ -146,9 +89,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
 
   uvr::CellWalkRayCaster caster;
-  uvr::TetMeshView view{ cache.Points.data(), npoints, cache.Tets.data(),
-    static_cast<std::int64_t>(cache.Tets.size() / 4) };
-  caster.SetMesh(view, cache.Adjacency.Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
+  caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
   caster.SetCellScalars(cellScalars ? cache.Scalars.data() : nullptr);
   caster.SetTransferFunction(tf);
   caster.SetIntegrationMode(

@@ -1,22 +1,13 @@
 #include "vtkMPVOVisibilitySort.h"
 
-#include "uvrFaceAdjacency.h"
-#include "uvrMPVOSort.h"
+#include "uvrVTKTetMesh.h"
 
 #include "vtkCamera.h"
-#include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
-#include "vtkCellType.h"
-#include "vtkCellTypes.h"
 #include "vtkDataSet.h"
-#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
-#include "vtkPoints.h"
-#include "vtkSMPThreadLocal.h"
-#include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -28,105 +19,9 @@
 
 vtkStandardNewMacro(vtkMPVOVisibilitySort);
 
-namespace
-{
-// The first cell that is not a tetrahedron, if any.
-struct BadCell
-{
-  vtkIdType Id = -1;
-  int Type = VTK_EMPTY_CELL;
-};
-
-// Copies the points (as doubles) and the 4 point ids of every tet; the kernel reads plain arrays.
-bool ExtractTets(vtkDataSet* data, std::vector<double>& points, std::vector<std::int64_t>& tets, BadCell& bad)
-{
-  const vtkIdType ncells = data->GetNumberOfCells();
-  tets.resize(4 * static_cast<std::size_t>(ncells));
-  auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
-  if (grid && grid->GetCells())
-  {
-    // Fast path: walk the connectivity directly instead of a virtual call per cell.
-    auto iterator = vtk::TakeSmartPointer(grid->GetCells()->NewIterator());
-    vtkIdType c = 0;
-    for (iterator->GoToFirstCell(); !iterator->IsDoneWithTraversal(); iterator->GoToNextCell(), ++c)
-    {
-      vtkIdType npts;
-      const vtkIdType* ids;
-      iterator->GetCurrentCell(npts, ids);
-      if (grid->GetCellType(c) != VTK_TETRA || npts != 4)
-      {
-        bad.Id = c;
-        bad.Type = grid->GetCellType(c);
-        return false;
-      }
-      std::copy(ids, ids + 4, tets.begin() + 4 * c);
-    }
-  }
-  else
-  {
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < ncells; ++c)
-    {
-      data->GetCellPoints(c, ids);
-      if (data->GetCellType(c) != VTK_TETRA || ids->GetNumberOfIds() != 4)
-      {
-        bad.Id = c;
-        bad.Type = data->GetCellType(c);
-        return false;
-      }
-      for (int k = 0; k < 4; ++k)
-      {
-        tets[4 * c + k] = ids->GetId(k);
-      }
-    }
-  }
-  const vtkIdType npoints = data->GetNumberOfPoints();
-  points.resize(3 * static_cast<std::size_t>(npoints));
-  for (vtkIdType p = 0; p < npoints; ++p)
-  {
-    data->GetPoint(p, points.data() + 3 * p);
-  }
-  return true;
-}
-
-const char* CellTypeName(int type)
-{
-  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
-  return name ? name : "unknown";
-}
-
-// The face tests of one frame over face ranges, counting the faces seen edge-on.
-struct FaceTests
-{
-  const uvr::FaceAdjacency* Adjacency;
-  const double* ViewPoint;
-  bool Parallel;
-  std::uint8_t* FaceOrder;
-  vtkSMPThreadLocal<vtkIdType> EdgeOn;
-
-  void Initialize() { this->EdgeOn.Local() = 0; }
-  void operator()(vtkIdType begin, vtkIdType end)
-  {
-    uvr::MPVOSort::ComputeFaceOrder(*this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->FaceOrder);
-    vtkIdType& edgeOn = this->EdgeOn.Local();
-    for (vtkIdType i = begin; i < end; ++i)
-    {
-      edgeOn += this->FaceOrder[i] == uvr::MPVOSort::NoOrder;
-    }
-  }
-  void Reduce() {}
-};
-}
-
 struct vtkMPVOVisibilitySort::Internals
 {
-  // The mesh the adjacency was built from: identity and modification time.
-  vtkDataSet* Mesh = nullptr;
-  vtkMTimeType MeshTime = 0;
-  std::vector<double> Points;
-  std::vector<std::int64_t> Tets;
-  uvr::FaceAdjacency Adjacency;
-
+  uvr::VTKTetMesh Mesh;
   uvr::MPVOSort Sort;
   std::vector<std::uint8_t> FaceOrders;
   std::vector<std::int64_t> Order; // back to front, whatever the Direction
@@ -139,11 +34,6 @@ struct vtkMPVOVisibilitySort::Internals
   bool Reversed = false;
   vtkNew<vtkIdTypeArray> Batch;
 
-  uvr::TetMeshView View() const
-  {
-    return uvr::TetMeshView{ this->Points.data(), static_cast<std::int64_t>(this->Points.size() / 3),
-      this->Tets.data(), static_cast<std::int64_t>(this->Tets.size() / 4) };
-  }
 };
 
 vtkMPVOVisibilitySort::vtkMPVOVisibilitySort()
@@ -169,76 +59,32 @@ const char* vtkMPVOVisibilitySort::GetSortModeAsString()
 bool vtkMPVOVisibilitySort::UpdateMesh()
 {
   Internals& in = *this->Internal;
-  vtkDataSet* data = this->Input;
-  // The MTime is global and increasing, so a new object at a freed address has a newer time.
-  vtkMTimeType time = data->GetMTime();
-  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+  uvr::VTKTetMesh& mesh = in.Mesh;
+  if (!mesh.Update(this->Input))
   {
-    if (grid->GetPoints())
-    {
-      time = std::max(time, grid->GetPoints()->GetMTime());
-    }
-    if (grid->GetCells())
-    {
-      time = std::max(time, grid->GetCells()->GetMTime());
-    }
+    vtkErrorMacro(<< mesh.Error() << " No cells are returned.");
+    in.OrderValid = false;
+    return false;
   }
-  this->AdjacencyBuildTime = 0.0;
-  if (in.Mesh == data && in.MeshTime == time)
+  this->AdjacencyBuildTime = mesh.GetAdjacencyBuildTime();
+  if (!mesh.WasRebuilt())
   {
     return true;
   }
-  in.Mesh = nullptr;
   in.OrderValid = false;
-  BadCell bad;
-  if (!ExtractTets(data, in.Points, in.Tets, bad))
-  {
-    vtkErrorMacro("Cell " << bad.Id << " is a " << CellTypeName(bad.Type) << " (type " << bad.Type
-                          << "), not a tetrahedron: split the mesh into tetrahedra first "
-                             "(vtkDataSetTriangleFilter). No cells are returned.");
-    return false;
-  }
-  const double start = vtkTimerLog::GetUniversalTime();
-  try
-  {
-    in.Adjacency.Build(in.View());
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("Cannot build the face adjacency: " << e.what());
-    return false;
-  }
-  this->AdjacencyBuildTime = vtkTimerLog::GetUniversalTime() - start;
-
-  const uvr::FaceAdjacency& adj = in.Adjacency;
+  const uvr::FaceAdjacency& adj = mesh.Adjacency();
   this->NumberOfNonManifoldFaces = adj.GetNumberOfNonManifoldFaces();
   this->NumberOfDuplicateBoundaryFaces = adj.GetNumberOfDuplicateBoundaryFaces();
-  this->AdjacencyMemorySize = static_cast<vtkIdType>(adj.Neighbors().size() * sizeof(std::int64_t) +
-    adj.Neighbors32().size() * sizeof(std::int32_t) +
-    adj.TetFaceToInteriorFace().size() * sizeof(std::int32_t) +
-    adj.InteriorFaceCells().size() * sizeof(std::int64_t) +
-    adj.InteriorFacePlanes().size() * sizeof(uvr::FacePlane) +
-    adj.InteriorFaceErrorExponents().size() + adj.TetStatuses().size());
+  this->AdjacencyMemorySize = static_cast<vtkIdType>(mesh.GetAdjacencyMemorySize());
   // Warned here, so once per mesh rather than once per frame.
-  if (this->NumberOfNonManifoldFaces > 0)
+  if (!mesh.Warnings().empty())
   {
-    vtkWarningMacro(<< this->NumberOfNonManifoldFaces
-                    << " faces are used by more than two tets (non-manifold); they are treated as "
-                       "boundary, and the order may be wrong near them.");
-  }
-  if (this->NumberOfDuplicateBoundaryFaces > 0)
-  {
-    vtkWarningMacro(<< this->NumberOfDuplicateBoundaryFaces
-                    << " boundary faces coincide with another boundary face (duplicate, unmerged "
-                       "points): no order relation crosses them. Merge the points "
-                       "(vtkStaticCleanUnstructuredGrid).");
+    vtkWarningMacro(<< mesh.Warnings());
   }
   if (adj.GetNumberOfDegenerateTets() > 0)
   {
     vtkDebugMacro(<< adj.GetNumberOfDegenerateTets() << " degenerate tets: ordered by depth only.");
   }
-  in.Mesh = data;
-  in.MeshTime = time;
   return true;
 }
 
@@ -310,16 +156,6 @@ void vtkMPVOVisibilitySort::InitTraversal()
   {
     return;
   }
-  const uvr::TetMeshView view = in.View();
-  const vtkIdType nfaces = in.Adjacency.GetNumberOfInteriorFaces();
-  in.FaceOrders.resize(nfaces);
-  FaceTests tests{ &in.Adjacency, in.ViewPoint, in.Parallel, in.FaceOrders.data(), {} };
-  // Large grains: a face test is a few flops, so small meshes stay on one thread.
-  vtkSMPTools::For(0, nfaces, 1 << 16, tests);
-  for (vtkIdType edgeOn : tests.EdgeOn)
-  {
-    this->NumberOfEdgeOnFaces += edgeOn;
-  }
   switch (this->SortMode)
   {
     case MPVO:
@@ -333,7 +169,8 @@ void vtkMPVOVisibilitySort::InitTraversal()
   }
   try
   {
-    in.Sort.OrderCells(view, in.Adjacency, in.FaceOrders.data(), in.ViewPoint, in.Parallel, in.Order);
+    this->NumberOfEdgeOnFaces +=
+      uvr::SortBackToFront(in.Mesh, in.Sort, in.ViewPoint, in.Parallel, in.FaceOrders, in.Order);
   }
   catch (const std::exception& e)
   {
@@ -382,12 +219,12 @@ vtkIdTypeArray* vtkMPVOVisibilitySort::GetNextCells()
 vtkIdType vtkMPVOVisibilitySort::CountOrderViolations()
 {
   Internals& in = *this->Internal;
-  if (!in.OrderValid || !in.Mesh)
+  if (!in.OrderValid)
   {
     vtkErrorMacro("No valid order: call InitTraversal first.");
     return -1;
   }
-  return uvr::CountOrderViolations(in.View(), in.Adjacency, in.ViewPoint, in.Parallel, in.Order);
+  return uvr::CountOrderViolations(in.Mesh.View(), in.Mesh.Adjacency(), in.ViewPoint, in.Parallel, in.Order);
 }
 
 vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(
@@ -398,33 +235,18 @@ vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(
     vtkGenericWarningMacro("CountOrderViolationsOf: a grid, an order and an eye are needed.");
     return -1;
   }
-  std::vector<double> points;
-  std::vector<std::int64_t> tets;
-  BadCell bad;
-  if (!ExtractTets(grid, points, tets, bad))
+  uvr::VTKTetMesh mesh;
+  if (!mesh.Update(grid))
   {
-    vtkGenericWarningMacro("CountOrderViolationsOf: cell " << bad.Id << " is a " << CellTypeName(bad.Type)
-                                                           << ", not a tetrahedron.");
+    vtkGenericWarningMacro("CountOrderViolationsOf: " << mesh.Error());
     return -1;
   }
-  const uvr::TetMeshView view{ points.data(), static_cast<std::int64_t>(points.size() / 3), tets.data(),
-    static_cast<std::int64_t>(tets.size() / 4) };
   std::vector<std::int64_t> cells(order->GetNumberOfValues());
   for (vtkIdType i = 0; i < order->GetNumberOfValues(); ++i)
   {
     cells[i] = order->GetValue(i);
   }
-  try
-  {
-    uvr::FaceAdjacency adjacency;
-    adjacency.Build(view);
-    return uvr::CountOrderViolations(view, adjacency, eye, parallel, cells);
-  }
-  catch (const std::exception& e)
-  {
-    vtkGenericWarningMacro("CountOrderViolationsOf: " << e.what());
-    return -1;
-  }
+  return uvr::CountOrderViolations(mesh.View(), mesh.Adjacency(), eye, parallel, cells);
 }
 
 void vtkMPVOVisibilitySort::PrintSelf(ostream& os, vtkIndent indent)

@@ -6,7 +6,8 @@ set(uvr_unit_tests
   TestMPVOSort
   TestPolyhedronTetrahedralizer
   TestRayIntegration
-  TestTetMeshVerifier)
+  TestTetMeshVerifier
+  TestTetProjection)
 foreach (test IN LISTS uvr_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
   target_link_libraries(${test} PRIVATE uvrKernels)
@@ -46,6 +47,7 @@ uvr_add_python_test(TestTornadoSource)
 uvr_add_python_test(TestReferenceAnalytic)
 uvr_add_python_test(TestReferenceConvergence)
 uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
+uvr_add_python_test(TestMPVOProjectedTetrahedraMapper DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestMPVOVisibilitySort DISPLAY)
 uvr_add_python_test(TestBaselineImages)
 uvr_add_python_test(TestRenderCommand)

@@ -272,7 +272,7 @@ void TestRandomCoverage()
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> coord(0, 40);
   int counts[3] = { 0, 0, 0 };
-  int badCover = 0, badDepth = 0, samples = 0;
+  int badCover = 0, badDepth = 0, samples = 0, badCorners = 0;
   for (int trial = 0; trial < 2000; ++trial)
   {
     double p[4][3];
@@ -288,6 +288,18 @@ void TestRandomCoverage()
     uvr::TetProjection t;
     uvr::ProjectTetrahedron(v, t);
     counts[t.Kind]++;
+    for (int k = 0; k < 3 * t.NumberOfTriangles; ++k)
+    {
+      const int c = t.Corners[k];
+      const bool thickOk = (k % 3 == 0) == (c == 4);
+      const bool matches = c == 4 ? t.Vertices[k].X == t.Thick.X && t.Vertices[k].BackDepth == t.Thick.BackDepth
+                                  : t.Vertices[k].X == v[c].X && t.Vertices[k].Y == v[c].Y &&
+          t.Vertices[k].FrontDepth == v[c].Depth && t.Vertices[k].BackDepth == v[c].Depth;
+      if (!thickOk || !matches)
+      {
+        ++badCorners;
+      }
+    }
     for (int s = 0; s < 30; ++s)
     {
       const double x = 0.1 + 9.8 * (rng() / 4294967296.0);
@@ -339,6 +351,7 @@ void TestRandomCoverage()
     }
   }
   Check(badCover == 0, "random tets: coverage matches the projected tet", badCover, 0);
+  Check(badCorners == 0, "random tets: Corners name the vertices they copy", badCorners, 0);
   Check(badDepth == 0, "random tets: interpolated entry and exit equal the chord", badDepth, 0);
   Check(counts[1] > 100 && counts[2] > 100, "random tets: both classes seen", counts[1], counts[2]);
   std::printf("random tets: %d class 1, %d class 2, %d empty, %d samples inside\n", counts[1], counts[2],

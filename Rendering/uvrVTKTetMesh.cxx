@@ -1,0 +1,208 @@
+#include "uvrVTKTetMesh.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCellType.h"
+#include "vtkCellTypes.h"
+#include "vtkDataSet.h"
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace uvr
+{
+namespace
+{
+vtkMTimeType ModificationTime(vtkDataSet* data)
+{
+  // MTimes are global and increasing, so a new object at a freed address has a newer time.
+  vtkMTimeType time = data->GetMTime();
+  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+  {
+    if (grid->GetPoints())
+    {
+      time = std::max(time, grid->GetPoints()->GetMTime());
+    }
+    if (grid->GetCells())
+    {
+      time = std::max(time, grid->GetCells()->GetMTime());
+    }
+  }
+  return time;
+}
+
+std::string NotATetrahedron(vtkIdType cell, int type)
+{
+  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+  std::ostringstream message;
+  message << "Cell " << cell << " is a " << (name ? name : "cell of unknown type") << " (type " << type
+          << "), not a tetrahedron: split the mesh into tetrahedra first (vtkCrackFreeTetrahedralize).";
+  return message.str();
+}
+
+struct FaceTests
+{
+  const FaceAdjacency* Adjacency;
+  const double* ViewPoint;
+  bool Parallel;
+  std::uint8_t* FaceOrder;
+  vtkSMPThreadLocal<vtkIdType> EdgeOn;
+
+  void Initialize() { this->EdgeOn.Local() = 0; }
+  void operator()(vtkIdType begin, vtkIdType end)
+  {
+    MPVOSort::ComputeFaceOrder(*this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->FaceOrder);
+    vtkIdType& edgeOn = this->EdgeOn.Local();
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      edgeOn += this->FaceOrder[i] == MPVOSort::NoOrder;
+    }
+  }
+  void Reduce() {}
+};
+}
+
+void VTKTetMesh::Clear()
+{
+  this->Data = nullptr;
+  this->Time = 0;
+  this->PointCoordinates.clear();
+  this->Tets.clear();
+}
+
+TetMeshView VTKTetMesh::View() const
+{
+  return TetMeshView{ this->PointCoordinates.data(), static_cast<std::int64_t>(this->PointCoordinates.size() / 3),
+    this->Tets.data(), static_cast<std::int64_t>(this->Tets.size() / 4) };
+}
+
+bool VTKTetMesh::Update(vtkDataSet* data)
+{
+  this->Rebuilt = false;
+  this->BuildTime = 0.0;
+  if (!data)
+  {
+    this->Message = "No input.";
+    return false;
+  }
+  const vtkMTimeType time = ModificationTime(data);
+  if (this->Data == data && this->Time == time)
+  {
+    return true;
+  }
+  this->Clear();
+  const vtkIdType cells = data->GetNumberOfCells();
+  this->Tets.resize(4 * static_cast<std::size_t>(cells));
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
+  if (grid && grid->GetCells())
+  {
+    // Walk the connectivity directly: no virtual call per cell.
+    auto iterator = vtk::TakeSmartPointer(grid->GetCells()->NewIterator());
+    vtkIdType c = 0;
+    for (iterator->GoToFirstCell(); !iterator->IsDoneWithTraversal(); iterator->GoToNextCell(), ++c)
+    {
+      vtkIdType npts;
+      const vtkIdType* ids;
+      iterator->GetCurrentCell(npts, ids);
+      if (grid->GetCellType(c) != VTK_TETRA || npts != 4)
+      {
+        this->Message = NotATetrahedron(c, grid->GetCellType(c));
+        this->Clear();
+        return false;
+      }
+      std::copy(ids, ids + 4, this->Tets.begin() + 4 * c);
+    }
+  }
+  else
+  {
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      data->GetCellPoints(c, ids);
+      if (data->GetCellType(c) != VTK_TETRA || ids->GetNumberOfIds() != 4)
+      {
+        this->Message = NotATetrahedron(c, data->GetCellType(c));
+        this->Clear();
+        return false;
+      }
+      std::copy(ids->begin(), ids->end(), this->Tets.begin() + 4 * c);
+    }
+  }
+  const vtkIdType npoints = data->GetNumberOfPoints();
+  this->PointCoordinates.resize(3 * static_cast<std::size_t>(npoints));
+  for (vtkIdType p = 0; p < npoints; ++p)
+  {
+    data->GetPoint(p, this->PointCoordinates.data() + 3 * p);
+  }
+  const double start = vtkTimerLog::GetUniversalTime();
+  try
+  {
+    this->Faces.Build(this->View());
+  }
+  catch (const std::exception& error)
+  {
+    this->Message = std::string("Cannot build the face adjacency: ") + error.what();
+    this->Clear();
+    return false;
+  }
+  this->BuildTime = vtkTimerLog::GetUniversalTime() - start;
+  this->Data = data;
+  this->Time = time;
+  this->Rebuilt = true;
+  this->Message.clear();
+  return true;
+}
+
+std::size_t VTKTetMesh::GetAdjacencyMemorySize() const
+{
+  const FaceAdjacency& adj = this->Faces;
+  return adj.Neighbors().size() * sizeof(std::int64_t) + adj.Neighbors32().size() * sizeof(std::int32_t) +
+    adj.TetFaceToInteriorFace().size() * sizeof(std::int32_t) +
+    adj.InteriorFaceCells().size() * sizeof(std::int64_t) +
+    adj.InteriorFacePlanes().size() * sizeof(FacePlane) + adj.InteriorFaceErrorExponents().size() +
+    adj.TetStatuses().size();
+}
+
+std::string VTKTetMesh::Warnings() const
+{
+  std::ostringstream text;
+  if (this->Faces.GetNumberOfNonManifoldFaces() > 0)
+  {
+    text << this->Faces.GetNumberOfNonManifoldFaces()
+         << " faces are used by more than two tets (non-manifold); they are treated as boundary. ";
+  }
+  if (this->Faces.HasDuplicatePoints())
+  {
+    text << this->Faces.GetNumberOfDuplicateBoundaryFaces()
+         << " boundary faces coincide with another one (duplicate, unmerged points): the mesh is cracked "
+            "there. Merge its points (vtkCrackFreeTetrahedralize with MergePoints on).";
+  }
+  return text.str();
+}
+
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
+  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+{
+  const FaceAdjacency& adjacency = mesh.Adjacency();
+  const vtkIdType faces = adjacency.GetNumberOfInteriorFaces();
+  faceOrders.resize(faces);
+  FaceTests tests{ &adjacency, viewPoint, parallel, faceOrders.data(), {} };
+  // Large grains: a face test is a few flops, so small meshes stay on one thread.
+  vtkSMPTools::For(0, faces, 1 << 16, tests);
+  vtkIdType edgeOn = 0;
+  for (vtkIdType count : tests.EdgeOn)
+  {
+    edgeOn += count;
+  }
+  sort.OrderCells(mesh.View(), adjacency, faceOrders.data(), viewPoint, parallel, order);
+  return edgeOn;
+}
+}

@@ -1,0 +1,125 @@
+/**
+ * @class   vtkMPVOProjectedTetrahedraMapper
+ * @brief   Projected tetrahedra in an exact visibility order, with exact ray integration (OpenGL).
+ *
+ * Each frame it orders the tets back to front with Williams' MPVO (uvr::MPVOSort over a face
+ * adjacency built once per mesh), splits each projected tet into 1 to 4 triangles by Shirley
+ * and Tuchman's classes (uvr::ProjectTetrahedron), and draws them with a fragment shader that
+ * integrates the ray segment through the tet exactly: the entry and exit points are
+ * interpolated perspective-correctly and the segment length is computed per fragment; the
+ * scalar is linear along the segment; the segment is split at the transfer function's nodes
+ * and each piece is integrated in closed form (Moreland and Angel's Psi, from a table).
+ * The segments are blended back to front into a 32-bit floating-point buffer, which is then
+ * composited (premultiplied "over") onto the renderer's framebuffer. Optical model as VTK's
+ * ray caster: attenuation = opacity / ScalarOpacityUnitDistance, colour times attenuation is
+ * the emission.
+ *
+ * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with point scalars,
+ * selected by the usual ScalarMode / SelectScalarArray; component ScalarComponent of them,
+ * or their magnitude. A tet with a NaN scalar is not drawn (transparent).
+ *
+ * Limits: the order is exact for convex, acyclic meshes (MPVONC, the default, approximates
+ * non-convex ones; see uvrMPVOSort.h); tets with a vertex behind the eye are not drawn (a
+ * camera inside the volume shows holes there); opaque geometry is ignored (the volume is drawn
+ * over it); composite blending only; shading is ignored. The triangles are generated on the
+ * CPU (5 vertices and 12 indices per tet, vtkSMPTools) and uploaded every frame in batches of
+ * BatchSize tets. Transfer functions of up to 64 nodes go to the shader as uniform arrays,
+ * larger ones as a texture. Optically thin pieces (depth < 0.02) use a series for Psi, the
+ * others the 512x512 uvr::PsiTable texture.
+ */
+#ifndef vtkMPVOProjectedTetrahedraMapper_h
+#define vtkMPVOProjectedTetrahedraMapper_h
+
+#include "uvrRenderingModule.h"
+#include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory>
+
+class vtkOpenGLRenderWindow;
+
+class UVRRENDERING_EXPORT vtkMPVOProjectedTetrahedraMapper : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static vtkMPVOProjectedTetrahedraMapper* New();
+  vtkTypeMacro(vtkMPVOProjectedTetrahedraMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum IntegrationModes
+  {
+    EXACT = 0,   ///< split at the transfer function's nodes, exact per piece
+    AVERAGED = 1 ///< mean colour of the segment's ends, alpha = 1 - exp(-mean tau * length)
+  };
+
+  ///@{
+  /// How each segment is integrated. Default EXACT.
+  vtkSetClampMacro(IntegrationMode, int, EXACT, AVERAGED);
+  vtkGetMacro(IntegrationMode, int);
+  void SetIntegrationModeToExact() { this->SetIntegrationMode(EXACT); }
+  void SetIntegrationModeToAveraged() { this->SetIntegrationMode(AVERAGED); }
+  ///@}
+
+  ///@{
+  /// The component of the scalars rendered; -1 renders their magnitude. Default 0.
+  vtkSetClampMacro(ScalarComponent, int, -1, VTK_INT_MAX);
+  vtkGetMacro(ScalarComponent, int);
+  ///@}
+
+  enum SortModes
+  {
+    MPVO = 0,               ///< plain MPVO (exact for convex meshes)
+    MPVONC = 1,             ///< MPVONC: boundary sources released by depth (default)
+    MPVONC_DEFER_BOUNDARY = 2 ///< also boundary cells that become ready later (slower)
+  };
+
+  ///@{
+  /// The visibility sort's seeding for non-convex meshes (see uvrMPVOSort.h). Default MPVONC.
+  vtkSetClampMacro(SortMode, int, MPVO, MPVONC_DEFER_BOUNDARY);
+  vtkGetMacro(SortMode, int);
+  ///@}
+
+  ///@{
+  /// Tets uploaded and drawn per batch. Default 65536.
+  vtkSetClampMacro(BatchSize, int, 1024, VTK_INT_MAX);
+  vtkGetMacro(BatchSize, int);
+  ///@}
+
+  ///@{
+  /// Figures of the last Render(): seconds spent building the face adjacency (0 when cached),
+  /// sorting, and generating and submitting the triangles (CPU side, the GPU may still be
+  /// busy); cycles the sort had to break; tets drawn (not culled or transparent).
+  vtkGetMacro(AdjacencyBuildTime, double);
+  vtkGetMacro(SortTime, double);
+  vtkGetMacro(DrawTime, double);
+  vtkGetMacro(NumberOfCycleBreaks, vtkIdType);
+  vtkGetMacro(NumberOfTetsDrawn, vtkIdType);
+  ///@}
+
+  void Render(vtkRenderer* renderer, vtkVolume* volume) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkMPVOProjectedTetrahedraMapper();
+  ~vtkMPVOProjectedTetrahedraMapper() override;
+
+  bool UpdateMesh();
+  bool UpdateScalars();
+
+  int IntegrationMode = EXACT;
+  int ScalarComponent = 0;
+  int SortMode = MPVONC;
+  int BatchSize = 65536;
+  double AdjacencyBuildTime = 0.0;
+  double SortTime = 0.0;
+  double DrawTime = 0.0;
+  vtkIdType NumberOfCycleBreaks = 0;
+  vtkIdType NumberOfTetsDrawn = 0;
+
+private:
+  vtkMPVOProjectedTetrahedraMapper(const vtkMPVOProjectedTetrahedraMapper&) = delete;
+  void operator=(const vtkMPVOProjectedTetrahedraMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
+};
+
+#endif
