@@ -91,7 +91,31 @@ if (UVR_WRAP_PYTHON)
 endif ()
 
 if (UVR_USE_PARAVIEW)
-  add_subdirectory(Plugin)
+  # The ParaView plugin (Plugin/): its representation module needs ParaView::RemotingViews,
+  # so it is scanned and built here, beside UVR's two modules, and not Python-wrapped.
+  vtk_module_scan(
+    MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/Representation/vtk.module"
+    REQUEST_MODULES   UVR::ParaViewRepresentation
+    PROVIDES_MODULES  uvr_paraview_modules
+    ENABLE_TESTS      OFF)
+  vtk_module_build(
+    MODULES             ${uvr_paraview_modules}
+    PACKAGE             UVRParaView
+    INSTALL_HEADERS     OFF
+    TEST_DIRECTORY_NAME NONE)
+  # The plugin lands in <build>/lib/paraview-X.Y/plugins/UVR/UVR.so (PV_PLUGIN_PATH).
+  paraview_plugin_scan(
+    PLUGIN_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS  uvr_plugins
+    ENABLE_BY_DEFAULT ON
+    HIDE_PLUGINS_FROM_CACHE ON)
+  paraview_plugin_build(
+    PLUGINS              ${uvr_plugins}
+    LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
+    PLUGINS_FILE_NAME    "uvr.plugins.xml"
+    TARGET               uvr_paraview_plugins)
+  set(UVR_PARAVIEW_PLUGIN_DIR
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/UVR")
 endif ()
 
 if (BUILD_TESTING)

@@ -64,3 +64,38 @@ if (UVR_PVPYTHON_EXECUTABLE)
     "${UVR_PVPYTHON_EXECUTABLE}" --force-offscreen-rendering -c "import uvr; print(uvr.vtkTornadoSource)")
   set_tests_properties(pvpython.ImportUVR PROPERTIES ENVIRONMENT "${uvr_python_env}")
 endif ()
+
+# The ParaView plugin (Plugin/): pvpython, pvbatch under MPI, and the paraview GUI, each with
+# the plugin built here, under a private Xvfb.
+if (UVR_USE_PARAVIEW AND UVR_PVPYTHON_EXECUTABLE AND UVR_PARAVIEW_PLUGIN_DIR)
+  find_program(UVR_PVBATCH_EXECUTABLE pvbatch)
+  find_program(UVR_PARAVIEW_EXECUTABLE paraview)
+  find_program(UVR_MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+  set(uvr_paraview_env ${uvr_python_env}
+    "UVR_PARAVIEW_PLUGIN=${UVR_PARAVIEW_PLUGIN_DIR}/UVR.so")
+  # (a) pvpython, the plugin loaded with LoadPlugin(path).
+  add_test(NAME paraview.TestParaViewPlugin
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PVPYTHON_EXECUTABLE}"
+            --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestParaViewPlugin.py")
+  set_tests_properties(paraview.TestParaViewPlugin PROPERTIES
+    ENVIRONMENT "${uvr_paraview_env}" TIMEOUT 600 LABELS "paraview")
+  # (b) pvbatch on 1 and 2 MPI ranks, the plugin from PV_PLUGIN_PATH on every rank; the driver
+  #     is /usr/bin/python3, not pvpython (an MPI singleton cannot start mpiexec).
+  if (UVR_PVBATCH_EXECUTABLE AND UVR_MPIEXEC_EXECUTABLE)
+    add_test(NAME paraview.TestParaViewMPI
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PYTHON_EXECUTABLE}"
+              "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestParaViewMPI.py")
+    set_tests_properties(paraview.TestParaViewMPI PROPERTIES
+      ENVIRONMENT "${uvr_paraview_env};PV_PLUGIN_PATH=${UVR_PARAVIEW_PLUGIN_DIR};UVR_PVBATCH=${UVR_PVBATCH_EXECUTABLE};UVR_MPIEXEC=${UVR_MPIEXEC_EXECUTABLE}"
+      TIMEOUT 900 LABELS "paraview;mpi" RUN_SERIAL ON)
+  endif ()
+  # (c) the paraview GUI, the plugin from PV_PLUGIN_PATH, driven by --script.
+  if (UVR_PARAVIEW_EXECUTABLE)
+    add_test(NAME paraview.TestParaViewGUI
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PARAVIEW_EXECUTABLE}" --dr
+              "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/TestParaViewGUI.py" --exit)
+    set_tests_properties(paraview.TestParaViewGUI PROPERTIES
+      ENVIRONMENT "${uvr_paraview_env};PV_PLUGIN_PATH=${UVR_PARAVIEW_PLUGIN_DIR}"
+      PASS_REGULAR_EXPRESSION "UVR GUI TEST PASSED" TIMEOUT 300 LABELS "paraview;gui")
+  endif ()
+endif ()

@@ -1,0 +1,86 @@
+#include "vtkMPVOVolumeRepresentation.h"
+
+#include "vtkAbstractVolumeMapper.h"
+#include "vtkMPVOProjectedTetrahedraMapper.h"
+#include "vtkMPVOVisibilitySort.h"
+#include "vtkObjectFactory.h"
+#include "vtkProjectedTetrahedraMapper.h"
+
+vtkStandardNewMacro(vtkMPVOVolumeRepresentation);
+
+//------------------------------------------------------------------------------
+vtkMPVOVolumeRepresentation::vtkMPVOVolumeRepresentation()
+{
+  this->SortedPTMapper->SetVisibilitySort(this->Sort);
+  this->AddVolumeMapper(GetMPVOMapperName(), this->MPVOMapper);
+  this->AddVolumeMapper(GetSortedPTMapperName(), this->SortedPTMapper);
+  this->SetActiveVolumeMapper(GetMPVOMapperName());
+}
+
+//------------------------------------------------------------------------------
+vtkMPVOVolumeRepresentation::~vtkMPVOVolumeRepresentation() = default;
+
+//------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetSortMode(int mode)
+{
+  this->MPVOMapper->SetSortMode(mode);
+  this->Sort->SetSortMode(mode);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetSortMode()
+{
+  return this->MPVOMapper->GetSortMode();
+}
+
+//------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetIntegrationMode(int mode)
+{
+  this->MPVOMapper->SetIntegrationMode(mode);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetIntegrationMode()
+{
+  return this->MPVOMapper->GetIntegrationMode();
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkMPVOVolumeRepresentation::GetNumberOfCycleBreaks()
+{
+  return this->GetActiveVolumeMapper() == this->SortedPTMapper.GetPointer()
+    ? this->Sort->GetNumberOfCycleBreaks()
+    : this->MPVOMapper->GetNumberOfCycleBreaks();
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkMPVOVolumeRepresentation::GetNumberOfTetsDrawn()
+{
+  return this->MPVOMapper->GetNumberOfTetsDrawn();
+}
+
+//------------------------------------------------------------------------------
+vtkMPVOProjectedTetrahedraMapper* vtkMPVOVolumeRepresentation::GetMPVOMapper()
+{
+  return this->MPVOMapper;
+}
+
+//------------------------------------------------------------------------------
+vtkProjectedTetrahedraMapper* vtkMPVOVolumeRepresentation::GetSortedPTMapper()
+{
+  return this->SortedPTMapper;
+}
+
+//------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  vtkAbstractVolumeMapper* active = this->GetActiveVolumeMapper();
+  os << indent << "ActiveVolumeMapper: " << (active ? active->GetClassName() : "(none)") << "\n";
+  os << indent << "SortMode: " << this->GetSortMode() << "\n";
+  os << indent << "IntegrationMode: " << this->GetIntegrationMode() << "\n";
+  os << indent << "MPVOMapper:\n";
+  this->MPVOMapper->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "Sort (of the VTK PT mapper):\n";
+  this->Sort->PrintSelf(os, indent.GetNextIndent());
+}

@@ -1,0 +1,80 @@
+/**
+ * @class   vtkMPVOVolumeRepresentation
+ * @brief   ParaView's unstructured-grid volume representation, drawn by UVR's MPVO mapper.
+ *
+ * The "MPVO Volume" representation type of ParaView's UnstructuredGridRepresentation. It is
+ * vtkUnstructuredGridVolumeRepresentation (so the same data path: ParaView splits the input into
+ * tets, redistributes it for ordered compositing under MPI, and shares the colour map, opacity
+ * map and ScalarOpacityUnitDistance with the "Volume" type) with two more volume mappers:
+ *  - "MPVO" (the default): vtkMPVOProjectedTetrahedraMapper, projected tetrahedra in Williams'
+ *    MPVO order with exact ray integration per tet, composited in floating point;
+ *  - "MPVO sort + VTK PT": VTK's own vtkProjectedTetrahedraMapper with vtkMPVOVisibilitySort in
+ *    place of its cell-centre sort (exact order, VTK's per-vertex approximate integration).
+ * SetActiveVolumeMapper picks one by name (the superclass's mappers, "Projected tetra",
+ * "Bunyk ray cast", ..., stay available too; an unknown name gives VTK's PT mapper).
+ *
+ * SortMode and IntegrationMode are forwarded to the mappers; they change the next frame only
+ * (no pipeline update).
+ */
+#ifndef vtkMPVOVolumeRepresentation_h
+#define vtkMPVOVolumeRepresentation_h
+
+#include "uvrParaViewRepresentationModule.h"
+#include "vtkNew.h"
+#include "vtkUnstructuredGridVolumeRepresentation.h"
+
+class vtkMPVOProjectedTetrahedraMapper;
+class vtkMPVOVisibilitySort;
+class vtkProjectedTetrahedraMapper;
+
+class UVRPARAVIEWREPRESENTATION_EXPORT vtkMPVOVolumeRepresentation
+  : public vtkUnstructuredGridVolumeRepresentation
+{
+public:
+  static vtkMPVOVolumeRepresentation* New();
+  vtkTypeMacro(vtkMPVOVolumeRepresentation, vtkUnstructuredGridVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The names the two mappers are registered under (AddVolumeMapper).
+  static const char* GetMPVOMapperName() { return "MPVO"; }
+  static const char* GetSortedPTMapperName() { return "MPVO sort + VTK PT"; }
+
+  ///@{
+  /**
+   * The visibility sort's handling of non-convex meshes, on both mappers:
+   * vtkMPVOVisibilitySort::MPVO (0), MPVONC (1, default), MPVONC_DEFER_BOUNDARY (2).
+   */
+  void SetSortMode(int mode);
+  int GetSortMode();
+  ///@}
+
+  ///@{
+  /**
+   * How the UVR mapper integrates each ray segment: vtkMPVOProjectedTetrahedraMapper::EXACT (0,
+   * default) or AVERAGED (1). VTK's PT mapper has only its own approximation.
+   */
+  void SetIntegrationMode(int mode);
+  int GetIntegrationMode();
+  ///@}
+
+  /// Of the last frame of the UVR mapper: cycles broken by the sort, and tets drawn.
+  vtkIdType GetNumberOfCycleBreaks();
+  vtkIdType GetNumberOfTetsDrawn();
+
+  vtkMPVOProjectedTetrahedraMapper* GetMPVOMapper();
+  vtkProjectedTetrahedraMapper* GetSortedPTMapper();
+
+protected:
+  vtkMPVOVolumeRepresentation();
+  ~vtkMPVOVolumeRepresentation() override;
+
+  vtkNew<vtkMPVOProjectedTetrahedraMapper> MPVOMapper;
+  vtkNew<vtkProjectedTetrahedraMapper> SortedPTMapper;
+  vtkNew<vtkMPVOVisibilitySort> Sort;
+
+private:
+  vtkMPVOVolumeRepresentation(const vtkMPVOVolumeRepresentation&) = delete;
+  void operator=(const vtkMPVOVolumeRepresentation&) = delete;
+};
+
+#endif

@@ -1,0 +1,106 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <!-- ParaView's unstructured-grid volume representation with UVR's mappers added
+         (vtkMPVOVolumeRepresentation); everything else is inherited. -->
+    <RepresentationProxy name="MPVOVolumeRepresentation"
+                         class="vtkMPVOVolumeRepresentation"
+                         processes="client|renderserver|dataserver"
+                         si_class="vtkSIUnstructuredGridVolumeRepresentationProxy"
+                         base_proxygroup="representations"
+                         base_proxyname="UnstructuredGridVolumeRepresentation">
+      <Documentation>
+        Volume rendering of unstructured grids by UVR: projected tetrahedra drawn in
+        Williams' MPVO visibility order, each ray segment integrated exactly.
+      </Documentation>
+      <!-- Replaces (override) the inherited property: other default, only UVR's mappers offered. -->
+      <StringVectorProperty name="SelectMapper"
+                            override="1"
+                            command="SetActiveVolumeMapper"
+                            number_of_elements="1"
+                            default_values="MPVO">
+        <StringListDomain name="list">
+          <String value="MPVO" />
+          <String value="MPVO sort + VTK PT" />
+        </StringListDomain>
+        <Documentation>
+          MPVO: UVR's projected-tetrahedra mapper, with exact ray integration through each
+          tetrahedron, composited in 32-bit floating point. MPVO sort + VTK PT: VTK's own
+          projected-tetrahedra mapper with the MPVO order in place of its cell-centre depth
+          sort (exact order, but VTK's per-vertex, approximate integration).
+        </Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="SortMode"
+                         command="SetSortMode"
+                         number_of_elements="1"
+                         default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="MPVO" />
+          <Entry value="1" text="MPVONC" />
+          <Entry value="2" text="MPVONC, deferred boundary" />
+        </EnumerationDomain>
+        <Documentation>
+          Visibility ordering of the tetrahedra. MPVO: relations across interior faces
+          only; exact for convex, connected, acyclic meshes (Delaunay meshes from every
+          viewpoint). MPVONC (default): boundary cells that no interior face orders are
+          released farthest first, which separates disconnected parts. MPVONC, deferred
+          boundary: every boundary cell that becomes ready waits for its turn by depth;
+          helps connected non-convex meshes (a U seen across its gap) at about twice the
+          sort time. None of the three is exact for non-convex meshes.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="IntegrationMode"
+                         command="SetIntegrationMode"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Exact" />
+          <Entry value="1" text="Averaged" />
+        </EnumerationDomain>
+        <Documentation>
+          How the MPVO mapper integrates the ray segment through each tetrahedron. Exact
+          (default): the segment is split at the transfer functions' nodes and each piece is
+          integrated in closed form (emission-absorption, attenuation = opacity /
+          ScalarOpacityUnitDistance). Averaged: the mean colour of the segment's ends and
+          alpha = 1 - exp(-mean attenuation x length); cheaper, wrong for thick cells and
+          opacity maps with interior nodes. Not used by "MPVO sort + VTK PT".
+        </Documentation>
+      </IntVectorProperty>
+      <!-- end of MPVOVolumeRepresentation -->
+    </RepresentationProxy>
+
+    <!-- "MPVO Volume" among the representation types of unstructured grids, next to
+         "Volume", sharing its colour map, opacity map and unit distance. -->
+    <Extension name="UnstructuredGridRepresentation">
+      <RepresentationType subproxy="MPVOVolumeRepresentation" text="MPVO Volume" />
+      <SubProxy>
+        <Proxy name="MPVOVolumeRepresentation"
+               proxygroup="representations"
+               proxyname="MPVOVolumeRepresentation" />
+        <!-- colour array, lookup table, transform, ... as the surface (and "Volume") -->
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+        </ShareProperties>
+        <!-- opacity map, unit distance, separate opacity array, ... as "Volume" -->
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="SelectMapper" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="MPVO Volume">
+            <Property name="SelectMapper" exposed_name="MPVOMapper" />
+            <Property name="SortMode" exposed_name="MPVOSortMode" />
+            <Property name="IntegrationMode" exposed_name="MPVOIntegrationMode" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator"
+                                       mode="visibility"
+                                       property="Representation"
+                                       value="MPVO Volume" />
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,57 @@
+"""The UVR plugin in the paraview GUI: run as a test script of the real application,
+
+    with-xvfb.sh paraview --dr --script=TestParaViewGUI.py --exit
+
+with PV_PLUGIN_PATH naming the plugin's folder (the GUI loads it at start-up). It opens SPX.vtu,
+checks that "MPVO Volume" is offered for it, selects it (as the Representation combo box does),
+renders in the GUI's own render view, and compares a 256 x 256 screenshot of that view with
+"Volume" / "Bunyk ray cast" in the same view (PSNR over covered pixels >= 35 dB). Prints
+"UVR GUI TEST PASSED" at the end: ctest looks for it, because the GUI's exit status does not
+say whether a --script failed. PYTHONPATH must hold Testing/Python (__file__ is not set here).
+"""
+import os
+import sys
+
+import uvrparaview as P  # noqa: E402
+import uvrtesting as T  # noqa: E402
+from paraview import simple as pv  # noqa: E402
+
+OUT = os.environ.get("UVR_TEST_OUTPUT", "/tmp")
+P.load_plugin()
+T.check(hasattr(pv, "CrackFreeTetrahedralize"), "the GUI loaded the plugin (Crack-Free Tetrahedralize exists)")
+
+view = pv.GetActiveViewOrCreate("RenderView")  # the GUI's own view
+view.OrientationAxesVisibility = 0
+if hasattr(view, "UseColorPaletteForBackground"):
+    view.UseColorPaletteForBackground = 0
+view.Background = [1.0, 1.0, 1.0]
+spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
+spx.PointArrayStatus = ["density"]
+P.set_standard_camera(view, P.bounds(spx))
+
+display = P.show(spx, view, "density", "MPVO Volume")
+T.check("MPVO Volume" in display.Representation.Available, "'MPVO Volume' is offered for SPX in the GUI")
+T.check(display.Representation == "MPVO Volume", "the representation is 'MPVO Volume'")
+mpvo_png = os.path.join(OUT, "ParaViewGUIMPVOVolumeSPX.png")
+pv.Render(view)
+pv.SaveScreenshot(mpvo_png, view, ImageResolution=[256, 256], TransparentBackground=0)
+mpvo = P.read_png(mpvo_png)
+pv.Hide(spx, view)
+
+P.show(spx, view, "density", "Volume", mapper="Bunyk ray cast")
+bunyk_png = os.path.join(OUT, "ParaViewGUIBunykSPX.png")
+pv.Render(view)
+pv.SaveScreenshot(bunyk_png, view, ImageResolution=[256, 256], TransparentBackground=0)
+bunyk = P.read_png(bunyk_png)
+value, pixels = P.psnr(bunyk, mpvo)
+T.figure("GUI: MPVO Volume vs Bunyk ray cast on SPX, PSNR over %d covered pixels" % pixels, value, "dB")
+T.check(pixels > 5000, "the volume covers %d pixels of the GUI's view" % pixels)
+T.check(value >= 35.0, "GUI: MPVO Volume matches Bunyk ray cast (%.2f dB >= 35 dB)" % value)
+# Leave "MPVO Volume" on screen, as a user would.
+pv.Hide(spx, view)
+pv.Show(spx, view).SetRepresentationType("MPVO Volume")
+pv.Render(view)
+if T.failures:
+    raise RuntimeError("UVR GUI test: %d check(s) failed: %s" % (len(T.failures), "; ".join(T.failures)))
+print("UVR GUI TEST PASSED")
+sys.stdout.flush()

@@ -1,0 +1,143 @@
+"""The UVR ParaView plugin in pvpython: "MPVO Volume" against ParaView's own Bunyk ray caster,
+and against a stored, reviewed baseline.
+
+Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py
+(UVR_BINARY_DIR = the build; the plugin from PV_PLUGIN_PATH, UVR_PARAVIEW_PLUGIN or the build).
+
+- The plugin loads; "MPVO Volume" is a representation type of unstructured grids; its active
+  mapper is vtkMPVOProjectedTetrahedraMapper; the Crack-Free Tetrahedralize filter exists;
+  MPVOSortMode / MPVOIntegrationMode reach the mapper, MPVOMapper switches to VTK's PT.
+- SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
+  standard scene (two-point opacity), 256 x 256: "MPVO Volume" against "Volume" with
+  SelectMapper "Bunyk ray cast", PSNR over the pixels either covers >= 35 dB. (Bunyk is not
+  exact either: DESIGN.md measures it at 34 dB against the marched reference on SPX.)
+- The MPVO picture of SPX against Testing/Data/Baseline/ParaViewMPVOVolumeSPX.png with
+  vtkTesting (threshold 0.05). UVR_UPDATE_BASELINES=1 writes a new one into the output folder.
+- Each MPVO picture against UVR's marched reference (vtkMarchedVolumeReference, exact) of the
+  same scene, over the reference's coverage: a figure, checked >= 35 dB.
+"""
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import uvrparaview as P  # noqa: E402  (sets sys.path for uvr)
+import uvrtesting as T  # noqa: E402
+from paraview import simple as pv  # noqa: E402
+import uvr  # noqa: E402,F401  (wraps UVR's mapper classes for the objects we inspect)
+
+OUT = os.environ.get("UVR_TEST_OUTPUT", tempfile.mkdtemp())
+os.makedirs(OUT, exist_ok=True)
+SIZE = (256, 256)
+THRESHOLD = 0.05
+
+CrackFreeTetrahedralize = P.load_plugin()
+T.check(CrackFreeTetrahedralize is not None, "the plugin's filter Crack-Free Tetrahedralize exists")
+
+
+def baseline(name, png):
+    from vtkmodules.vtkTestingRendering import vtkTesting
+    if os.environ.get("UVR_UPDATE_BASELINES"):
+        T.check(False, "wrote %s for review: nothing compared" % png)
+        return
+    testing = vtkTesting()
+    for argument in ("-D", os.path.abspath(T.DATA), "-T", OUT, "-V", os.path.join("Baseline", name)):
+        testing.AddArgument(argument)
+    result = testing.RegressionTest(png, THRESHOLD)
+    T.figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
+    T.check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
+            % (name, testing.GetImageDifference(), THRESHOLD))
+
+
+def reference_of(source, array, bounds):
+    """UVR's marched reference of the scene, from the pipeline's output on this process."""
+    from uvr import scene
+    from paraview import servermanager
+    grid = servermanager.Fetch(source)
+    grid.GetPointData().SetActiveScalars(array)
+    prop = scene.standard_property(grid, "two-point", name=array)
+    return scene.reference(grid, prop, scene.standard_camera(bounds), SIZE, array=array)
+
+
+def compare(label, source, array, baseline_name=None):
+    view = P.make_view(SIZE)
+    bounds = P.bounds(source)
+    P.set_standard_camera(view, bounds)
+
+    display = P.show(source, view, array, "MPVO Volume")
+    T.check("MPVO Volume" in display.Representation.Available,
+            "%s: 'MPVO Volume' is among the representation types" % label)
+    active = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
+    T.check(active.GetClassName() == "vtkMPVOVolumeRepresentation",
+            "%s: the active representation is vtkMPVOVolumeRepresentation (%s)" % (label, active.GetClassName()))
+    mapper = active.GetActiveVolumeMapper()
+    T.check(mapper.GetClassName() == "vtkMPVOProjectedTetrahedraMapper",
+            "%s: its active mapper is vtkMPVOProjectedTetrahedraMapper (%s)" % (label, mapper.GetClassName()))
+    mpvo_png = os.path.join(OUT, baseline_name or "ParaViewMPVOVolume%s.png" % label)
+    mpvo = P.screenshot(view, mpvo_png)
+    T.figure("%s: MPVO tets drawn" % label, mapper.GetNumberOfTetsDrawn())
+    T.check(mapper.GetNumberOfTetsDrawn() > 0, "%s: the MPVO mapper drew tets" % label)
+    pv.Hide(source, view)
+
+    display = P.show(source, view, array, "Volume", mapper="Bunyk ray cast")
+    bunyk = P.screenshot(view, os.path.join(OUT, "ParaViewBunyk%s.png" % label))
+    pv.Hide(source, view)
+
+    value, pixels = P.psnr(bunyk, mpvo)
+    T.figure("%s: MPVO Volume vs Bunyk ray cast, PSNR over %d covered pixels" % (label, pixels), value, "dB")
+    T.check(pixels > 0.1 * SIZE[0] * SIZE[1], "%s: the volume covers %d pixels" % (label, pixels))
+    T.check(value >= 35.0, "%s: MPVO Volume matches Bunyk ray cast (%.2f dB >= 35 dB)" % (label, value))
+
+    reference = reference_of(source, array, bounds)
+    from uvr import scene
+    value = scene.psnr(reference, mpvo)
+    T.figure("%s: MPVO Volume vs UVR's marched reference, PSNR" % label, value, "dB")
+    T.check(value >= 35.0, "%s: MPVO Volume matches the marched reference (%.2f dB >= 35 dB)" % (label, value))
+    T.figure("%s: Bunyk ray cast vs UVR's marched reference, PSNR" % label, scene.psnr(reference, bunyk), "dB")
+    pv.Delete(view)
+    if baseline_name:
+        baseline(baseline_name, mpvo_png)
+    return mpvo, reference
+
+
+def options(label, source, array, mpvo, reference):
+    """The representation's own properties reach its mappers and change the picture sensibly."""
+    from uvr import scene
+    view = P.make_view(SIZE)
+    P.set_standard_camera(view, P.bounds(source))
+    display = P.show(source, view, array, "MPVO Volume")
+    active = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
+    display.MPVOSortMode = "MPVONC, deferred boundary"
+    display.MPVOIntegrationMode = "Averaged"
+    image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOOptions%s.png" % label))
+    mapper = active.GetActiveVolumeMapper()
+    T.check(mapper.GetSortMode() == 2 and mapper.GetIntegrationMode() == 1,
+            "%s: MPVOSortMode and MPVOIntegrationMode reach the mapper (%d, %d)"
+            % (label, mapper.GetSortMode(), mapper.GetIntegrationMode()))
+    value, _ = P.psnr(mpvo, image)
+    T.figure("%s: deferred boundary + averaged vs MPVONC + exact, PSNR" % label, value, "dB")
+    T.figure("%s: deferred boundary + averaged vs the marched reference, PSNR" % label,
+             scene.psnr(reference, image), "dB")
+    display.MPVOMapper = "MPVO sort + VTK PT"
+    image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOSortVTKPT%s.png" % label))
+    name = active.GetActiveVolumeMapper().GetClassName()
+    T.check("ProjectedTetrahedraMapper" in name and "MPVO" not in name,
+            "%s: MPVOMapper 'MPVO sort + VTK PT' makes VTK's PT mapper active (%s)" % (label, name))
+    value = scene.psnr(reference, image)
+    T.figure("%s: MPVO sort + VTK PT vs the marched reference, PSNR" % label, value, "dB")
+    T.check(value >= 20.0, "%s: MPVO sort + VTK PT draws the volume (%.2f dB >= 20 dB)" % (label, value))
+    pv.Delete(view)
+
+
+spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
+spx.PointArrayStatus = ["density"]
+mpvo, reference = compare("SPX", spx, "density", "ParaViewMPVOVolumeSPX.png")
+options("SPX", spx, "density", mpvo, reference)
+
+hexa = pv.LegacyVTKReader(FileNames=[T.data("hexa.vtk")])
+tets = CrackFreeTetrahedralize(Input=hexa)
+tets.UpdatePipeline()
+cells = tets.GetDataInformation().GetNumberOfCells()
+T.check(cells >= 5 * 10648, "hexa: Crack-Free Tetrahedralize gave %d tets from 10,648 hexahedra" % cells)
+compare("Hexa", tets, "scalars")
+T.finish()

@@ -1,0 +1,152 @@
+"""Helpers of UVR's ParaView tests and timing script (pvpython / pvbatch only).
+
+The standard scene of uvr.scene (DESIGN.md, section 1) in a ParaView render view: colour ramp
+(0.23,0.30,0.75) -> (0.87,0.87,0.87) -> (0.71,0.02,0.15) in RGB space, not discretized; two-point
+opacity 0 -> 0.3 over the scalar range; ScalarOpacityUnitDistance = bounding-box diagonal / 50;
+white background; the camera of uvr.scene.standard_camera (ResetCamera, Azimuth 30, Elevation 20).
+paraview.simple is imported only by the functions that need it, so the image helpers (read_png,
+coverage, psnr) also work in a plain /usr/bin/python3 that must not start MPI.
+"""
+import glob
+import os
+import sys
+
+BINARY_DIR = os.environ.get("UVR_BINARY_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "build-pv"))
+# uvr's Python package, built against the VTK inside ParaView, so pvpython can import it.
+sys.path.insert(0, os.path.join(BINARY_DIR, "python"))
+
+
+def plugin_path():
+    """The UVR plugin's .so: UVR_PARAVIEW_PLUGIN, else looked for in PV_PLUGIN_PATH and the build."""
+    if os.environ.get("UVR_PARAVIEW_PLUGIN"):
+        return os.environ["UVR_PARAVIEW_PLUGIN"]
+    folders = [p for p in os.environ.get("PV_PLUGIN_PATH", "").split(os.pathsep) if p]
+    folders += glob.glob(os.path.join(BINARY_DIR, "lib", "paraview-*", "plugins", "UVR"))
+    for folder in folders:
+        candidate = os.path.join(folder, "UVR.so")
+        if os.path.exists(candidate):
+            return candidate
+    raise RuntimeError("UVR.so not found: set PV_PLUGIN_PATH or UVR_PARAVIEW_PLUGIN")
+
+
+def load_plugin():
+    """UVR's plugin: loaded already at start-up through PV_PLUGIN_PATH (on every pvbatch rank),
+    else loaded now. Returns the constructor of its filter (CrackFreeTetrahedralize)."""
+    from paraview import simple as pv
+    if not hasattr(pv, "CrackFreeTetrahedralize"):
+        pv.LoadPlugin(plugin_path(), remote=False)  # adds the filter to paraview.simple
+    return pv.CrackFreeTetrahedralize
+
+
+def make_view(size):
+    from paraview import simple as pv
+    view = pv.CreateView("RenderView")
+    view.ViewSize = list(size)
+    view.OrientationAxesVisibility = 0
+    if hasattr(view, "UseColorPaletteForBackground"):
+        view.UseColorPaletteForBackground = 0
+    view.Background = [1.0, 1.0, 1.0]
+    view.EnableRenderOnInteraction = 0
+    return view
+
+
+def point_range(source, array):
+    source.UpdatePipeline()
+    info = source.PointData[array]
+    return info.GetRange(0)
+
+
+def bounds(source):
+    source.UpdatePipeline()
+    return source.GetDataInformation().GetBounds()
+
+
+def show(source, view, array, representation="MPVO Volume", mapper=None, value_range=None,
+         unit_distance=None):
+    """Shows `source` with the standard scene's transfer functions; returns the display."""
+    from paraview import simple as pv
+    from uvr import scene
+    display = pv.Show(source, view)
+    display.SetRepresentationType(representation)
+    if mapper:
+        if representation == "MPVO Volume":
+            display.MPVOMapper = mapper
+        else:
+            display.SelectMapper = mapper
+    pv.ColorBy(display, ("POINTS", array))
+    lo, hi = value_range or point_range(source, array)
+    lut = pv.GetColorTransferFunction(array)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.ColorSpace = "RGB"
+    lut.Discretize = 0
+    lut.RGBPoints = [lo, 0.23, 0.30, 0.75, 0.5 * (lo + hi), 0.87, 0.87, 0.87, hi, 0.71, 0.02, 0.15]
+    lut.ScalarRangeInitialized = 1
+    pwf = pv.GetOpacityTransferFunction(array)
+    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.3, 0.5, 0.0]
+    pwf.ScalarRangeInitialized = 1
+    display.ScalarOpacityFunction = pwf
+    display.ScalarOpacityUnitDistance = unit_distance or scene.diagonal(bounds(source)) / 50.0
+    display.SetScalarBarVisibility(view, False)
+    return display
+
+
+def set_standard_camera(view, source_bounds, azimuth=30.0, elevation=20.0):
+    from uvr import scene
+    camera = scene.standard_camera(source_bounds, azimuth, elevation)
+    view.CameraPosition = list(camera.GetPosition())
+    view.CameraFocalPoint = list(camera.GetFocalPoint())
+    view.CameraViewUp = list(camera.GetViewUp())
+    view.CameraViewAngle = camera.GetViewAngle()
+    view.CameraParallelProjection = 0
+
+
+def screenshot(view, path):
+    """Renders and writes `path` (PNG, RGB); returns it as vtkImageData (rank 0 of pvbatch only)."""
+    from paraview import simple as pv
+    pv.Render(view)
+    pv.SaveScreenshot(path, view, ImageResolution=list(view.ViewSize), TransparentBackground=0)
+    return read_png(path)
+
+
+def read_png(path):
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    from vtkmodules.vtkImagingCore import vtkImageExtractComponents
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    if image.GetNumberOfScalarComponents() > 3:
+        rgb = vtkImageExtractComponents()
+        rgb.SetInputData(image)
+        rgb.SetComponents(0, 1, 2)
+        rgb.Update()
+        image = rgb.GetOutput()
+    result = vtkImageData()
+    result.DeepCopy(image)
+    return result
+
+
+def coverage(*images, background=255, tolerance=2):
+    """1 where any of the images differs from the (white) background by more than `tolerance`."""
+    from vtkmodules.vtkCommonCore import vtkFloatArray
+    count = images[0].GetNumberOfPoints()
+    mask = vtkFloatArray()
+    mask.SetName("Coverage")
+    mask.SetNumberOfTuples(count)
+    arrays = [image.GetPointData().GetScalars() for image in images]
+    components = arrays[0].GetNumberOfComponents()
+    for i in range(count):
+        covered = any(abs(array.GetComponent(i, c) - background) > tolerance
+                      for array in arrays for c in range(components))
+        mask.SetValue(i, 1.0 if covered else 0.0)
+    return mask
+
+
+def psnr(a, b, mask=None):
+    """PSNR (dB) over the pixels that either image covers (or over `mask`)."""
+    from uvr import vtkVolumeImageComparison
+    if mask is None:
+        mask = coverage(a, b)
+    return vtkVolumeImageComparison.ComputePSNR(a, b, mask), \
+        vtkVolumeImageComparison.CountMaskedPixels(a, mask)
