@@ -23,8 +23,10 @@ def parse(argv):
                         help="spx, bluntfin, combustor, tornado, tornadoN, waveletN (N^3 cells: 60 gives 1.08M "
                              "tets), all (every dataset file in Testing/Data), or file paths")
     parser.add_argument("--mappers", nargs="+", default=None,
-                        help="pt raycast zsweep cellwalk uvr (default: all available; zsweep only below "
-                             "300k tets)")
+                        help="pt raycast zsweep cellwalk uvr uvr-gl (default: all available; zsweep only below "
+                             "50k tets: it takes minutes a frame above). uvr is UVR's mapper with its automatic "
+                             "backend (the CPU cell walk under a software OpenGL), uvr-gl forces its OpenGL "
+                             "projected tetrahedra")
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--views", type=int, default=5)
     parser.add_argument("--reference-size", type=int, default=128)
@@ -95,9 +97,11 @@ def make(mapper, grid, prop, size, name, association):
     import uvr
     if mapper == "cellwalk":
         return CPURenderer(grid, prop, size, name)
-    if mapper == "uvr":
-        return scene.Window(grid, uvr.vtkMPVOProjectedTetrahedraMapper(), prop, (size, size), array=name,
-                            association=association)
+    if mapper in ("uvr", "uvr-gl"):
+        uvr_mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
+        if mapper == "uvr-gl":
+            uvr_mapper.SetBackendToOpenGL()
+        return scene.Window(grid, uvr_mapper, prop, (size, size), array=name, association=association)
     return scene.Window(grid, scene.make_vtk_mapper(mapper), prop, (size, size), array=name,
                         association=association)
 
@@ -125,7 +129,7 @@ def main(argv=None):
     vtkObject.GlobalWarningDisplayOff()
     available = ["pt", "raycast", "zsweep", "cellwalk"]
     if hasattr(uvr, "vtkMPVOProjectedTetrahedraMapper"):
-        available.append("uvr")
+        available += ["uvr", "uvr-gl"]
     mappers = args.mappers or available
     for mapper in mappers:
         if mapper not in available:
@@ -170,7 +174,7 @@ def main(argv=None):
                 rc_image = window.image()
                 window.close()
         for mapper in mappers:
-            if mapper == "zsweep" and cells > 300000 and args.mappers is None:
+            if mapper == "zsweep" and cells > 50000 and args.mappers is None:
                 continue
             renderer = make(mapper, grid, prop, args.size, name, association)
             first = renderer.render(views[0])

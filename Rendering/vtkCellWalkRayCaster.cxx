@@ -55,10 +55,36 @@ struct RenderRowRanges
   vtkSMPThreadLocal<uvr::RayCastStats> Stats;
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    this->Stats.Local().Add(
-      this->Caster->RenderRows(static_cast<int>(begin), static_cast<int>(end), this->Image));
+    this->Stats.Local().Add(this->Caster->RenderRows(static_cast<int>(begin), static_cast<int>(end), this->Image));
   }
 };
+}
+
+bool vtkCellWalkRayCaster::ConvertCamera(vtkCamera* source, uvr::Camera& camera)
+{
+  source->GetPosition(camera.Position);
+  source->GetFocalPoint(camera.FocalPoint);
+  source->GetViewUp(camera.ViewUp);
+  camera.ViewAngle = source->GetViewAngle();
+  camera.ParallelProjection = source->GetParallelProjection() != 0;
+  camera.ParallelScale = source->GetParallelScale();
+  source->GetClippingRange(camera.ClippingRange);
+  const double* center = source->GetWindowCenter();
+  const double* shear = source->GetViewShear();
+  return !source->GetUseHorizontalViewAngle() && !source->GetUseOffAxisProjection() && center[0] == 0.0 &&
+    center[1] == 0.0 && shear[0] == 0.0 && shear[1] == 0.0;
+}
+
+uvr::RayCastStats vtkCellWalkRayCaster::RenderRows(const uvr::CellWalkRayCaster& caster, float* image)
+{
+  RenderRowRanges rows{ &caster, image, {} };
+  vtkSMPTools::For(0, caster.GetHeight(), 1, rows);
+  uvr::RayCastStats total;
+  for (const auto& stats : rows.Stats)
+  {
+    total.Add(stats);
+  }
+  return total;
 }
 
 bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha)
@@ -98,17 +124,10 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   caster.SetTerminationAlpha(this->TerminationOpacity);
 
   uvr::Camera camera;
-  this->Camera->GetPosition(camera.Position);
-  this->Camera->GetFocalPoint(camera.FocalPoint);
-  this->Camera->GetViewUp(camera.ViewUp);
-  camera.ViewAngle = this->Camera->GetViewAngle();
-  camera.ParallelProjection = this->Camera->GetParallelProjection() != 0;
-  camera.ParallelScale = this->Camera->GetParallelScale();
-  this->Camera->GetClippingRange(camera.ClippingRange);
-  if (this->Camera->GetUseHorizontalViewAngle() || this->Camera->GetUseOffAxisProjection())
+  if (!vtkCellWalkRayCaster::ConvertCamera(this->Camera, camera))
   {
-    vtkWarningMacro("Horizontal view angles and off-axis projections are not supported; "
-                    "rendering with a vertical view angle.");
+    vtkWarningMacro("Horizontal view angles, off-axis projections, window centres and view shears are not "
+                    "supported; rendering with a plain vertical view angle.");
   }
   const int width = this->Size[0], height = this->Size[1];
   if (!caster.SetCamera(camera, width, height))
@@ -118,13 +137,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
 
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
-  RenderRowRanges rows{ &caster, image.data(), {} };
-  vtkSMPTools::For(0, height, 1, rows);
-  uvr::RayCastStats total;
-  for (const auto& stats : rows.Stats)
-  {
-    total.Add(stats);
-  }
+  const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderRows(caster, image.data());
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;
   this->NumberOfDeadEnds = total.DeadEnds;

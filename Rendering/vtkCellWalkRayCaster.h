@@ -25,6 +25,16 @@
 
 #include <memory>
 
+class vtkCamera;
+#ifndef __VTK_WRAP__
+namespace uvr
+{
+class CellWalkRayCaster;
+struct Camera;
+struct RayCastStats;
+}
+#endif
+
 class UVRRENDERING_EXPORT vtkCellWalkRayCaster : public vtkVolumeImageRenderer
 {
 public:
@@ -61,6 +71,19 @@ public:
 
   /// Seconds the last Render() spent building the face adjacency (0 when it was cached).
   vtkGetMacro(AdjacencyBuildTime, double);
+
+#ifndef __VTK_WRAP__
+  ///@{
+  /// C++ only, shared with the CPU backend of vtkMPVOProjectedTetrahedraMapper.
+  /// ConvertCamera fills the kernel's camera from a vtkCamera (world coordinates); false when the
+  /// camera uses what the kernel does not model (a horizontal view angle, an off-axis projection,
+  /// a window centre or view shear): it then stands for the plain camera.
+  /// RenderRows renders every row of a set-up kernel over vtkSMPTools into image (4 floats a
+  /// pixel, see uvr::CellWalkRayCaster::RenderRows) and returns the summed counts.
+  static bool ConvertCamera(vtkCamera* camera, uvr::Camera& out);
+  static uvr::RayCastStats RenderRows(const uvr::CellWalkRayCaster& caster, float* image);
+  ///@}
+#endif
 
 protected:
   vtkCellWalkRayCaster();

@@ -1,5 +1,6 @@
 #include "vtkMPVOProjectedTetrahedraMapper.h"
 
+#include "uvrCellWalkRayCaster.h"
 #include "uvrRayIntegration.h"
 #include "uvrTetProjection.h"
 #include "uvrTransferFunction.h"
@@ -7,6 +8,7 @@
 #include "uvrVTKTransferFunction.h"
 
 #include "vtkCamera.h"
+#include "vtkCellWalkRayCaster.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
@@ -34,6 +36,8 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <cctype>
+#include <limits>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -101,6 +105,8 @@ in float backScalarK;
 uniform sampler2D psiTexture;
 uniform int tfCount;
 uniform int averaged;
+uniform int useOpaqueDepth;
+uniform sampler2D opaqueDepth; // view depth of the opaque surface per pixel of the viewport
 
 // Small transfer functions live in uniform arrays (much cheaper than texel fetches on
 // software rasterizers), large ones (VTK's non-linear functions, resampled) in a texture.
@@ -179,6 +185,21 @@ void main()
   vec3 backEye = backEyeK.xyz / backEyeK.w;
   float sF = frontScalar;
   float sB = backScalarK / backEyeK.w;
+  if (useOpaqueDepth != 0)
+  {
+    // Cut the segment where the pixel's ray meets the opaque surface: the view depth is linear
+    // along the segment (both ends lie on the pixel's ray), and so is the scalar.
+    float dO = texelFetch(opaqueDepth, ivec2(gl_FragCoord.xy), 0).r;
+    float dF = -frontEye.z;
+    float dB = -backEye.z;
+    if (dO <= dF) { discard; }
+    if (dO < dB)
+    {
+      float w = (dO - dF) / (dB - dF);
+      backEye = mix(frontEye, backEye, w);
+      sB = mix(sF, sB, w);
+    }
+  }
   float len = length(backEye - frontEye);
   if (!(len > 0.0) || tfCount < 1) { discard; }
   vec3 color = vec3(0.0);
@@ -397,6 +418,21 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkShaderProgram* Program = nullptr;
   bool ProgramUsesTexture = false;
   std::unique_ptr<vtkOpenGLQuadHelper> Composite;
+  // Backend choice: the context's GL_RENDERER, read once; -1 until read.
+  int SoftwareRenderer = -1;
+  std::string RendererString;
+  // Opaque geometry: view depth per viewport pixel (+inf where none), and as a texture.
+  std::vector<float> OpaqueDepth;
+  vtkSmartPointer<vtkTextureObject> OpaqueDepthTexture;
+  bool WarnedDepth = false;
+  // CPU backend.
+  uvr::CellWalkRayCaster Caster;
+  std::vector<double> WorldPoints;
+  std::vector<float> FarLimits;
+  std::vector<float> CPUImage;
+  vtkSmartPointer<vtkTextureObject> CPUTexture;
+  vtkIdType FiniteTets = 0;
+  bool WarnedCamera = false;
 
   void Release(vtkWindow* window)
   {
@@ -424,6 +460,17 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
     {
       this->VAO->ReleaseGraphicsResources();
     }
+    if (this->OpaqueDepthTexture)
+    {
+      this->OpaqueDepthTexture->ReleaseGraphicsResources(window);
+    }
+    if (this->CPUTexture)
+    {
+      this->CPUTexture->ReleaseGraphicsResources(window);
+    }
+    this->OpaqueDepthTexture = nullptr;
+    this->CPUTexture = nullptr;
+    this->SoftwareRenderer = -1;
     this->Framebuffer = nullptr;
     this->PsiTexture = nullptr;
     this->TFTexture = nullptr;
@@ -541,7 +588,142 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateScalars()
   impl.ScalarArray = scalars;
   impl.ScalarTime = scalars->GetMTime();
   impl.ScalarComponent = component;
+  const uvr::TetMeshView mesh = impl.Mesh.View();
+  impl.FiniteTets = 0;
+  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  {
+    const std::int64_t* ids = mesh.Tets + 4 * t;
+    impl.FiniteTets += std::isfinite(impl.Scalars[ids[0]]) && std::isfinite(impl.Scalars[ids[1]]) &&
+      std::isfinite(impl.Scalars[ids[2]]) && std::isfinite(impl.Scalars[ids[3]]);
+  }
   return true;
+}
+
+struct vtkMPVOProjectedTetrahedraMapper::Frame
+{
+  vtkRenderer* Renderer = nullptr;
+  vtkVolume* Volume = nullptr;
+  vtkOpenGLRenderWindow* Window = nullptr;
+  vtkOpenGLState* State = nullptr;
+  vtkCamera* Camera = nullptr;
+  int Width = 0;
+  int Height = 0;
+  int Viewport[4] = { 0, 0, 0, 0 }; ///< the renderer's GL viewport
+  uvr::TransferFunction TF;
+  vtkNew<vtkMatrix4x4> ModelToWorld;
+  vtkMatrix4x4* Projection = nullptr; ///< the camera's, for the tile's aspect
+  bool OpaqueDepth = false;           ///< Internals::OpaqueDepth holds this frame's opaque surface
+  vtkTextureObject* Image = nullptr;  ///< the premultiplied volume image to composite
+};
+
+namespace
+{
+bool IsSoftwareRenderer(const std::string& name)
+{
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower.find("llvmpipe") != std::string::npos || lower.find("softpipe") != std::string::npos ||
+    lower.find("swrast") != std::string::npos;
+}
+
+struct TransformToWorld
+{
+  const double* In;
+  double* Out;
+  double M[16];
+  void operator()(vtkIdType begin, vtkIdType end)
+  {
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      const double* p = this->In + 3 * i;
+      double h[4];
+      for (int r = 0; r < 4; ++r)
+      {
+        h[r] = this->M[4 * r] * p[0] + this->M[4 * r + 1] * p[1] + this->M[4 * r + 2] * p[2] + this->M[4 * r + 3];
+      }
+      for (int r = 0; r < 3; ++r)
+      {
+        this->Out[3 * i + r] = h[r] / h[3];
+      }
+    }
+  }
+};
+
+void ConfigureTexture(vtkTextureObject* texture)
+{
+  texture->SetMinificationFilter(vtkTextureObject::Nearest);
+  texture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  texture->SetWrapS(vtkTextureObject::ClampToEdge);
+  texture->SetWrapT(vtkTextureObject::ClampToEdge);
+}
+}
+
+const char* vtkMPVOProjectedTetrahedraMapper::GetOpenGLRenderer()
+{
+  return this->Impl->RendererString.c_str();
+}
+
+int vtkMPVOProjectedTetrahedraMapper::ResolveBackend(vtkOpenGLRenderWindow*)
+{
+  Internals& impl = *this->Impl;
+  if (impl.SoftwareRenderer < 0)
+  {
+    const GLubyte* name = glGetString(GL_RENDERER);
+    impl.RendererString = name ? reinterpret_cast<const char*>(name) : "";
+    impl.SoftwareRenderer = IsSoftwareRenderer(impl.RendererString) ? 1 : 0;
+  }
+  if (this->Backend != AUTO)
+  {
+    return this->Backend;
+  }
+  return impl.SoftwareRenderer ? CPU : OPENGL;
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::ReadOpaqueDepth(Frame& frame)
+{
+  // The framebuffer the volume is composited onto holds the opaque props' depth (they are drawn
+  // before the volumetric pass).
+  Internals& impl = *this->Impl;
+  const int width = frame.Width, height = frame.Height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  std::vector<float> raw(pixels, 1.0f);
+  unsigned int drawBinding = 0, drawBuffer = 0;
+  frame.State->GetCurrentDrawFramebufferState(drawBinding, drawBuffer);
+  for (int guard = 0; guard < 16 && glGetError() != GL_NO_ERROR; ++guard)
+  {
+  }
+  frame.State->PushReadFramebufferBinding();
+  frame.State->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
+  glReadPixels(frame.Viewport[0], frame.Viewport[1], width, height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  const bool ok = glGetError() == GL_NO_ERROR;
+  frame.State->PopReadFramebufferBinding();
+  if (!ok)
+  {
+    if (!impl.WarnedDepth)
+    {
+      vtkWarningMacro("Cannot read the depth buffer (a multisampled framebuffer?): opaque geometry is ignored.");
+      impl.WarnedDepth = true;
+    }
+    return false;
+  }
+  // Window depth to view depth through the projection's rows 2 and 3 (depth range [0, 1]).
+  const double* P = frame.Projection->GetData();
+  impl.OpaqueDepth.resize(pixels);
+  bool any = false;
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    const double z = raw[p];
+    if (!(z < 1.0))
+    {
+      impl.OpaqueDepth[p] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    const double ndc = 2.0 * z - 1.0;
+    const double zEye = (ndc * P[15] - P[11]) / (P[10] - ndc * P[14]);
+    impl.OpaqueDepth[p] = static_cast<float>(-zEye);
+    any = true;
+  }
+  return any;
 }
 
 void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
@@ -549,6 +731,7 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   vtkOpenGLClearErrorMacro();
   this->NumberOfTetsDrawn = 0;
   this->SortTime = this->DrawTime = 0.0;
+  this->LastFrameUsedOpaqueDepth = false;
   Internals& impl = *this->Impl;
   auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
   if (!renWin)
@@ -569,21 +752,20 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   {
     return;
   }
+  Frame frame;
   vtkVolumeProperty* property = volume->GetProperty();
-  uvr::TransferFunction tf;
-  if (!property || !uvr::ConvertTransferFunction(property, tf))
+  if (!property || !uvr::ConvertTransferFunction(property, frame.TF))
   {
     vtkErrorMacro("The volume property has no colour or no opacity transfer function.");
     return;
   }
-  if (tf.GetNumberOfNodes() == 0)
+  if (frame.TF.GetNumberOfNodes() == 0)
   {
     return;
   }
-
-  int width = 0, height = 0, originX = 0, originY = 0;
-  renderer->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
-  if (width < 1 || height < 1)
+  int originX = 0, originY = 0;
+  renderer->GetTiledSizeAndOrigin(&frame.Width, &frame.Height, &originX, &originY);
+  if (frame.Width < 1 || frame.Height < 1)
   {
     return;
   }
@@ -592,14 +774,167 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
     impl.Release(impl.Context);
   }
   impl.Context = renWin;
+  const int backend = this->ResolveBackend(renWin);
+  this->LastBackend = backend;
 
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  frame.Renderer = renderer;
+  frame.Volume = volume;
+  frame.Window = renWin;
+  frame.State = renWin->GetState();
+  frame.Camera = renderer->GetActiveCamera();
+  volume->GetModelToWorldMatrix(frame.ModelToWorld);
+  // The aspect of the tile drawn, as vtkOpenGLCamera does (not the transposed GL form).
+  double aspect[2] = { 1.0, 1.0 };
+  renderer->ComputeAspect();
+  renderer->GetAspect(aspect);
+  frame.Projection = frame.Camera->GetProjectionTransformMatrix(aspect[0] / aspect[1], -1.0, 1.0);
+  frame.State->vtkglGetIntegerv(GL_VIEWPORT, frame.Viewport);
+  frame.OpaqueDepth = this->ReadOpaqueDepth(frame);
+  this->LastFrameUsedOpaqueDepth = frame.OpaqueDepth;
+
+  {
+    vtkOpenGLState::ScopedglEnableDisable blendSaver(frame.State, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable depthSaver(frame.State, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable cullSaver(frame.State, GL_CULL_FACE);
+    vtkOpenGLState::ScopedglEnableDisable scissorSaver(frame.State, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(frame.State);
+    vtkOpenGLState::ScopedglClearColor clearSaver(frame.State);
+    vtkOpenGLState::ScopedglDepthMask depthMaskSaver(frame.State);
+    const bool drawn = backend == CPU ? this->RenderCPU(frame) : this->RenderOpenGL(frame);
+    frame.State->vtkglViewport(frame.Viewport[0], frame.Viewport[1], frame.Viewport[2], frame.Viewport[3]);
+    if (drawn)
+    {
+      this->Composite(frame);
+    }
+  }
+  timer->StopTimer();
+  this->DrawTime = timer->GetElapsedTime() - this->SortTime;
+  vtkOpenGLCheckErrorMacro("failed after Render");
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::RenderCPU(Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  const int width = frame.Width, height = frame.Height;
+  uvr::TetMeshView mesh = impl.Mesh.View();
+  // The rays are cast in world coordinates, so that lengths (and ScalarOpacityUnitDistance) are
+  // world lengths under any affine volume matrix, as with the OpenGL backend.
+  if (!frame.ModelToWorld->IsIdentity())
+  {
+    impl.WorldPoints.resize(3 * static_cast<std::size_t>(mesh.NumberOfPoints));
+    TransformToWorld transform{ mesh.Points, impl.WorldPoints.data(), {} };
+    std::copy(frame.ModelToWorld->GetData(), frame.ModelToWorld->GetData() + 16, transform.M);
+    vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
+    mesh.Points = impl.WorldPoints.data();
+  }
+  uvr::CellWalkRayCaster& caster = impl.Caster;
+  caster.SetMesh(mesh, impl.Mesh.Adjacency().Neighbors(), impl.Scalars.data());
+  caster.SetTransferFunction(frame.TF);
+  caster.SetIntegrationMode(
+    this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);
+  caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
+  caster.SetTerminationAlpha(0.999);
+  uvr::Camera camera;
+  if (!vtkCellWalkRayCaster::ConvertCamera(frame.Camera, camera) && !impl.WarnedCamera)
+  {
+    vtkWarningMacro("The CPU backend does not model horizontal view angles, off-axis projections, window "
+                    "centres or view shears; it renders with a plain vertical view angle.");
+    impl.WarnedCamera = true;
+  }
+  if (!caster.SetCamera(camera, width, height))
+  {
+    vtkErrorMacro("Degenerate camera (position on the focal point, or a zero view angle).");
+    return false;
+  }
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  if (frame.OpaqueDepth)
+  {
+    impl.FarLimits.resize(pixels);
+    for (int j = 0; j < height; ++j)
+    {
+      for (int i = 0; i < width; ++i)
+      {
+        const std::size_t p = static_cast<std::size_t>(j) * width + i;
+        const float depth = impl.OpaqueDepth[p];
+        impl.FarLimits[p] = std::isfinite(depth) ? static_cast<float>(caster.DistanceOfViewDepth(i, j, depth))
+                                                 : std::numeric_limits<float>::infinity();
+      }
+    }
+    caster.SetPixelFarLimits(impl.FarLimits.data());
+  }
+  impl.CPUImage.resize(4 * pixels);
+  vtkCellWalkRayCaster::RenderRows(caster, impl.CPUImage.data());
+  caster.SetPixelFarLimits(nullptr);
+  this->NumberOfTetsDrawn = impl.FiniteTets;
+
+  if (!impl.CPUTexture)
+  {
+    impl.CPUTexture = vtkSmartPointer<vtkTextureObject>::New();
+    impl.CPUTexture->SetContext(frame.Window);
+  }
+  impl.CPUTexture->SetInternalFormat(GL_RGBA32F);
+  impl.CPUTexture->SetFormat(GL_RGBA);
+  impl.CPUTexture->SetDataType(GL_FLOAT);
+  if (!impl.CPUTexture->Create2DFromRaw(width, height, 4, VTK_FLOAT, impl.CPUImage.data()))
+  {
+    vtkErrorMacro("Cannot upload the ray-cast image as a floating-point texture.");
+    return false;
+  }
+  ConfigureTexture(impl.CPUTexture);
+  frame.Image = impl.CPUTexture;
+  return true;
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::Composite(Frame& frame)
+{
+  // Premultiplied "over" onto the renderer's framebuffer, no depth test: opaque geometry has
+  // already stopped the rays.
+  Internals& impl = *this->Impl;
+  vtkOpenGLRenderWindow* renWin = frame.Window;
+  if (!impl.Composite)
+  {
+    std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", "uniform sampler2D volumeImage;\n");
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl", "  gl_FragData[0] = texture(volumeImage, texCoord);\n");
+    impl.Composite.reset(new vtkOpenGLQuadHelper(renWin, nullptr, fs.c_str(), ""));
+  }
+  else
+  {
+    renWin->GetShaderCache()->ReadyShaderProgram(impl.Composite->Program);
+  }
+  if (!impl.Composite->Program || !impl.Composite->Program->GetCompiled())
+  {
+    vtkErrorMacro("Cannot compile the compositing shader.");
+    return false;
+  }
+  vtkTextureObject* image = frame.Image;
+  image->SetMinificationFilter(vtkTextureObject::Nearest);
+  image->SetMagnificationFilter(vtkTextureObject::Nearest);
+  image->Activate();
+  impl.Composite->Program->SetUniformi("volumeImage", image->GetTextureUnit());
+  frame.State->vtkglDisable(GL_DEPTH_TEST);
+  frame.State->vtkglDepthMask(GL_FALSE);
+  frame.State->vtkglEnable(GL_BLEND);
+  frame.State->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  impl.Composite->Render();
+  image->Deactivate();
+  return true;
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  vtkOpenGLRenderWindow* renWin = frame.Window;
+  const int width = frame.Width, height = frame.Height;
+  const uvr::TransferFunction& tf = frame.TF;
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
 
   // 1. Visibility order, with the eye (or the direction of projection) in model coordinates.
-  vtkCamera* camera = renderer->GetActiveCamera();
-  vtkNew<vtkMatrix4x4> modelToWorld;
-  volume->GetModelToWorldMatrix(modelToWorld);
+  vtkCamera* camera = frame.Camera;
+  vtkMatrix4x4* modelToWorld = frame.ModelToWorld;
   vtkNew<vtkMatrix4x4> worldToModel;
   vtkMatrix4x4::Invert(modelToWorld, worldToModel);
   const bool parallel = camera->GetParallelProjection() != 0;
@@ -635,11 +970,7 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   vtkMatrix4x4* view = camera->GetModelViewTransformMatrix();
   vtkNew<vtkMatrix4x4> modelView;
   vtkMatrix4x4::Multiply4x4(view, modelToWorld, modelView);
-  // The aspect of the tile drawn, as vtkOpenGLCamera does (not the transposed GL form).
-  double aspect[2] = { 1.0, 1.0 };
-  renderer->ComputeAspect();
-  renderer->GetAspect(aspect);
-  vtkMatrix4x4* projection = camera->GetProjectionTransformMatrix(aspect[0] / aspect[1], -1.0, 1.0);
+  vtkMatrix4x4* projection = frame.Projection;
   TransformPoints transform;
   transform.Points = mesh.Points;
   impl.Screen.resize(4 * static_cast<std::size_t>(mesh.NumberOfPoints));
@@ -653,7 +984,7 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   vtkMatrix4x4::Invert(projection, inverseProjection);
 
   // 3. GL resources: the float framebuffer (rebuilt on resize), the Psi table, the transfer function.
-  vtkOpenGLState* state = renWin->GetState();
+  vtkOpenGLState* state = frame.State;
   if (!impl.Framebuffer)
   {
     impl.Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
@@ -680,7 +1011,7 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
     {
       vtkErrorMacro("Cannot create a floating-point framebuffer: " << (description ? description : "unknown"));
       impl.Framebuffer = nullptr;
-      return;
+      return false;
     }
     impl.FramebufferSize[0] = width;
     impl.FramebufferSize[1] = height;
@@ -757,7 +1088,7 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   {
     vtkErrorMacro("Cannot compile the projected-tetrahedra shaders.");
     impl.Program = nullptr;
-    return;
+    return false;
   }
   vtkShaderProgram* program = impl.Program;
   const double* P = projection->GetData();
@@ -786,19 +1117,28 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
     program->SetUniform4fv("tfV", nodes, texels.data() + 4 * nodes);
   }
   program->SetUniformi("averaged", this->IntegrationMode == AVERAGED ? 1 : 0);
+  program->SetUniformi("useOpaqueDepth", frame.OpaqueDepth ? 1 : 0);
+  if (frame.OpaqueDepth)
+  {
+    if (!impl.OpaqueDepthTexture)
+    {
+      impl.OpaqueDepthTexture = vtkSmartPointer<vtkTextureObject>::New();
+      impl.OpaqueDepthTexture->SetContext(renWin);
+    }
+    // A large finite value stands for "no surface" (+inf in a texture is not guaranteed).
+    for (float& d : impl.OpaqueDepth)
+    {
+      d = std::min(d, 3.0e38f);
+    }
+    impl.OpaqueDepthTexture->SetInternalFormat(GL_R32F);
+    impl.OpaqueDepthTexture->SetFormat(GL_RED);
+    impl.OpaqueDepthTexture->SetDataType(GL_FLOAT);
+    impl.OpaqueDepthTexture->Create2DFromRaw(width, height, 1, VTK_FLOAT, impl.OpaqueDepth.data());
+    ConfigureTexture(impl.OpaqueDepthTexture);
+  }
 
   // 5. Draw the tets back to front into the float framebuffer.
-  int savedViewport[4];
-  state->vtkglGetIntegerv(GL_VIEWPORT, savedViewport);
   {
-    vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable depthSaver(state, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
-    vtkOpenGLState::ScopedglEnableDisable scissorSaver(state, GL_SCISSOR_TEST);
-    vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
-    vtkOpenGLState::ScopedglClearColor clearSaver(state);
-    vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
-
     state->PushFramebufferBindings();
     impl.Framebuffer->Bind();
     impl.Framebuffer->ActivateDrawBuffer(0);
@@ -814,6 +1154,11 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
 
     impl.PsiTexture->Activate();
     program->SetUniformi("psiTexture", impl.PsiTexture->GetTextureUnit());
+    if (frame.OpaqueDepth)
+    {
+      impl.OpaqueDepthTexture->Activate();
+      program->SetUniformi("opaqueDepth", impl.OpaqueDepthTexture->GetTextureUnit());
+    }
     if (tfInTexture)
     {
       impl.TFTexture->Activate();
@@ -868,42 +1213,16 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
       impl.TFTexture->Deactivate();
     }
     impl.PsiTexture->Deactivate();
+    if (frame.OpaqueDepth)
+    {
+      impl.OpaqueDepthTexture->Deactivate();
+    }
     state->PopFramebufferBindings();
-
-    // 6. Composite the premultiplied image over the renderer's framebuffer.
-    state->vtkglViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
-    if (!impl.Composite)
-    {
-      std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
-      vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", "uniform sampler2D volumeImage;\n");
-      vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl", "  gl_FragData[0] = texture(volumeImage, texCoord);\n");
-      impl.Composite.reset(new vtkOpenGLQuadHelper(renWin, nullptr, fs.c_str(), ""));
-    }
-    else
-    {
-      renWin->GetShaderCache()->ReadyShaderProgram(impl.Composite->Program);
-    }
-    if (impl.Composite->Program && impl.Composite->Program->GetCompiled())
-    {
-      vtkTextureObject* image = impl.Framebuffer->GetColorAttachmentAsTextureObject(0);
-      image->SetMinificationFilter(vtkTextureObject::Nearest);
-      image->SetMagnificationFilter(vtkTextureObject::Nearest);
-      image->Activate();
-      impl.Composite->Program->SetUniformi("volumeImage", image->GetTextureUnit());
-      state->vtkglEnable(GL_BLEND);
-      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-      impl.Composite->Render();
-      image->Deactivate();
-    }
-    else
-    {
-      vtkErrorMacro("Cannot compile the compositing shader.");
-    }
   }
-  timer->StopTimer();
-  this->DrawTime = timer->GetElapsedTime();
-  vtkOpenGLCheckErrorMacro("failed after Render");
+  frame.Image = impl.Framebuffer->GetColorAttachmentAsTextureObject(0);
+  return frame.Image != nullptr;
 }
+
 
 void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -913,6 +1232,11 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SortMode: "
      << (this->SortMode == MPVO ? "MPVO" : (this->SortMode == MPVONC ? "MPVONC" : "MPVONCDeferBoundary")) << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
+  const char* backends[3] = { "Auto", "OpenGL", "CPU" };
+  os << indent << "Backend: " << backends[this->Backend] << "\n";
+  os << indent << "LastBackend: " << backends[this->LastBackend] << "\n";
+  os << indent << "OpenGLRenderer: " << this->Impl->RendererString << "\n";
+  os << indent << "LastFrameUsedOpaqueDepth: " << this->LastFrameUsedOpaqueDepth << "\n";
   os << indent << "AdjacencyBuildTime: " << this->AdjacencyBuildTime << "\n";
   os << indent << "SortTime: " << this->SortTime << "\n";
   os << indent << "DrawTime: " << this->DrawTime << "\n";

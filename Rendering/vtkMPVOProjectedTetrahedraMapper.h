@@ -18,10 +18,27 @@
  * selected by the usual ScalarMode / SelectScalarArray; component ScalarComponent of them,
  * or their magnitude. A tet with a NaN scalar is not drawn (transparent).
  *
- * Limits: the order is exact for convex, acyclic meshes (MPVONC, the default, approximates
- * non-convex ones; see uvrMPVOSort.h); tets with a vertex behind the eye are not drawn (a
- * camera inside the volume shows holes there); opaque geometry is ignored (the volume is drawn
- * over it); composite blending only; shading is ignored. The triangles are generated on the
+ * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
+ * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,
+ * threads over vtkSMPTools) at the viewport's size, uploads it as a float RGBA texture and
+ * composites it the same way; AUTO (the default) takes CPU on a software OpenGL (llvmpipe,
+ * softpipe, swrast: the GL_RENDERER string, read once a context), where rasterizing millions of
+ * fragments is slower than casting rays, and OPENGL otherwise. GetLastBackend says which one drew
+ * the last frame. The CPU backend handles a camera inside the volume (rays start at the near
+ * plane), non-convex meshes exactly, and any affine volume matrix (it transforms the points).
+ *
+ * Opaque geometry: both backends read the renderer's depth buffer (drawn by the opaque props
+ * before the volumes) and stop each ray exactly at the opaque surface: the CPU backend as a
+ * per-pixel far limit of the ray caster, the OpenGL backend by cutting each fragment's segment at
+ * the opaque depth (a texture of view depths), not by a depth test.
+ *
+ * Limits: the OpenGL order is exact for convex, acyclic meshes (MPVONC, the default, approximates
+ * non-convex ones; see uvrMPVOSort.h); with OPENGL, tets with a vertex behind the eye are not
+ * drawn (a camera inside the volume shows holes there); the CPU backend models no horizontal view
+ * angle, off-axis projection, window centre or view shear (it warns once and renders the plain
+ * camera); composite blending only; shading is ignored. The depth buffer is read back to the
+ * CPU every frame (a multisampled framebuffer cannot be read: opaque geometry is then ignored,
+ * with a warning). The triangles are generated on the
  * CPU (5 vertices and 12 indices per tet, vtkSMPTools) and uploaded every frame in batches of
  * BatchSize tets. Transfer functions of up to 64 nodes go to the shader as uniform arrays,
  * larger ones as a texture. Optically thin pieces (depth < 0.02) use a series for Psi, the
@@ -77,6 +94,31 @@ public:
   vtkGetMacro(SortMode, int);
   ///@}
 
+  enum Backends
+  {
+    AUTO = 0,   ///< CPU on a software OpenGL, OPENGL otherwise (default)
+    OPENGL = 1, ///< projected tetrahedra, integrated per fragment
+    CPU = 2     ///< the cell-walk ray caster, composited as a texture
+  };
+
+  ///@{
+  /// Which backend renders. Default AUTO.
+  vtkSetClampMacro(Backend, int, AUTO, CPU);
+  vtkGetMacro(Backend, int);
+  void SetBackendToAuto() { this->SetBackend(AUTO); }
+  void SetBackendToOpenGL() { this->SetBackend(OPENGL); }
+  void SetBackendToCPU() { this->SetBackend(CPU); }
+  ///@}
+
+  /// The backend (OPENGL or CPU) that drew the last frame; AUTO before the first.
+  vtkGetMacro(LastBackend, int);
+
+  /// The GL_RENDERER string of the last context rendered with (empty before the first frame).
+  const char* GetOpenGLRenderer();
+
+  /// Whether the last frame found opaque geometry in the depth buffer and stopped rays at it.
+  vtkGetMacro(LastFrameUsedOpaqueDepth, bool);
+
   ///@{
   /// Tets uploaded and drawn per batch. Default 65536.
   vtkSetClampMacro(BatchSize, int, 1024, VTK_INT_MAX);
@@ -86,7 +128,9 @@ public:
   ///@{
   /// Figures of the last Render(): seconds spent building the face adjacency (0 when cached),
   /// sorting, and generating and submitting the triangles (CPU side, the GPU may still be
-  /// busy); cycles the sort had to break; tets drawn (not culled or transparent).
+  /// busy); cycles the sort had to break; tets drawn (not culled or transparent). With the CPU
+  /// backend, SortTime is 0, DrawTime covers the ray casting and the upload, and the tets drawn
+  /// are those with finite scalars (it culls nothing else).
   vtkGetMacro(AdjacencyBuildTime, double);
   vtkGetMacro(SortTime, double);
   vtkGetMacro(DrawTime, double);
@@ -104,10 +148,20 @@ protected:
   bool UpdateMesh();
   bool UpdateScalars();
 
+  struct Frame;
+  int ResolveBackend(vtkOpenGLRenderWindow* window);
+  bool ReadOpaqueDepth(Frame& frame);
+  bool RenderOpenGL(Frame& frame);
+  bool RenderCPU(Frame& frame);
+  bool Composite(Frame& frame);
+
   int IntegrationMode = EXACT;
   int ScalarComponent = 0;
   int SortMode = MPVONC;
   int BatchSize = 65536;
+  int Backend = AUTO;
+  int LastBackend = AUTO;
+  bool LastFrameUsedOpaqueDepth = false;
   double AdjacencyBuildTime = 0.0;
   double SortTime = 0.0;
   double DrawTime = 0.0;

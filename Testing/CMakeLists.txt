@@ -54,6 +54,8 @@ uvr_add_python_test(TestRenderCommand)
 uvr_add_python_test(TestCrackFreeTetrahedralize)
 uvr_add_python_test(TestCellWalkRayCaster)
 uvr_add_python_test(TestHeadless)
+uvr_add_python_test(TestOpaqueGeometry DISPLAY)
+uvr_add_python_test(TestMapperBackends DISPLAY)
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

@@ -520,6 +520,15 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
     ray.TNear = this->Near * len;
     ray.TFar = this->Far * len;
   }
+  if (this->FarLimits)
+  {
+    // NaN compares false: no limit.
+    const double limit = this->FarLimits[static_cast<std::size_t>(j) * this->Width + i];
+    if (limit < ray.TFar)
+    {
+      ray.TFar = limit;
+    }
+  }
   ray.Bin = static_cast<std::size_t>(j / this->BinSize) * this->BinsX + i / this->BinSize;
   const double rd = Dot(this->Right, ray.D);
   for (int k = 0; k < 3; ++k)
@@ -528,6 +537,23 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
   }
   Normalize(ray.E1);
   Cross(ray.D, ray.E1, ray.E2);
+}
+
+double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
+{
+  if (this->Parallel || this->Width <= 0)
+  {
+    return depth;
+  }
+  // The perspective ray's unnormalised direction has unit view depth (MakeRay).
+  const double ox = (2.0 * (i + 0.5) / this->Width - 1.0) * this->HalfWidth;
+  const double oy = (2.0 * (j + 0.5) / this->Height - 1.0) * this->HalfHeight;
+  double d[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    d[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
+  }
+  return depth * std::sqrt(Dot(d, d));
 }
 
 void CellWalkRayCaster::ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const
@@ -726,11 +752,15 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
           sa = s0 + (s1 - s0) * ((a - t0) / span);
           sb = s0 + (s1 - s0) * ((b - t0) / span);
         }
-        CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode));
-        if (acc.A >= this->TerminationAlpha)
+        // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
+        if (std::isfinite(sa) && std::isfinite(sb))
         {
-          ++stats.EarlyTerminations;
-          return acc;
+          CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode));
+          if (acc.A >= this->TerminationAlpha)
+          {
+            ++stats.EarlyTerminations;
+            return acc;
+          }
         }
       }
       if (t1 >= ray.TFar)

@@ -14,6 +14,9 @@
 // simulation of simplicity on the point ids, so a ray exactly through a vertex or an edge crosses
 // exactly one of the faces around it, from both cells alike: the walk neither stops nor skips cells.
 // Tet orientation does not matter (all-negative meshes such as SPX render the same).
+// Opaque geometry: SetPixelFarLimits gives every pixel's ray a far end of its own (where an opaque
+// surface stops it); the walk integrates up to it exactly (the last segment is cut there).
+// Non-finite scalars (NaN) make the tets that use them transparent.
 // Limits: zero-volume tets pass with zero length; a walk is cut after NumberOfTets + 16 steps
 // (counted in RayCastStats::GuardHits); the mesh arrays, neighbours and scalars are not copied and
 // must outlive the caster's use of them.
@@ -77,6 +80,19 @@ public:
   /// A ray stops once its opacity reaches this (default 0.995).
   void SetTerminationAlpha(double a) { this->TerminationAlpha = a; }
 
+  /// Optional per-pixel far limits: Width * Height values (row 0 at the bottom, of the size given to
+  /// SetCamera), each the distance along that pixel's ray, in the ray's own parameter (from the eye in
+  /// perspective, from the eye's view plane in parallel projection; see DistanceOfViewDepth), at which
+  /// an opaque surface stops it. Values beyond the far clipping plane, +inf and NaN do not limit; values
+  /// at or before the near plane leave the pixel empty. nullptr (the default): no limits. Not copied:
+  /// the array must stay alive while rendering.
+  void SetPixelFarLimits(const float* distancesOrNull) { this->FarLimits = distancesOrNull; }
+  const float* GetPixelFarLimits() const { return this->FarLimits; }
+
+  /// The ray parameter of pixel (i, j) at view depth `depth` (distance from the eye's plane along the
+  /// view direction): the conversion of a depth buffer into far limits. Needs SetCamera.
+  double DistanceOfViewDepth(int i, int j, double depth) const;
+
   /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for a
   /// degenerate camera or image size.
   bool SetCamera(const Camera& camera, int width, int height);
@@ -117,6 +133,7 @@ private:
   double Background[3] = { 0.0, 0.0, 0.0 };
   double TerminationAlpha = 0.995;
   std::vector<BoundaryFace> BoundaryFaces;
+  const float* FarLimits = nullptr;
 
   // Per frame.
   int Width = 0;

@@ -32,7 +32,11 @@ def render(grid, mapper, prop, camera, name=None, association="point", size=(128
 
 
 def mpvo():
-    return uvr.vtkMPVOProjectedTetrahedraMapper()
+    # The OpenGL projected-tetrahedra backend, whatever AUTO would pick under this OpenGL
+    # (the CPU backend is tested by TestMapperBackends and TestCellWalkRayCaster).
+    mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
+    mapper.SetBackendToOpenGL()
+    return mapper
 
 
 # 1. Fidelity.

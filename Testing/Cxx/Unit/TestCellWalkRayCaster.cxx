@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -645,6 +646,139 @@ void TestImageAndTermination()
   Check(!rc.SetCamera(Parallel(eye, focal, up, 1.0), 0, 8), "zero width is refused");
 }
 
+// Per-pixel far limits (opaque geometry): a limit halfway along each pixel's chord through a uniform
+// cube halves its optical depth exactly, in parallel and perspective views; limits before the entry
+// empty the pixel, limits beyond the exit and NaN change nothing; DistanceOfViewDepth agrees with the
+// test's own rays. A NaN scalar makes its tets transparent.
+void TestFarLimits()
+{
+  const double lo[3] = { 0, 0, 0 };
+  const double hi[3] = { 1, 1, 1 };
+  Mesh m;
+  const int dims[3] = { 3, 3, 3 };
+  AddGrid(m, dims, lo, 1.0 / 3, [](const double*) { return 0.5; });
+  m.BuildNeighbors();
+  const double tau = 1.7;
+  uvr::Camera perspective;
+  const double eye[3] = { 2.6, 1.9, 3.1 };
+  const double up[3] = { 0, 0, 1 };
+  for (int k = 0; k < 3; ++k)
+  {
+    perspective.Position[k] = eye[k];
+    perspective.FocalPoint[k] = 0.5;
+    perspective.ViewUp[k] = up[k];
+  }
+  perspective.ClippingRange[0] = 0.5;
+  perspective.ClippingRange[1] = 20.0;
+  uvr::Camera parallel = Parallel(eye, perspective.FocalPoint, up, 0.9);
+  for (const uvr::Camera& cam : { perspective, parallel })
+  {
+    const int w = 23;
+    const int h = 19;
+    uvr::CellWalkRayCaster rc;
+    rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
+    rc.SetTransferFunction(Constant(tau));
+    rc.SetTerminationAlpha(1.0);
+    Check(rc.SetCamera(cam, w, h), "far limits: SetCamera");
+    std::vector<float> half(static_cast<std::size_t>(w) * h);
+    std::vector<float> before(half.size());
+    std::vector<float> beyond(half.size());
+    std::vector<float> none(half.size(), std::numeric_limits<float>::quiet_NaN());
+    std::vector<double> chord(half.size(), 0.0);
+    int covered = 0;
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const TestRay ray = MakeRay(cam, w, h, i, j);
+        const std::size_t p = static_cast<std::size_t>(j) * w + i;
+        double t0 = 0.0;
+        double t1 = 0.0;
+        const bool hit = Chord(ray, lo, hi, t0, t1) && t1 > t0;
+        chord[p] = hit ? t1 - t0 : 0.0;
+        covered += hit && t1 - t0 > 0.05;
+        half[p] = static_cast<float>(hit ? 0.5 * (t0 + t1) : 1.0);
+        before[p] = static_cast<float>(hit ? t0 - 0.01 : 1.0);
+        beyond[p] = static_cast<float>(hit ? t1 + 0.01 : 1.0);
+        // The kernel's depth conversion against the test's ray: view depth = t * (D . view direction).
+        double vd[3];
+        double n = 0.0;
+        for (int k = 0; k < 3; ++k)
+        {
+          vd[k] = cam.FocalPoint[k] - cam.Position[k];
+          n += vd[k] * vd[k];
+        }
+        n = std::sqrt(n);
+        const double cosine = (ray.D[0] * vd[0] + ray.D[1] * vd[1] + ray.D[2] * vd[2]) / n;
+        const double t = 2.5;
+        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12, "DistanceOfViewDepth",
+          rc.DistanceOfViewDepth(i, j, t * cosine), t);
+      }
+    }
+    Check(covered > w * h / 8, "far limits: the view covers pixels", covered, w * h / 8);
+    rc.SetPixelFarLimits(half.data());
+    std::vector<float> image;
+    CleanStats(rc.Render(image), "far limits: clean walk");
+    for (std::size_t p = 0; p < half.size(); ++p)
+    {
+      const double depth = -std::log1p(-static_cast<double>(image[4 * p + 3]));
+      Check(std::abs(depth - 0.5 * tau * chord[p]) < 1e-5, "a limit halfway halves the optical depth", depth,
+        0.5 * tau * chord[p]);
+    }
+    const int pi = w / 2;
+    const int pj = h / 2;
+    const std::size_t pc = static_cast<std::size_t>(pj) * w + pi;
+    Check(chord[pc] > 0.5, "far limits: the centre pixel crosses the cube", chord[pc], 0.5);
+    Check(std::abs(rc.CastPixel(pi, pj).A - image[4 * pc + 3]) < 1e-6, "CastPixel honours the far limits");
+    rc.SetPixelFarLimits(before.data());
+    rc.Render(image);
+    double most = 0.0;
+    for (std::size_t p = 0; p < half.size(); ++p)
+    {
+      most = std::max(most, static_cast<double>(image[4 * p + 3]));
+    }
+    Check(most == 0.0, "a limit before the entry empties the pixel", most, 0.0);
+    for (const std::vector<float>* limits : { &beyond, &none })
+    {
+      rc.SetPixelFarLimits(limits->data());
+      rc.Render(image);
+      for (std::size_t p = 0; p < half.size(); ++p)
+      {
+        Check(std::abs(image[4 * p + 3] - -std::expm1(-tau * chord[p])) < 1e-6,
+          "limits beyond the exit (or NaN) change nothing", image[4 * p + 3], -std::expm1(-tau * chord[p]));
+      }
+    }
+    rc.SetPixelFarLimits(nullptr);
+    Check(std::abs(rc.CastPixel(pi, pj).A - -std::expm1(-tau * chord[pc])) < 1e-6, "nullptr removes the limits");
+  }
+  // A NaN scalar: the tets around the point are transparent, the others not.
+  Mesh nan = m;
+  const std::size_t centre = 1 + 4 * 1 + 16 * 1; // grid point (1, 1, 1)
+  nan.Scalars[centre] = std::numeric_limits<double>::quiet_NaN();
+  uvr::CellWalkRayCaster rc;
+  rc.SetMesh(nan.View(), nan.Neighbors, nan.Scalars.data());
+  rc.SetTransferFunction(Constant(tau));
+  const double eyeZ[3] = { 0.5, 0.5, 5.0 };
+  const double focalZ[3] = { 0.5, 0.5, 0.0 };
+  const double upY[3] = { 0, 1, 0 };
+  rc.SetCamera(Parallel(eyeZ, focalZ, upY, 0.5), 16, 16);
+  std::vector<float> image;
+  rc.Render(image);
+  bool finite = true;
+  for (float v : image)
+  {
+    finite = finite && std::isfinite(v);
+  }
+  Check(finite, "NaN scalar: the image stays finite");
+  // Pixel (5, 5) runs down x = y = 0.34375, local (u, u) = (0.03125, 0.03125) in the cube column (1, 1):
+  // all 6 tets of cube (1, 1, 1) use the NaN point (their corner 0); in cube (1, 1, 0) it is corner
+  // (0, 0, 1), used by the 2 tets whose Kuhn path starts along z, which the ray is in for local z > u.
+  // What stays: cube (1, 1, 2) and the first u of cube (1, 1, 0).
+  const double got = -std::log1p(-static_cast<double>(image[4 * (5 * 16 + 5) + 3]));
+  const double want = tau * (1.0 + 0.03125) / 3.0;
+  Check(std::abs(got - want) < 1e-6, "NaN scalar: its tets are transparent", got, want);
+}
+
 void Bench()
 {
   const char* env = std::getenv("UVR_BENCH");
@@ -692,6 +826,7 @@ int main()
   TestEyeInside();
   TestDegenerate();
   TestImageAndTermination();
+  TestFarLimits();
   Bench();
   if (failures)
   {
