@@ -15,8 +15,12 @@ def parse(argv):
     parser.add_argument("file", nargs="?", help="input: .vtu .pvtu .vtk .ex2/.exo PLOT3D *xyz.bin .inp; "
                         "default: the bundled tornado")
     parser.add_argument("--array", help="scalar array to render (point data first, then cell data)")
-    parser.add_argument("--mapper", default="cellwalk",
-                        help="cellwalk (UVR's exact CPU ray caster, the default; no display needed), "
+    parser.add_argument("--mapper", default="uvr",
+                        help="uvr (the default: UVR's mapper, vtkMPVOProjectedTetrahedraMapper, in a render "
+                             "window when there is an X display, with its automatic backend; without a display "
+                             "its CPU backend, the cell walk, renders the same picture), uvr-gl (the mapper's "
+                             "OpenGL projected tetrahedra), "
+                             "cellwalk (UVR's exact CPU ray caster; no display needed), "
                              "reference (UVR's marched reference: exact, slow, no display needed), "
                              "pt, raycast, zsweep (VTK's own mappers; need an X display)")
     parser.add_argument("--size", nargs=2, type=int, default=(256, 256), metavar=("W", "H"))
@@ -40,7 +44,7 @@ def parse(argv):
     return parser.parse_args(argv)
 
 
-MAPPERS = ("cellwalk", "reference", "pt", "raycast", "zsweep")
+MAPPERS = ("uvr", "uvr-gl", "cellwalk", "reference", "pt", "raycast", "zsweep")
 CPU_MAPPERS = ("cellwalk", "reference")
 
 
@@ -94,18 +98,24 @@ def main(argv=None):
     camera = scene.standard_camera(grid.GetBounds(), args.azimuth, args.elevation, args.parallel)
     size = tuple(args.size)
 
-    if args.mapper == "reference":
+    mapper_name = args.mapper
+    if mapper_name == "uvr" and (not os.environ.get("DISPLAY") or association == "cell"):
+        # The mapper's own CPU backend, without a render window (and the one that takes cell data).
+        mapper_name = "cellwalk"
+    if mapper_name == "reference":
         image = scene.reference(grid, prop, camera, size, args.steps, array=name)
-    elif args.mapper == "cellwalk":
+    elif mapper_name == "cellwalk":
         image = scene.cellwalk(grid, prop, camera, size, array=name)[0]
     else:
         if not os.environ.get("DISPLAY"):
             return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
                         "or use --mapper cellwalk)" % args.mapper)
-        try:
-            mapper = scene.make_vtk_mapper(args.mapper)
-        except ValueError as error:
-            return fail(str(error))
+        if mapper_name in ("uvr", "uvr-gl"):
+            mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
+            if mapper_name == "uvr-gl":
+                mapper.SetBackendToOpenGL()
+        else:
+            mapper = scene.make_vtk_mapper(mapper_name)
         window = scene.Window(grid, mapper, prop, size, array=name, association=association)
         window.render(camera)
         image = window.image()
@@ -113,7 +123,7 @@ def main(argv=None):
     rendered = time.perf_counter()
     scene.write_png(image, args.output)
     print("uvr-render: %s, array '%s' (%s data), %d cells, mapper %s, %dx%d: load %.2f s, render %.2f s -> %s"
-          % (label, name, association, grid.GetNumberOfCells(), args.mapper, size[0], size[1],
+          % (label, name, association, grid.GetNumberOfCells(), mapper_name, size[0], size[1],
              loaded - start, rendered - loaded, os.path.abspath(args.output)))
     return 0
 

@@ -54,6 +54,7 @@ uvr_add_python_test(TestRenderCommand)
 uvr_add_python_test(TestCrackFreeTetrahedralize)
 uvr_add_python_test(TestCellWalkRayCaster)
 uvr_add_python_test(TestHeadless)
+uvr_add_python_test(TestRenderExamples DISPLAY)
 uvr_add_python_test(TestOpaqueGeometry DISPLAY)
 uvr_add_python_test(TestMapperBackends DISPLAY)
 
