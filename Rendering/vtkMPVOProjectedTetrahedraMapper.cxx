@@ -1,5 +1,7 @@
 #include "vtkMPVOProjectedTetrahedraMapper.h"
 
+#include "vtkCrackFreeTetrahedralize.h"
+
 #include "uvrCellWalkRayCaster.h"
 #include "uvrRayIntegration.h"
 #include "uvrTetProjection.h"
@@ -388,7 +390,11 @@ struct BuildTriangles
 struct vtkMPVOProjectedTetrahedraMapper::Internals
 {
   // Mesh cache.
-  vtkUnstructuredGrid* Grid = nullptr;
+  vtkUnstructuredGrid* Grid = nullptr; // the tetrahedra drawn: the input, or its split
+  // A non-tetrahedral input's split (vtkCrackFreeTetrahedralize), kept until the input changes.
+  vtkSmartPointer<vtkUnstructuredGrid> SplitGrid;
+  vtkUnstructuredGrid* SplitSource = nullptr;
+  vtkMTimeType SplitTime = 0;
   uvr::VTKTetMesh Mesh;
   bool MeshValid = false;
   // Scalars cache.
@@ -510,6 +516,21 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateMesh()
     vtkErrorMacro("The input is a " << (this->GetInput() ? this->GetInput()->GetClassName() : "null")
                                     << ", not a vtkUnstructuredGrid of tetrahedra.");
     return false;
+  }
+  if (grid->GetNumberOfCells() > 0 && !(grid->IsHomogeneous() && grid->GetCellType(0) == VTK_TETRA))
+  {
+    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
+    if (impl.SplitSource != grid || impl.SplitTime != grid->GetMTime())
+    {
+      vtkNew<vtkCrackFreeTetrahedralize> split;
+      split->SetInputData(grid);
+      split->Update();
+      impl.SplitGrid = split->GetOutput();
+      impl.SplitSource = grid;
+      impl.SplitTime = grid->GetMTime();
+      vtkDebugMacro(<< "Split the non-tetrahedral input: " << split->GetReport());
+    }
+    grid = impl.SplitGrid;
   }
   impl.MeshValid = impl.Mesh.Update(grid);
   impl.Grid = impl.MeshValid ? grid : nullptr;

@@ -14,9 +14,11 @@
  * ray caster: attenuation = opacity / ScalarOpacityUnitDistance, colour times attenuation is
  * the emission.
  *
- * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with point scalars,
- * selected by the usual ScalarMode / SelectScalarArray; component ScalarComponent of them,
- * or their magnitude. A tet with a NaN scalar is not drawn (transparent).
+ * Input: a vtkUnstructuredGrid with point scalars, selected by the usual ScalarMode /
+ * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than
+ * tetrahedra (hexahedra, wedges, pyramids, prisms, polyhedra, quadratic cells) are split
+ * crack-free by vtkCrackFreeTetrahedralize first, once, and again only when the input changes.
+ * A tet with a NaN scalar is not drawn (transparent).
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
  * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,

@@ -6,7 +6,7 @@ against the marched reference, beside VTK's projected tetrahedra and ray caster.
    and five-point opacity. PSNR over the covered pixels at 128x128, for UVR's mapper and, in
    the same run, VTK's PT and ray caster. UVR's mapper must reach 50 dB everywhere (the
    asserted bar; the figures say how far above it is) and beat VTK's PT on every case.
-2. Robustness: empty input draws nothing; non-tetrahedral input is refused with an error;
+2. Robustness: empty input draws nothing; voxel input is split by the mapper and drawn;
    a NaN scalar makes its tets transparent; a window resize between frames; averaged
    integration renders (and is less faithful than exact with five-point opacity).
 Speed is measured by uvr-bench, not here.
@@ -95,14 +95,16 @@ white = all(image.GetPointData().GetScalars().GetValue(i) == 255
             for i in range(image.GetPointData().GetScalars().GetNumberOfValues()))
 T.check(white, "empty input: nothing drawn, no crash")
 
+# Voxel input is split by the mapper itself (vtkCrackFreeTetrahedralize), 6 tets a voxel.
 hexes = scene.wavelet(4, tetrahedralize=False)
 mapper = mpvo()
 errors = Errors(mapper)
 vtkObject.GlobalWarningDisplayOn()
 render(hexes, mapper, prop, camera)
 vtkObject.GlobalWarningDisplayOff()
-T.check(any("not a tetrahedron" in (m or "") for m in errors.messages),
-        "hexahedral input refused with an error naming the problem (%s)" % (errors.messages[:1],))
+T.check(not errors.messages and mapper.GetNumberOfTetsDrawn() == 6 * hexes.GetNumberOfCells(),
+        "voxel input split and drawn: %d tets for %d voxels, no error (%s)"
+        % (mapper.GetNumberOfTetsDrawn(), hexes.GetNumberOfCells(), errors.messages[:1]))
 
 nan_grid = vtkUnstructuredGrid()
 nan_grid.DeepCopy(wavelet)

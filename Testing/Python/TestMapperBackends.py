@@ -8,6 +8,8 @@ caster, composited as a texture) and AUTO.
    50 dB against the marched reference, over the covered pixels.
 3. A volume matrix (rotation, translation, non-uniform scale) on SPX: both backends against the
    reference of the mesh transformed by the same matrix, 50 dB.
+4. Hexahedra given to the mapper as they are (hexa.vtk, not split): the mapper splits them with
+   vtkCrackFreeTetrahedralize itself; both backends against the reference of the split, 50 dB.
 """
 import uvrtesting as T
 import uvr
@@ -91,4 +93,23 @@ for backend in (M.CPU, M.OPENGL):
     value = scene.psnr(reference, image)
     T.figure("SPX with a volume matrix, %s backend: PSNR (dB)" % NAMES[backend], value)
     T.check(value >= BAR, "SPX with a volume matrix, %s backend: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
+
+# 4. Non-tetrahedral input, split by the mapper.
+hexahedra = data.read(T.data("hexa.vtk"))
+T.check(hexahedra.GetCellType(0) == 12, "hexa.vtk's cells are hexahedra (type %d)" % hexahedra.GetCellType(0))
+hex_name, hex_association = data.pick_array(hexahedra)
+tets = data.tetrahedralize(hexahedra)
+hex_prop = scene.standard_property(tets, "two-point", name=hex_name)
+hex_camera = scene.standard_camera(tets.GetBounds())
+reference = scene.reference(tets, hex_prop, hex_camera, array=hex_name)
+for backend in (M.CPU, M.OPENGL):
+    mapper = M()
+    mapper.SetBackend(backend)
+    window = scene.Window(hexahedra, mapper, hex_prop, array=hex_name, association=hex_association)
+    window.render(hex_camera)
+    image = window.image()
+    window.close()
+    value = scene.psnr(reference, image)
+    T.figure("hexa.vtk as hexahedra, %s backend: PSNR (dB)" % NAMES[backend], value)
+    T.check(value >= BAR, "hexa.vtk as hexahedra, %s backend: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
 T.finish()
