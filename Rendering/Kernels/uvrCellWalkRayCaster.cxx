@@ -45,7 +45,13 @@ void TwoSum(double a, double b, double& s, double& e)
 // exact terms (products split by fma) are summed into a non-overlapping expansion (Shewchuk 1997),
 // whose most significant non-zero component carries the sign. Exactness is what keeps the walk
 // consistent: rounded signs can make a tet have one crossed face, or three.
-int ExactSignDet2(double px, double py, double qx, double qy)
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+int ExactSignDet2Expansion(double px, double py, double qx, double qy, double a, double b);
+
+// The filter is small enough to inline into every edge test; the rare exact path stays out of line.
+inline int ExactSignDet2(double px, double py, double qx, double qy)
 {
   const double a = px * qy;
   const double b = py * qx;
@@ -59,6 +65,11 @@ int ExactSignDet2(double px, double py, double qx, double qy)
   {
     return -1;
   }
+  return ExactSignDet2Expansion(px, py, qx, qy, a, b);
+}
+
+int ExactSignDet2Expansion(double px, double py, double qx, double qy, double a, double b)
+{
   const double terms[4] = { std::fma(px, qy, -a), -std::fma(py, qx, -b), a, -b };
   double expansion[4];
   int n = 0;
@@ -134,7 +145,10 @@ void Project(const double* points, const double* scalars, std::int64_t id, const
 // Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity (Edelsbrunner
 // and Muecke 1990): each point is perturbed in the plane, lower ids more, the ray point not at all.
 template <typename Vtx>
-int SoSOrient(const Vtx& p, const Vtx& q)
+#if defined(__GNUC__)
+__attribute__((always_inline)) // hot and small once the exact path is out of line
+#endif
+inline int SoSOrient(const Vtx& p, const Vtx& q)
 {
   const int s = ExactSignDet2(p.X, p.Y, q.X, q.Y);
   if (s != 0)
@@ -260,6 +274,49 @@ void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, 
   t = bestT;
   s = bestS;
 }
+
+// Local edge (i, j), i != j, of a tet as an index into a 6-entry cache.
+constexpr int kEdgeIndex[4][4] = { { -1, 0, 1, 2 }, { 0, -1, 3, 4 }, { 1, 3, -1, 5 }, { 2, 4, 5, -1 } };
+
+// The walk's current tet: its projected vertices and the SoS signs of its edges, computed on demand
+// (0 = not yet known; EdgeSign is never 0). The signs are pure functions of the two vertices, so
+// caching changes no decision; it only saves the orientations shared by two faces, or by two tets.
+template <typename Vtx>
+struct WalkCell
+{
+  Vtx V[4];
+  int Sign[6]; ///< EdgeSign(V[i], V[j]) for i < j
+
+  int EdgeSignOf(int i, int j)
+  {
+    int& s = this->Sign[kEdgeIndex[i][j]];
+    if (s == 0)
+    {
+      s = i < j ? EdgeSign(this->V[i], this->V[j]) : EdgeSign(this->V[j], this->V[i]);
+    }
+    return i < j ? s : -s;
+  }
+
+  // FaceHit on local face f, with the cached signs.
+  bool Hit(int f, int& sign)
+  {
+    const int* fv = kTetFaceVertices[f];
+    const Vtx& a = this->V[fv[0]];
+    const Vtx& b = this->V[fv[1]];
+    const Vtx& c = this->V[fv[2]];
+    if (a.Id == b.Id || b.Id == c.Id || c.Id == a.Id)
+    {
+      return false;
+    }
+    const int s1 = this->EdgeSignOf(fv[0], fv[1]);
+    if (this->EdgeSignOf(fv[1], fv[2]) != s1 || this->EdgeSignOf(fv[2], fv[0]) != s1)
+    {
+      return false;
+    }
+    sign = s1;
+    return true;
+  }
+};
 
 // The local face of `tet` opposite the vertex that is not in `ids`, or -1.
 int FaceOpposite(const std::int64_t* tetIds, const std::int64_t ids[3])
@@ -691,7 +748,9 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
 
   const std::int64_t maxSteps = this->Mesh.NumberOfTets + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
-  Vertex v[4];
+  // Two cells, swapped at each step: the next tet takes the shared face's projections and edge
+  // signs from the current one and projects only its fourth vertex.
+  WalkCell<Vertex> cells[2];
   for (const Entry& e : entries)
   {
     if (e.T < lastExit)
@@ -707,6 +766,9 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     int in = e.Face;
     double t0 = e.T;
     double s0 = e.S;
+    int c = 0;
+    this->ProjectTet(ray, cur, cells[c].V);
+    std::fill(cells[c].Sign, cells[c].Sign + 6, 0);
     for (std::int64_t step = 0;; ++step)
     {
       if (step > maxSteps)
@@ -714,13 +776,13 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         ++stats.GuardHits;
         return acc;
       }
-      this->ProjectTet(ray, cur, v);
+      WalkCell<Vertex>& cell = cells[c];
+      const Vertex* v = cell.V;
       int out = -1;
       int sign = 0;
       for (int f = 0; f < 4 && out < 0; ++f)
       {
-        const int* fv = kTetFaceVertices[f];
-        if (f != in && FaceHit(v[fv[0]], v[fv[1]], v[fv[2]], sign))
+        if (f != in && cell.Hit(f, sign))
         {
           out = f;
         }
@@ -749,8 +811,11 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         }
         else
         {
-          sa = s0 + (s1 - s0) * ((a - t0) / span);
-          sb = s0 + (s1 - s0) * ((b - t0) / span);
+          // Unclipped ends (the usual case) give the ratios 0 and 1 that the divisions would.
+          const double ra = a == t0 ? 0.0 : (a - t0) / span;
+          const double rb = b == t1 && std::isfinite(span) ? 1.0 : (b - t0) / span;
+          sa = s0 + (s1 - s0) * ra;
+          sb = s0 + (s1 - s0) * rb;
         }
         // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
         if (std::isfinite(sa) && std::isfinite(sb))
@@ -774,13 +839,51 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         break;
       }
       const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
-      in = FaceOpposite(this->Mesh.Tets + 4 * nb, shared);
+      const std::int64_t* nbIds = this->Mesh.Tets + 4 * nb;
+      in = FaceOpposite(nbIds, shared);
       if (in < 0)
       {
         ++stats.DeadEnds;
         lastExit = t1;
         break;
       }
+      // Carry the shared vertices over (same id, same projection); project the rest.
+      WalkCell<Vertex>& next = cells[1 - c];
+      int from[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        from[k] = -1;
+        for (int m = 0; m < 3; ++m)
+        {
+          if (nbIds[k] == shared[m])
+          {
+            from[k] = fv[m];
+            break;
+          }
+        }
+        if (from[k] >= 0)
+        {
+          next.V[k] = v[from[k]];
+        }
+        else
+        {
+          Project(this->Mesh.Points, this->Scalars, nbIds[k], ray.O, ray.D, ray.E1, ray.E2, next.V[k]);
+        }
+      }
+      for (int i = 0; i < 4; ++i)
+      {
+        for (int j = i + 1; j < 4; ++j)
+        {
+          int s = 0;
+          if (from[i] >= 0 && from[j] >= 0 && from[i] != from[j])
+          {
+            s = cell.Sign[kEdgeIndex[from[i]][from[j]]];
+            s = from[i] < from[j] ? s : -s;
+          }
+          next.Sign[kEdgeIndex[i][j]] = s;
+        }
+      }
+      c = 1 - c;
       cur = nb;
       t0 = t1;
       s0 = s1;

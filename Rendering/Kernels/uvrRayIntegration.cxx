@@ -144,6 +144,9 @@ namespace
 {
 constexpr double kThinDepth = 0.3;
 constexpr int kThinTerms = 8;
+// Depth a + b from which rounding-level changes to Psi (and to exp(-depth)) stay below 1e-12 relative
+// in the colour weights 1 - Psi and Psi - exp(-depth).
+constexpr double kHornerDepth = 2e-4;
 
 // c[n][j] = (-1)^n C(n,j) / (n! (n + j + 1)): the integral over [0,1] of (-(a u + k u^2))^n / n!
 // is the sum over j of c[n][j] a^(n-j) k^j.
@@ -173,8 +176,16 @@ const ThinSeries& ThinSeriesCoefficients()
 }
 }
 
-double Psi(double a, double b)
+namespace
 {
+// Psi, with exp(-(a+b)/2) optionally supplied by a caller that already has it (knownZeta, used only
+// where a, b >= 0 so that it equals the value computed here).
+double PsiWithZeta(double a, double b, const double* knownZeta)
+{
+  if (!(a >= 0.0 && b >= 0.0))
+  {
+    knownZeta = nullptr;
+  }
   a = a > 0.0 ? a : 0.0;
   b = b > 0.0 ? b : 0.0;
   const double k = 0.5 * (b - a);
@@ -184,6 +195,23 @@ double Psi(double a, double b)
     // integrated term by term, sum over n, j of c[n][j] a^(n-j) k^j; |x| <= 0.3 so 8 terms leave
     // an error below 0.3^8 / 8! = 2e-9. No erfcx, no Dawson, no exp.
     const ThinSeries& series = ThinSeriesCoefficients();
+    if (a + b >= kHornerDepth)
+    {
+      // Sum over j of k^j Q_j(a), both by Horner: short, independent dependency chains instead of
+      // one 36-term running sum. Rounding differs at the 1e-16 level only, which callers' 1 - Psi
+      // amplifies by 1/(a+b): below kHornerDepth the original order keeps results as they were.
+      double sum = 0.0;
+      for (int j = kThinTerms - 1; j >= 0; --j)
+      {
+        double q = 0.0;
+        for (int n = kThinTerms - 1; n >= j; --n)
+        {
+          q = q * a + series.C[n][j];
+        }
+        sum = sum * k + q;
+      }
+      return sum;
+    }
     double aPower[kThinTerms], kPower[kThinTerms];
     aPower[0] = kPower[0] = 1.0;
     for (int p = 1; p < kThinTerms; ++p)
@@ -208,7 +236,7 @@ double Psi(double a, double b)
   }
   // Both closed forms come from completing the square in a u + k u^2; the exp(-(a+b)/2) factor
   // (the segment's transparency) may underflow harmlessly for thick segments.
-  const double zeta = std::exp(-0.5 * (a + b));
+  const double zeta = knownZeta ? *knownZeta : std::exp(-0.5 * (a + b));
   if (k > 0.0)
   {
     const double s = std::sqrt(k);
@@ -216,6 +244,12 @@ double Psi(double a, double b)
   }
   const double s = std::sqrt(-k);
   return (Dawson(a / (2.0 * s)) - zeta * Dawson(b / (2.0 * s))) / s;
+}
+}
+
+double Psi(double a, double b)
+{
+  return PsiWithZeta(a, b, nullptr);
 }
 
 RGBA IntegrateLinearPiece(const TFValue& front, const TFValue& back, double length, double* depthOut)
@@ -232,14 +266,17 @@ RGBA IntegrateLinearPiece(const TFValue& front, const TFValue& back, double leng
   const double a = std::max(front.Tau, 0.0) * length;
   const double b = std::max(back.Tau, 0.0) * length;
   const double depth = 0.5 * (a + b);
-  const double zeta = std::exp(-depth);
-  const double psi = Psi(a, b);
+  const double alpha = -std::expm1(-depth);
+  // Thin pieces (zeta >= 0.6) get exp(-depth) from expm1 with a relative error of 2e-16; thicker
+  // ones, where 1 - alpha would lose digits, and very thin ones (see kHornerDepth) call exp.
+  const double zeta = depth <= 0.5 && 2.0 * depth >= kHornerDepth ? 1.0 - alpha : std::exp(-depth);
+  const double psi = PsiWithZeta(a, b, &zeta); // the same exp(-(a+b)/2): compute it once
   const double wf = 1.0 - psi;
   const double wb = psi - zeta;
   out.R = front.R * wf + back.R * wb;
   out.G = front.G * wf + back.G * wb;
   out.B = front.B * wf + back.B * wb;
-  out.A = -std::expm1(-depth);
+  out.A = alpha;
   if (depthOut)
   {
     *depthOut = depth;
@@ -280,6 +317,17 @@ RGBA IntegrateSegment(
   const auto first = std::upper_bound(x.begin(), x.end(), lo);
   const auto last = std::lower_bound(first, x.end(), hi);
   const std::ptrdiff_t nInner = last - first;
+  if (nInner == 0 && lo < hi)
+  {
+    // One piece (the common case): the loop below with a single pass, transmit = exp(0) = 1. The
+    // midpoint lies in [lo, hi); with no node in (lo, hi) its interval is the one just left of
+    // `first`, so the search is needed only if the midpoint rounded onto hi.
+    const double mid = 0.5 * (sFront + sBack);
+    const std::ptrdiff_t k = mid < hi ? (first - x.begin()) - 1 : tf.FindInterval(mid);
+    const TFValue vf = tf.EvaluateInInterval(k, sFront);
+    const TFValue vb = tf.EvaluateInInterval(k, sBack);
+    return IntegrateLinearPiece(vf, vb, length, &depth); // its A is -expm1(-depth) already
+  }
   const bool ascending = sFront < sBack;
   const double ds = sBack - sFront;
 

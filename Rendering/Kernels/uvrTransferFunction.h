@@ -8,6 +8,7 @@
 #ifndef uvrTransferFunction_h
 #define uvrTransferFunction_h
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -49,6 +50,42 @@ private:
   std::vector<double> X;
   std::vector<TFValue> V;
 };
+
+// Inline: both run once or twice per ray segment, from other translation units.
+inline std::ptrdiff_t TransferFunction::FindInterval(double s) const
+{
+  const auto it = std::upper_bound(this->X.begin(), this->X.end(), s);
+  return (it - this->X.begin()) - 1;
+}
+
+inline TFValue TransferFunction::EvaluateInInterval(std::ptrdiff_t k, double s) const
+{
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(this->X.size());
+  if (n == 0)
+  {
+    return TFValue{};
+  }
+  if (k < 0)
+  {
+    return this->V.front();
+  }
+  if (k >= n - 1)
+  {
+    return this->V.back();
+  }
+  const double x0 = this->X[k];
+  const double x1 = this->X[k + 1];
+  const TFValue& v0 = this->V[k];
+  const TFValue& v1 = this->V[k + 1];
+  // A zero-width interval is a step; its left value is the only meaningful one.
+  const double w = x1 > x0 ? (s - x0) / (x1 - x0) : 0.0;
+  TFValue r;
+  r.R = v0.R + w * (v1.R - v0.R);
+  r.G = v0.G + w * (v1.G - v0.G);
+  r.B = v0.B + w * (v1.B - v0.B);
+  r.Tau = v0.Tau + w * (v1.Tau - v0.Tau);
+  return r;
+}
 }
 
 #endif
