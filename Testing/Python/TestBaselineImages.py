@@ -15,7 +15,6 @@ import uvrtesting as T
 import uvr
 from uvr import data, scene
 from vtkmodules.vtkCommonCore import vtkObject
-from vtkmodules.vtkTestingRendering import vtkTesting
 
 vtkObject.GlobalWarningDisplayOff()
 BASELINES = os.path.join(T.DATA, "Baseline")
@@ -27,16 +26,7 @@ THRESHOLD = 0.05
 def check(name, image):
     png = os.path.join(OUT, name)
     scene.write_png(image, png)
-    if os.environ.get("UVR_UPDATE_BASELINES"):
-        T.check(False, "wrote %s for review: nothing compared" % png)
-        return
-    testing = vtkTesting()
-    for argument in ("-D", os.path.abspath(T.DATA), "-T", OUT, "-V", os.path.join("Baseline", name)):
-        testing.AddArgument(argument)
-    result = testing.RegressionTest(png, THRESHOLD)
-    T.figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
-    T.check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
-            % (name, testing.GetImageDifference(), THRESHOLD))
+    T.check_baseline(name, png, OUT, THRESHOLD)
 
 
 source = uvr.vtkTornadoSource()

@@ -35,20 +35,6 @@ CrackFreeTetrahedralize = P.load_plugin()
 T.check(CrackFreeTetrahedralize is not None, "the plugin's filter Crack-Free Tetrahedralize exists")
 
 
-def baseline(name, png):
-    from vtkmodules.vtkTestingRendering import vtkTesting
-    if os.environ.get("UVR_UPDATE_BASELINES"):
-        T.check(False, "wrote %s for review: nothing compared" % png)
-        return
-    testing = vtkTesting()
-    for argument in ("-D", os.path.abspath(T.DATA), "-T", OUT, "-V", os.path.join("Baseline", name)):
-        testing.AddArgument(argument)
-    result = testing.RegressionTest(png, THRESHOLD)
-    T.figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
-    T.check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
-            % (name, testing.GetImageDifference(), THRESHOLD))
-
-
 def reference_of(source, array, bounds):
     """UVR's marched reference of the scene, from the pipeline's output on this process."""
     from uvr import scene
@@ -96,7 +82,7 @@ def compare(label, source, array, baseline_name=None):
     T.figure("%s: Bunyk ray cast vs UVR's marched reference, PSNR" % label, scene.psnr(reference, bunyk), "dB")
     pv.Delete(view)
     if baseline_name:
-        baseline(baseline_name, mpvo_png)
+        T.check_baseline(baseline_name, mpvo_png, OUT, THRESHOLD)
     return mpvo, reference
 
 

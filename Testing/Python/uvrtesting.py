@@ -22,6 +22,25 @@ def check(condition, message):
         failures.append(message)
 
 
+def check_baseline(name, png, output, threshold=0.05):
+    """Compare a PNG with Testing/Data/Baseline/<name> by VTK's own vtkTesting image difference.
+
+    With UVR_UPDATE_BASELINES=1 nothing is compared (and the test fails): the PNG is left in the
+    output folder for review, never copied over the baseline.
+    """
+    from vtkmodules.vtkTestingRendering import vtkTesting
+    if os.environ.get("UVR_UPDATE_BASELINES"):
+        check(False, "wrote %s for review: nothing compared" % png)
+        return
+    testing = vtkTesting()
+    for argument in ("-D", os.path.abspath(DATA), "-T", output, "-V", os.path.join("Baseline", name)):
+        testing.AddArgument(argument)
+    result = testing.RegressionTest(png, threshold)
+    figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
+    check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
+          % (name, testing.GetImageDifference(), threshold))
+
+
 def finish():
     if failures:
         print("%d check(s) failed:" % len(failures))
