@@ -209,24 +209,6 @@ def read(path, keep_structured=False):
     return _to_unstructured(data, path)
 
 
-def volume_cells_only(grid):
-    """Keep the 3D cells; returns (grid, number of lower-dimensional cells dropped)."""
-    keep = [c for c in range(grid.GetNumberOfCells()) if grid.GetCell(c).GetCellDimension() == 3]
-    dropped = grid.GetNumberOfCells() - len(keep)
-    if dropped == 0:
-        return grid, 0
-    from vtkmodules.vtkCommonCore import vtkIdList
-    from vtkmodules.vtkFiltersCore import vtkExtractCells
-    ids = vtkIdList()
-    for c in keep:
-        ids.InsertNextId(c)
-    extract = vtkExtractCells()
-    extract.SetInputData(grid)
-    extract.SetCellList(ids)
-    extract.Update()
-    return extract.GetOutput(), dropped
-
-
 def is_tetrahedral(grid):
     from vtkmodules.vtkCommonDataModel import VTK_TETRA
     return grid.IsHomogeneous() and grid.GetNumberOfCells() > 0 and grid.GetCellType(0) == VTK_TETRA
@@ -310,19 +292,17 @@ def load(path, array=None, merge_points=False, original=None):
     grid = read(path, keep_structured=True)
     if original is not None:
         original.append(grid)
-    if not grid.IsA("vtkUnstructuredGrid"):
-        # Structured grids take the splitter's fast path (6 tets a cube, the smallest-id rule).
-        grid = _to_unstructured(tetrahedralize(grid, merge_points), path)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no cells" % path)
-    grid, _ = volume_cells_only(grid)
+    # One split for every kind of input: structured grids take the splitter's fast path, and
+    # 2D, 1D and 0D cells are dropped there.
+    grid = tetrahedralize(grid, merge_points)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no 3D (volume) cells" % path)
     try:
         name, association = pick_array(grid, array)
     except LoadError as error:
         raise LoadError("%s: %s" % (path, error))
-    grid = tetrahedralize(grid, merge_points)
     data = grid.GetPointData() if association == "point" else grid.GetCellData()
     data.SetActiveScalars(name)
     scalars = data.GetArray(name)

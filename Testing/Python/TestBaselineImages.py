@@ -8,7 +8,6 @@ vtkTesting's image difference (threshold 0.05: these renderers are deterministic
 UVR_UPDATE_BASELINES=1 to write new baselines into the output folder for review (never in place).
 """
 import os
-import shutil
 import tempfile
 
 import uvrtesting as T
