@@ -48,14 +48,24 @@ bool vtkCellWalkRayCaster::UpdateMesh()
 
 namespace
 {
-struct RenderRowRanges
+// Square tiles: the rays of a tile walk mostly the same cells, which stay in cache between them.
+constexpr int kTileSize = 16;
+
+struct RenderTileRange
 {
   const uvr::CellWalkRayCaster* Caster;
   float* Image;
+  int TilesX;
   vtkSMPThreadLocal<uvr::RayCastStats> Stats;
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    this->Stats.Local().Add(this->Caster->RenderRows(static_cast<int>(begin), static_cast<int>(end), this->Image));
+    uvr::RayCastStats& stats = this->Stats.Local();
+    for (vtkIdType tile = begin; tile < end; ++tile)
+    {
+      const int x0 = static_cast<int>(tile % this->TilesX) * kTileSize;
+      const int y0 = static_cast<int>(tile / this->TilesX) * kTileSize;
+      stats.Add(this->Caster->RenderTile(x0, x0 + kTileSize, y0, y0 + kTileSize, this->Image));
+    }
   }
 };
 }
@@ -75,12 +85,14 @@ bool vtkCellWalkRayCaster::ConvertCamera(vtkCamera* source, uvr::Camera& camera)
     center[1] == 0.0 && shear[0] == 0.0 && shear[1] == 0.0;
 }
 
-uvr::RayCastStats vtkCellWalkRayCaster::RenderRows(const uvr::CellWalkRayCaster& caster, float* image)
+uvr::RayCastStats vtkCellWalkRayCaster::RenderTiles(const uvr::CellWalkRayCaster& caster, float* image)
 {
-  RenderRowRanges rows{ &caster, image, {} };
-  vtkSMPTools::For(0, caster.GetHeight(), 1, rows);
+  const int tilesX = (caster.GetWidth() + kTileSize - 1) / kTileSize;
+  const int tilesY = (caster.GetHeight() + kTileSize - 1) / kTileSize;
+  RenderTileRange tiles{ &caster, image, tilesX, {} };
+  vtkSMPTools::For(0, static_cast<vtkIdType>(tilesX) * tilesY, 1, tiles);
   uvr::RayCastStats total;
-  for (const auto& stats : rows.Stats)
+  for (const auto& stats : tiles.Stats)
   {
     total.Add(stats);
   }
@@ -136,8 +148,31 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     return false;
   }
 
+  vtkDataArray* opaque = nullptr;
+  if (!this->GetOpaqueDistanceValues(opaque))
+  {
+    return false;
+  }
+  std::vector<float> farLimits;
+  if (opaque)
+  {
+    // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
+    // OpaqueDistance starts at the near plane, which lies at DistanceOfViewDepth(near) on the ray.
+    farLimits.resize(static_cast<std::size_t>(width) * height);
+    for (int j = 0; j < height; ++j)
+    {
+      for (int i = 0; i < width; ++i)
+      {
+        const vtkIdType p = static_cast<vtkIdType>(j) * width + i;
+        const double distance = opaque->GetComponent(p, 0);
+        // NaN and +inf stay what they are: no limit.
+        farLimits[p] = static_cast<float>(caster.DistanceOfViewDepth(i, j, camera.ClippingRange[0]) + distance);
+      }
+    }
+    caster.SetPixelFarLimits(farLimits.data());
+  }
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
-  const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderRows(caster, image.data());
+  const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderTiles(caster, image.data());
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;
   this->NumberOfDeadEnds = total.DeadEnds;

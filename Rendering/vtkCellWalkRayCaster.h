@@ -10,8 +10,9 @@
  * and VTK's piecewise-linear transfer functions (split at the control points,
  * Moreland and Angel's Psi in closed form). Same optical model as VTK's ray
  * caster: attenuation = opacity / ScalarOpacityUnitDistance. Rays start at the
- * near plane, so a camera inside the volume works. Threads: vtkSMPTools over
- * rows. No OpenGL and no display.
+ * near plane, so a camera inside the volume works; rays end at OpaqueDistance
+ * (see vtkVolumeImageRenderer) where opaque geometry stops them. Threads:
+ * vtkSMPTools over 16x16 tiles. No OpenGL and no display.
  *
  * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with
  * point scalars (linear in each tet) or cell scalars (constant in each tet). The face adjacency is built once per mesh and kept until the
@@ -78,10 +79,11 @@ public:
   /// ConvertCamera fills the kernel's camera from a vtkCamera (world coordinates); false when the
   /// camera uses what the kernel does not model (a horizontal view angle, an off-axis projection,
   /// a window centre or view shear): it then stands for the plain camera.
-  /// RenderRows renders every row of a set-up kernel over vtkSMPTools into image (4 floats a
-  /// pixel, see uvr::CellWalkRayCaster::RenderRows) and returns the summed counts.
+  /// RenderTiles renders every pixel of a set-up kernel into image (4 floats a pixel, see
+  /// uvr::CellWalkRayCaster::RenderRows), 16x16 tiles spread over vtkSMPTools, and returns the
+  /// summed counts.
   static bool ConvertCamera(vtkCamera* camera, uvr::Camera& out);
-  static uvr::RayCastStats RenderRows(const uvr::CellWalkRayCaster& caster, float* image);
+  static uvr::RayCastStats RenderTiles(const uvr::CellWalkRayCaster& caster, float* image);
   ///@}
 #endif
 

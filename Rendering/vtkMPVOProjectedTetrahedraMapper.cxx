@@ -886,7 +886,7 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderCPU(Frame& frame)
     caster.SetPixelFarLimits(impl.FarLimits.data());
   }
   impl.CPUImage.resize(4 * pixels);
-  vtkCellWalkRayCaster::RenderRows(caster, impl.CPUImage.data());
+  vtkCellWalkRayCaster::RenderTiles(caster, impl.CPUImage.data());
   caster.SetPixelFarLimits(nullptr);
   this->NumberOfTetsDrawn = impl.FiniteTets;
 

@@ -34,12 +34,6 @@ vtkMarchedVolumeReference::vtkMarchedVolumeReference() = default;
 vtkMarchedVolumeReference::~vtkMarchedVolumeReference() = default;
 
 
-void vtkMarchedVolumeReference::SetOpaqueDistance(vtkImageData* distances)
-{
-  this->OpaqueDistance = distances;
-  this->Modified();
-}
-
 namespace
 {
 struct MarchRows
@@ -277,14 +271,9 @@ bool vtkMarchedVolumeReference::RenderImage(
   this->Output->GetPointData()->AddArray(coverage);
 
   vtkDataArray* opaque = nullptr;
-  if (this->OpaqueDistance)
+  if (!this->GetOpaqueDistanceValues(opaque))
   {
-    opaque = this->OpaqueDistance->GetPointData()->GetScalars();
-    if (!opaque || opaque->GetNumberOfTuples() != pixels)
-    {
-      vtkErrorMacro("OpaqueDistance must hold one value per pixel.");
-      return false;
-    }
+    return false;
   }
 
   MarchRows march;
@@ -325,5 +314,4 @@ void vtkMarchedVolumeReference::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "StepsPerDiagonal: " << this->StepsPerDiagonal << "\n";
-  os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
 }

@@ -20,9 +20,7 @@
  * "Coverage" (1 where the ray met a cell). Row 0 is the bottom row, as VTK
  * reads back a render window.
  *
- * Optional OpaqueDistance: an image of per-pixel distances along the ray from
- * its near-plane start at which an opaque surface stops it (VTK_DOUBLE_MAX
- * where none).
+ * Opaque geometry: OpaqueDistance (see vtkVolumeImageRenderer).
  */
 #ifndef vtkMarchedVolumeReference_h
 #define vtkMarchedVolumeReference_h
@@ -43,16 +41,12 @@ public:
   vtkGetMacro(StepsPerDiagonal, int);
   ///@}
 
-  /// Per-pixel distances where opaque geometry stops each ray (see the class comment); nullptr for none.
-  void SetOpaqueDistance(vtkImageData* distances);
-
 protected:
   vtkMarchedVolumeReference();
   ~vtkMarchedVolumeReference() override;
 
   bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) override;
 
-  vtkSmartPointer<vtkImageData> OpaqueDistance;
   int StepsPerDiagonal = 1000;
 
 private:

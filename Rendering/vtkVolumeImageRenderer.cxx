@@ -43,6 +43,39 @@ vtkCamera* vtkVolumeImageRenderer::GetCamera()
 {
   return this->Camera;
 }
+void vtkVolumeImageRenderer::SetOpaqueDistance(vtkImageData* distances)
+{
+  if (this->OpaqueDistance != distances)
+  {
+    this->OpaqueDistance = distances;
+    this->Modified();
+  }
+}
+
+vtkImageData* vtkVolumeImageRenderer::GetOpaqueDistance()
+{
+  return this->OpaqueDistance;
+}
+
+bool vtkVolumeImageRenderer::GetOpaqueDistanceValues(vtkDataArray*& values)
+{
+  values = nullptr;
+  if (!this->OpaqueDistance)
+  {
+    return true;
+  }
+  values = this->OpaqueDistance->GetPointData()->GetScalars();
+  const vtkIdType pixels = static_cast<vtkIdType>(this->Size[0]) * this->Size[1];
+  if (!values || values->GetNumberOfTuples() != pixels || values->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("OpaqueDistance must hold one value per pixel (" << this->Size[0] << " x " << this->Size[1]
+                                                                    << ") in its point scalars.");
+    values = nullptr;
+    return false;
+  }
+  return true;
+}
+
 vtkImageData* vtkVolumeImageRenderer::GetOutput()
 {
   return this->Output;
@@ -152,5 +185,6 @@ void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
      << this->Background[2] << "\n";
   os << indent << "ArrayName: " << this->ArrayName << "\n";
   os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
+  os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
 }

@@ -10,6 +10,11 @@
  * render window. No OpenGL and no X server are involved, so these renderers
  * run with no display at all.
  *
+ * Opaque geometry: SetOpaqueDistance gives per-pixel distances along each ray,
+ * from its start on the near plane, at which an opaque surface stops it
+ * (VTK_DOUBLE_MAX, +inf or NaN where there is none); the volume is integrated
+ * exactly up to there, as a ray caster draws a volume around opaque props.
+ *
  * Subclasses: vtkMarchedVolumeReference (the slow oracle), vtkCellWalkRayCaster (exact, fast).
  */
 #ifndef vtkVolumeImageRenderer_h
@@ -67,6 +72,13 @@ public:
   vtkGetMacro(ArrayComponent, int);
   ///@}
 
+  ///@{
+  /// Per-pixel opaque distances (see the class comment): an image of Size with one-component point
+  /// scalars, pixel (i, j) at tuple j * width + i. nullptr (the default): no opaque geometry.
+  void SetOpaqueDistance(vtkImageData* distances);
+  vtkImageData* GetOpaqueDistance();
+  ///@}
+
   /// Render the image. Returns false, with an error message, on unusable input.
   bool Render();
 
@@ -83,6 +95,10 @@ protected:
   /// The subclass's work: fill rgb (3 floats a pixel) and alpha (1 a pixel) of the output.
   virtual bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) = 0;
 
+  /// The OpaqueDistance values, checked against the image size; nullptr when none is set. False
+  /// (with an error message) when one is set that does not hold one value per pixel.
+  bool GetOpaqueDistanceValues(vtkDataArray*& values);
+
   /// A scalar value of the array at an id, honouring ArrayComponent.
   double ScalarValue(vtkDataArray* scalars, vtkIdType id) const;
 
@@ -90,6 +106,7 @@ protected:
   vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
   vtkSmartPointer<vtkCamera> Camera;
   vtkSmartPointer<vtkImageData> Output;
+  vtkSmartPointer<vtkImageData> OpaqueDistance;
   int Size[2] = { 128, 128 };
   double Background[3] = { 1.0, 1.0, 1.0 };
   std::string ArrayName;

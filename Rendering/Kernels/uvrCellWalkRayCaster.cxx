@@ -129,17 +129,16 @@ struct CellWalkRayCaster::Vertex
 namespace
 {
 
-template <typename Vtx>
-void Project(const double* points, const double* scalars, std::int64_t id, const double* o, const double* d,
-  const double* e1, const double* e2, Vtx& v)
+template <typename Vtx, typename Record>
+inline void ProjectRecord(const Record& p, std::int64_t id, const double* o, const double* d, const double* e1,
+  const double* e2, Vtx& v)
 {
-  const double* p = points + 3 * id;
-  const double q[3] = { p[0] - o[0], p[1] - o[1], p[2] - o[2] };
+  const double q[3] = { p.X[0] - o[0], p.X[1] - o[1], p.X[2] - o[2] };
   v.Id = id;
   v.X = Dot(q, e1);
   v.Y = Dot(q, e2);
   v.T = Dot(q, d);
-  v.S = scalars ? scalars[id] : 0.0;
+  v.S = p.S;
 }
 
 // Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity (Edelsbrunner
@@ -172,7 +171,7 @@ inline int SoSOrient(const Vtx& p, const Vtx& q)
 
 // Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
 template <typename Vtx>
-int EdgeSign(const Vtx& a, const Vtx& b)
+inline int EdgeSign(const Vtx& a, const Vtx& b)
 {
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
@@ -202,12 +201,14 @@ bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
 // Where the ray crosses face (a, b, c), known to be hit with orientation `sign`. A face seen exactly
 // edge-on contains a piece of the ray: an entry takes its near end, an exit its far end, so that the
 // walk's lengths telescope to the full chord.
+// detBC, detCA, detAB: EdgeDet of those edges, which a caller may already have.
 template <typename Vtx>
-void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, double& t, double& s)
+void FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, double detCA, double detAB,
+  int sign, bool farEnd, double& t, double& s)
 {
-  const double wa = std::max(0.0, sign * EdgeDet(b, c));
-  const double wb = std::max(0.0, sign * EdgeDet(c, a));
-  const double wc = std::max(0.0, sign * EdgeDet(a, b));
+  const double wa = std::max(0.0, sign * detBC);
+  const double wb = std::max(0.0, sign * detCA);
+  const double wc = std::max(0.0, sign * detAB);
   const double sum = wa + wb + wc;
   const double size2 = std::max({ a.X * a.X + a.Y * a.Y, b.X * b.X + b.Y * b.Y, c.X * c.X + c.Y * c.Y });
   if (sum > 1e-12 * size2)
@@ -275,6 +276,12 @@ void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, 
   s = bestS;
 }
 
+template <typename Vtx>
+void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, double& t, double& s)
+{
+  FacePointFromDets(a, b, c, EdgeDet(b, c), EdgeDet(c, a), EdgeDet(a, b), sign, farEnd, t, s);
+}
+
 // Local edge (i, j), i != j, of a tet as an index into a 6-entry cache.
 constexpr int kEdgeIndex[4][4] = { { -1, 0, 1, 2 }, { 0, -1, 3, 4 }, { 1, 3, -1, 5 }, { 2, 4, 5, -1 } };
 
@@ -285,17 +292,24 @@ template <typename Vtx>
 struct WalkCell
 {
   Vtx V[4];
-  int Sign[6]; ///< EdgeSign(V[i], V[j]) for i < j
+  int Sign[6];   ///< EdgeSign(V[i], V[j]) for i < j
+  double Det[6]; ///< EdgeDet(V[i], V[j]) for i < j, where Sign is known
 
   int EdgeSignOf(int i, int j)
   {
-    int& s = this->Sign[kEdgeIndex[i][j]];
+    const int e = kEdgeIndex[i][j];
+    int& s = this->Sign[e];
     if (s == 0)
     {
-      s = i < j ? EdgeSign(this->V[i], this->V[j]) : EdgeSign(this->V[j], this->V[i]);
+      const int lo = i < j ? i : j;
+      const int hi = i < j ? j : i;
+      s = EdgeSign(this->V[lo], this->V[hi]);
+      this->Det[e] = EdgeDet(this->V[lo], this->V[hi]);
     }
     return i < j ? s : -s;
   }
+  /// EdgeDet(V[i], V[j]); needs EdgeSignOf(i, j) first.
+  double DetOf(int i, int j) const { return i < j ? this->Det[kEdgeIndex[i][j]] : -this->Det[kEdgeIndex[i][j]]; }
 
   // FaceHit on local face f, with the cached signs.
   bool Hit(int f, int& sign)
@@ -319,7 +333,8 @@ struct WalkCell
 };
 
 // The local face of `tet` opposite the vertex that is not in `ids`, or -1.
-int FaceOpposite(const std::int64_t* tetIds, const std::int64_t ids[3])
+template <typename Index>
+int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 {
   for (int k = 0; k < 4; ++k)
   {
@@ -336,14 +351,24 @@ void CellWalkRayCaster::SetMesh(
   const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars)
 {
   this->Mesh = mesh;
-  this->Neighbors = &neighbors;
-  this->Scalars = pointScalars;
   this->BoundaryFaces.clear();
-  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets))
+  this->Tets.clear();
+  this->PointRecords.clear();
+  constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
+  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets > kMaxIndex ||
+    mesh.NumberOfPoints > kMaxIndex)
   {
     this->Mesh = TetMeshView{};
     return;
   }
+  this->PointRecords.resize(static_cast<std::size_t>(mesh.NumberOfPoints));
+  for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
+  {
+    PackedPoint& r = this->PointRecords[static_cast<std::size_t>(p)];
+    std::copy(mesh.Points + 3 * p, mesh.Points + 3 * p + 3, r.X);
+    r.S = pointScalars ? pointScalars[p] : 0.0;
+  }
+  this->Tets.resize(static_cast<std::size_t>(mesh.NumberOfTets));
   for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
   {
     const std::int64_t* ids = mesh.Tets + 4 * t;
@@ -351,6 +376,15 @@ void CellWalkRayCaster::SetMesh(
     for (int k = 0; k < 4; ++k)
     {
       valid = valid && ids[k] >= 0 && ids[k] < mesh.NumberOfPoints;
+    }
+    PackedTet& record = this->Tets[static_cast<std::size_t>(t)];
+    for (int k = 0; k < 4; ++k)
+    {
+      // An invalid tet keeps point 0 in every slot: it is never entered (no boundary face, and
+      // neighbours of valid tets never point at it), but reads stay in bounds.
+      record.Points[k] = valid ? static_cast<std::int32_t>(ids[k]) : 0;
+      const std::int64_t nb = neighbors[4 * t + k];
+      record.Neighbors[k] = nb >= 0 && nb < mesh.NumberOfTets ? static_cast<std::int32_t>(nb) : -1;
     }
     if (!valid)
     {
@@ -441,7 +475,7 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
   for (std::size_t f = 0; f < nFaces; ++f)
   {
     const BoundaryFace& bf = this->BoundaryFaces[f];
-    const std::int64_t* ids = this->Mesh.Tets + 4 * bf.Tet;
+    const std::int32_t* ids = this->Tets[static_cast<std::size_t>(bf.Tet)].Points;
     double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
     double hi[2] = { -lo[0], -lo[1] };
     int depthSign = 0;
@@ -449,7 +483,7 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
     bool finite = true;
     for (int k = 0; k < 3; ++k)
     {
-      const double* p = this->Mesh.Points + 3 * ids[kTetFaceVertices[bf.Face][k]];
+      const double* p = this->PointRecords[static_cast<std::size_t>(ids[kTetFaceVertices[bf.Face][k]])].X;
       const double q[3] = { p[0] - this->Eye[0], p[1] - this->Eye[1], p[2] - this->Eye[2] };
       double x = Dot(q, r);
       double y = Dot(q, u);
@@ -615,10 +649,10 @@ double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
 
 void CellWalkRayCaster::ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const
 {
-  const std::int64_t* ids = this->Mesh.Tets + 4 * tet;
+  const std::int32_t* ids = this->Tets[static_cast<std::size_t>(tet)].Points;
   for (int k = 0; k < 4; ++k)
   {
-    Project(this->Mesh.Points, this->Scalars, ids[k], ray.O, ray.D, ray.E1, ray.E2, v[k]);
+    ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[k])], ids[k], ray.O, ray.D, ray.E1, ray.E2, v[k]);
   }
 }
 
@@ -626,7 +660,6 @@ bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face
 {
   // A boundary crossing enters the mesh when the walk into its tet moves forward along the ray. Only
   // where that walk does not advance (flat tets, edge-on faces) is anything else needed.
-  const std::vector<std::int64_t>& nbrs = *this->Neighbors;
   std::int64_t cur = tet;
   int in = face;
   Vertex v[4];
@@ -667,12 +700,12 @@ bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face
     if (step == 0)
     {
       // Geometry decides when it can: the face's outward normal against the ray direction.
-      const std::int64_t* ids = this->Mesh.Tets + 4 * tet;
+      const std::int32_t* ids = this->Tets[static_cast<std::size_t>(tet)].Points;
       const int* bv = kTetFaceVertices[face];
-      const double* a = this->Mesh.Points + 3 * ids[bv[0]];
-      const double* b = this->Mesh.Points + 3 * ids[bv[1]];
-      const double* c = this->Mesh.Points + 3 * ids[bv[2]];
-      const double* p = this->Mesh.Points + 3 * ids[face];
+      const double* a = this->PointRecords[static_cast<std::size_t>(ids[bv[0]])].X;
+      const double* b = this->PointRecords[static_cast<std::size_t>(ids[bv[1]])].X;
+      const double* c = this->PointRecords[static_cast<std::size_t>(ids[bv[2]])].X;
+      const double* p = this->PointRecords[static_cast<std::size_t>(ids[face])].X;
       const double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
       const double ac[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
       const double ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
@@ -687,13 +720,13 @@ bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face
         return (side > 0.0) == (facing > 0.0);
       }
     }
-    const std::int64_t nb = nbrs[4 * cur + out];
-    if (nb < 0 || nb >= this->Mesh.NumberOfTets)
+    const std::int64_t nb = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
+    if (nb < 0)
     {
       return false;
     }
     const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
-    in = FaceOpposite(this->Mesh.Tets + 4 * nb, shared);
+    in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
     if (in < 0)
     {
       return false;
@@ -711,17 +744,16 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   {
     return acc;
   }
-  const std::vector<std::int64_t>& nbrs = *this->Neighbors;
-
   entries.clear();
   auto test = [&](std::int64_t f) {
     const BoundaryFace& bf = this->BoundaryFaces[static_cast<std::size_t>(f)];
-    const std::int64_t* ids = this->Mesh.Tets + 4 * bf.Tet;
+    const std::int32_t* ids = this->Tets[static_cast<std::size_t>(bf.Tet)].Points;
     const int* fv = kTetFaceVertices[bf.Face];
     Vertex v[3];
     for (int k = 0; k < 3; ++k)
     {
-      Project(this->Mesh.Points, this->Scalars, ids[fv[k]], ray.O, ray.D, ray.E1, ray.E2, v[k]);
+      ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[fv[k]])], ids[fv[k]], ray.O, ray.D, ray.E1,
+        ray.E2, v[k]);
     }
     int sign = 0;
     if (!FaceHit(v[0], v[1], v[2], sign))
@@ -748,6 +780,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
 
   const std::int64_t maxSteps = this->Mesh.NumberOfTets + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
+  IntervalHint interval; // the transfer-function interval of the last segment, along this ray
   // Two cells, swapped at each step: the next tet takes the shared face's projections and edge
   // signs from the current one and projects only its fourth vertex.
   WalkCell<Vertex> cells[2];
@@ -797,7 +830,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       const int* fv = kTetFaceVertices[out];
       double t1;
       double s1;
-      FacePoint(v[fv[0]], v[fv[1]], v[fv[2]], sign, true, t1, s1);
+      FacePointFromDets(v[fv[0]], v[fv[1]], v[fv[2]], cell.DetOf(fv[1], fv[2]), cell.DetOf(fv[2], fv[0]),
+        cell.DetOf(fv[0], fv[1]), sign, true, t1, s1);
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
       const double b = std::min(t1, ray.TFar);
@@ -820,7 +854,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
         if (std::isfinite(sa) && std::isfinite(sb))
         {
-          CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode));
+          CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode, interval));
           if (acc.A >= this->TerminationAlpha)
           {
             ++stats.EarlyTerminations;
@@ -832,14 +866,14 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       {
         return acc;
       }
-      const std::int64_t nb = nbrs[4 * cur + out];
-      if (nb < 0 || nb >= this->Mesh.NumberOfTets)
+      const std::int64_t nb = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
+      if (nb < 0)
       {
         lastExit = t1;
         break;
       }
       const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
-      const std::int64_t* nbIds = this->Mesh.Tets + 4 * nb;
+      const std::int32_t* nbIds = this->Tets[static_cast<std::size_t>(nb)].Points;
       in = FaceOpposite(nbIds, shared);
       if (in < 0)
       {
@@ -867,7 +901,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         }
         else
         {
-          Project(this->Mesh.Points, this->Scalars, nbIds[k], ray.O, ray.D, ray.E1, ray.E2, next.V[k]);
+          ProjectRecord(this->PointRecords[static_cast<std::size_t>(nbIds[k])], nbIds[k], ray.O, ray.D, ray.E1,
+            ray.E2, next.V[k]);
         }
       }
       for (int i = 0; i < 4; ++i)
@@ -877,7 +912,12 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
           int s = 0;
           if (from[i] >= 0 && from[j] >= 0 && from[i] != from[j])
           {
-            s = cell.Sign[kEdgeIndex[from[i]][from[j]]];
+            const int e = kEdgeIndex[from[i]][from[j]];
+            s = cell.Sign[e];
+            if (s != 0)
+            {
+              next.Det[kEdgeIndex[i][j]] = from[i] < from[j] ? cell.Det[e] : -cell.Det[e];
+            }
             s = from[i] < from[j] ? s : -s;
           }
           next.Sign[kEdgeIndex[i][j]] = s;
@@ -912,13 +952,20 @@ RGBA CellWalkRayCaster::CastPixel(int i, int j, RayCastStats* stats) const
 
 RayCastStats CellWalkRayCaster::RenderRows(int rowBegin, int rowEnd, float* image, float* volume) const
 {
+  return this->RenderTile(0, this->Width, rowBegin, rowEnd, image, volume);
+}
+
+RayCastStats CellWalkRayCaster::RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume) const
+{
   RayCastStats stats;
   std::vector<Entry> entries;
-  rowBegin = std::max(rowBegin, 0);
-  rowEnd = std::min(rowEnd, this->Height);
-  for (int j = rowBegin; j < rowEnd; ++j)
+  x0 = std::max(x0, 0);
+  x1 = std::min(x1, this->Width);
+  y0 = std::max(y0, 0);
+  y1 = std::min(y1, this->Height);
+  for (int j = y0; j < y1; ++j)
   {
-    for (int i = 0; i < this->Width; ++i)
+    for (int i = x0; i < x1; ++i)
     {
       Ray ray;
       this->MakeRay(i, j, ray);

@@ -17,9 +17,14 @@
 // Opaque geometry: SetPixelFarLimits gives every pixel's ray a far end of its own (where an opaque
 // surface stops it); the walk integrates up to it exactly (the last segment is cut there).
 // Non-finite scalars (NaN) make the tets that use them transparent.
+// Memory: SetMesh packs each tet's point ids and neighbours into one 32-byte record and each point's
+// coordinates and scalar into another, so a step of the walk touches two cache lines at most, not four
+// arrays; RenderTile renders square tiles, whose neighbouring rays walk the same cells while they are
+// still in cache.
 // Limits: zero-volume tets pass with zero length; a walk is cut after NumberOfTets + 16 steps
-// (counted in RayCastStats::GuardHits); the mesh arrays, neighbours and scalars are not copied and
-// must outlive the caster's use of them.
+// (counted in RayCastStats::GuardHits); at most 2^31 - 1 points and tets (SetMesh leaves the mesh
+// empty beyond); the cell scalars (SetCellScalars) are not copied and must outlive the caster's use of
+// them.
 #ifndef uvrCellWalkRayCaster_h
 #define uvrCellWalkRayCaster_h
 
@@ -70,7 +75,8 @@ class CellWalkRayCaster
 {
 public:
   /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per point.
-  /// Collects the boundary faces. Not copied: the arrays must stay alive while rendering.
+  /// Packs the mesh, its neighbours and the scalars (O(points + tets)) and collects the boundary faces;
+  /// none of the arrays is read after this call.
   void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
   void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
@@ -105,6 +111,9 @@ public:
   /// the premultiplied volume RGBA before the background. Writes only those rows and changes no
   /// member: threads may render disjoint row ranges concurrently.
   RayCastStats RenderRows(int rowBegin, int rowEnd, float* image, float* volume = nullptr) const;
+  /// Renders the pixels i in [x0, x1), j in [y0, y1) into image (and volume), laid out as for RenderRows.
+  /// Writes only those pixels and changes no member: threads may render disjoint tiles concurrently.
+  RayCastStats RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume = nullptr) const;
   /// Serial driver: resizes the buffers and renders every row.
   RayCastStats Render(std::vector<float>& image, std::vector<float>* volume = nullptr) const;
   /// One pixel's premultiplied volume RGBA.
@@ -124,9 +133,22 @@ private:
   void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
   bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
 
+  /// One tet of the walk: its point ids and the tets across its faces (-1: boundary), one half cache line.
+  struct alignas(32) PackedTet
+  {
+    std::int32_t Points[4];
+    std::int32_t Neighbors[4];
+  };
+  /// A point's coordinates and its scalar (0 without point scalars).
+  struct alignas(32) PackedPoint
+  {
+    double X[3];
+    double S;
+  };
+
   TetMeshView Mesh;
-  const std::vector<std::int64_t>* Neighbors = nullptr;
-  const double* Scalars = nullptr;
+  std::vector<PackedTet> Tets;
+  std::vector<PackedPoint> PointRecords;
   const double* CellScalars = nullptr;
   TransferFunction TF;
   IntegrationMode Mode = IntegrationMode::Exact;

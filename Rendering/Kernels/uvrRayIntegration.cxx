@@ -368,6 +368,32 @@ RGBA IntegrateSegment(
   return out;
 }
 
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, IntervalHint& hint)
+{
+  const std::vector<double>& x = tf.GetNodeScalars();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
+  if (mode == IntegrationMode::Exact && length > 0.0)
+  {
+    const std::ptrdiff_t k = hint.Interval;
+    if (k >= 0 && k + 1 < n && x[k] < x[k + 1])
+    {
+      // Inside [x_k, x_k+1] no node splits the segment, and the interval IntegrateSegment picks
+      // (the one of the midpoint, or of the scalar of a constant segment) is k: the same result.
+      const double lo = std::min(sFront, sBack);
+      const double hi = std::max(sFront, sBack);
+      const bool inside = lo < hi ? x[k] <= lo && hi <= x[k + 1] : x[k] <= lo && lo < x[k + 1];
+      if (inside)
+      {
+        return IntegrateLinearPiece(tf.EvaluateInInterval(k, sFront), tf.EvaluateInInterval(k, sBack), length);
+      }
+    }
+  }
+  hint.Interval = n > 0 ? tf.FindInterval(sBack) : -2; // where the next segment starts
+  double depth = 0.0;
+  return IntegrateSegment(tf, sFront, sBack, length, mode, depth);
+}
+
 RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length, IntegrationMode mode)
 {
   double depth = 0.0;

@@ -17,6 +17,7 @@
 
 #include "uvrTransferFunction.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace uvr
@@ -55,6 +56,19 @@ RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, d
 /// composite many segments can sum depths instead of alphas to keep precision for thin segments.
 RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
   IntegrationMode mode, double& depth);
+
+/// The transfer-function interval of the previous segment along one ray: consecutive segments
+/// mostly stay in one interval, so the search for the nodes inside a segment is skipped. Start each
+/// ray with a default-constructed hint.
+struct IntervalHint
+{
+  std::ptrdiff_t Interval = -2; ///< -2: none yet
+};
+
+/// IntegrateSegment(tf, sFront, sBack, length, mode), the same result to the last bit, reading and
+/// updating `hint`.
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, IntervalHint& hint);
 
 /// dst = dst + (1 - dst.A) * src: src lies behind dst.
 inline void CompositeFrontToBack(RGBA& dst, const RGBA& src)
