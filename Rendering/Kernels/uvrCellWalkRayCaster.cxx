@@ -170,9 +170,23 @@ inline int SoSOrient(const Vtx& p, const Vtx& q)
 }
 
 // Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
+// The filter is symmetric (swapping a and b swaps the two products, so it negates d exactly and
+// keeps the bound), so only the rare undecided case needs the order: no branch on the ids first.
 template <typename Vtx>
 inline int EdgeSign(const Vtx& a, const Vtx& b)
 {
+  const double p = a.X * b.Y;
+  const double q = a.Y * b.X;
+  const double d = p - q;
+  const double bound = 4.0e-16 * (std::abs(p) + std::abs(q));
+  if (d > bound)
+  {
+    return 1;
+  }
+  if (d < -bound)
+  {
+    return -1;
+  }
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
 
@@ -311,25 +325,41 @@ struct WalkCell
   /// EdgeDet(V[i], V[j]); needs EdgeSignOf(i, j) first.
   double DetOf(int i, int j) const { return i < j ? this->Det[kEdgeIndex[i][j]] : -this->Det[kEdgeIndex[i][j]]; }
 
-  // FaceHit on local face f, with the cached signs.
-  bool Hit(int f, int& sign)
+  /// The first face other than `in` that FaceHit accepts (-1 if none), and its orientation. All six
+  /// edge signs are computed first, then the faces are decided together: no chain of unpredictable
+  /// early exits per step.
+  int ExitFace(int in, int& sign)
   {
-    const int* fv = kTetFaceVertices[f];
-    const Vtx& a = this->V[fv[0]];
-    const Vtx& b = this->V[fv[1]];
-    const Vtx& c = this->V[fv[2]];
-    if (a.Id == b.Id || b.Id == c.Id || c.Id == a.Id)
+    for (int i = 0; i < 3; ++i)
     {
-      return false;
+      for (int j = i + 1; j < 4; ++j)
+      {
+        this->EdgeSignOf(i, j);
+      }
     }
-    const int s1 = this->EdgeSignOf(fv[0], fv[1]);
-    if (this->EdgeSignOf(fv[1], fv[2]) != s1 || this->EdgeSignOf(fv[2], fv[0]) != s1)
+    unsigned hits = 0;
+    int faceSign[4];
+    for (int f = 0; f < 4; ++f)
     {
-      return false;
+      const int* fv = kTetFaceVertices[f];
+      const int s01 = this->SignOf(fv[0], fv[1]);
+      const int s12 = this->SignOf(fv[1], fv[2]);
+      const int s20 = this->SignOf(fv[2], fv[0]);
+      const bool distinct = this->V[fv[0]].Id != this->V[fv[1]].Id && this->V[fv[1]].Id != this->V[fv[2]].Id &&
+        this->V[fv[2]].Id != this->V[fv[0]].Id;
+      hits |= static_cast<unsigned>(distinct & (s01 == s12) & (s12 == s20) & (f != in)) << f;
+      faceSign[f] = s01;
     }
-    sign = s1;
-    return true;
+    if (hits == 0)
+    {
+      return -1;
+    }
+    const int out = hits & 1u ? 0 : (hits & 2u ? 1 : (hits & 4u ? 2 : 3));
+    sign = faceSign[out];
+    return out;
   }
+  /// A cached sign; needs EdgeSignOf(i, j) first.
+  int SignOf(int i, int j) const { return i < j ? this->Sign[kEdgeIndex[i][j]] : -this->Sign[kEdgeIndex[i][j]]; }
 };
 
 // The local face of `tet` opposite the vertex that is not in `ids`, or -1.
@@ -811,15 +841,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       }
       WalkCell<Vertex>& cell = cells[c];
       const Vertex* v = cell.V;
-      int out = -1;
       int sign = 0;
-      for (int f = 0; f < 4 && out < 0; ++f)
-      {
-        if (f != in && cell.Hit(f, sign))
-        {
-          out = f;
-        }
-      }
+      const int out = cell.ExitFace(in, sign);
       if (out < 0)
       {
         ++stats.DeadEnds;
