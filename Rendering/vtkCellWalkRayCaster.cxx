@@ -17,10 +17,18 @@
 
 vtkStandardNewMacro(vtkCellWalkRayCaster);
 
+// Kept between renders: the mesh with its adjacency, the scalars as doubles, and the kernel with
+// its packed copy of both, each redone only when what it comes from changes.
 struct vtkCellWalkRayCaster::MeshCache
 {
   uvr::VTKTetMesh Mesh;
   std::vector<double> Scalars;
+  vtkDataArray* ScalarArray = nullptr; ///< identity only, with ScalarTime (MTimes grow globally)
+  vtkMTimeType ScalarTime = 0;
+  int ScalarComponent = 0;
+  bool CellScalars = false;
+  uvr::CellWalkRayCaster Caster;
+  bool CasterCurrent = false;
 };
 
 vtkCellWalkRayCaster::vtkCellWalkRayCaster()
@@ -107,12 +115,24 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
   MeshCache& cache = *this->Cache;
   const uvr::TetMeshView view = cache.Mesh.View();
-  const vtkIdType npoints = view.NumberOfPoints;
-  const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : npoints;
-  cache.Scalars.resize(nvalues);
-  for (vtkIdType id = 0; id < nvalues; ++id)
+  if (cache.Mesh.WasRebuilt())
   {
-    cache.Scalars[id] = this->ScalarValue(scalars, id);
+    cache.CasterCurrent = false;
+  }
+  if (cache.ScalarArray != scalars || cache.ScalarTime != scalars->GetMTime() ||
+    cache.ScalarComponent != this->ArrayComponent || cache.CellScalars != cellScalars || !cache.CasterCurrent)
+  {
+    const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : view.NumberOfPoints;
+    cache.Scalars.resize(nvalues);
+    for (vtkIdType id = 0; id < nvalues; ++id)
+    {
+      cache.Scalars[id] = this->ScalarValue(scalars, id);
+    }
+    cache.ScalarArray = scalars;
+    cache.ScalarTime = scalars->GetMTime();
+    cache.ScalarComponent = this->ArrayComponent;
+    cache.CellScalars = cellScalars;
+    cache.CasterCurrent = false;
   }
   uvr::TransferFunction tf;
   bool approximated = false;
@@ -126,8 +146,12 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     vtkDebugMacro("Non-linear transfer function (colour space, midpoint or sharpness): sampled.");
   }
 
-  uvr::CellWalkRayCaster caster;
-  caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
+  uvr::CellWalkRayCaster& caster = cache.Caster;
+  if (!cache.CasterCurrent)
+  {
+    caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
+    cache.CasterCurrent = true;
+  }
   caster.SetCellScalars(cellScalars ? cache.Scalars.data() : nullptr);
   caster.SetTransferFunction(tf);
   caster.SetIntegrationMode(
@@ -154,6 +178,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     return false;
   }
   std::vector<float> farLimits;
+  caster.SetPixelFarLimits(nullptr);
   if (opaque)
   {
     // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
@@ -173,6 +198,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
   const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderTiles(caster, image.data());
+  caster.SetPixelFarLimits(nullptr); // farLimits goes out of scope
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;
   this->NumberOfDeadEnds = total.DeadEnds;

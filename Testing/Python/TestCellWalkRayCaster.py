@@ -6,13 +6,15 @@ including axis-aligned views of the grid-derived meshes where rays pass exactly
 through vertices and edges; the quadratic bracket (cell scalars, split into
 linear tets); non-convex meshes (SPX, a block with holes, two separate
 blocks); the camera inside the volume. Every walk must end at the boundary:
-no dead ends, no walk cut by the step limit.
+no dead ends, no walk cut by the step limit. One caster kept over several
+renders follows changes to the scalars and to the points.
 """
 import uvrtesting as T
 import uvr
 from uvr import data, scene
 from vtkmodules.vtkCommonCore import vtkObject, vtkIdList
 from vtkmodules.vtkFiltersCore import vtkExtractCells
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 vtkObject.GlobalWarningDisplayOff()
 THRESHOLD = 50.0
@@ -110,4 +112,42 @@ camera.SetPosition(2.0, 1.0, 3.0)
 camera.SetFocalPoint(-5.0, -3.0, -2.0)
 camera.SetClippingRange(0.05, 100.0)
 compare("wavelet, camera inside", grid, "RTData", "five-point", camera)
+
+# One caster over several renders keeps its mesh and scalars, and must follow changes to them:
+# after the scalars and then the points change, it must match a fresh caster (bit for bit) and
+# differ from its own previous image.
+grid = scene.wavelet(12)
+prop = scene.standard_property(grid, "two-point")
+camera = scene.standard_camera(grid.GetBounds())
+kept = uvr.vtkCellWalkRayCaster()
+kept.SetInputData(grid)
+kept.SetVolumeProperty(prop)
+kept.SetCamera(camera)
+
+
+def kept_image():
+    T.check(kept.Render(), "the kept caster renders")
+    return vtk_to_numpy(kept.GetOutput().GetPointData().GetArray("RGB")).copy()
+
+
+before = kept_image()
+T.check((kept_image() == before).all(), "rendering again unchanged gives the same image")
+scalars = grid.GetPointData().GetArray("RTData")
+for p in range(scalars.GetNumberOfTuples()):
+    scalars.SetValue(p, 0.5 * scalars.GetValue(p) + 40.0)
+scalars.Modified()
+for label, change in (("scalars", None), ("points", "points")):
+    if change == "points":
+        points = grid.GetPoints()
+        for p in range(points.GetNumberOfPoints()):
+            x, y, z = points.GetPoint(p)
+            points.SetPoint(p, 0.9 * x, y, 1.1 * z)
+        points.Modified()
+    after = kept_image()
+    fresh_image, seconds, fresh = scene.cellwalk(grid, prop, camera)
+    fresh_rgb = vtk_to_numpy(fresh_image.GetPointData().GetArray("RGB"))
+    T.check((after == fresh_rgb).all(), "after a change of the %s: the kept caster matches a fresh one" % label)
+    T.check(abs(after - before).max() > 0.05, "after a change of the %s: the image changed (%.3f)"
+            % (label, abs(after - before).max()))
+    before = after
 T.finish()
