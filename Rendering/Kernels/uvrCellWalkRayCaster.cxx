@@ -50,22 +50,22 @@ __attribute__((noinline))
 #endif
 int ExactSignDet2Expansion(double px, double py, double qx, double qy, double a, double b);
 
-// The filter is small enough to inline into every edge test; the rare exact path stays out of line.
-inline int ExactSignDet2(double px, double py, double qx, double qy)
+// The sign of px*qy - py*qx where the floating-point filter decides it, else 0. Symmetric: swapping
+// p and q swaps the two products, which negates the difference exactly and keeps the bound.
+inline int FilteredSignDet2(double px, double py, double qx, double qy)
 {
   const double a = px * qy;
   const double b = py * qx;
   const double d = a - b;
   const double bound = 4.0e-16 * (std::abs(a) + std::abs(b));
-  if (d > bound)
-  {
-    return 1;
-  }
-  if (d < -bound)
-  {
-    return -1;
-  }
-  return ExactSignDet2Expansion(px, py, qx, qy, a, b);
+  return d > bound ? 1 : (d < -bound ? -1 : 0);
+}
+
+// The filter is small enough to inline into every edge test; the rare exact path stays out of line.
+inline int ExactSignDet2(double px, double py, double qx, double qy)
+{
+  const int s = FilteredSignDet2(px, py, qx, qy);
+  return s != 0 ? s : ExactSignDet2Expansion(px, py, qx, qy, px * qy, py * qx);
 }
 
 int ExactSignDet2Expansion(double px, double py, double qx, double qy, double a, double b)
@@ -170,22 +170,15 @@ inline int SoSOrient(const Vtx& p, const Vtx& q)
 }
 
 // Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
-// The filter is symmetric (swapping a and b swaps the two products, so it negates d exactly and
-// keeps the bound), so only the rare undecided case needs the order: no branch on the ids first.
+// The filter is symmetric, so only the rare undecided case needs the order: no branch on the ids
+// before it.
 template <typename Vtx>
 inline int EdgeSign(const Vtx& a, const Vtx& b)
 {
-  const double p = a.X * b.Y;
-  const double q = a.Y * b.X;
-  const double d = p - q;
-  const double bound = 4.0e-16 * (std::abs(p) + std::abs(q));
-  if (d > bound)
+  const int s = FilteredSignDet2(a.X, a.Y, b.X, b.Y);
+  if (s != 0)
   {
-    return 1;
-  }
-  if (d < -bound)
-  {
-    return -1;
+    return s;
   }
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
