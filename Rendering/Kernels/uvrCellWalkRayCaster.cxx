@@ -291,6 +291,8 @@ void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, 
 
 // Local edge (i, j), i != j, of a tet as an index into a 6-entry cache.
 constexpr int kEdgeIndex[4][4] = { { -1, 0, 1, 2 }, { 0, -1, 3, 4 }, { 1, 3, -1, 5 }, { 2, 4, 5, -1 } };
+// The local vertices other than f, in increasing order.
+constexpr int kSortedOthers[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0, 1, 2 } };
 
 // The walk's current tet: its projected vertices and the SoS signs of its edges, computed on demand
 // (0 = not yet known; EdgeSign is never 0). The signs are pure functions of the two vertices, so
@@ -377,9 +379,10 @@ void CellWalkRayCaster::SetMesh(
   this->BoundaryFaces.clear();
   this->Tets.clear();
   this->PointRecords.clear();
-  constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
-  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets > kMaxIndex ||
-    mesh.NumberOfPoints > kMaxIndex)
+  constexpr std::int64_t kMaxPoints = std::numeric_limits<std::int32_t>::max();
+  constexpr std::int64_t kMaxTets = std::int64_t(1) << 29; // 4 * tet + face fits an int32
+  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets >= kMaxTets ||
+    mesh.NumberOfPoints > kMaxPoints)
   {
     this->Mesh = TetMeshView{};
     return;
@@ -392,30 +395,55 @@ void CellWalkRayCaster::SetMesh(
     r.S = pointScalars ? pointScalars[p] : 0.0;
   }
   this->Tets.resize(static_cast<std::size_t>(mesh.NumberOfTets));
+  // Each tet's points in increasing id order (face f stays opposite vertex f, so its neighbours move
+  // with them): two tets then list the points of their shared face in the same order, and the walk
+  // carries that face's projections and edge signs over without searching or flipping.
+  std::vector<bool> valid(static_cast<std::size_t>(mesh.NumberOfTets));
   for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
   {
     const std::int64_t* ids = mesh.Tets + 4 * t;
-    bool valid = true;
+    bool ok = true;
     for (int k = 0; k < 4; ++k)
     {
-      valid = valid && ids[k] >= 0 && ids[k] < mesh.NumberOfPoints;
+      ok = ok && ids[k] >= 0 && ids[k] < mesh.NumberOfPoints;
     }
+    valid[static_cast<std::size_t>(t)] = ok;
+    int order[4] = { 0, 1, 2, 3 };
+    std::sort(order, order + 4, [ids](int a, int b) { return ids[a] < ids[b]; });
     PackedTet& record = this->Tets[static_cast<std::size_t>(t)];
     for (int k = 0; k < 4; ++k)
     {
       // An invalid tet keeps point 0 in every slot: it is never entered (no boundary face, and
       // neighbours of valid tets never point at it), but reads stay in bounds.
-      record.Points[k] = valid ? static_cast<std::int32_t>(ids[k]) : 0;
-      const std::int64_t nb = neighbors[4 * t + k];
+      record.Points[k] = ok ? static_cast<std::int32_t>(ids[order[k]]) : 0;
+      const std::int64_t nb = neighbors[4 * t + order[k]];
       record.Neighbors[k] = nb >= 0 && nb < mesh.NumberOfTets ? static_cast<std::int32_t>(nb) : -1;
     }
-    if (!valid)
+  }
+  // Neighbours as 4 * tet + the local face of the neighbour that is the shared face, -1 at the
+  // boundary and where the two tets do not share the face's three points (a corrupt adjacency).
+  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  {
+    PackedTet& record = this->Tets[static_cast<std::size_t>(t)];
+    for (int f = 0; f < 4; ++f)
+    {
+      const std::int32_t nb = record.Neighbors[f];
+      if (nb < 0)
+      {
+        continue;
+      }
+      const std::int64_t shared[3] = { record.Points[kSortedOthers[f][0]], record.Points[kSortedOthers[f][1]],
+        record.Points[kSortedOthers[f][2]] };
+      const int in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
+      record.Neighbors[f] = in >= 0 ? 4 * nb + in : -1;
+    }
+    if (!valid[static_cast<std::size_t>(t)])
     {
       continue;
     }
     for (int f = 0; f < 4; ++f)
     {
-      if (neighbors[4 * t + f] < 0)
+      if (record.Neighbors[f] < 0)
       {
         this->BoundaryFaces.push_back(BoundaryFace{ t, f });
       }
@@ -743,18 +771,13 @@ bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face
         return (side > 0.0) == (facing > 0.0);
       }
     }
-    const std::int64_t nb = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
-    if (nb < 0)
+    const std::int32_t across = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
+    if (across < 0)
     {
       return false;
     }
-    const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
-    in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
-    if (in < 0)
-    {
-      return false;
-    }
-    cur = nb;
+    in = across & 3;
+    cur = across >> 2;
   }
   return false;
 }
@@ -882,61 +905,40 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       {
         return acc;
       }
-      const std::int64_t nb = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
-      if (nb < 0)
+      const std::int32_t across = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
+      if (across < 0)
       {
         lastExit = t1;
         break;
       }
-      const std::int64_t shared[3] = { v[fv[0]].Id, v[fv[1]].Id, v[fv[2]].Id };
-      const std::int32_t* nbIds = this->Tets[static_cast<std::size_t>(nb)].Points;
-      in = FaceOpposite(nbIds, shared);
-      if (in < 0)
-      {
-        ++stats.DeadEnds;
-        lastExit = t1;
-        break;
-      }
-      // Carry the shared vertices over (same id, same projection); project the rest.
+      const std::int64_t nb = across >> 2;
+      in = across & 3;
+      // Both tets list the shared points in increasing id order (SetMesh): the m-th of one is the
+      // m-th of the other, with the same projection and, edge for edge, the same sign and
+      // determinant (both taken lower id first). Only the point opposite the face is projected.
       WalkCell<Vertex>& next = cells[1 - c];
-      int from[4];
+      const int* from = kSortedOthers[out];
+      const int* to = kSortedOthers[in];
+      for (int m = 0; m < 3; ++m)
+      {
+        next.V[to[m]] = v[from[m]];
+      }
+      const std::int32_t newPoint = this->Tets[static_cast<std::size_t>(nb)].Points[in];
+      ProjectRecord(this->PointRecords[static_cast<std::size_t>(newPoint)], newPoint, ray.O, ray.D, ray.E1,
+        ray.E2, next.V[in]);
+      static constexpr int kPairs[3][2] = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+      for (const auto& pair : kPairs)
+      {
+        const int src = kEdgeIndex[from[pair[0]]][from[pair[1]]];
+        const int dst = kEdgeIndex[to[pair[0]]][to[pair[1]]];
+        next.Sign[dst] = cell.Sign[src];
+        next.Det[dst] = cell.Det[src];
+      }
       for (int k = 0; k < 4; ++k)
       {
-        from[k] = -1;
-        for (int m = 0; m < 3; ++m)
+        if (k != in)
         {
-          if (nbIds[k] == shared[m])
-          {
-            from[k] = fv[m];
-            break;
-          }
-        }
-        if (from[k] >= 0)
-        {
-          next.V[k] = v[from[k]];
-        }
-        else
-        {
-          ProjectRecord(this->PointRecords[static_cast<std::size_t>(nbIds[k])], nbIds[k], ray.O, ray.D, ray.E1,
-            ray.E2, next.V[k]);
-        }
-      }
-      for (int i = 0; i < 4; ++i)
-      {
-        for (int j = i + 1; j < 4; ++j)
-        {
-          int s = 0;
-          if (from[i] >= 0 && from[j] >= 0 && from[i] != from[j])
-          {
-            const int e = kEdgeIndex[from[i]][from[j]];
-            s = cell.Sign[e];
-            if (s != 0)
-            {
-              next.Det[kEdgeIndex[i][j]] = from[i] < from[j] ? cell.Det[e] : -cell.Det[e];
-            }
-            s = from[i] < from[j] ? s : -s;
-          }
-          next.Sign[kEdgeIndex[i][j]] = s;
+          next.Sign[kEdgeIndex[in][k]] = 0;
         }
       }
       c = 1 - c;

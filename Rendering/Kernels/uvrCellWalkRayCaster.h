@@ -17,13 +17,14 @@
 // Opaque geometry: SetPixelFarLimits gives every pixel's ray a far end of its own (where an opaque
 // surface stops it); the walk integrates up to it exactly (the last segment is cut there).
 // Non-finite scalars (NaN) make the tets that use them transparent.
-// Memory: SetMesh packs each tet's point ids and neighbours into one 32-byte record and each point's
-// coordinates and scalar into another, so a step of the walk touches two cache lines at most, not four
-// arrays; RenderTile renders square tiles, whose neighbouring rays walk the same cells while they are
-// still in cache.
+// Memory: SetMesh packs each tet's point ids (sorted, so two tets list a shared face alike) and its
+// neighbours (with the neighbour's local face) into one 32-byte record and each point's coordinates
+// and scalar into another, so a step of the walk touches two cache lines at most, not four arrays,
+// and searches nothing; RenderTile renders square tiles, whose neighbouring rays walk the same cells
+// while they are still in cache.
 // Limits: zero-volume tets pass with zero length; a walk is cut after NumberOfTets + 16 steps
-// (counted in RayCastStats::GuardHits); at most 2^31 - 1 points and tets (SetMesh leaves the mesh
-// empty beyond); the cell scalars (SetCellScalars) are not copied and must outlive the caster's use of
+// (counted in RayCastStats::GuardHits); at most 2^31 - 1 points and 2^29 - 1 tets (SetMesh leaves
+// the mesh empty beyond); the cell scalars (SetCellScalars) are not copied and must outlive the caster's use of
 // them.
 #ifndef uvrCellWalkRayCaster_h
 #define uvrCellWalkRayCaster_h
@@ -133,7 +134,8 @@ private:
   void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
   bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
 
-  /// One tet of the walk: its point ids and the tets across its faces (-1: boundary), one half cache line.
+  /// One tet of the walk, half a cache line: its point ids in increasing order (local face f opposite
+  /// point f), and across each face 4 * neighbour + the neighbour's local face there (-1: boundary).
   struct alignas(32) PackedTet
   {
     std::int32_t Points[4];
