@@ -1,15 +1,16 @@
-"""Visibility sort benchmark: UVR's MPVO sort (vtkMPVOVisibilitySort) against VTK's
-vtkCellCenterDepthSort on tetrahedralised wavelets, in one run.
+"""Visibility sort benchmark: UVR's MPVO sort (vtkMPVOVisibilitySort) in each of its modes
+against VTK's vtkCellCenterDepthSort on tetrahedralised wavelets, in one run.
 
-    PYTHONPATH=build/python /usr/bin/python3 Apps/uvr_sort_bench.py [--sizes 26,56,96]
+    PYTHONPATH=build/python /usr/bin/python3 Apps/uvr_sort_bench.py [--sizes 27,60,100]
 
-Per size N (scene.wavelet(N): 5 N^3 tets) it prints: the first-frame cost of each sort
-(MPVO: the face adjacency build; VTK: its cell centres), then the per-frame time as the
-median over 5 views (3 perspective, 2 parallel), InitTraversal plus draining GetNextCells
-in batches of 1000 (as vtkProjectedTetrahedraMapper asks), for both; MPVO's own sort time
-(GetLastSortTime, no Python in it); the face violations of each order in the first view;
-and the adjacency's memory per tet. vtkSMPTools runs with the backend given (default
-STDThread, all cores).
+Per size N (scene.wavelet(N): 5 N^3 tets; the defaults give 98k, 1.08M and 5M tets) it
+prints the face adjacency's build time (once per mesh) and memory per tet, then one row per
+sort: the per-frame time as the median over 5 views (3 perspective, 2 parallel),
+InitTraversal plus draining GetNextCells in batches of 1000 (as vtkProjectedTetrahedraMapper
+asks); the sort's own time (MPVO: GetLastSortTime, no Python in it); the first frame (VTK:
+its cell centres); the interior faces out of order in view 1 (perspective); and the cycle
+breaks over all views. IMAGE_SPACE_EXACT samples a --samples grid (default 512x512).
+vtkSMPTools runs with the backend given (default STDThread, all cores).
 """
 import argparse
 import statistics
@@ -23,7 +24,7 @@ from vtkmodules.vtkRenderingCore import vtkCellCenterDepthSort
 
 VIEWS = ((30.0, 20.0, False), (120.0, -40.0, False), (-60.0, 70.0, False),
          (200.0, 35.0, True), (-75.0, -15.0, True))
-MODES = {"MPVO": 0, "MPVONC": 1, "MPVONC_DEFER_BOUNDARY": 2}
+MODES = {"MPVO": 0, "MPVONC": 1, "MPVONC_DEFER_BOUNDARY": 2, "IMAGE_SPACE_EXACT": 3}
 
 
 def drain(sort, keep=None):
@@ -43,81 +44,86 @@ def frame(sort, camera, keep=None):
     return time.perf_counter() - start
 
 
-def bench(n, mode):
+def bench(n, modes, samples):
     start = time.perf_counter()
     grid = scene.wavelet(n)
     make = time.perf_counter() - start
     tets = grid.GetNumberOfCells()
     cameras = [scene.standard_camera(grid.GetBounds(), az, el, parallel=par) for az, el, par in VIEWS]
-
-    mpvo = uvr.vtkMPVOVisibilitySort()
-    mpvo.SetSortMode(MODES[mode])
-    mpvo.SetInput(grid)
-    mpvo.SetMaxCellsReturned(1000)
-    frame(mpvo, cameras[0])  # builds the adjacency
-    build = mpvo.GetAdjacencyBuildTime()
-    memory = mpvo.GetAdjacencyMemorySize() / float(tets)
-    mpvo_times, mpvo_sort_times, breaks = [], [], 0
-    for camera in cameras:
-        mpvo_times.append(frame(mpvo, camera))
-        mpvo_sort_times.append(mpvo.GetLastSortTime())
-        breaks += mpvo.GetNumberOfCycleBreaks()
+    rows = []
+    mesh = None
+    for mode in modes:
+        mpvo = uvr.vtkMPVOVisibilitySort()
+        mpvo.SetSortMode(MODES[mode])
+        mpvo.SetSampleResolution(*samples)
+        mpvo.SetInput(grid)
+        mpvo.SetMaxCellsReturned(1000)
+        first = frame(mpvo, cameras[0])  # builds the adjacency
+        if mesh is None:
+            mesh = dict(build=mpvo.GetAdjacencyBuildTime(), memory=mpvo.GetAdjacencyMemorySize() / float(tets))
+        times, sort_times, breaks = [], [], 0
+        for camera in cameras:
+            times.append(frame(mpvo, camera))
+            sort_times.append(mpvo.GetLastSortTime())
+            breaks += mpvo.GetNumberOfCycleBreaks()
+        frame(mpvo, cameras[0])
+        rows.append(dict(name=mode, frame=statistics.median(times), sort=statistics.median(sort_times),
+                         first=first, violations=mpvo.CountOrderViolations(), breaks=breaks))
+        del mpvo
 
     ccds = vtkCellCenterDepthSort()
     ccds.SetInput(grid)
     ccds.SetMaxCellsReturned(1000)
-    first_ccds = frame(ccds, cameras[0])
-    ccds_times = [frame(ccds, camera) for camera in cameras]
-
-    # Face violations of both orders in the first view (one more adjacency build, untimed).
-    camera = cameras[0]
-    eye = camera.GetPosition()
-    orders = []
-    for sort in (mpvo, ccds):
-        order = vtkIdTypeArray()
-        frame(sort, camera, order)
-        orders.append(count_violations(grid, order, eye))
-    return dict(n=n, tets=tets, make=make, build=build, first_ccds=first_ccds,
-                mpvo=statistics.median(mpvo_times), mpvo_sort=statistics.median(mpvo_sort_times),
-                ccds=statistics.median(ccds_times), breaks=breaks, memory=memory,
-                viol_mpvo=orders[0], viol_ccds=orders[1])
-
-
-def count_violations(grid, order, eye):
-    """Interior faces out of order in a back-to-front order, for a perspective eye."""
-    return uvr.vtkMPVOVisibilitySort.CountOrderViolationsOf(grid, order, eye, False)
+    first = frame(ccds, cameras[0])
+    times = [frame(ccds, camera) for camera in cameras]
+    order = vtkIdTypeArray()
+    frame(ccds, cameras[0], order)
+    # One more adjacency build, untimed.
+    violations = uvr.vtkMPVOVisibilitySort.CountOrderViolationsOf(grid, order, cameras[0].GetPosition(), False)
+    rows.append(dict(name="vtkCellCenterDepthSort", frame=statistics.median(times), sort=float("nan"),
+                     first=first, violations=violations, breaks=0))
+    return dict(n=n, tets=tets, make=make, rows=rows, **mesh)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sizes", default="26,56,96", help="wavelet sizes N, comma separated (5 N^3 tets)")
-    parser.add_argument("--mode", default="MPVONC", choices=sorted(MODES), help="MPVO sort mode")
+    parser.add_argument("--sizes", default="27,60,100", help="wavelet sizes N, comma separated (5 N^3 tets)")
+    parser.add_argument("--modes", default="MPVO,MPVONC,MPVONC_DEFER_BOUNDARY,IMAGE_SPACE_EXACT",
+                        help="MPVO sort modes, comma separated (%s)" % ", ".join(sorted(MODES)))
+    parser.add_argument("--samples", default="512x512", help="IMAGE_SPACE_EXACT sample grid, WxH")
     parser.add_argument("--backend", default="STDThread", help="vtkSMPTools backend (Sequential, STDThread, ...)")
     parser.add_argument("--threads", type=int, default=0, help="vtkSMPTools threads (0: all cores)")
     args = parser.parse_args()
+    modes = [m for m in args.modes.split(",") if m]
+    for mode in modes:
+        if mode not in MODES:
+            print("unknown mode %s" % mode, file=sys.stderr)
+            return 1
+    samples = tuple(int(v) for v in args.samples.lower().split("x"))
     if not vtkSMPTools.SetBackend(args.backend):
         print("vtkSMPTools backend %s is not available" % args.backend, file=sys.stderr)
         return 1
     if args.threads > 0:
         vtkSMPTools.Initialize(args.threads)
-    print("vtkSMPTools: %s, %d threads; MPVO mode %s; median of %d views, batches of 1000"
-          % (vtkSMPTools.GetBackend(), vtkSMPTools.GetEstimatedNumberOfThreads(), args.mode, len(VIEWS)))
-    header = ("%5s %9s %9s %10s %10s %10s %10s %10s %8s %11s %11s %8s"
-              % ("N", "tets", "grid s", "adj. ms", "MPVO ms", "(sort ms)", "VTK ms", "VTK 1st ms",
-                 "B/tet", "MPVO viol.", "VTK viol.", "breaks"))
-    print(header)
+    print("vtkSMPTools: %s, %d threads; median of %d views, batches of 1000; exact mode on %dx%d samples"
+          % ((vtkSMPTools.GetBackend(), vtkSMPTools.GetEstimatedNumberOfThreads(), len(VIEWS)) + samples))
+    print("%5s %9s %8s %9s %7s  %-24s %9s %9s %9s %10s %7s"
+          % ("N", "tets", "grid s", "adj. ms", "B/tet", "sort", "frame ms", "(sort ms)", "1st ms",
+             "face viol.", "breaks"))
     sys.stdout.flush()
     for size in (int(s) for s in args.sizes.split(",") if s):
-        r = bench(size, args.mode)
-        print("%5d %9d %9.2f %10.1f %10.2f %10.2f %10.2f %10.1f %8.1f %11d %11d %8d"
-              % (r["n"], r["tets"], r["make"], 1e3 * r["build"], 1e3 * r["mpvo"], 1e3 * r["mpvo_sort"],
-                 1e3 * r["ccds"], 1e3 * r["first_ccds"], r["memory"], r["viol_mpvo"], r["viol_ccds"],
-                 r["breaks"]))
+        r = bench(size, modes, samples)
+        for i, row in enumerate(r["rows"]):
+            lead = ("%5d %9d %8.2f %9.1f %7.1f" % (r["n"], r["tets"], r["make"], 1e3 * r["build"], r["memory"])
+                    if i == 0 else " " * 42)
+            print("%s  %-24s %9.2f %9.2f %9.1f %10d %7d"
+                  % (lead, row["name"], 1e3 * row["frame"], 1e3 * row["sort"], 1e3 * row["first"],
+                     row["violations"], row["breaks"]))
         sys.stdout.flush()
-    print("adj. ms: MPVO face adjacency build (once per mesh); MPVO ms / VTK ms: per frame, InitTraversal\n"
-          "+ draining GetNextCells; (sort ms): MPVO's GetLastSortTime; VTK 1st ms: vtkCellCenterDepthSort's\n"
-          "first frame (cell centres); B/tet: adjacency memory per tet; viol.: interior faces out of order in\n"
-          "view 1; breaks: MPVO cycle breaks over all views.")
+    print("adj. ms: MPVO face adjacency build (once per mesh); B/tet: its memory per tet; frame ms: per frame,\n"
+          "InitTraversal + draining GetNextCells; (sort ms): MPVO's GetLastSortTime; 1st ms: the first frame\n"
+          "(MPVO: with the adjacency build; VTK: with its cell centres); face viol.: interior faces out of\n"
+          "order in view 1; breaks: MPVO cycle breaks over all views.")
     return 0
 
 

@@ -168,6 +168,7 @@ std::size_t VTKTetMesh::GetAdjacencyMemorySize() const
     adj.TetFaceToInteriorFace().size() * sizeof(std::int32_t) +
     adj.InteriorFaceCells().size() * sizeof(std::int64_t) +
     adj.InteriorFacePlanes().size() * sizeof(FacePlane) + adj.InteriorFaceErrorExponents().size() +
+    adj.BoundaryTetFaces().size() * sizeof(std::int64_t) +
     adj.TetStatuses().size();
 }
 
@@ -188,10 +189,17 @@ std::string VTKTetMesh::Warnings() const
   return text.str();
 }
 
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
-  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+namespace
+{
+vtkIdType SortImpl(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
+  const SampleView* view, std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
 {
   const FaceAdjacency& adjacency = mesh.Adjacency();
+  const TetMeshView tets = mesh.View();
+  if (adjacency.GetNumberOfTets() != tets.NumberOfTets)
+  {
+    throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
+  }
   const vtkIdType faces = adjacency.GetNumberOfInteriorFaces();
   faceOrders.resize(faces);
   FaceTests tests{ &adjacency, viewPoint, parallel, faceOrders.data(), {} };
@@ -202,7 +210,53 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double v
   {
     edgeOn += count;
   }
-  sort.OrderCells(mesh.View(), adjacency, faceOrders.data(), viewPoint, parallel, order);
+  // The per-tet states are independent per tet: the serial part is only Kahn's loop.
+  std::vector<MPVOSort::CellState>& cells = sort.CellStates();
+  cells.resize(tets.NumberOfTets);
+  const std::uint8_t* faceOrder = faceOrders.data();
+  MPVOSort::CellState* states = cells.data();
+  vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, [&](vtkIdType begin, vtkIdType end) {
+    MPVOSort::ComputeCellStates(adjacency, faceOrder, begin, end, states);
+  });
+  std::vector<CellRelation>& relations = sort.ExtraRelations();
+  relations.clear();
+  if (view)
+  {
+    BoundaryFaceRaster& raster = sort.Raster();
+    raster.Prepare(tets, adjacency, *view);
+    vtkSMPThreadLocal<BoundaryFaceRaster::Scratch> scratch;
+    vtkSMPThreadLocal<std::vector<CellRelation>> found;
+    const BoundaryFaceRaster& shared = raster;
+    // Bands of 8 rows: enough of them to balance two to a few dozen threads.
+    vtkSMPTools::For(0, view->Height, 8, [&](vtkIdType begin, vtkIdType end) {
+      shared.Rasterize(static_cast<int>(begin), static_cast<int>(end), scratch.Local(), found.Local());
+    });
+    for (const std::vector<CellRelation>& part : found)
+    {
+      relations.insert(relations.end(), part.begin(), part.end());
+    }
+    BoundaryFaceRaster::SortUnique(relations); // the same set whatever the split
+  }
+  sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),
+    viewPoint, parallel, order);
   return edgeOn;
+}
+}
+
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
+  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+{
+  if (sort.GetMode() == MPVOSort::ImageSpaceExact)
+  {
+    throw std::invalid_argument("mode ImageSpaceExact needs the view: call SortBackToFront with a SampleView");
+  }
+  return SortImpl(mesh, sort, viewPoint, parallel, nullptr, faceOrders, order);
+}
+
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view,
+  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+{
+  const bool exact = sort.GetMode() == MPVOSort::ImageSpaceExact;
+  return SortImpl(mesh, sort, view.ViewPoint, view.Parallel, exact ? &view : nullptr, faceOrders, order);
 }
 }

@@ -7,6 +7,7 @@
 
 #include "uvrFaceAdjacency.h"
 #include "uvrMPVOSort.h"
+#include "uvrSampleView.h"
 #include "uvrTetMesh.h"
 
 #include "vtkType.h"
@@ -53,10 +54,16 @@ private:
   std::string Message;
 };
 
-/// One frame's order, back to front: the face tests over vtkSMPTools, then the kernel's
-/// OrderCells. viewPoint is the eye (perspective) or the direction of projection (parallel), in
-/// model coordinates. Returns the number of faces seen edge-on; throws what OrderCells throws.
+/// One frame's order, back to front: the face tests and the per-tet states over vtkSMPTools,
+/// then the kernel's serial topological sort (MPVOSort::OrderCellStates). viewPoint is the eye
+/// (perspective) or the direction of projection (parallel), in model coordinates. Returns the
+/// number of faces seen edge-on; throws what OrderCellStates throws, and std::invalid_argument
+/// for mode ImageSpaceExact, which needs the overload with a SampleView.
 vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
+  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order);
+/// The same for every mode, the view point and projection from `view`; for ImageSpaceExact the
+/// boundary faces are also ray-tested at view's pixel grid, over vtkSMPTools by bands of rows.
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view,
   std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order);
 }
 

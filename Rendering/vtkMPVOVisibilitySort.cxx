@@ -1,6 +1,7 @@
 #include "vtkMPVOVisibilitySort.h"
 
 #include "uvrVTKTetMesh.h"
+#include "uvrVisibilityOrderCheck.h"
 
 #include "vtkCamera.h"
 #include "vtkDataSet.h"
@@ -28,6 +29,7 @@ struct vtkMPVOVisibilitySort::Internals
   bool OrderValid = false;
   double ViewPoint[3] = { 0.0, 0.0, 0.0 };
   bool Parallel = false;
+  uvr::SampleView View; // of the last InitTraversal (its ViewPoint and Parallel as above)
 
   // Traversal state: the next position in Order, and the direction fixed at InitTraversal.
   std::size_t Next = 0;
@@ -51,8 +53,10 @@ const char* vtkMPVOVisibilitySort::GetSortModeAsString()
       return "MPVO";
     case MPVONC:
       return "MPVONC";
-    default:
+    case MPVONC_DEFER_BOUNDARY:
       return "MPVONC_DEFER_BOUNDARY";
+    default:
+      return "IMAGE_SPACE_EXACT";
   }
 }
 
@@ -132,6 +136,26 @@ bool vtkMPVOVisibilitySort::ComputeViewPoint(double viewPoint[3], bool& parallel
   return true;
 }
 
+bool vtkMPVOVisibilitySort::ComputeSampleView()
+{
+  Internals& in = *this->Internal;
+  uvr::SampleView& view = in.View;
+  if (this->SampleResolution[0] < 1 || this->SampleResolution[1] < 1)
+  {
+    vtkErrorMacro("SampleResolution must be at least 1 x 1.");
+    return false;
+  }
+  view.Width = this->SampleResolution[0];
+  view.Height = this->SampleResolution[1];
+  view.Parallel = in.Parallel;
+  std::copy(in.ViewPoint, in.ViewPoint + 3, view.ViewPoint);
+  // Model to NDC: the camera's world-to-NDC (for the grid's aspect) after the model matrix.
+  vtkMatrix4x4* projection = this->Camera->GetCompositeProjectionTransformMatrix(
+    static_cast<double>(view.Width) / view.Height, -1.0, 1.0);
+  vtkMatrix4x4::Multiply4x4(*projection->Element, *this->ModelTransform->Element, view.ModelToNDC);
+  return true;
+}
+
 void vtkMPVOVisibilitySort::InitTraversal()
 {
   Internals& in = *this->Internal;
@@ -141,6 +165,7 @@ void vtkMPVOVisibilitySort::InitTraversal()
   in.Reversed = this->Direction == FRONT_TO_BACK;
   this->NumberOfCycleBreaks = 0;
   this->NumberOfEdgeOnFaces = 0;
+  this->NumberOfExtraRelations = 0;
   this->SortSeconds = 0.0;
   if (!this->Input)
   {
@@ -152,7 +177,7 @@ void vtkMPVOVisibilitySort::InitTraversal()
     return;
   }
   const double start = vtkTimerLog::GetUniversalTime();
-  if (!this->ComputeViewPoint(in.ViewPoint, in.Parallel))
+  if (!this->ComputeViewPoint(in.ViewPoint, in.Parallel) || !this->ComputeSampleView())
   {
     return;
   }
@@ -164,13 +189,15 @@ void vtkMPVOVisibilitySort::InitTraversal()
     case MPVONC:
       in.Sort.SetMode(uvr::MPVOSort::MPVONC);
       break;
-    default:
+    case MPVONC_DEFER_BOUNDARY:
       in.Sort.SetMode(uvr::MPVOSort::MPVONCDeferBoundary);
+      break;
+    default:
+      in.Sort.SetMode(uvr::MPVOSort::ImageSpaceExact);
   }
   try
   {
-    this->NumberOfEdgeOnFaces +=
-      uvr::SortBackToFront(in.Mesh, in.Sort, in.ViewPoint, in.Parallel, in.FaceOrders, in.Order);
+    this->NumberOfEdgeOnFaces += uvr::SortBackToFront(in.Mesh, in.Sort, in.View, in.FaceOrders, in.Order);
   }
   catch (const std::exception& e)
   {
@@ -180,6 +207,7 @@ void vtkMPVOVisibilitySort::InitTraversal()
   }
   in.OrderValid = true;
   this->NumberOfCycleBreaks = in.Sort.GetNumberOfCycleBreaks();
+  this->NumberOfExtraRelations = in.Sort.GetNumberOfExtraRelations();
   this->SortSeconds = vtkTimerLog::GetUniversalTime() - start;
   this->LastSortTime.Modified();
 }
@@ -249,10 +277,37 @@ vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(
   return uvr::CountOrderViolations(mesh.View(), mesh.Adjacency(), eye, parallel, cells);
 }
 
+vtkIdType vtkMPVOVisibilitySort::CountRayOrderViolations(int columns, int rows)
+{
+  Internals& in = *this->Internal;
+  this->RayCheckPairs = 0;
+  this->RayCheckHits = 0;
+  if (!in.OrderValid)
+  {
+    vtkErrorMacro("No valid order: call InitTraversal first.");
+    return -1;
+  }
+  try
+  {
+    const uvr::RayOrderCheckResult result =
+      uvr::CheckRayOrder(in.Mesh.View(), uvr::SampleRays(in.View, columns, rows), in.Order);
+    this->RayCheckPairs = result.Pairs;
+    this->RayCheckHits = result.Hits;
+    return result.Violations;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("The ray check failed: " << e.what());
+    return -1;
+  }
+}
+
 void vtkMPVOVisibilitySort::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SortMode: " << this->GetSortModeAsString() << "\n";
+  os << indent << "SampleResolution: " << this->SampleResolution[0] << " x " << this->SampleResolution[1] << "\n";
+  os << indent << "NumberOfExtraRelations: " << this->NumberOfExtraRelations << "\n";
   os << indent << "NumberOfCycleBreaks: " << this->NumberOfCycleBreaks << "\n";
   os << indent << "NumberOfEdgeOnFaces: " << this->NumberOfEdgeOnFaces << "\n";
   os << indent << "LastSortTime (s): " << this->SortSeconds << "\n";

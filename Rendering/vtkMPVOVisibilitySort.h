@@ -13,8 +13,10 @@
  * the face adjacency and face planes are built (uvr::FaceAdjacency). Per frame
  * (InitTraversal): the eye in model coordinates (the camera position through
  * the inverse of ModelTransform; for a parallel camera the direction of
- * projection, transformed as a direction), the face tests in parallel
- * (vtkSMPTools over face ranges), then the serial topological sort.
+ * projection, transformed as a direction), the face tests and the per-tet
+ * states in parallel (vtkSMPTools over face and tet ranges), in
+ * IMAGE_SPACE_EXACT the boundary faces ray-tested by bands of pixel rows in
+ * parallel too, then the serial topological sort.
  * FRONT_TO_BACK returns the same order reversed.
  *
  * Input: tetrahedra only (split other cells first, vtkDataSetTriangleFilter).
@@ -22,6 +24,16 @@
  * Faces shared by more than two tets, and boundary faces that coincide with
  * another (unmerged duplicate points), are warned about once per mesh and
  * treated as boundary. Degenerate tets are accepted and ordered by depth.
+ *
+ * SortMode IMAGE_SPACE_EXACT (image-space exact ordering in the spirit of
+ * Cook, Max, Silva and Williams' SXMPVO, 2004) is exact for acyclic
+ * non-convex and disconnected meshes along every ray through a pixel centre of
+ * a SampleResolution grid over the camera's view: the boundary faces are
+ * ray-tested at those pixels and every exit of the mesh followed by a farther
+ * entry adds a relation. Set SampleResolution to the viewport's size in pixels
+ * (the camera's aspect is taken from it) for an order exact at the frame's
+ * pixels. CountRayOrderViolations checks an order by brute force along those
+ * rays, independently of the sort.
  */
 #ifndef vtkMPVOVisibilitySort_h
 #define vtkMPVOVisibilitySort_h
@@ -45,7 +57,8 @@ public:
   {
     MPVO = 0,                 ///< plain MPVO: relations across interior faces only
     MPVONC = 1,               ///< boundary sources released farthest first (Williams' MPVONC)
-    MPVONC_DEFER_BOUNDARY = 2 ///< every boundary cell that becomes ready, by depth (slower)
+    MPVONC_DEFER_BOUNDARY = 2, ///< every boundary cell that becomes ready, by depth (slower)
+    IMAGE_SPACE_EXACT = 3      ///< MPVONC plus boundary relations at the sample rays (exact there)
   };
 
   ///@{
@@ -54,15 +67,35 @@ public:
    * disconnected meshes need more than MPVO: MPVONC (the default) separates
    * disconnected parts, MPVONC_DEFER_BOUNDARY also helps connected non-convex
    * meshes (a U seen across its gap) at about twice the sort time. None of the
-   * three is exact for non-convex meshes.
+   * three is exact for non-convex meshes; IMAGE_SPACE_EXACT is, at the rays of
+   * the SampleResolution grid, for the cost of ray-testing the boundary faces.
    */
-  vtkSetClampMacro(SortMode, int, MPVO, MPVONC_DEFER_BOUNDARY);
+  vtkSetClampMacro(SortMode, int, MPVO, IMAGE_SPACE_EXACT);
   vtkGetMacro(SortMode, int);
   void SetSortModeToMPVO() { this->SetSortMode(MPVO); }
   void SetSortModeToMPVONC() { this->SetSortMode(MPVONC); }
   void SetSortModeToMPVONCDeferBoundary() { this->SetSortMode(MPVONC_DEFER_BOUNDARY); }
+  void SetSortModeToImageSpaceExact() { this->SetSortMode(IMAGE_SPACE_EXACT); }
   const char* GetSortModeAsString();
   ///@}
+
+  ///@{
+  /**
+   * The sample grid of IMAGE_SPACE_EXACT and of CountRayOrderViolations, in
+   * pixels over the camera's view (default 512 x 512; a mapper should set its
+   * viewport size). Its aspect ratio is the one the camera projection is
+   * computed with. Each component at least 1.
+   */
+  vtkSetVector2Macro(SampleResolution, int);
+  vtkGetVector2Macro(SampleResolution, int);
+  ///@}
+
+  /**
+   * Of the last InitTraversal in IMAGE_SPACE_EXACT: the distinct relations
+   * between cells seen across empty space at the sample rays (0 for a convex
+   * mesh, and in the other modes).
+   */
+  vtkGetMacro(NumberOfExtraRelations, vtkIdType);
 
   void InitTraversal() override;
   vtkIdTypeArray* GetNextCells() override;
@@ -91,7 +124,7 @@ public:
   /**
    * Of the current mesh (after an InitTraversal): bytes held by the face
    * adjacency, not counting the copy of points and tets (24 bytes per point,
-   * 32 per tet) and the per-frame scratch (about 12 bytes per tet); distinct
+   * 32 per tet) and the per-frame scratch (about 16 bytes per tet); distinct
    * faces used by more than two tets; boundary faces that coincide with
    * another boundary face.
    */
@@ -117,12 +150,26 @@ public:
   static vtkIdType CountOrderViolationsOf(
     vtkUnstructuredGrid* grid, vtkIdTypeArray* order, const double eye[3], bool parallel);
 
+  /**
+   * Brute-force ray check of the last computed order, independent of the sort
+   * (uvrVisibilityOrderCheck.h): along the rays through a columns x rows grid
+   * of pixel centres spread over the SampleResolution grid of the last view
+   * (so rays the exact mode samples), every tet a ray meets is found by
+   * testing them all; pairs of consecutive hits whose farther cell is not
+   * drawn first count. Returns that count, -1 without a valid order; the rays'
+   * pairs and hits go to GetRayCheckPairs and GetRayCheckHits.
+   */
+  vtkIdType CountRayOrderViolations(int columns, int rows);
+  vtkGetMacro(RayCheckPairs, vtkIdType);
+  vtkGetMacro(RayCheckHits, vtkIdType);
+
 protected:
   vtkMPVOVisibilitySort();
   ~vtkMPVOVisibilitySort() override;
 
   bool UpdateMesh();
   bool ComputeViewPoint(double viewPoint[3], bool& parallel);
+  bool ComputeSampleView();
 
   int SortMode = MPVONC;
   vtkIdType NumberOfCycleBreaks = 0;
@@ -132,6 +179,10 @@ protected:
   vtkIdType AdjacencyMemorySize = 0;
   vtkIdType NumberOfNonManifoldFaces = 0;
   vtkIdType NumberOfDuplicateBoundaryFaces = 0;
+  int SampleResolution[2] = { 512, 512 };
+  vtkIdType NumberOfExtraRelations = 0;
+  vtkIdType RayCheckPairs = 0;
+  vtkIdType RayCheckHits = 0;
 
 private:
   vtkMPVOVisibilitySort(const vtkMPVOVisibilitySort&) = delete;

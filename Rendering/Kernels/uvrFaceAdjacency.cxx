@@ -177,6 +177,12 @@ void FaceAdjacency::Build(const TetMeshView& mesh)
     this->MatchFaces<WideRecord>(mesh, bucketStart);
 
   this->NumberFacesByTet();
+  this->BoundaryFaces.clear();
+  for (std::int64_t t = 0; t < nt; ++t)
+    if (this->Status[t] <= TetFlat)
+      for (int f = 0; f < 4; ++f)
+        if (this->NeighborIds[4 * t + f] < 0)
+          this->BoundaryFaces.push_back(4 * t + f);
   this->CompactNeighbors.assign(this->NeighborIds.begin(), this->NeighborIds.end());
   this->CountDuplicateBoundaryFaces(mesh);
 }

@@ -64,6 +64,10 @@ public:
   /// Per interior face, k such that 2^k bounds the relative error of its normal's direction
   /// (about max|point| * (|e1| + |e2|) / |e1 x e2|); see uvrMPVOSort.h for its use.
   const std::vector<std::uint8_t>& InteriorFaceErrorExponents() const { return this->ErrorExponents; }
+  /// 4 * tet + face for every boundary face of a connected tet (non-manifold uses included), in
+  /// increasing order: what the image-space exact sort rasterizes each frame, without a scan
+  /// of all the tets.
+  const std::vector<std::int64_t>& BoundaryTetFaces() const { return this->BoundaryFaces; }
   /// One TetStatus per tet.
   const std::vector<std::uint8_t>& TetStatuses() const { return this->Status; }
 
@@ -103,6 +107,7 @@ private:
   std::vector<FacePlane> Planes;
   std::vector<std::uint8_t> ErrorExponents;
   std::vector<std::uint8_t> Status;
+  std::vector<std::int64_t> BoundaryFaces;
   std::int64_t NumberOfBoundaryFaces = 0;
   std::int64_t NumberOfNonManifoldFaces = 0;
   std::int64_t NumberOfDegenerateTets = 0;

@@ -12,6 +12,8 @@ namespace
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kToleranceFactor = 8.0;
 constexpr unsigned kBoundaryBit = 16;
+constexpr unsigned kExtraBit = 32;
+constexpr std::int64_t kLookAhead = 16;
 
 // Depth along the view: larger is farther. Squared distance for perspective keeps the order
 // of distances without a square root.
@@ -65,6 +67,15 @@ double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     best = std::max(best, depth(c));
   }
   return best;
+}
+
+inline void Prefetch(const void* p)
+{
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
 }
 
 // Max-heap on depth; among equal depths the smaller cell id comes out first.
@@ -122,6 +133,8 @@ void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double vie
 void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
   const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
+  if (this->SortMode == ImageSpaceExact)
+    throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
   this->FaceOrders.resize(nf);
@@ -132,49 +145,103 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
   this->OrderCells(mesh, adjacency, this->FaceOrders.data(), viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
   std::vector<std::int64_t>& orderBackToFront)
 {
+  if (this->SortMode != ImageSpaceExact)
+  {
+    this->Sort(mesh, adjacency, view.ViewPoint, view.Parallel, orderBackToFront);
+    return;
+  }
   CheckAdjacency(mesh, adjacency);
-  const std::int64_t nt = mesh.NumberOfTets;
-  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
-  const std::int32_t* neighbors = adjacency.Neighbors32().data();
-  const DepthMeasure depth = { { viewPoint[0], viewPoint[1], viewPoint[2] }, parallel };
-  const bool seedByDepth = this->SortMode != MPVO;
-  const bool deferBoundary = this->SortMode == MPVONCDeferBoundary;
-  this->NumberOfCycleBreaks = 0;
+  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
+  this->FaceOrders.resize(nf);
+  MPVOSort::ComputeFaceOrder(adjacency, view.ViewPoint, view.Parallel, 0, nf, this->FaceOrders.data());
+  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
+  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+  this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
+  this->Cells.resize(mesh.NumberOfTets);
+  MPVOSort::ComputeCellStates(adjacency, this->FaceOrders.data(), 0, mesh.NumberOfTets, this->Cells.data());
+  this->OrderCellStates(mesh, adjacency, this->Cells.data(), this->Relations.data(),
+    static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel, orderBackToFront);
+}
 
+void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
+  std::int64_t begin, std::int64_t end, CellState* cells)
+{
   // A tet's face r = 2 * face + side: the tet goes first across it when the face's
   // FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it when it is 2 - side.
-  // One pass over the tets turns this into per-tet state, so the sort below reads no face
-  // data. kRelation[2 * FaceOrder + side] is bit 0: waits, bit 1: goes first.
+  // kRelation[2 * FaceOrder + side] is bit 0: waits, bit 1: goes first; boundary faces use
+  // entry 6: no relation.
   static constexpr std::uint8_t kRelation[8] = { 0, 0, 2, 1, 1, 2, 0, 0 };
-  this->Cells.resize(nt);
-  CellState* cells = this->Cells.data();
-  for (std::int64_t t = 0; t < nt; ++t)
+  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
+  for (std::int64_t t = begin; t < end; ++t)
   {
     const std::int32_t* r = refs + 4 * t;
     unsigned rel[4];
     unsigned boundary = 0;
     for (int f = 0; f < 4; ++f)
     {
-      if (r[f] < 0)
-      {
-        rel[f] = 0;
-        boundary = kBoundaryBit;
-      }
-      else
-        rel[f] = kRelation[((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1)]; // 3: none
+      const bool isBoundary = r[f] < 0;
+      const unsigned code = isBoundary ? 6u : ((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1);
+      rel[f] = kRelation[code];
+      boundary |= isBoundary ? kBoundaryBit : 0u;
     }
     cells[t].InDegree = static_cast<std::int8_t>((rel[0] & 1) + (rel[1] & 1) + (rel[2] & 1) + (rel[3] & 1));
     cells[t].Info = static_cast<std::uint8_t>(boundary | (rel[0] >> 1) | ((rel[1] >> 1) << 1) |
       ((rel[2] >> 1) << 2) | ((rel[3] >> 1) << 3));
   }
+}
 
-  std::vector<std::int64_t>& ready = this->Ready;
+void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  this->Cells.resize(mesh.NumberOfTets);
+  MPVOSort::ComputeCellStates(adjacency, faceOrder, 0, mesh.NumberOfTets, this->Cells.data());
+  this->OrderCellStates(mesh, adjacency, this->Cells.data(), nullptr, 0, viewPoint, parallel, orderBackToFront);
+}
+
+void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
+  bool parallel, std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  const std::int64_t nt = mesh.NumberOfTets;
+  const std::int32_t* neighbors = adjacency.Neighbors32().data();
+  const DepthMeasure depth = { { viewPoint[0], viewPoint[1], viewPoint[2] }, parallel };
+  const bool seedByDepth = this->SortMode != MPVO;
+  const bool deferBoundary = this->SortMode == MPVONCDeferBoundary;
+  this->NumberOfCycleBreaks = 0;
+  this->NumberOfExtraRelations = extraCount;
+
+  // Extra relations: a cell waiting on any counts one more in its InDegree (which stays
+  // within int8) and keeps the number of extra predecessors in ExtraInDegree; the last one
+  // placed releases that one count.
+  std::int32_t* extraIn = nullptr;
+  if (extraCount > 0)
+  {
+    this->ExtraInDegree.assign(nt, 0);
+    extraIn = this->ExtraInDegree.data();
+    for (std::int64_t i = 0; i < extraCount; ++i)
+    {
+      const CellRelation& r = extra[i];
+      if (r.First < 0 || r.First >= nt || r.Later < 0 || r.Later >= nt)
+        throw std::invalid_argument("uvr::MPVOSort: an extra relation names a cell outside the mesh");
+      if (extraIn[r.Later]++ == 0)
+        ++cells[r.Later].InDegree;
+      cells[r.First].Info |= kExtraBit;
+    }
+  }
+
+  // Ready cells wait in a FIFO queue, not a stack, so the cells to come are known some way
+  // ahead and their scattered data (the sort is bound by these reads) can be prefetched.
+  // A cell is queued at most once: nt slots suffice.
+  this->Ready.resize(static_cast<std::size_t>(nt) + 1);
+  std::int32_t* queue = this->Ready.data();
+  std::int64_t head = 0, tail = 0;
   std::vector<std::pair<double, std::int64_t>>& heap = this->Heap;
-  ready.clear();
   heap.clear();
   auto makeReady = [&](std::int64_t t, bool byDepth) {
     if (byDepth && (cells[t].Info & kBoundaryBit))
@@ -183,23 +250,33 @@ void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacenc
       std::push_heap(heap.begin(), heap.end(), HeapLess);
     }
     else
-      ready.push_back(t);
+      queue[tail++] = static_cast<std::int32_t>(t);
   };
-  for (std::int64_t t = nt - 1; t >= 0; --t) // reversed: the stack pops low ids first
+  for (std::int64_t t = 0; t < nt; ++t)
     if (cells[t].InDegree == 0)
       makeReady(t, seedByDepth);
 
-  orderBackToFront.clear();
-  orderBackToFront.reserve(nt);
+  orderBackToFront.resize(nt);
+  std::int64_t* out = orderBackToFront.data();
+  std::int64_t placed = 0;
   std::size_t remainingCursor = 0;
   bool remainingBuilt = false;
-  while (static_cast<std::int64_t>(orderBackToFront.size()) < nt)
+  while (placed < nt)
   {
     std::int64_t t;
-    if (!ready.empty())
+    if (head < tail)
     {
-      t = ready.back();
-      ready.pop_back();
+      // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
+      // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
+      if (head + 4 * kLookAhead < tail)
+        Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
+      if (head + kLookAhead < tail)
+      {
+        const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
+        for (int f = 0; f < 4; ++f)
+          Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
+      }
+      t = queue[head++];
     }
     else if (!heap.empty())
     {
@@ -230,15 +307,27 @@ void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacenc
     }
 
     cells[t].InDegree = -1; // placed; relations still pointing at it are ignored
-    orderBackToFront.push_back(t);
+    out[placed++] = t;
     const unsigned first = cells[t].Info;
+    const std::int32_t* next = neighbors + 4 * t;
     for (int f = 0; f < 4; ++f)
     {
-      if (!(first & (1 << f)))
+      if (!(first & (1u << f)))
         continue;
-      const std::int64_t u = neighbors[4 * t + f];
+      const std::int32_t u = next[f];
       if (cells[u].InDegree > 0 && --cells[u].InDegree == 0)
         makeReady(u, deferBoundary);
+    }
+    if (first & kExtraBit)
+    {
+      const CellRelation key = { static_cast<std::int32_t>(t), -1 };
+      for (const CellRelation* r = std::lower_bound(extra, extra + extraCount, key);
+           r != extra + extraCount && r->First == t; ++r)
+      {
+        const std::int32_t u = r->Later;
+        if (cells[u].InDegree > 0 && --extraIn[u] == 0 && --cells[u].InDegree == 0)
+          makeReady(u, deferBoundary);
+      }
     }
   }
 }

@@ -14,6 +14,17 @@
 //   MPVONCDeferBoundary queues every boundary cell that becomes ready, not only the sources:
 //   better for connected non-convex meshes (a U seen across its gap), but the depth-ordered
 //   releases scatter the memory accesses (about 2x slower on a 1M-tet block).
+// - Mode ImageSpaceExact: exact for acyclic non-convex or disconnected meshes at the rays of a
+//   sample grid (a SampleView: the frame's pixel grid, or any stated grid). The boundary faces
+//   are ray-tested at the sample pixels (uvrImageSpaceOrder.h) and every exit of the mesh
+//   followed farther along the ray by an entry into cell B adds "B before the exited cell" to
+//   the face relations; then MPVONC's sort. Why this rather than XMPVO's or BSP-XMPVO's
+//   object-space boundary relations: those need a sweep or a BSP tree of the boundary, rebuilt
+//   or traversed per view, with their own robustness problems; the image-space test is a
+//   bounded amount of work per frame (boundary faces x the pixels they cover), trivially
+//   parallel over pixel rows, and exact exactly where it matters: along the rays the image is
+//   made of. Between the sample rays two cells can still be misordered where they overlap in
+//   less than a pixel. Costs extra only on this mode; the MPVO modes are unchanged.
 // - Cycles (possible in non-Delaunay, folded or duplicated cells): when no cell is ready, the
 //   remaining cell whose centroid is farthest goes next; GetNumberOfCycleBreaks() counts these.
 // - Degenerate tets (see uvrFaceAdjacency.h) have no relations and come out by their depth.
@@ -33,6 +44,8 @@
 #define uvrMPVOSort_h
 
 #include "uvrFaceAdjacency.h"
+#include "uvrImageSpaceOrder.h"
+#include "uvrSampleView.h"
 #include "uvrTetMesh.h"
 
 #include <cstdint>
@@ -48,7 +61,8 @@ public:
   {
     MPVO,               ///< plain Kahn order from the face relations
     MPVONC,             ///< Williams' MPVONC: boundary sources released by depth, farthest first
-    MPVONCDeferBoundary ///< also every boundary cell that becomes ready later (slower)
+    MPVONCDeferBoundary, ///< also every boundary cell that becomes ready later (slower)
+    ImageSpaceExact      ///< MPVONC plus the boundary relations at a SampleView's rays (exact there)
   };
 
   /// Per interior face of a frame: which of its cells goes first.
@@ -66,9 +80,14 @@ public:
   /// viewPoint: the eye position in model coordinates (perspective), or, with parallel true,
   /// the direction of projection (from the eye towards the focal point; any length > 0).
   /// `adjacency` must have been built from this mesh (throws std::invalid_argument if its
-  /// number of tets differs).
+  /// number of tets differs). Mode ImageSpaceExact needs a view: it throws
+  /// std::invalid_argument here; use the overload with a SampleView.
   void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
     bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  /// The same, with the view point and projection taken from `view` (every mode; only
+  /// ImageSpaceExact reads its matrix and size).
+  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
+    std::vector<std::int64_t>& orderBackToFront);
 
   /// The two steps of Sort. Sort is serial; a caller with threads (vtkMPVOVisibilitySort, with
   /// vtkSMPTools) splits the first over face ranges, or supplies its own face relations.
@@ -77,31 +96,56 @@ public:
   static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
     bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
   /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
-  /// mode's seeding and the cycle breaks.
+  /// mode's seeding and the cycle breaks: ComputeCellStates over all tets, then
+  /// OrderCellStates without extra relations.
   void OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
+
+  /// Per tet, what the sort needs of its faces, so the sort itself reads no face data.
+  struct CellState
+  {
+    std::int8_t InDegree; ///< relations still to wait on; -1 once placed
+    std::uint8_t Info;    ///< bit f: goes first across face f; bit 4: has a boundary face;
+                          ///< bit 5: goes first in some extra relation
+  };
+  /// Fills cells[begin..end) from the face relations; touches nothing else, so tet ranges may
+  /// run concurrently (vtkMPVOVisibilitySort splits it over vtkSMPTools).
+  static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
+    std::int64_t begin, std::int64_t end, CellState* cells);
+  /// Kahn's sort from states filled by ComputeCellStates (consumed: InDegree ends at -1),
+  /// plus `extra` relations (sorted and without repeats, as BoundaryFaceRaster::SortUnique
+  /// leaves them; may be null when count is 0).
+  void OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
+  /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states, and
+  /// the boundary rasterizer and its relations for ImageSpaceExact.
+  std::vector<CellState>& CellStates() { return this->Cells; }
+  BoundaryFaceRaster& Raster() { return this->BoundaryRaster; }
+  std::vector<CellRelation>& ExtraRelations() { return this->Relations; }
 
   /// Of the last Sort or OrderCells.
   std::int64_t GetNumberOfCycleBreaks() const { return this->NumberOfCycleBreaks; }
   /// Of the last Sort (not OrderCells): interior faces that gave a relation, and those that did not.
   std::int64_t GetNumberOfOrderedFaces() const { return this->NumberOfOrderedFaces; }
   std::int64_t GetNumberOfEdgeOnFaces() const { return this->NumberOfEdgeOnFaces; }
+  /// Of the last Sort or OrderCellStates: extra (boundary, image-space) relations used.
+  std::int64_t GetNumberOfExtraRelations() const { return this->NumberOfExtraRelations; }
 
 private:
   Mode SortMode = MPVONC;
   std::int64_t NumberOfCycleBreaks = 0;
   std::int64_t NumberOfOrderedFaces = 0;
   std::int64_t NumberOfEdgeOnFaces = 0;
+  std::int64_t NumberOfExtraRelations = 0;
   // Scratch kept between frames so a frame allocates nothing once warmed up.
   std::vector<std::uint8_t> FaceOrders;
-  struct CellState
-  {
-    std::int8_t InDegree; ///< relations still to wait on; -1 once placed
-    std::uint8_t Info;    ///< bit f: goes first across face f; bit 4: has a boundary face
-  };
   std::vector<CellState> Cells;
-  std::vector<std::int64_t> Ready;
+  std::vector<std::int32_t> ExtraInDegree;
+  std::vector<CellRelation> Relations;
+  BoundaryFaceRaster BoundaryRaster;
+  std::vector<std::int32_t> Ready;
   std::vector<std::pair<double, std::int64_t>> Heap;
   std::vector<std::pair<double, std::int64_t>> Remaining;
 };

@@ -1,8 +1,11 @@
 // Unit test of uvr::MPVOSort: face-relation checks and an independent ray check on small meshes.
 // UVR_BENCH=1 also prints the per-frame sort time for a 1.05M-tet block.
 #include "uvrFaceAdjacency.h"
+#include "uvrImageSpaceOrder.h"
 #include "uvrMPVOSort.h"
+#include "uvrSampleView.h"
 #include "uvrTestTetMeshes.h"
+#include "uvrVisibilityOrderCheck.h"
 
 #include <chrono>
 #include <cmath>
@@ -420,6 +423,259 @@ void Bench()
 }
 }
 
+// A look-at view: perspective with half-angle tan `t`, or parallel with half-height `t`, on
+// a w x h grid (square pixels: the x extent scales with w / h).
+uvr::SampleView LookAt(const double eye[3], const double target[3], const double up[3], double t,
+  bool parallel, int w, int h)
+{
+  auto normalize = [](double v[3]) {
+    const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k)
+      v[k] /= l;
+  };
+  auto dot = [](const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  double f[3], r[3], u[3];
+  for (int k = 0; k < 3; ++k)
+    f[k] = target[k] - eye[k];
+  normalize(f);
+  r[0] = f[1] * up[2] - f[2] * up[1];
+  r[1] = f[2] * up[0] - f[0] * up[2];
+  r[2] = f[0] * up[1] - f[1] * up[0];
+  normalize(r);
+  u[0] = r[1] * f[2] - r[2] * f[1];
+  u[1] = r[2] * f[0] - r[0] * f[2];
+  u[2] = r[0] * f[1] - r[1] * f[0];
+  uvr::SampleView v;
+  v.Width = w;
+  v.Height = h;
+  v.Parallel = parallel;
+  const double tx = t * w / h;
+  double* m = v.ModelToNDC;
+  for (int k = 0; k < 3; ++k)
+  {
+    m[k] = r[k] / tx;
+    m[4 + k] = u[k] / t;
+    m[8 + k] = parallel ? f[k] : 0.0;
+    m[12 + k] = parallel ? 0.0 : f[k];
+    v.ViewPoint[k] = parallel ? f[k] : eye[k];
+  }
+  m[3] = -dot(r, eye) / tx;
+  m[7] = -dot(u, eye) / t;
+  m[11] = parallel ? -dot(f, eye) : 1.0;
+  m[15] = parallel ? 1.0 : -dot(f, eye);
+  return v;
+}
+
+// Two separate tets, looking along +z. Tet 0 is a long sliver whose base (z = 2) covers the
+// axis; its far vertex (50, 0, 100) pulls its boundary faces' depths far back, although along
+// the axis it spans only z in [2, 3.92] (by hand: apex weight <= 1/51). Tet 1 spans z in [5, 6]
+// on the axis: it is behind tet 0, so the only right order is {1, 0}. MPVO pops the lower id,
+// MPVONC the larger boundary depth: both give {0, 1}. The exact mode sees the exit of tet 0
+// and the entry into tet 1 on the sample rays.
+void TestExactTwoSeparateTets()
+{
+  OwnedMesh m;
+  m.AddPoint(-1, -1, 2);
+  m.AddPoint(1, -1, 2);
+  m.AddPoint(0, 1.5, 2);
+  m.AddPoint(50, 0, 100);
+  m.AddTet(0, 1, 2, 3);
+  m.AddPoint(-1, -1, 5);
+  m.AddPoint(1, -1, 5);
+  m.AddPoint(0, 1, 5);
+  m.AddPoint(0, 0, 6);
+  m.AddTet(4, 5, 6, 7);
+  uvr::FaceAdjacency adj;
+  adj.Build(m.View());
+  const double up[3] = { 0, 1, 0 };
+  const double eyes[2][3] = { { 0, 0, -10 }, { 0.1, -0.2, -10 } };
+  const double target[3] = { 0, 0, 5 };
+  for (int parallel = 0; parallel < 2; ++parallel)
+  {
+    // 16 x 16 pixels over a 4-unit wide view (parallel) or a 0.15 half-angle (perspective).
+    const uvr::SampleView view = LookAt(eyes[parallel], target, up, parallel ? 2.0 : 0.15, parallel != 0, 16, 16);
+    const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 16, 16);
+    for (uvr::MPVOSort::Mode mode : kModes)
+    {
+      uvr::MPVOSort sort;
+      sort.SetMode(mode);
+      std::vector<std::int64_t> order;
+      sort.Sort(m.View(), adj, view, order);
+      CHECK(order == (std::vector<std::int64_t>{ 0, 1 })); // wrong, as worked out above
+      const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
+      CHECK(r.Pairs >= 4 && r.Violations == r.Pairs); // every ray through both sees it
+      if (r.Pairs < 4 || r.Violations != r.Pairs)
+        std::fprintf(stderr, "  two tets: %lld pairs, %lld violations\n", static_cast<long long>(r.Pairs),
+          static_cast<long long>(r.Violations));
+    }
+    uvr::MPVOSort exact;
+    exact.SetMode(uvr::MPVOSort::ImageSpaceExact);
+    std::vector<std::int64_t> order;
+    exact.Sort(m.View(), adj, view, order);
+    CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
+    CHECK(exact.GetNumberOfExtraRelations() == 1 && exact.GetNumberOfCycleBreaks() == 0);
+    const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
+    CHECK(r.Pairs >= 4 && r.Violations == 0);
+    // The kernel's relation: tet 1 before tet 0, once however many pixels saw it.
+    uvr::BoundaryFaceRaster raster;
+    std::vector<uvr::CellRelation> relations;
+    raster.ComputeRelations(m.View(), adj, view, relations);
+    CHECK(raster.GetNumberOfBoundaryFaces() == 8);
+    CHECK(relations.size() == 1 && relations[0].First == 1 && relations[0].Later == 0);
+    // Rows in any split give the same relations.
+    std::vector<uvr::CellRelation> split;
+    uvr::BoundaryFaceRaster::Scratch scratch;
+    for (int y = view.Height; y > 0; y -= 3)
+      raster.Rasterize(std::max(0, y - 3), y, scratch, split);
+    uvr::BoundaryFaceRaster::SortUnique(split);
+    CHECK(split == relations);
+  }
+  // The view-point-only Sort refuses the exact mode instead of silently not being exact.
+  uvr::MPVOSort exact;
+  exact.SetMode(uvr::MPVOSort::ImageSpaceExact);
+  bool threw = false;
+  try
+  {
+    std::vector<std::int64_t> order;
+    const double eye[3] = { 0, 0, -10 };
+    exact.Sort(m.View(), adj, eye, false, order);
+  }
+  catch (const std::invalid_argument&)
+  {
+    threw = true;
+  }
+  CHECK(threw);
+}
+
+// The pixel rays by hand: pixel centres, perspective rays from the eye, parallel whole lines.
+// Eye on +z looking at the origin, up +y: right is +x.
+void TestPixelRays()
+{
+  const double eye[3] = { 0, 0, 10 }, target[3] = { 0, 0, 0 }, up[3] = { 0, 1, 0 };
+  const uvr::SampleView persp = LookAt(eye, target, up, 0.5, false, 4, 2);
+  const uvr::PixelRays rays(persp);
+  uvr::Ray ray;
+  rays.At(2.0, 1.0, ray); // the centre of the grid: straight at the target
+  CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::fabs(ray.Origin[2] - 10) < 1e-12 && ray.TMin == 0);
+  // Pixel (3, 1)'s centre is at NDC (0.75, 0.5): x = 0.75 * 0.5 * 2 (aspect), y = 0.5 * 0.5
+  // per unit depth.
+  rays.At(3.5, 1.5, ray);
+  CHECK(std::fabs(-ray.Direction[0] / ray.Direction[2] - 0.75) < 1e-12);
+  CHECK(std::fabs(-ray.Direction[1] / ray.Direction[2] - 0.25) < 1e-12);
+  double x, y;
+  const double p[3] = { 7.5, 2.5, 0 }; // depth 10
+  CHECK(rays.Project(p, x, y) && std::fabs(x - 3.5) < 1e-12 && std::fabs(y - 1.5) < 1e-12);
+  const double behind[3] = { 0, 0, 11 };
+  CHECK(!rays.Project(behind, x, y));
+  const uvr::SampleView par = LookAt(eye, target, up, 3.0, true, 4, 4);
+  uvr::PixelRays(par).At(0.5, 0.5, ray); // NDC (-0.75, -0.75) of a 6 x 6 view
+  CHECK(std::fabs(ray.Origin[0] + 2.25) < 1e-12 && std::fabs(ray.Origin[1] + 2.25) < 1e-12);
+  CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::isinf(ray.TMin) && ray.TMin < 0);
+}
+
+// The ray check on the 3x3x3 block: MPVO orders pass, the reverse of each fails at every pair,
+// and the counts are those of the hand-countable axis-aligned case.
+void TestRayCheckBlock()
+{
+  const int n[3] = { 3, 3, 3 };
+  const double origin[3] = { 0, 0, 0 };
+  const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1);
+  uvr::FaceAdjacency adj;
+  adj.Build(m.View());
+  const double up[3] = { 0, 0, 1 }, target[3] = { 1.5, 1.5, 1.5 };
+  const double eyes[3][3] = { { -6, 1.2, 0.7 }, { 7, -5, 6 }, { 1.6, 1.4, -9 } };
+  for (int parallel = 0; parallel < 2; ++parallel)
+    for (const auto& eye : eyes)
+    {
+      const uvr::SampleView view = LookAt(eye, target, up, parallel ? 2.6 : 0.3, parallel != 0, 40, 30);
+      const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 20, 15);
+      for (uvr::MPVOSort::Mode mode : { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC, uvr::MPVOSort::ImageSpaceExact })
+      {
+        uvr::MPVOSort sort;
+        sort.SetMode(mode);
+        std::vector<std::int64_t> order;
+        sort.Sort(m.View(), adj, view, order);
+        CHECK(sort.GetNumberOfExtraRelations() == 0); // convex: never leaves and re-enters
+        const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
+        CHECK(r.Rays == 300 && r.Pairs > 300 && r.Violations == 0);
+        std::vector<std::int64_t> reversed(order.rbegin(), order.rend());
+        const uvr::RayOrderCheckResult w = uvr::CheckRayOrder(m.View(), rays, reversed);
+        CHECK(w.Pairs == r.Pairs && w.Violations == w.Pairs);
+      }
+    }
+  // One ray along x through the middle of a row of cubes (y = 1.3, z = 0.6; off every
+  // diagonal plane of the Kuhn split, which are x = y, y = z, x = z and so on): it crosses 3
+  // cubes; within a cube at (y, z) = (0.3, 0.6) from its corner, x < y < z, the ray meets the
+  // tets with x < y < z, y < x < z, y < z < x: 3 per cube, 9 in all, 8 consecutive pairs.
+  uvr::Ray ray = { { -1, 1.3, 0.6 }, { 1, 0, 0 }, 0.0 };
+  std::vector<std::int64_t> identity(m.Tets.size() / 4);
+  for (std::size_t i = 0; i < identity.size(); ++i)
+    identity[i] = static_cast<std::int64_t>(i);
+  const uvr::RayOrderCheckResult one = uvr::CheckRayOrder(m.View(), { ray }, identity);
+  CHECK(one.Hits == 9 && one.Pairs == 8);
+  // The ray is in cubes (i, 1, 0), ids 6 (3 + i) + perm: in each, the tets of the orders
+  // z > y > x, z > x > y, x > z > y, perms 5, 4, 1, so the hits are 23 22 19 29 28 25 35 34 31.
+  // In the identity order ids falling along the ray are right, the 2 rises between cubes wrong.
+  CHECK(one.Violations == 2);
+  std::vector<std::int64_t> missing(identity);
+  missing.erase(missing.begin() + 23); // a cell missing from the order spoils its pair too
+  CHECK(uvr::CheckRayOrder(m.View(), { ray }, missing).Violations == 3);
+}
+
+// The U and the two blocks: the exact mode is exact at its sample rays in every view, where
+// MPVO (and on the U also MPVONC) is not.
+void TestExactNonConvex()
+{
+  const int nu[3] = { 5, 1, 4 }, nb[3] = { 2, 2, 2 };
+  const double o0[3] = { 0, 0, 0 }, o2[3] = { 3.5, 0, 0 };
+  const OwnedMesh u = uvrtest::MakeKuhnBlock(nu, o0, 1.0, 1,
+    [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
+  OwnedMesh blocks = uvrtest::MakeKuhnBlock(nb, o2, 1.0, 1);
+  blocks.Append(uvrtest::MakeKuhnBlock(nb, o0, 1.0, 1));
+  struct Case
+  {
+    const OwnedMesh* Mesh;
+    double Eye[3], Target[3];
+  };
+  const Case cases[] = { { &u, { -6, 0.45, 2.6 }, { 2.5, 0.5, 2.5 } }, { &u, { -5, 4, 4.5 }, { 2.5, 0.5, 2 } },
+    { &u, { 9, -3, 3.1 }, { 2.5, 0.5, 2.5 } }, { &blocks, { -6, 1.1, 0.9 }, { 2.75, 1, 1 } },
+    { &blocks, { 12, 1.1, 0.9 }, { 2.75, 1, 1 } }, { &blocks, { -4, -3, 5 }, { 2.75, 1, 1 } } };
+  const double up[3] = { 0, 0, 1 };
+  std::int64_t wrongMPVO = 0, relations = 0;
+  for (const Case& c : cases)
+  {
+    uvr::FaceAdjacency adj;
+    adj.Build(c.Mesh->View());
+    for (int parallel = 0; parallel < 2; ++parallel)
+    {
+      const uvr::SampleView view = LookAt(c.Eye, c.Target, up, parallel ? 3.5 : 0.45, parallel != 0, 64, 48);
+      const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 64, 48); // every sample ray
+      for (uvr::MPVOSort::Mode mode : { uvr::MPVOSort::MPVO, uvr::MPVOSort::ImageSpaceExact })
+      {
+        uvr::MPVOSort sort;
+        sort.SetMode(mode);
+        std::vector<std::int64_t> order;
+        sort.Sort(c.Mesh->View(), adj, view, order);
+        CHECK(uvrtest::IsPermutation(order, adj.GetNumberOfTets()));
+        CHECK(uvr::CountOrderViolations(c.Mesh->View(), adj, view.ViewPoint, view.Parallel, order) == 0);
+        const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(c.Mesh->View(), rays, order);
+        CHECK(r.Pairs > 100);
+        if (mode == uvr::MPVOSort::ImageSpaceExact)
+        {
+          CHECK(r.Violations == 0 && sort.GetNumberOfCycleBreaks() == 0);
+          relations += sort.GetNumberOfExtraRelations();
+        }
+        else
+          wrongMPVO += r.Violations;
+      }
+    }
+  }
+  std::printf("  (informative) U and two blocks, 12 views: MPVO %lld ray pairs wrong, exact 0; "
+              "%lld boundary relations\n", static_cast<long long>(wrongMPVO), static_cast<long long>(relations));
+  CHECK(wrongMPVO > 0); // the cases do need the boundary relations
+  CHECK(relations > 0);
+}
+
 int main()
 {
   TestTwoTets();
@@ -432,6 +688,10 @@ int main()
   TestSyntheticCycle();
   TestDegenerate();
   TestRangesSameOrder();
+  TestPixelRays();
+  TestExactTwoSeparateTets();
+  TestRayCheckBlock();
+  TestExactNonConvex();
   const char* bench = std::getenv("UVR_BENCH");
   if (bench && bench[0] == '1')
     Bench();

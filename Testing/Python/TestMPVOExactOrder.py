@@ -1,0 +1,133 @@
+"""vtkMPVOVisibilitySort's IMAGE_SPACE_EXACT mode against the brute-force ray check.
+
+On SPX, Blunt Fin, Combustor, a block with a tunnel through it (a ring: cells see each other
+across the hole), two slabs with a gap, and the 60^3 wavelet (1.08M tets), from perspective
+and parallel views, each of the modes MPVO, MPVONC and IMAGE_SPACE_EXACT sorts the mesh, and:
+(a) its order has no interior face the wrong way round (CountOrderViolations), no cycle breaks;
+(b) along the rays through a grid of pixel centres of the exact mode's sample grid, every tet
+    each ray meets is found by brute force (CountRayOrderViolations: a box reject, then the
+    exact ray-tet interval; no adjacency, no cell walk), and consecutive pairs with the
+    farther cell not drawn first are counted. Asserted 0 for IMAGE_SPACE_EXACT; printed for
+    the others, and on the non-convex meshes MPVO must show some (so the check can see them).
+"""
+import time
+
+import uvrtesting as T
+import uvr
+from uvr import data, scene
+from vtkmodules.vtkCommonCore import vtkIdList, vtkSMPTools
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
+from vtkmodules.vtkFiltersCore import vtkExtractCells
+from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+
+Sort = uvr.vtkMPVOVisibilitySort
+MODES = (("MPVO", Sort.MPVO), ("MPVONC", Sort.MPVONC), ("exact", Sort.IMAGE_SPACE_EXACT))
+VIEWS = ((30.0, 20.0, False), (-60.0, 70.0, False), (200.0, 35.0, True), (95.0, -25.0, True))
+SAMPLES = (320, 240)  # the sample grid: not square, so the aspect ratio is exercised
+
+
+def hex_grid_without(n, remove):
+    """The n^3-cell wavelet grid without the cells (i, j, k) for which remove is true, in tets."""
+    source = vtkRTAnalyticSource()
+    source.SetWholeExtent(0, n, 0, n, 0, n)
+    source.Update()
+    keep = vtkIdList()
+    for c in range(n * n * n):
+        i, j, k = c % n, (c // n) % n, c // (n * n)
+        if not remove(i, j, k):
+            keep.InsertNextId(c)
+    extract = vtkExtractCells()
+    extract.SetInputData(source.GetOutput())
+    extract.SetCellList(keep)
+    split = vtkDataSetTriangleFilter()
+    split.SetInputConnection(extract.GetOutputPort())
+    split.Update()
+    append = vtkAppendFilter()  # a plain vtkUnstructuredGrid
+    append.SetInputData(split.GetOutput())
+    append.Update()
+    return append.GetOutput()
+
+
+vtkSMPTools.SetBackend("STDThread")
+meshes = [("SPX", data.load(T.data("SPX.vtu"))[0], 32, VIEWS),
+          ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[0], 24, VIEWS),
+          ("Combustor", data.load(T.data("combxyz.bin"))[0], 24, VIEWS),
+          # a tunnel along z through a 12^3 block: a ring
+          ("ring", hex_grid_without(12, lambda i, j, k: 4 <= i <= 7 and 3 <= j <= 8), 48, VIEWS),
+          # two slabs, z < 4 and z >= 7
+          ("two slabs", hex_grid_without(10, lambda i, j, k: 4 <= k <= 6), 48, VIEWS),
+          ("wavelet 60^3", scene.wavelet(60), 12, VIEWS[::2])]
+nonconvex_mpvo = 0
+for label, grid, rays, views in meshes:
+    tets = grid.GetNumberOfCells()
+    sorts = {}
+    for name, mode in MODES:
+        sort = Sort()
+        sort.SetSortMode(mode)
+        sort.SetSampleResolution(*SAMPLES)
+        sort.SetInput(grid)
+        sorts[name] = sort
+    totals = dict((name, 0) for name, _ in MODES)
+    pairs_seen, faces_ok, breaks, extra, exact_time, check_time = 0, True, 0, 0, 0.0, 0.0
+    for az, el, parallel in views:
+        camera = scene.standard_camera(grid.GetBounds(), az, el, parallel=parallel)
+        view = "%s az %g el %g %s" % (label, az, el, "parallel" if parallel else "perspective")
+        counts = []
+        for name, _ in MODES:
+            sort = sorts[name]
+            sort.SetCamera(camera)
+            sort.InitTraversal()
+            if name == "exact":
+                exact_time = max(exact_time, sort.GetLastSortTime())
+                extra += sort.GetNumberOfExtraRelations()
+            faces = sort.CountOrderViolations()
+            breaks += sort.GetNumberOfCycleBreaks()
+            faces_ok &= faces == 0
+            start = time.perf_counter()
+            wrong = sort.CountRayOrderViolations(rays, rays)
+            check_time += time.perf_counter() - start
+            pairs_seen = max(pairs_seen, sort.GetRayCheckPairs())
+            totals[name] += wrong
+            counts.append("%s %d" % (name, wrong))
+            T.figure("%s: %s ray-check violations (of %d pairs)" % (view, name, sort.GetRayCheckPairs()), wrong)
+        print("  %s: %s" % (view, ", ".join(counts)))
+    T.figure("%s: exact sort, slowest view (s), %d tets, %dx%d samples" % ((label, tets) + SAMPLES), exact_time)
+    T.figure("%s: ray checks (s, %d of them)" % (label, len(views) * len(MODES)), check_time)
+    T.check(faces_ok and breaks == 0,
+            "%s (%d tets): no face violations and no cycle breaks in any mode, %d views (breaks %d)"
+            % (label, tets, len(views), breaks))
+    T.check(pairs_seen > 10 * rays, "%s: the ray check saw consecutive cells (%d pairs in one view)"
+            % (label, pairs_seen))
+    T.check(totals["exact"] == 0,
+            "%s: exact mode, 0 ray-check violations over %d views of %dx%d rays (MPVO %d, MPVONC %d; "
+            "%d boundary relations)" % (label, len(views), rays, rays, totals["MPVO"], totals["MPVONC"], extra))
+    if label not in ("Blunt Fin", "Combustor", "wavelet 60^3"):
+        nonconvex_mpvo += totals["MPVO"]
+    if label == "wavelet 60^3":
+        T.check(extra == 0, "%s: convex, so no boundary relations (%d)" % (label, extra))
+T.check(nonconvex_mpvo > 0, "MPVO misorders cells along rays on the non-convex meshes (%d ray pairs): "
+        "the check sees what the exact mode fixes" % nonconvex_mpvo)
+
+# The exact mode's boundary relations do not depend on the threads.
+grid = meshes[3][1]
+camera = scene.standard_camera(grid.GetBounds(), 30.0, 20.0)
+orders = {}
+for backend in ("Sequential", "STDThread"):
+    vtkSMPTools.SetBackend(backend)
+    sort = Sort()
+    sort.SetSortMode(Sort.IMAGE_SPACE_EXACT)
+    sort.SetInput(grid)
+    sort.SetCamera(camera)
+    sort.InitTraversal()
+    batches = []
+    batch = sort.GetNextCells()
+    while batch is not None:
+        batches.extend(batch.GetValue(i) for i in range(batch.GetNumberOfTuples()))
+        batch = sort.GetNextCells()
+    orders[backend] = (batches, sort.GetNumberOfExtraRelations())
+T.check(orders["Sequential"] == orders["STDThread"] and orders["STDThread"][1] > 0,
+        "ring: the exact order and its %d boundary relations are the same with Sequential and STDThread"
+        % orders["STDThread"][1])
+T.check(Sort().GetSampleResolution() == (512, 512), "the default sample grid is 512 x 512")
+T.finish()
