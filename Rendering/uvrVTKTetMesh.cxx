@@ -11,6 +11,7 @@
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -24,8 +25,12 @@ namespace
 vtkMTimeType ModificationTime(vtkDataSet* data)
 {
   // MTimes are global and increasing, so a new object at a freed address has a newer time.
-  vtkMTimeType time = data->GetMTime();
-  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+  // A grid's own GetMTime includes its point and cell data: new scalars (a time step) would
+  // rebuild the adjacency. Its geometry is its own time (SetPoints, SetCells, Modified), its
+  // points' and its connectivity's; other data sets keep the whole GetMTime.
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
+  vtkMTimeType time = grid ? grid->vtkDataObject::GetMTime() : data->GetMTime();
+  if (grid)
   {
     if (grid->GetPoints())
     {
@@ -34,6 +39,10 @@ vtkMTimeType ModificationTime(vtkDataSet* data)
     if (grid->GetCells())
     {
       time = std::max(time, grid->GetCells()->GetMTime());
+    }
+    if (grid->GetCellTypesArray())
+    {
+      time = std::max(time, grid->GetCellTypesArray()->GetMTime());
     }
   }
   return time;

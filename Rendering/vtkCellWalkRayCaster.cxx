@@ -28,7 +28,8 @@ struct vtkCellWalkRayCaster::MeshCache
   int ScalarComponent = 0;
   bool CellScalars = false;
   uvr::CellWalkRayCaster Caster;
-  bool CasterCurrent = false;
+  bool CasterCurrent = false;  ///< the kernel holds this mesh
+  bool ScalarsCurrent = false; ///< and these scalars
 };
 
 vtkCellWalkRayCaster::vtkCellWalkRayCaster()
@@ -120,7 +121,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     cache.CasterCurrent = false;
   }
   if (cache.ScalarArray != scalars || cache.ScalarTime != scalars->GetMTime() ||
-    cache.ScalarComponent != this->ArrayComponent || cache.CellScalars != cellScalars || !cache.CasterCurrent)
+    cache.ScalarComponent != this->ArrayComponent || cache.CellScalars != cellScalars || !cache.CasterCurrent ||
+    !cache.ScalarsCurrent)
   {
     const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : view.NumberOfPoints;
     cache.Scalars.resize(nvalues);
@@ -132,7 +134,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     cache.ScalarTime = scalars->GetMTime();
     cache.ScalarComponent = this->ArrayComponent;
     cache.CellScalars = cellScalars;
-    cache.CasterCurrent = false;
+    cache.ScalarsCurrent = false;
   }
   uvr::TransferFunction tf;
   bool approximated = false;
@@ -147,10 +149,16 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
 
   uvr::CellWalkRayCaster& caster = cache.Caster;
+  const double* pointScalars = cellScalars ? nullptr : cache.Scalars.data();
   if (!cache.CasterCurrent)
   {
-    caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), cellScalars ? nullptr : cache.Scalars.data());
-    cache.CasterCurrent = true;
+    caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), pointScalars);
+    cache.CasterCurrent = cache.ScalarsCurrent = true;
+  }
+  else if (!cache.ScalarsCurrent)
+  {
+    caster.SetPointScalars(pointScalars);
+    cache.ScalarsCurrent = true;
   }
   caster.SetCellScalars(cellScalars ? cache.Scalars.data() : nullptr);
   caster.SetTransferFunction(tf);

@@ -451,6 +451,14 @@ void CellWalkRayCaster::SetMesh(
   }
 }
 
+void CellWalkRayCaster::SetPointScalars(const double* pointScalars)
+{
+  for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
+  {
+    this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
+  }
+}
+
 void CellWalkRayCaster::SetBackground(double r, double g, double b)
 {
   this->Background[0] = r;

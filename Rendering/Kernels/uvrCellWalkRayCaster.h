@@ -79,6 +79,9 @@ public:
   /// Packs the mesh, its neighbours and the scalars (O(points + tets)) and collects the boundary faces;
   /// none of the arrays is read after this call.
   void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars);
+  /// New point scalars (one per point, nullptr for none) for the mesh of the last SetMesh: O(points),
+  /// the rest of the packed mesh stays. Copied.
+  void SetPointScalars(const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
   void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
   void SetTransferFunction(const TransferFunction& tf) { this->TF = tf; }

@@ -144,6 +144,10 @@ for label, change in (("scalars", None), ("points", "points")):
             points.SetPoint(p, 0.9 * x, y, 1.1 * z)
         points.Modified()
     after = kept_image()
+    # New scalars are not a new mesh: the adjacency is kept; moved points rebuild it.
+    rebuilt = kept.GetAdjacencyBuildTime() > 0.0
+    T.check(rebuilt == (change == "points"), "after a change of the %s: adjacency %s" % (
+        label, "rebuilt" if rebuilt else "kept"))
     fresh_image, seconds, fresh = scene.cellwalk(grid, prop, camera)
     fresh_rgb = vtk_to_numpy(fresh_image.GetPointData().GetArray("RGB"))
     T.check((after == fresh_rgb).all(), "after a change of the %s: the kept caster matches a fresh one" % label)
