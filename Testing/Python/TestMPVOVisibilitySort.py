@@ -14,7 +14,9 @@
    same mapper with its default vtkCellCenterDepthSort. The orders differ on thousands of faces,
    yet the images differ by at most 2/255 per channel and the PSNRs by under 0.1 dB either way
    (adjacent thin cells of low opacity commute almost exactly in the over operator): what is
-   asserted is that MPVO is within 0.5 dB on each, and the images within 3/255.
+   asserted is that MPVO is within 0.5 dB on each, and the images within 3/255. The image-space
+   exact mode (sample grid = the window's pixels) is stated beside them; its order must have no
+   ray violations.
 """
 import numpy as np
 
@@ -263,10 +265,15 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
     reference = scene.reference(grid, prop, camera, array=name)
     results, pixels = {}, {}
     mpvo = Sort()
-    for sort_name in ("vtkCellCenterDepthSort", "MPVO"):
+    exact = Sort()
+    exact.SetSortModeToImageSpaceExact()
+    exact.SetSampleResolution(128, 128)  # the window's pixels
+    for sort_name in ("vtkCellCenterDepthSort", "MPVO", "MPVO image-space exact"):
         mapper = vtkProjectedTetrahedraMapper()
         if sort_name == "MPVO":
             mapper.SetVisibilitySort(mpvo)
+        elif sort_name != "vtkCellCenterDepthSort":
+            mapper.SetVisibilitySort(exact)
         window = scene.Window(grid, mapper, prop, array=name, association=association)
         window.render(camera)
         image = window.image()
@@ -282,4 +289,9 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
             "%s: the mapper drove the MPVO sort, and its last order has no face violations" % label)
     T.check(gain > -0.5, "%s: VTK PT with MPVO within 0.5 dB of vtkCellCenterDepthSort (%+.3f dB)" % (label, gain))
     T.check(difference <= 3, "%s: the two sorts' images differ by at most 3/255 (%d)" % (label, difference))
+    T.check(exact.CountRayOrderViolations(32, 32) == 0 and exact.GetRayCheckPairs() > 0,
+            "%s: the mapper drove the exact sort, and its last order has no ray violations" % label)
+    T.check(results["MPVO image-space exact"] > results["MPVO"] - 0.5,
+            "%s: VTK PT with the exact sort within 0.5 dB of plain MPVO or better (%+.3f dB)"
+            % (label, results["MPVO image-space exact"] - results["MPVO"]))
 T.finish()
