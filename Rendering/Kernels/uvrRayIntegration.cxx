@@ -178,6 +178,38 @@ const ThinSeries& ThinSeriesCoefficients()
 
 namespace
 {
+// The thin series truncated after `terms` powers: sum over j of k^j Q_j(a), both by Horner.
+template <int Terms>
+inline double ThinPsiHorner(const ThinSeries& series, double a, double k)
+{
+  double sum = 0.0;
+  for (int j = Terms - 1; j >= 0; --j)
+  {
+    double q = 0.0;
+    for (int n = Terms - 1; n >= j; --n)
+    {
+      q = q * a + series.C[n][j];
+    }
+    sum = sum * k + q;
+  }
+  return sum;
+}
+
+// 1 - exp(-d) for 0 <= d <= kShortExpDepth from its Taylor series to d^8 (error below d^9 / 9!,
+// 4e-16 at the bound), by Estrin's scheme: a short dependency chain, inline, instead of the libm
+// call that most segments of a fine mesh would make.
+constexpr double kShortExpDepth = 0.08;
+inline double OneMinusExpShort(double d)
+{
+  const double d2 = d * d;
+  const double d4 = d2 * d2;
+  const double p01 = 1.0 - d * (1.0 / 2.0);
+  const double p23 = 1.0 / 6.0 - d * (1.0 / 24.0);
+  const double p45 = 1.0 / 120.0 - d * (1.0 / 720.0);
+  const double p67 = 1.0 / 5040.0 - d * (1.0 / 40320.0);
+  return d * ((p01 + d2 * p23) + d4 * (p45 + d2 * p67));
+}
+
 // Psi, with exp(-(a+b)/2) optionally supplied by a caller that already has it (knownZeta, used only
 // where a, b >= 0 so that it equals the value computed here).
 double PsiWithZeta(double a, double b, const double* knownZeta)
@@ -200,17 +232,19 @@ double PsiWithZeta(double a, double b, const double* knownZeta)
       // Sum over j of k^j Q_j(a), both by Horner: short, independent dependency chains instead of
       // one 36-term running sum. Rounding differs at the 1e-16 level only, which callers' 1 - Psi
       // amplifies by 1/(a+b): below kHornerDepth the original order keeps results as they were.
-      double sum = 0.0;
-      for (int j = kThinTerms - 1; j >= 0; --j)
+      // |x| <= m = max(a, b), and the series alternates: truncating after N terms errs by at most
+      // m^N / N!, below 4e-10 for N = 6 up to m = 0.08 and N = 7 up to m = 0.15 (the cells of
+      // fine meshes), so fewer terms do there.
+      const double m = a > b ? a : b;
+      if (m <= 0.08)
       {
-        double q = 0.0;
-        for (int n = kThinTerms - 1; n >= j; --n)
-        {
-          q = q * a + series.C[n][j];
-        }
-        sum = sum * k + q;
+        return ThinPsiHorner<6>(series, a, k);
       }
-      return sum;
+      if (m <= 0.15)
+      {
+        return ThinPsiHorner<7>(series, a, k);
+      }
+      return ThinPsiHorner<kThinTerms>(series, a, k);
     }
     double aPower[kThinTerms], kPower[kThinTerms];
     aPower[0] = kPower[0] = 1.0;
@@ -266,10 +300,10 @@ RGBA IntegrateLinearPiece(const TFValue& front, const TFValue& back, double leng
   const double a = std::max(front.Tau, 0.0) * length;
   const double b = std::max(back.Tau, 0.0) * length;
   const double depth = 0.5 * (a + b);
-  const double alpha = -std::expm1(-depth);
-  // Thin pieces (zeta >= 0.6) get exp(-depth) from expm1 with a relative error of 2e-16; thicker
-  // ones, where 1 - alpha would lose digits, and very thin ones (see kHornerDepth) call exp.
-  const double zeta = depth <= 0.5 && 2.0 * depth >= kHornerDepth ? 1.0 - alpha : std::exp(-depth);
+  const double alpha = depth <= kShortExpDepth ? OneMinusExpShort(depth) : -std::expm1(-depth);
+  // Thin pieces (zeta >= 0.6) get exp(-depth) as 1 - alpha, within 2e-16; thicker ones, where
+  // 1 - alpha would lose digits, call exp.
+  const double zeta = depth <= 0.5 ? 1.0 - alpha : std::exp(-depth);
   const double psi = PsiWithZeta(a, b, &zeta); // the same exp(-(a+b)/2): compute it once
   const double wf = 1.0 - psi;
   const double wb = psi - zeta;
