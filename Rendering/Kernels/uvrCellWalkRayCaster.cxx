@@ -835,6 +835,33 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   const std::int64_t maxSteps = this->Mesh.NumberOfTets + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
   IntervalHint interval; // the transfer-function interval of the last segment, along this ray
+  // Segments wait in a small batch and are integrated together: the walk is one long chain of
+  // dependent steps, the integrations are independent of it and of each other, so apart they
+  // overlap in the processor instead of queueing behind each step. They are composited in
+  // order with the same termination test, so the image is the same; at most a batch's worth
+  // of steps is walked past the termination.
+  struct Segment
+  {
+    double SFront, SBack, Length;
+  };
+  constexpr int kBatch = 16;
+  Segment batch[kBatch];
+  int pending = 0;
+  bool terminated = false;
+  auto flush = [&]() {
+    for (int k = 0; k < pending && !terminated; ++k)
+    {
+      CompositeFrontToBack(
+        acc, IntegrateSegment(this->TF, batch[k].SFront, batch[k].SBack, batch[k].Length, this->Mode, interval));
+      if (acc.A >= this->TerminationAlpha)
+      {
+        ++stats.EarlyTerminations;
+        terminated = true;
+      }
+    }
+    pending = 0;
+    return terminated;
+  };
   // Two cells, swapped at each step: the next tet takes the shared face's projections and edge
   // signs from the current one and projects only its fourth vertex.
   WalkCell<Vertex> cells[2];
@@ -861,6 +888,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       if (step > maxSteps)
       {
         ++stats.GuardHits;
+        flush();
         return acc;
       }
       WalkCell<Vertex>& cell = cells[c];
@@ -901,16 +929,16 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
         if (std::isfinite(sa) && std::isfinite(sb))
         {
-          CompositeFrontToBack(acc, IntegrateSegment(this->TF, sa, sb, b - a, this->Mode, interval));
-          if (acc.A >= this->TerminationAlpha)
+          batch[pending++] = Segment{ sa, sb, b - a };
+          if (pending == kBatch && flush())
           {
-            ++stats.EarlyTerminations;
             return acc;
           }
         }
       }
       if (t1 >= ray.TFar)
       {
+        flush();
         return acc;
       }
       const std::int32_t across = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
@@ -955,6 +983,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       s0 = s1;
     }
   }
+  flush();
   return acc;
 }
 
