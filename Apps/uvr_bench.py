@@ -5,7 +5,11 @@ two-point ramp unless --opacity says otherwise) at the same window size from
 --views camera positions (azimuth 30 + k 360/views, elevation 20). Columns:
 first-frame seconds (includes each mapper's set-up), median seconds over the
 views, median seconds in a 16 x 16 window (where fill costs nothing: the
-CPU-side cost per frame of the OpenGL mappers), and PSNR over the covered
+CPU-side cost per frame of the OpenGL mappers; under a software OpenGL it
+still holds the geometry stage, which llvmpipe runs on the CPU), for UVR's
+mapper the part of that which is its own work (sort, filter, upload: its
+SortTime + DrawTime - SubmitTime, what the frame costs the CPU when a GPU runs
+the draw calls), and PSNR over the covered
 pixels at --reference-size against UVR's marched reference and against VTK's
 ray caster. The machine is noisy: compare ratios within one run.
 """
@@ -153,8 +157,8 @@ def main(argv=None):
         print("OpenGL: %s" % gl_info())
     print("window %dx%d, %d views, %s opacity, PSNR at %dx%d over the covered pixels"
           % (args.size, args.size, args.views, args.opacity, args.reference_size, args.reference_size))
-    header = "%-14s %9s %-9s %9s %9s %10s %9s %9s" % ("dataset", "cells", "mapper", "first s", "median s",
-                                                      "16x16 s", "PSNR ref", "PSNR VTKrc")
+    header = "%-14s %9s %-9s %9s %9s %10s %10s %9s %9s" % ("dataset", "cells", "mapper", "first s", "median s",
+                                                           "16x16 s", "16x16 own", "PSNR ref", "PSNR VTKrc")
     print(header)
     print("-" * len(header))
     sys.stdout.flush()
@@ -180,11 +184,19 @@ def main(argv=None):
             first = renderer.render(views[0])
             times = [renderer.render(view) for view in views]
             renderer.close()
-            tiny = "-"
+            tiny = own = "-"
             if mapper != "cellwalk":
                 renderer = make(mapper, grid, prop, 16, name, association)
                 renderer.render(views[0])
-                tiny = "%.4f" % statistics.median(renderer.render(view) for view in views)
+                walls, owns = [], []
+                for view in views:
+                    walls.append(renderer.render(view))
+                    m = renderer.mapper
+                    if hasattr(m, "GetSubmitTime"):
+                        owns.append(m.GetSortTime() + m.GetDrawTime() - m.GetSubmitTime())
+                tiny = "%.4f" % statistics.median(walls)
+                if owns:
+                    own = "%.4f" % statistics.median(owns)
                 renderer.close()
             psnr_ref = psnr_rc = "-"
             if reference is not None:
@@ -196,8 +208,9 @@ def main(argv=None):
                 if rc_image is not None and mapper != "raycast":
                     psnr_rc = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(
                         rc_image, image, scene.coverage(reference))
-            print("%-14s %9d %-9s %9.3f %9.3f %10s %9s %9s" % (label, cells, mapper, first,
-                                                               statistics.median(times), tiny, psnr_ref, psnr_rc))
+            print("%-14s %9d %-9s %9.3f %9.3f %10s %10s %9s %9s" % (label, cells, mapper, first,
+                                                                    statistics.median(times), tiny, own, psnr_ref,
+                                                                    psnr_rc))
             sys.stdout.flush()
     return 0
 

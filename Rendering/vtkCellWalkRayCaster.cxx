@@ -13,6 +13,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 vtkStandardNewMacro(vtkCellWalkRayCaster);
@@ -33,7 +34,7 @@ struct vtkCellWalkRayCaster::MeshCache
 };
 
 vtkCellWalkRayCaster::vtkCellWalkRayCaster()
-  : Cache(new MeshCache)
+  : Cache(std::make_unique<MeshCache>())
 {
 }
 

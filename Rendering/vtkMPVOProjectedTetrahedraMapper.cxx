@@ -38,6 +38,7 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <memory>
 #include <cctype>
 #include <limits>
 #include <cmath>
@@ -48,62 +49,223 @@ vtkStandardNewMacro(vtkMPVOProjectedTetrahedraMapper);
 
 namespace
 {
-// Per triangle vertex: NDC x, y; front and back view depth; front and back scalar.
-constexpr int kFloatsPerVertex = 6;
-constexpr int kVerticesPerTet = 5; // the 4 tet vertices (silhouette) and the thick vertex
-constexpr int kIndicesPerTet = 12; // up to 4 triangles; unused ones are degenerate
 constexpr int kPsiTableSize = 512;
 constexpr int kMaxUniformNodes = 64;
 
-// The front and back eye-space points of a vertex follow from its NDC position and view depth
-// d (z_eye = -d) through the projection: clip = (ndc * w, zc, w) with zc, w from rows 2 and 3
-// of P, and eye = P^-1 clip. The back point and scalar are passed multiplied by
-// k = w_front / w_back so that the rasterizer's perspective-correct interpolation (with the
-// front surface's w) gives the back surface's own perspective-correct values after dividing
-// by the interpolated k.
+// The OpenGL backend keeps the mesh on the GPU (buffer textures: points relative to the mesh's
+// centre with the point scalar in w, 4 point ids per tet, per-tet scalars) and uploads only the
+// visibility order each frame. One GL_POINTS vertex per tet; the geometry shader fetches the tet,
+// drops it if its screen bounding box holds no pixel centre, and emits the faces that may face
+// away from the eye (one triangle, a 4-vertex strip for two, or the 6-vertex strip of all four),
+// wound so that the tet's back faces are the GL front faces: face culling keeps exactly those.
+// Per fragment, the view ray is intersected with the tet's 4 planes (exact entry and exit,
+// starting at the near plane).
+//
+// Why back faces and per-fragment planes rather than Shirley-Tuchman classification in the
+// shader: no class decision or degenerate case has to be made in floating point (the rasterizer's
+// own front/back decision, made on its snapped coordinates, keeps the pixels of each tet's
+// projection covered exactly once); a tet cut by the near plane is clipped there by the
+// rasterizer and its segments start at the near plane; perspective is exact per pixel; and a
+// tet is 2 triangles on average through setup instead of 3 to 4, which is what a software
+// rasterizer such as llvmpipe pays for.
+//
+// The order comes as a buffer texture indexed by gl_VertexID rather than as an integer vertex
+// attribute: vtkOpenGLVertexArrayObject binds attributes with glVertexAttribPointer, which
+// converts integers to float.
 const char* kTetVertexShader = R"(//VTK::System::Dec
-in vec2 ndcXY;
-in vec2 depths;
-in vec2 scalars;
-uniform vec4 depthRows;
-uniform vec4 inverseRow0;
-uniform vec4 inverseRow1;
-uniform vec4 inverseRow2;
-uniform vec4 inverseRow3;
-out vec3 frontEye;
-out vec4 backEyeK;
-out float frontScalar;
-out float backScalarK;
-vec4 clipAt(float d)
-{
-  float ze = -d;
-  float w = depthRows.z * ze + depthRows.w;
-  return vec4(ndcXY * w, depthRows.x * ze + depthRows.y, w);
-}
-vec3 eyeOf(vec4 c)
-{
-  vec4 e = vec4(dot(inverseRow0, c), dot(inverseRow1, c), dot(inverseRow2, c), dot(inverseRow3, c));
-  return e.xyz / e.w;
-}
+uniform isamplerBuffer orderTexture;
+flat out int tetIdVS;
 void main()
 {
-  vec4 cf = clipAt(depths.x);
-  vec4 cb = clipAt(depths.y);
-  float k = cf.w / cb.w;
-  frontEye = eyeOf(cf);
-  backEyeK = vec4(eyeOf(cb) * k, k);
-  frontScalar = scalars.x;
-  backScalarK = scalars.y * k;
-  gl_Position = cf;
+  tetIdVS = texelFetch(orderTexture, gl_VertexID).r;
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+}
+)";
+
+// lambdaK: the barycentric coordinate of vertex K as an affine function of the eye-space point
+// (xyz . p + w), 1 at vertex K, 0 on the opposite face, >= 0 inside the tet. scalarPlane: the
+// scalar as an affine function of the eye-space point (linear over the tet; constant for cell
+// scalars).
+const char* kTetGeometryShader = R"(//VTK::System::Dec
+layout(points) in;
+layout(triangle_strip, max_vertices = 6) out;
+flat in int tetIdVS[];
+uniform isamplerBuffer tetTexture;
+uniform samplerBuffer pointTexture;
+uniform samplerBuffer cellScalarTexture;
+uniform int cellScalars;
+uniform mat4 centredToEye;
+uniform mat4 centredToClip;
+uniform vec4 eyePoint; // homogeneous, in eye coordinates: (0,0,0,1), or about (0,0,1,0) for parallel
+uniform vec2 viewportSize;
+flat out vec4 lambda0;
+flat out vec4 lambda1;
+flat out vec4 lambda2;
+flat out vec4 lambda3;
+flat out vec4 scalarPlane;
+
+vec4 l[4];
+vec4 c[4];
+vec4 s;
+
+vec4 barycentricPlane(vec3 a, vec3 b, vec3 c, vec3 opposite, out bool degenerate)
+{
+  vec3 n = cross(b - a, c - a);
+  vec3 toOpposite = opposite - a;
+  float h = dot(n, toOpposite);
+  // A tet flatter than this relative height carries no visible segment; dividing by its h
+  // would overflow.
+  degenerate = !(abs(h) > 1.0e-6 * length(n) * length(toOpposite));
+  n = degenerate ? vec3(0.0) : n / h;
+  return vec4(n, -dot(n, a));
+}
+
+void emitCorner(int k)
+{
+  lambda0 = l[0];
+  lambda1 = l[1];
+  lambda2 = l[2];
+  lambda3 = l[3];
+  scalarPlane = s;
+  gl_Position = c[k];
+  EmitVertex();
+}
+
+void main()
+{
+  int tet = tetIdVS[0];
+  ivec4 ids = texelFetch(tetTexture, tet);
+  vec4 p[4];
+  p[0] = texelFetch(pointTexture, ids.x);
+  p[1] = texelFetch(pointTexture, ids.y);
+  p[2] = texelFetch(pointTexture, ids.z);
+  p[3] = texelFetch(pointTexture, ids.w);
+  bool allInFront = true;
+  for (int k = 0; k < 4; ++k)
+  {
+    c[k] = centredToClip * vec4(p[k].xyz, 1.0);
+    allInFront = allInFront && c[k].w > 0.0;
+  }
+  if (allInFront)
+  {
+    // Skip a tet whose screen bounding box holds no pixel centre (it would make no fragment),
+    // with a margin well above the rasterizer's snapping. First, as most tets of a large mesh
+    // in a small window go here.
+    vec2 w0 = c[0].xy / c[0].w, w1 = c[1].xy / c[1].w, w2 = c[2].xy / c[2].w, w3 = c[3].xy / c[3].w;
+    vec2 lo = (min(min(w0, w1), min(w2, w3)) * 0.5 + 0.5) * viewportSize - 0.5;
+    vec2 hi = (max(max(w0, w1), max(w2, w3)) * 0.5 + 0.5) * viewportSize - 0.5;
+    vec2 first = max(ceil(lo - 0.05), vec2(0.0));
+    vec2 last = min(floor(hi + 0.05), viewportSize - 1.0);
+    if (any(greaterThan(first, last)))
+    {
+      return;
+    }
+  }
+  vec3 e[4];
+  for (int k = 0; k < 4; ++k)
+  {
+    e[k] = (centredToEye * vec4(p[k].xyz, 1.0)).xyz;
+  }
+  // Relabel to a positive orientation, det(e1 - e0, e2 - e0, e3 - e0) > 0, so that the faces
+  // below are wound inwards: the tet's back faces are then the counter-clockwise ones.
+  if (dot(cross(e[1] - e[0], e[2] - e[0]), e[3] - e[0]) < 0.0)
+  {
+    vec3 te = e[0];
+    e[0] = e[1];
+    e[1] = te;
+    vec4 tp = p[0];
+    p[0] = p[1];
+    p[1] = tp;
+    vec4 tc = c[0];
+    c[0] = c[1];
+    c[1] = tc;
+  }
+  bool f0, f1, f2, f3;
+  l[0] = barycentricPlane(e[1], e[2], e[3], e[0], f0);
+  l[1] = barycentricPlane(e[0], e[2], e[3], e[1], f1);
+  l[2] = barycentricPlane(e[0], e[1], e[3], e[2], f2);
+  l[3] = barycentricPlane(e[0], e[1], e[2], e[3], f3);
+  if (f0 || f1 || f2 || f3)
+  {
+    return; // zero volume: no segment through it has a length
+  }
+  if (cellScalars != 0)
+  {
+    s = vec4(0.0, 0.0, 0.0, texelFetch(cellScalarTexture, tet).r);
+  }
+  else
+  {
+    // Relative to vertex 0's scalar: s = s0 + sum (sK - s0) lambdaK.
+    float d1 = p[1].w - p[0].w;
+    float d2 = p[2].w - p[0].w;
+    float d3 = p[3].w - p[0].w;
+    s = vec4(d1 * l[1].xyz + d2 * l[2].xyz + d3 * l[3].xyz, p[0].w + d1 * l[1].w + d2 * l[2].w + d3 * l[3].w);
+  }
+  // Which faces may face away from the eye (lambda of the face's opposite vertex grows toward
+  // the eye): those clearly facing it are left out, the rasterizer's culling decides the rest.
+  int back[4];
+  int nBack = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    float side = dot(l[k], eyePoint);
+    float margin = 1.0e-4 * (length(l[k].xyz) * (length(e[k]) + 1.0) + abs(l[k].w));
+    if (side > -margin)
+    {
+      back[nBack] = k;
+      ++nBack;
+    }
+  }
+  if (nBack == 1)
+  {
+    // The face opposite vertex i, wound inwards.
+    int i = back[0];
+    if (i == 0) { emitCorner(2); emitCorner(1); emitCorner(3); }
+    else if (i == 1) { emitCorner(2); emitCorner(3); emitCorner(0); }
+    else if (i == 2) { emitCorner(0); emitCorner(3); emitCorner(1); }
+    else { emitCorner(0); emitCorner(1); emitCorner(2); }
+  }
+  else if (nBack == 2)
+  {
+    // The faces opposite i and j share the edge (a, b): the strip j, a, b, i, with (j, a, b)
+    // wound as the face opposite i is.
+    int i = back[0];
+    int j = back[1];
+    int a;
+    int b;
+    if (i == 0) { if (j == 1) { a = 3; b = 2; } else if (j == 2) { a = 1; b = 3; } else { a = 2; b = 1; } }
+    else if (i == 1) { if (j == 2) { a = 3; b = 0; } else { a = 0; b = 2; } }
+    else { a = 1; b = 0; } // i == 2, j == 3
+    emitCorner(j);
+    emitCorner(a);
+    emitCorner(b);
+    emitCorner(i);
+  }
+  else
+  {
+    // All four faces: the strip 0 1 2 3 0 1 winds every face inwards.
+    emitCorner(0);
+    emitCorner(1);
+    emitCorner(2);
+    emitCorner(3);
+    emitCorner(0);
+    emitCorner(1);
+  }
+  EndPrimitive();
 }
 )";
 
 const char* kTetFragmentShader = R"(//VTK::System::Dec
 //VTK::Output::Dec
-in vec3 frontEye;
-in vec4 backEyeK;
-in float frontScalar;
-in float backScalarK;
+flat in vec4 lambda0;
+flat in vec4 lambda1;
+flat in vec4 lambda2;
+flat in vec4 lambda3;
+flat in vec4 scalarPlane;
+uniform vec4 inverseColumn0; // the columns of the inverse projection
+uniform vec4 inverseColumn1;
+uniform vec4 inverseColumn2;
+uniform vec4 inverseColumn3;
+uniform vec2 viewportSize;
 uniform sampler2D psiTexture;
 uniform int tfCount;
 uniform int averaged;
@@ -182,28 +344,46 @@ void integratePiece(vec4 vf, vec4 vb, float len, inout vec3 color, inout float t
   transmit *= zeta;
 }
 
+// Narrows [tIn, tOut] of the ray origin + t dir to the half-space lambda >= 0.
+void clipToPlane(vec4 lambda, vec3 origin, vec3 dir, inout float tIn, inout float tOut)
+{
+  float a = dot(lambda.xyz, origin) + lambda.w;
+  float b = dot(lambda.xyz, dir);
+  if (b > 0.0) { tIn = max(tIn, -a / b); }
+  else if (b < 0.0) { tOut = min(tOut, -a / b); }
+  else if (a < 0.0) { tOut = -1.0; }
+}
+
 void main()
 {
-  vec3 backEye = backEyeK.xyz / backEyeK.w;
-  float sF = frontScalar;
-  float sB = backScalarK / backEyeK.w;
+  // The pixel's ray from the near plane (t = 0) to the far plane (t = 1), in eye coordinates.
+  vec2 ndc = 2.0 * gl_FragCoord.xy / viewportSize - 1.0;
+  vec4 base = inverseColumn0 * ndc.x + inverseColumn1 * ndc.y + inverseColumn3;
+  vec4 hNear = base - inverseColumn2;
+  vec4 hFar = base + inverseColumn2;
+  vec3 origin = hNear.xyz / hNear.w;
+  vec3 dir = hFar.xyz / hFar.w - origin;
+  float tIn = 0.0;
+  float tOut = 1.0;
+  clipToPlane(lambda0, origin, dir, tIn, tOut);
+  clipToPlane(lambda1, origin, dir, tIn, tOut);
+  clipToPlane(lambda2, origin, dir, tIn, tOut);
+  clipToPlane(lambda3, origin, dir, tIn, tOut);
   if (useOpaqueDepth != 0)
   {
-    // Cut the segment where the pixel's ray meets the opaque surface: the view depth is linear
-    // along the segment (both ends lie on the pixel's ray), and so is the scalar.
+    // Stop where the ray meets the opaque surface: the view depth is linear in t.
     float dO = texelFetch(opaqueDepth, ivec2(gl_FragCoord.xy), 0).r;
-    float dF = -frontEye.z;
-    float dB = -backEye.z;
-    if (dO <= dF) { discard; }
-    if (dO < dB)
-    {
-      float w = (dO - dF) / (dB - dF);
-      backEye = mix(frontEye, backEye, w);
-      sB = mix(sF, sB, w);
-    }
+    float dNear = -origin.z;
+    float dRate = -dir.z;
+    if (dRate > 0.0) { tOut = min(tOut, (dO - dNear) / dRate); }
   }
-  float len = length(backEye - frontEye);
-  if (!(len > 0.0) || tfCount < 1) { discard; }
+  if (!(tOut > tIn) || tfCount < 1) { discard; }
+  vec3 frontEye = origin + tIn * dir;
+  vec3 backEye = origin + tOut * dir;
+  float sF = dot(scalarPlane.xyz, frontEye) + scalarPlane.w;
+  float sB = dot(scalarPlane.xyz, backEye) + scalarPlane.w;
+  float len = (tOut - tIn) * length(dir);
+  if (!(len > 0.0)) { discard; }
   vec3 color = vec3(0.0);
   float transmit = 1.0;
   if (averaged != 0)
@@ -262,129 +442,107 @@ void main()
 }
 )";
 
-struct TransformPoints
+// Whether the attenuation is positive anywhere on [lo, hi]: at lo, at hi, or at a node in
+// between (tau is linear between nodes). nonZeroBefore[i] counts the nodes j < i with tau > 0.
+bool HasOpacity(const uvr::TransferFunction& tf, const std::vector<int>& nonZeroBefore, double lo, double hi)
 {
-  const double* Points;
-  float* Screen; // per point: x, y (pixels), w, depth
-  double MV[16];
-  double P[16];
-  double Width;
-  double Height;
+  const std::ptrdiff_t k0 = tf.FindInterval(lo);
+  const std::ptrdiff_t k1 = tf.FindInterval(hi);
+  if (tf.EvaluateInInterval(k0, lo).Tau > 0.0 || tf.EvaluateInInterval(k1, hi).Tau > 0.0)
+  {
+    return true;
+  }
+  return nonZeroBefore[k1 + 1] - nonZeroBefore[k0 + 1] > 0;
+}
+
+// Per tet: drawn (1) or not (0: a NaN scalar, or zero attenuation over its scalar range).
+struct ClassifyTets
+{
+  const std::int64_t* Tets;
+  const double* Scalars;
+  bool CellScalars;
+  const uvr::TransferFunction* TF;
+  const std::vector<int>* NonZeroBefore;
+  unsigned char* Visible;
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    for (vtkIdType i = begin; i < end; ++i)
+    for (vtkIdType t = begin; t < end; ++t)
     {
-      const double* p = this->Points + 3 * i;
-      double e[4];
-      for (int r = 0; r < 4; ++r)
+      double lo, hi;
+      if (this->CellScalars)
       {
-        e[r] = this->MV[4 * r] * p[0] + this->MV[4 * r + 1] * p[1] + this->MV[4 * r + 2] * p[2] + this->MV[4 * r + 3];
-      }
-      double c[4];
-      for (int r = 0; r < 4; ++r)
-      {
-        c[r] = this->P[4 * r] * e[0] + this->P[4 * r + 1] * e[1] + this->P[4 * r + 2] * e[2] + this->P[4 * r + 3] * e[3];
-      }
-      float* s = this->Screen + 4 * i;
-      if (c[3] > 0.0)
-      {
-        s[0] = static_cast<float>((c[0] / c[3] + 1.0) * 0.5 * this->Width);
-        s[1] = static_cast<float>((c[1] / c[3] + 1.0) * 0.5 * this->Height);
+        lo = hi = this->Scalars[t];
       }
       else
       {
-        s[0] = s[1] = 0.0f;
+        const std::int64_t* ids = this->Tets + 4 * t;
+        lo = hi = this->Scalars[ids[0]];
+        for (int k = 1; k < 4; ++k)
+        {
+          const double s = this->Scalars[ids[k]];
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+          if (std::isnan(s))
+          {
+            lo = s;
+          }
+        }
       }
-      s[2] = static_cast<float>(c[3]);
-      s[3] = static_cast<float>(-e[2] / e[3]);
+      this->Visible[t] = !std::isnan(lo) && !std::isnan(hi) && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
     }
   }
 };
 
-struct BuildTriangles
+// The order's drawn tets as int32, in order: counts per block, then each block writes at its
+// offset (two passes, so the blocks can run in parallel).
+constexpr vtkIdType kFilterBlock = 65536;
+struct FilterOrder
 {
   const std::int64_t* Order;
-  const std::int64_t* Tets;
-  const float* Screen;
-  const double* Scalars;
-  float* Vertices;
-  std::uint32_t* Indices;
-  unsigned char* Drawn;
-  double Width;
-  double Height;
-  void operator()(vtkIdType begin, vtkIdType end)
+  const unsigned char* Visible;
+  vtkIdType Size;
+  std::vector<vtkIdType>* Offsets; // per block: count (first pass), then exclusive prefix sum
+  std::int32_t* Out;               // nullptr in the counting pass
+  void operator()(vtkIdType beginBlock, vtkIdType endBlock)
   {
-    uvr::TetProjection projection;
-    for (vtkIdType i = begin; i < end; ++i)
+    for (vtkIdType b = beginBlock; b < endBlock; ++b)
     {
-      float* out = this->Vertices + static_cast<std::size_t>(i) * kVerticesPerTet * kFloatsPerVertex;
-      const std::int64_t* ids = this->Tets + 4 * this->Order[i];
-      uvr::ProjectedTetVertex v[4];
-      bool culled = false;
-      bool left = true, right = true, below = true, above = true;
-      for (int k = 0; k < 4 && !culled; ++k)
+      const vtkIdType begin = b * kFilterBlock;
+      const vtkIdType end = std::min(begin + kFilterBlock, this->Size);
+      if (!this->Out)
       {
-        const float* s = this->Screen + 4 * ids[k];
-        const double scalar = this->Scalars[ids[k]];
-        if (!(s[2] > 0.0f) || std::isnan(scalar))
+        vtkIdType n = 0;
+        for (vtkIdType i = begin; i < end; ++i)
         {
-          culled = true;
-          break;
+          n += this->Visible[this->Order[i]];
         }
-        v[k].X = s[0];
-        v[k].Y = s[1];
-        v[k].W = s[2];
-        v[k].Depth = s[3];
-        v[k].Scalar = scalar;
-        left = left && s[0] < 0.0f;
-        right = right && s[0] > this->Width;
-        below = below && s[1] < 0.0f;
-        above = above && s[1] > this->Height;
+        (*this->Offsets)[b] = n;
+        continue;
       }
-      int n = 0;
-      if (!culled && !(left || right || below || above))
+      std::int32_t* out = this->Out + (*this->Offsets)[b];
+      for (vtkIdType i = begin; i < end; ++i)
       {
-        uvr::ProjectTetrahedron(v, projection);
-        n = projection.NumberOfTriangles;
-      }
-      this->Drawn[i] = n > 0;
-      auto write = [this](float* o, const uvr::ProjectedTriangleVertex& t) {
-        o[0] = static_cast<float>(t.X / this->Width * 2.0 - 1.0);
-        o[1] = static_cast<float>(t.Y / this->Height * 2.0 - 1.0);
-        o[2] = static_cast<float>(t.FrontDepth);
-        o[3] = static_cast<float>(t.BackDepth);
-        o[4] = static_cast<float>(t.FrontScalar);
-        o[5] = static_cast<float>(t.BackScalar);
-      };
-      std::uint32_t* index = this->Indices + static_cast<std::size_t>(i) * kIndicesPerTet;
-      const std::uint32_t base = static_cast<std::uint32_t>(i * kVerticesPerTet);
-      if (n > 0)
-      {
-        // Silhouette copies of the 4 vertices, then the thick vertex.
-        for (int k = 0; k < 3 * n; ++k)
+        const std::int64_t t = this->Order[i];
+        if (this->Visible[t])
         {
-          const int c = projection.Corners[k];
-          if (c < 4)
-          {
-            write(out + kFloatsPerVertex * c, projection.Vertices[k]);
-          }
-          index[k] = base + c;
+          *out++ = static_cast<std::int32_t>(t);
         }
-        write(out + kFloatsPerVertex * 4, projection.Thick);
-      }
-      else
-      {
-        std::fill(out, out + kVerticesPerTet * kFloatsPerVertex, 0.0f);
-      }
-      // Degenerate triangles (one point, zero area) fill the unused slots.
-      for (int k = 3 * n; k < kIndicesPerTet; ++k)
-      {
-        index[k] = base;
       }
     }
   }
 };
 
+// Column-major float copy of a VTK (row-major) matrix, for glUniformMatrix4fv.
+void ColumnMajor(vtkMatrix4x4* m, float out[16])
+{
+  for (int c = 0; c < 4; ++c)
+  {
+    for (int r = 0; r < 4; ++r)
+    {
+      out[4 * c + r] = static_cast<float>(m->GetElement(r, c));
+    }
+  }
+}
 }
 
 struct vtkMPVOProjectedTetrahedraMapper::Internals
@@ -397,19 +555,23 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkMTimeType SplitTime = 0;
   uvr::VTKTetMesh Mesh;
   bool MeshValid = false;
-  // Scalars cache.
+  // Scalars cache: per point, or per tet when CellScalars.
   vtkDataArray* ScalarArray = nullptr;
   vtkMTimeType ScalarTime = 0;
   int ScalarComponent = 0;
+  bool CellScalars = false;
   std::vector<double> Scalars;
+  // Which tets the OpenGL backend draws (finite scalars, some attenuation over their range),
+  // for the transfer function's attenuation nodes in VisibleTF; rebuilt when either changes.
+  std::vector<unsigned char> Visible;
+  std::vector<double> VisibleTF;
+  bool VisibleCurrent = false;
   // Per frame.
   uvr::MPVOSort Sort;
   std::vector<std::uint8_t> FaceOrder;
   std::vector<std::int64_t> Order;
-  std::vector<float> Screen;
-  std::vector<float> Vertices;
-  std::vector<std::uint32_t> Indices;
-  std::vector<unsigned char> Drawn;
+  std::vector<std::int32_t> DrawOrder; // the drawn tets of Order
+  std::vector<vtkIdType> BlockOffsets;
   // Transfer function.
   std::vector<float> TFTexels;
   // OpenGL.
@@ -418,12 +580,28 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   int FramebufferSize[2] = { 0, 0 };
   vtkSmartPointer<vtkTextureObject> PsiTexture;
   vtkSmartPointer<vtkTextureObject> TFTexture;
-  vtkSmartPointer<vtkOpenGLBufferObject> VBO;
-  vtkSmartPointer<vtkOpenGLBufferObject> IBO;
-  vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO;
+  vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO; // no attributes: the shaders fetch everything
   vtkShaderProgram* Program = nullptr;
   bool ProgramUsesTexture = false;
   std::unique_ptr<vtkOpenGLQuadHelper> Composite;
+  // The mesh on the GPU, as buffer textures, uploaded when the mesh or the scalars change.
+  vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer; // RGBA32F: xyz - Centre, point scalar
+  vtkSmartPointer<vtkTextureObject> PointTexture;
+  vtkSmartPointer<vtkOpenGLBufferObject> TetBuffer; // RGBA32I: the 4 point ids
+  vtkSmartPointer<vtkTextureObject> TetTexture;
+  vtkSmartPointer<vtkOpenGLBufferObject> CellScalarBuffer; // R32F per tet (cell scalars only)
+  vtkSmartPointer<vtkTextureObject> CellScalarTexture;
+  vtkSmartPointer<vtkOpenGLBufferObject> OrderBuffer; // R32I, the frame's DrawOrder
+  vtkSmartPointer<vtkTextureObject> OrderTexture;
+  bool GPUMeshCurrent = false;
+  bool GPUScalarsCurrent = false;
+  // What the uploaded points and tets came from: VTKTetMesh also rebuilds on a change of the
+  // scalars alone (the data set's MTime), which must not send the tets again.
+  vtkUnstructuredGrid* GPUGrid = nullptr;
+  vtkMTimeType GPUPointsTime = 0;
+  vtkMTimeType GPUCellsTime = 0;
+  double Centre[3] = { 0.0, 0.0, 0.0 };
+  int MaxTextureBufferSize = -1;
   // Backend choice: the context's GL_RENDERER, read once; -1 until read.
   int SoftwareRenderer = -1;
   std::string RendererString;
@@ -437,42 +615,45 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   std::vector<float> FarLimits;
   std::vector<float> CPUImage;
   vtkSmartPointer<vtkTextureObject> CPUTexture;
+  bool CasterCurrent = false;        // the caster holds this mesh, under CasterMatrix
+  bool CasterScalarsCurrent = false; // and these point scalars
+  double CasterMatrix[16] = {};
   vtkIdType FiniteTets = 0;
   bool WarnedCamera = false;
 
+  /// Rebuilds Visible unless it is current for these scalars and this transfer function.
+  void UpdateVisible(const uvr::TransferFunction& tf);
+  /// Order's visible tets into DrawOrder; returns how many.
+  vtkIdType FilterDrawOrder();
+  /// Uploads what changed of the points, scalars and tets; false (and why) on failure.
+  bool UploadMesh(vtkOpenGLRenderWindow* window, std::string& error, vtkIdType& bytesUploaded);
+
   void Release(vtkWindow* window)
   {
+    for (vtkTextureObject* texture : { this->PsiTexture.Get(), this->TFTexture.Get(),
+           this->OpaqueDepthTexture.Get(), this->CPUTexture.Get(), this->PointTexture.Get(), this->TetTexture.Get(),
+           this->CellScalarTexture.Get(), this->OrderTexture.Get() })
+    {
+      if (texture)
+      {
+        texture->ReleaseGraphicsResources(window);
+      }
+    }
+    for (vtkOpenGLBufferObject* buffer :
+      { this->PointBuffer.Get(), this->TetBuffer.Get(), this->CellScalarBuffer.Get(), this->OrderBuffer.Get() })
+    {
+      if (buffer)
+      {
+        buffer->ReleaseGraphicsResources();
+      }
+    }
     if (this->Framebuffer)
     {
       this->Framebuffer->ReleaseGraphicsResources(window);
     }
-    if (this->PsiTexture)
-    {
-      this->PsiTexture->ReleaseGraphicsResources(window);
-    }
-    if (this->TFTexture)
-    {
-      this->TFTexture->ReleaseGraphicsResources(window);
-    }
-    if (this->VBO)
-    {
-      this->VBO->ReleaseGraphicsResources();
-    }
-    if (this->IBO)
-    {
-      this->IBO->ReleaseGraphicsResources();
-    }
     if (this->VAO)
     {
       this->VAO->ReleaseGraphicsResources();
-    }
-    if (this->OpaqueDepthTexture)
-    {
-      this->OpaqueDepthTexture->ReleaseGraphicsResources(window);
-    }
-    if (this->CPUTexture)
-    {
-      this->CPUTexture->ReleaseGraphicsResources(window);
     }
     this->OpaqueDepthTexture = nullptr;
     this->CPUTexture = nullptr;
@@ -480,9 +661,18 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
     this->Framebuffer = nullptr;
     this->PsiTexture = nullptr;
     this->TFTexture = nullptr;
-    this->VBO = nullptr;
-    this->IBO = nullptr;
     this->VAO = nullptr;
+    this->PointBuffer = nullptr;
+    this->PointTexture = nullptr;
+    this->TetBuffer = nullptr;
+    this->TetTexture = nullptr;
+    this->CellScalarBuffer = nullptr;
+    this->CellScalarTexture = nullptr;
+    this->OrderBuffer = nullptr;
+    this->OrderTexture = nullptr;
+    this->GPUMeshCurrent = false;
+    this->GPUScalarsCurrent = false;
+    this->MaxTextureBufferSize = -1;
     this->Program = nullptr;
     this->Composite.reset();
     this->TFTexels.clear();
@@ -492,7 +682,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
 };
 
 vtkMPVOProjectedTetrahedraMapper::vtkMPVOProjectedTetrahedraMapper()
-  : Impl(new Internals)
+  : Impl(std::make_unique<Internals>())
 {
 }
 
@@ -543,6 +733,7 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateMesh()
   if (impl.Mesh.WasRebuilt())
   {
     impl.ScalarArray = nullptr;
+    impl.CasterCurrent = false;
     if (!impl.Mesh.Warnings().empty())
     {
       vtkWarningMacro(<< impl.Mesh.Warnings());
@@ -559,15 +750,15 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateScalars()
     impl.Grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
-    vtkErrorMacro("No scalars to render: the input has no point scalars"
-      << (this->ArrayName ? std::string(" and no point array named '") + this->ArrayName + "'" : std::string())
-      << ".");
+    vtkErrorMacro("No scalars to render: the input has no scalars"
+      << (this->ArrayName ? std::string(" and no array named '") + this->ArrayName + "'" : std::string()) << ".");
     return false;
   }
-  if (cellFlag)
+  const bool cells = cellFlag == 1;
+  if (cellFlag == 2)
   {
     vtkErrorMacro("The scalars '" << (scalars->GetName() ? scalars->GetName() : "")
-                                  << "' are cell data; this mapper needs point data (vtkCellDataToPointData).");
+                                  << "' are field data; this mapper needs point or cell data.");
     return false;
   }
   const int component = this->ScalarComponent;
@@ -577,14 +768,16 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateScalars()
                                      << scalars->GetNumberOfComponents() << " components.");
     return false;
   }
-  if (impl.ScalarArray == scalars && impl.ScalarTime == scalars->GetMTime() && impl.ScalarComponent == component)
+  if (impl.ScalarArray == scalars && impl.ScalarTime == scalars->GetMTime() && impl.ScalarComponent == component &&
+    impl.CellScalars == cells)
   {
     return true;
   }
-  const vtkIdType n = impl.Grid->GetNumberOfPoints();
+  const vtkIdType n = cells ? impl.Grid->GetNumberOfCells() : impl.Grid->GetNumberOfPoints();
   if (scalars->GetNumberOfTuples() < n)
   {
-    vtkErrorMacro("The scalar array has " << scalars->GetNumberOfTuples() << " tuples for " << n << " points.");
+    vtkErrorMacro("The scalar array has " << scalars->GetNumberOfTuples() << " tuples for " << n
+                                          << (cells ? " cells." : " points."));
     return false;
   }
   impl.Scalars.resize(n);
@@ -609,13 +802,18 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateScalars()
   impl.ScalarArray = scalars;
   impl.ScalarTime = scalars->GetMTime();
   impl.ScalarComponent = component;
+  impl.CellScalars = cells;
+  impl.GPUScalarsCurrent = false;
+  impl.CasterScalarsCurrent = false;
+  impl.VisibleCurrent = false;
   const uvr::TetMeshView mesh = impl.Mesh.View();
   impl.FiniteTets = 0;
   for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
   {
     const std::int64_t* ids = mesh.Tets + 4 * t;
-    impl.FiniteTets += std::isfinite(impl.Scalars[ids[0]]) && std::isfinite(impl.Scalars[ids[1]]) &&
-      std::isfinite(impl.Scalars[ids[2]]) && std::isfinite(impl.Scalars[ids[3]]);
+    impl.FiniteTets += cells ? std::isfinite(impl.Scalars[t])
+                             : std::isfinite(impl.Scalars[ids[0]]) && std::isfinite(impl.Scalars[ids[1]]) &&
+        std::isfinite(impl.Scalars[ids[2]]) && std::isfinite(impl.Scalars[ids[3]]);
   }
   return true;
 }
@@ -751,7 +949,8 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
 {
   vtkOpenGLClearErrorMacro();
   this->NumberOfTetsDrawn = 0;
-  this->SortTime = this->DrawTime = 0.0;
+  this->SortTime = this->DrawTime = this->SubmitTime = 0.0;
+  this->LastUploadBytes = 0;
   this->LastFrameUsedOpaqueDepth = false;
   Internals& impl = *this->Impl;
   auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
@@ -839,19 +1038,35 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderCPU(Frame& frame)
 {
   Internals& impl = *this->Impl;
   const int width = frame.Width, height = frame.Height;
-  uvr::TetMeshView mesh = impl.Mesh.View();
-  // The rays are cast in world coordinates, so that lengths (and ScalarOpacityUnitDistance) are
-  // world lengths under any affine volume matrix, as with the OpenGL backend.
-  if (!frame.ModelToWorld->IsIdentity())
-  {
-    impl.WorldPoints.resize(3 * static_cast<std::size_t>(mesh.NumberOfPoints));
-    TransformToWorld transform{ mesh.Points, impl.WorldPoints.data(), {} };
-    std::copy(frame.ModelToWorld->GetData(), frame.ModelToWorld->GetData() + 16, transform.M);
-    vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
-    mesh.Points = impl.WorldPoints.data();
-  }
   uvr::CellWalkRayCaster& caster = impl.Caster;
-  caster.SetMesh(mesh, impl.Mesh.Adjacency().Neighbors(), impl.Scalars.data());
+  const double* pointScalars = impl.CellScalars ? nullptr : impl.Scalars.data();
+  const double* matrix = frame.ModelToWorld->GetData();
+  if (!impl.CasterCurrent || !std::equal(matrix, matrix + 16, impl.CasterMatrix))
+  {
+    // The caster packs the mesh once, and again when it or the volume matrix changes.
+    uvr::TetMeshView mesh = impl.Mesh.View();
+    // The rays are cast in world coordinates, so that lengths (and ScalarOpacityUnitDistance) are
+    // world lengths under any affine volume matrix, as with the OpenGL backend.
+    if (!frame.ModelToWorld->IsIdentity())
+    {
+      impl.WorldPoints.resize(3 * static_cast<std::size_t>(mesh.NumberOfPoints));
+      TransformToWorld transform{ mesh.Points, impl.WorldPoints.data(), {} };
+      std::copy(matrix, matrix + 16, transform.M);
+      vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
+      mesh.Points = impl.WorldPoints.data();
+    }
+    caster.SetMesh(mesh, impl.Mesh.Adjacency().Neighbors(), pointScalars);
+    std::vector<double>().swap(impl.WorldPoints);
+    std::copy(matrix, matrix + 16, impl.CasterMatrix);
+    impl.CasterCurrent = impl.CasterScalarsCurrent = true;
+  }
+  else if (!impl.CasterScalarsCurrent)
+  {
+    caster.SetPointScalars(pointScalars);
+    impl.CasterScalarsCurrent = true;
+  }
+  // Cell scalars are read in place (impl.Scalars outlives the frame).
+  caster.SetCellScalars(impl.CellScalars ? impl.Scalars.data() : nullptr);
   caster.SetTransferFunction(frame.TF);
   caster.SetIntegrationMode(
     this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);
@@ -919,7 +1134,7 @@ bool vtkMPVOProjectedTetrahedraMapper::Composite(Frame& frame)
     std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
     vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", "uniform sampler2D volumeImage;\n");
     vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl", "  gl_FragData[0] = texture(volumeImage, texCoord);\n");
-    impl.Composite.reset(new vtkOpenGLQuadHelper(renWin, nullptr, fs.c_str(), ""));
+    impl.Composite = std::make_unique<vtkOpenGLQuadHelper>(renWin, nullptr, fs.c_str(), "");
   }
   else
   {
@@ -941,6 +1156,171 @@ bool vtkMPVOProjectedTetrahedraMapper::Composite(Frame& frame)
   frame.State->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   impl.Composite->Render();
   image->Deactivate();
+  return true;
+}
+
+void vtkMPVOProjectedTetrahedraMapper::Internals::UpdateVisible(const uvr::TransferFunction& tf)
+{
+  // Only the attenuation decides whether a tet contributes (emission is colour x attenuation).
+  std::vector<double> key;
+  key.reserve(2 * tf.GetNumberOfNodes());
+  for (std::size_t i = 0; i < tf.GetNumberOfNodes(); ++i)
+  {
+    key.push_back(tf.GetNodeScalar(i));
+    key.push_back(tf.GetNodeValue(i).Tau);
+  }
+  const uvr::TetMeshView mesh = this->Mesh.View();
+  if (this->VisibleCurrent && key == this->VisibleTF &&
+    this->Visible.size() == static_cast<std::size_t>(mesh.NumberOfTets))
+  {
+    return;
+  }
+  std::vector<int> nonZeroBefore(tf.GetNumberOfNodes() + 1, 0);
+  for (std::size_t i = 0; i < tf.GetNumberOfNodes(); ++i)
+  {
+    nonZeroBefore[i + 1] = nonZeroBefore[i] + (tf.GetNodeValue(i).Tau > 0.0 ? 1 : 0);
+  }
+  this->Visible.resize(static_cast<std::size_t>(mesh.NumberOfTets));
+  ClassifyTets classify{ mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore,
+    this->Visible.data() };
+  vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384, classify);
+  this->VisibleTF = key;
+  this->VisibleCurrent = true;
+}
+
+vtkIdType vtkMPVOProjectedTetrahedraMapper::Internals::FilterDrawOrder()
+{
+  const vtkIdType n = static_cast<vtkIdType>(this->Order.size());
+  const vtkIdType blocks = (n + kFilterBlock - 1) / kFilterBlock;
+  this->BlockOffsets.assign(static_cast<std::size_t>(blocks) + 1, 0);
+  FilterOrder filter{ this->Order.data(), this->Visible.data(), n, &this->BlockOffsets, nullptr };
+  vtkSMPTools::For(0, blocks, 1, filter);
+  vtkIdType total = 0;
+  for (vtkIdType b = 0; b < blocks; ++b)
+  {
+    const vtkIdType count = this->BlockOffsets[b];
+    this->BlockOffsets[b] = total;
+    total += count;
+  }
+  this->DrawOrder.resize(static_cast<std::size_t>(std::max<vtkIdType>(total, 1)));
+  filter.Out = this->DrawOrder.data();
+  vtkSMPTools::For(0, blocks, 1, filter);
+  return total;
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::Internals::UploadMesh(
+  vtkOpenGLRenderWindow* window, std::string& error, vtkIdType& bytesUploaded)
+{
+  const uvr::TetMeshView mesh = this->Mesh.View();
+  const vtkMTimeType pointsTime = this->Grid->GetPoints() ? this->Grid->GetPoints()->GetMTime() : 0;
+  const vtkMTimeType cellsTime = this->Grid->GetCells() ? this->Grid->GetCells()->GetMTime() : 0;
+  if (this->GPUGrid != this->Grid || this->GPUPointsTime != pointsTime || this->GPUCellsTime != cellsTime)
+  {
+    this->GPUMeshCurrent = false;
+  }
+  if (this->MaxTextureBufferSize < 0)
+  {
+    GLint size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
+    this->MaxTextureBufferSize = size;
+  }
+  if (mesh.NumberOfPoints > this->MaxTextureBufferSize || mesh.NumberOfTets > this->MaxTextureBufferSize)
+  {
+    error = "The mesh (" + std::to_string(mesh.NumberOfPoints) + " points, " + std::to_string(mesh.NumberOfTets) +
+      " tets) exceeds this OpenGL's texture buffer size (" + std::to_string(this->MaxTextureBufferSize) +
+      "); use the CPU backend.";
+    return false;
+  }
+  auto upload = [window, &bytesUploaded](vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
+                  vtkSmartPointer<vtkTextureObject>& texture, const void* data, std::size_t bytes,
+                  unsigned int values, int components, int vtkType, unsigned int internalFormat) {
+    if (!buffer)
+    {
+      buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+      buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
+    }
+    if (!buffer->Upload(static_cast<const unsigned char*>(data), bytes, vtkOpenGLBufferObject::TextureBuffer))
+    {
+      return false;
+    }
+    bytesUploaded += static_cast<vtkIdType>(bytes);
+    if (!texture)
+    {
+      texture = vtkSmartPointer<vtkTextureObject>::New();
+      texture->SetContext(window);
+    }
+    texture->SetInternalFormat(internalFormat);
+    return texture->CreateTextureBuffer(values, components, vtkType, buffer);
+  };
+  if (!this->GPUMeshCurrent || !this->GPUScalarsCurrent)
+  {
+    if (!this->GPUMeshCurrent)
+    {
+      // Floats relative to the bounding box's centre keep the precision of meshes far from the origin.
+      double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+      double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+      for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::min(lo[a], mesh.Points[3 * p + a]);
+          hi[a] = std::max(hi[a], mesh.Points[3 * p + a]);
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        this->Centre[a] = mesh.NumberOfPoints > 0 ? 0.5 * (lo[a] + hi[a]) : 0.0;
+      }
+    }
+    std::vector<float> texels(4 * static_cast<std::size_t>(mesh.NumberOfPoints));
+    for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        texels[4 * p + a] = static_cast<float>(mesh.Points[3 * p + a] - this->Centre[a]);
+      }
+      texels[4 * p + 3] = this->CellScalars ? 0.0f : static_cast<float>(this->Scalars[p]);
+    }
+    if (!upload(this->PointBuffer, this->PointTexture, texels.data(), texels.size() * sizeof(float),
+          static_cast<unsigned int>(mesh.NumberOfPoints), 4, VTK_FLOAT, GL_RGBA32F))
+    {
+      error = "Cannot upload the points.";
+      return false;
+    }
+  }
+  if (!this->GPUMeshCurrent)
+  {
+    std::vector<std::int32_t> ids(4 * static_cast<std::size_t>(mesh.NumberOfTets));
+    std::transform(mesh.Tets, mesh.Tets + ids.size(), ids.begin(),
+      [](std::int64_t id) { return static_cast<std::int32_t>(id); });
+    if (!upload(this->TetBuffer, this->TetTexture, ids.data(), ids.size() * sizeof(std::int32_t),
+          static_cast<unsigned int>(mesh.NumberOfTets), 4, VTK_INT, GL_RGBA32I))
+    {
+      error = "Cannot upload the tetrahedra.";
+      return false;
+    }
+  }
+  if (!this->GPUScalarsCurrent || !this->CellScalarTexture)
+  {
+    // A one-texel placeholder when the scalars are per point: the sampler must have a texture.
+    std::vector<float> values(this->CellScalars ? this->Scalars.size() : 1, 0.0f);
+    if (this->CellScalars)
+    {
+      std::transform(
+        this->Scalars.begin(), this->Scalars.end(), values.begin(), [](double v) { return static_cast<float>(v); });
+    }
+    if (!upload(this->CellScalarBuffer, this->CellScalarTexture, values.data(), values.size() * sizeof(float),
+          static_cast<unsigned int>(values.size()), 1, VTK_FLOAT, GL_R32F))
+    {
+      error = "Cannot upload the cell scalars.";
+      return false;
+    }
+  }
+  this->GPUMeshCurrent = true;
+  this->GPUScalarsCurrent = true;
+  this->GPUGrid = this->Grid;
+  this->GPUPointsTime = pointsTime;
+  this->GPUCellsTime = cellsTime;
   return true;
 }
 
@@ -976,8 +1356,6 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     worldToModel->MultiplyPoint(e, m);
     viewPoint[0] = m[0] / m[3], viewPoint[1] = m[1] / m[3], viewPoint[2] = m[2] / m[3];
   }
-  const uvr::TetMeshView mesh = impl.Mesh.View();
-  const std::int64_t ntets = mesh.NumberOfTets;
   impl.Sort.SetMode(this->SortMode == MPVO
       ? uvr::MPVOSort::MPVO
       : (this->SortMode == MPVONC ? uvr::MPVOSort::MPVONC : uvr::MPVOSort::MPVONCDeferBoundary));
@@ -987,24 +1365,23 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
   this->SortTime = timer->GetElapsedTime();
   timer->StartTimer();
 
-  // 2. Project the points: pixels, clip w and view depth.
-  vtkMatrix4x4* view = camera->GetModelViewTransformMatrix();
-  vtkNew<vtkMatrix4x4> modelView;
-  vtkMatrix4x4::Multiply4x4(view, modelToWorld, modelView);
-  vtkMatrix4x4* projection = frame.Projection;
-  TransformPoints transform;
-  transform.Points = mesh.Points;
-  impl.Screen.resize(4 * static_cast<std::size_t>(mesh.NumberOfPoints));
-  transform.Screen = impl.Screen.data();
-  std::copy(modelView->GetData(), modelView->GetData() + 16, transform.MV);
-  std::copy(projection->GetData(), projection->GetData() + 16, transform.P);
-  transform.Width = width;
-  transform.Height = height;
-  vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
-  vtkNew<vtkMatrix4x4> inverseProjection;
-  vtkMatrix4x4::Invert(projection, inverseProjection);
+  // 2. The tets drawn, in order: transparent ones (and NaN scalars) filtered out.
+  impl.UpdateVisible(tf);
+  const vtkIdType drawn = impl.FilterDrawOrder();
+  this->NumberOfTetsDrawn = drawn;
+  if (drawn == 0)
+  {
+    return false; // nothing to composite
+  }
 
-  // 3. GL resources: the float framebuffer (rebuilt on resize), the Psi table, the transfer function.
+  // 3. GL resources: the mesh (when it changed), the float framebuffer (rebuilt on resize), the
+  // Psi table, the transfer function.
+  std::string error;
+  if (!impl.UploadMesh(renWin, error, this->LastUploadBytes))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
   vtkOpenGLState* state = frame.State;
   if (!impl.Framebuffer)
   {
@@ -1080,7 +1457,25 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     impl.TFTexels = texels;
   }
 
-  // 4. The tet program.
+  // 4. The per-frame upload: the order, one int32 per drawn tet.
+  if (!impl.OrderBuffer)
+  {
+    impl.OrderBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    impl.OrderBuffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
+    impl.OrderTexture = vtkSmartPointer<vtkTextureObject>::New();
+    impl.OrderTexture->SetContext(renWin);
+    impl.OrderTexture->SetInternalFormat(GL_R32I);
+  }
+  if (!impl.OrderBuffer->Upload(impl.DrawOrder.data(), static_cast<std::size_t>(drawn),
+        vtkOpenGLBufferObject::TextureBuffer) ||
+    !impl.OrderTexture->CreateTextureBuffer(static_cast<unsigned int>(drawn), 1, VTK_INT, impl.OrderBuffer))
+  {
+    vtkErrorMacro("Cannot upload the visibility order.");
+    return false;
+  }
+  this->LastUploadBytes += static_cast<vtkIdType>(drawn * sizeof(std::int32_t));
+
+  // 5. The tet program.
   const bool tfInTexture = nodes > kMaxUniformNodes;
   if (!impl.Program || impl.ProgramUsesTexture != tfInTexture)
   {
@@ -1089,15 +1484,12 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     fs.replace(0, dec.size(),
       dec + (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
                          : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
-    impl.Program = renWin->GetShaderCache()->ReadyShaderProgram(kTetVertexShader, fs.c_str(), "");
+    impl.Program =
+      renWin->GetShaderCache()->ReadyShaderProgram(kTetVertexShader, fs.c_str(), kTetGeometryShader);
     impl.ProgramUsesTexture = tfInTexture;
     if (!impl.VAO)
     {
       impl.VAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
-      impl.VBO = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-      impl.VBO->SetType(vtkOpenGLBufferObject::ArrayBuffer);
-      impl.IBO = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-      impl.IBO->SetType(vtkOpenGLBufferObject::ElementArrayBuffer);
     }
     impl.VAO->ShaderProgramChanged();
   }
@@ -1112,20 +1504,53 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     return false;
   }
   vtkShaderProgram* program = impl.Program;
-  const double* P = projection->GetData();
-  const float depthRows[4] = { static_cast<float>(P[10]), static_cast<float>(P[11]), static_cast<float>(P[14]),
-    static_cast<float>(P[15]) };
-  program->SetUniform4f("depthRows", depthRows);
-  const char* rowNames[4] = { "inverseRow0", "inverseRow1", "inverseRow2", "inverseRow3" };
+  vtkMatrix4x4* projection = frame.Projection;
+  vtkNew<vtkMatrix4x4> centredToEye;
+  {
+    vtkNew<vtkMatrix4x4> centre;
+    for (int a = 0; a < 3; ++a)
+    {
+      centre->SetElement(a, 3, impl.Centre[a]);
+    }
+    vtkNew<vtkMatrix4x4> modelView;
+    vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), modelToWorld, modelView);
+    vtkMatrix4x4::Multiply4x4(modelView, centre, centredToEye);
+  }
+  float matrix[16];
+  ColumnMajor(centredToEye, matrix);
+  program->SetUniformMatrix4x4("centredToEye", matrix);
+  vtkNew<vtkMatrix4x4> centredToClip;
+  vtkMatrix4x4::Multiply4x4(projection, centredToEye, centredToClip);
+  ColumnMajor(centredToClip, matrix);
+  program->SetUniformMatrix4x4("centredToClip", matrix);
+  vtkNew<vtkMatrix4x4> inverseProjection;
+  vtkMatrix4x4::Invert(projection, inverseProjection);
+  const char* columnNames[4] = { "inverseColumn0", "inverseColumn1", "inverseColumn2", "inverseColumn3" };
+  for (int c = 0; c < 4; ++c)
+  {
+    float column[4];
+    for (int r = 0; r < 4; ++r)
+    {
+      column[r] = static_cast<float>(inverseProjection->GetElement(r, c));
+    }
+    program->SetUniform4f(columnNames[c], column);
+  }
+  const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
+  program->SetUniform2f("viewportSize", viewportSize);
+  // The centre of projection, P^-1 (0, 0, -1, 0): the eye (w > 0), or for a parallel projection
+  // the point at infinity toward the viewer; scaled to w = 1 or a unit direction for the
+  // shader's margins. Taken from the matrix, so view shears and off-axis frusta are right.
+  double eye[4];
   for (int r = 0; r < 4; ++r)
   {
-    float row[4];
-    for (int c = 0; c < 4; ++c)
-    {
-      row[c] = static_cast<float>(inverseProjection->GetElement(r, c));
-    }
-    program->SetUniform4f(rowNames[r], row);
+    eye[r] = -inverseProjection->GetElement(r, 2);
   }
+  const double direction = std::sqrt(eye[0] * eye[0] + eye[1] * eye[1] + eye[2] * eye[2]);
+  const double scale = std::abs(eye[3]) > 1e-12 * direction ? eye[3] : direction;
+  const float eyePoint[4] = { static_cast<float>(eye[0] / scale), static_cast<float>(eye[1] / scale),
+    static_cast<float>(eye[2] / scale), static_cast<float>(eye[3] / scale) };
+  program->SetUniform4f("eyePoint", eyePoint);
+  program->SetUniformi("cellScalars", impl.CellScalars ? 1 : 0);
   program->SetUniformi("tfCount", nodes);
   if (!tfInTexture)
   {
@@ -1156,9 +1581,11 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     impl.OpaqueDepthTexture->SetDataType(GL_FLOAT);
     impl.OpaqueDepthTexture->Create2DFromRaw(width, height, 1, VTK_FLOAT, impl.OpaqueDepth.data());
     ConfigureTexture(impl.OpaqueDepthTexture);
+    this->LastUploadBytes += static_cast<vtkIdType>(impl.OpaqueDepth.size() * sizeof(float));
   }
 
-  // 5. Draw the tets back to front into the float framebuffer.
+  // 6. Draw the tets back to front into the float framebuffer: one point per tet; the geometry
+  // shader emits its faces, culling keeps the back ones.
   {
     state->PushFramebufferBindings();
     impl.Framebuffer->Bind();
@@ -1169,75 +1596,45 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->vtkglDisable(GL_DEPTH_TEST);
     state->vtkglDepthMask(GL_FALSE);
-    state->vtkglDisable(GL_CULL_FACE);
+    state->vtkglEnable(GL_CULL_FACE);
+    state->vtkglCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
-    impl.PsiTexture->Activate();
-    program->SetUniformi("psiTexture", impl.PsiTexture->GetTextureUnit());
-    if (frame.OpaqueDepth)
+    vtkTextureObject* textures[] = { impl.PsiTexture, impl.OrderTexture, impl.TetTexture, impl.PointTexture,
+      impl.CellScalarTexture, frame.OpaqueDepth ? impl.OpaqueDepthTexture.Get() : nullptr,
+      tfInTexture ? impl.TFTexture.Get() : nullptr };
+    const char* samplers[] = { "psiTexture", "orderTexture", "tetTexture", "pointTexture", "cellScalarTexture",
+      "opaqueDepth", "tfTexture" };
+    for (int k = 0; k < 7; ++k)
     {
-      impl.OpaqueDepthTexture->Activate();
-      program->SetUniformi("opaqueDepth", impl.OpaqueDepthTexture->GetTextureUnit());
+      if (textures[k])
+      {
+        textures[k]->Activate();
+        program->SetUniformi(samplers[k], textures[k]->GetTextureUnit());
+      }
     }
-    if (tfInTexture)
-    {
-      impl.TFTexture->Activate();
-      program->SetUniformi("tfTexture", impl.TFTexture->GetTextureUnit());
-    }
-
-    const std::int64_t batch = this->BatchSize;
-    impl.Vertices.resize(static_cast<std::size_t>(std::min<std::int64_t>(batch, ntets)) * kVerticesPerTet *
-      kFloatsPerVertex);
-    impl.Drawn.resize(static_cast<std::size_t>(std::min<std::int64_t>(batch, ntets)));
-    impl.Indices.resize(static_cast<std::size_t>(std::min<std::int64_t>(batch, ntets)) * kIndicesPerTet);
     impl.VAO->Bind();
-    bool attributesSet = false;
-    const GLsizei stride = kFloatsPerVertex * sizeof(float);
-    for (std::int64_t first = 0; first < ntets; first += batch)
+    vtkNew<vtkTimerLog> submit;
+    submit->StartTimer();
+    const vtkIdType batch = this->BatchSize;
+    for (vtkIdType first = 0; first < drawn; first += batch)
     {
-      const std::int64_t count = std::min(batch, ntets - first);
-      BuildTriangles build;
-      build.Order = impl.Order.data() + first;
-      build.Tets = mesh.Tets;
-      build.Screen = impl.Screen.data();
-      build.Scalars = impl.Scalars.data();
-      build.Vertices = impl.Vertices.data();
-      build.Indices = impl.Indices.data();
-      build.Drawn = impl.Drawn.data();
-      build.Width = width;
-      build.Height = height;
-      vtkSMPTools::For(0, count, 2048, build);
-      for (std::int64_t i = 0; i < count; ++i)
-      {
-        this->NumberOfTetsDrawn += impl.Drawn[i];
-      }
-      impl.VBO->Upload(impl.Vertices.data(), static_cast<std::size_t>(count) * kVerticesPerTet * kFloatsPerVertex,
-        vtkOpenGLBufferObject::ArrayBuffer);
-      if (!attributesSet)
-      {
-        impl.VAO->AddAttributeArray(program, impl.VBO, "ndcXY", 0, stride, VTK_FLOAT, 2, false);
-        impl.VAO->AddAttributeArray(program, impl.VBO, "depths", 2 * sizeof(float), stride, VTK_FLOAT, 2, false);
-        impl.VAO->AddAttributeArray(program, impl.VBO, "scalars", 4 * sizeof(float), stride, VTK_FLOAT, 2, false);
-        attributesSet = true;
-      }
-      impl.IBO->Upload(impl.Indices.data(), static_cast<std::size_t>(count) * kIndicesPerTet,
-        vtkOpenGLBufferObject::ElementArrayBuffer);
-      glDrawRangeElements(GL_TRIANGLES, 0, static_cast<GLuint>(count * kVerticesPerTet - 1),
-        static_cast<GLsizei>(count * kIndicesPerTet), GL_UNSIGNED_INT, nullptr);
+      const vtkIdType count = std::min(batch, drawn - first);
+      glDrawArrays(GL_POINTS, static_cast<GLint>(first), static_cast<GLsizei>(count));
     }
-    impl.IBO->Release();
+    submit->StopTimer();
+    this->SubmitTime = submit->GetElapsedTime();
     impl.VAO->Release();
-    impl.VBO->Release();
-    if (tfInTexture)
+    for (int k = 6; k >= 0; --k)
     {
-      impl.TFTexture->Deactivate();
+      if (textures[k])
+      {
+        textures[k]->Deactivate();
+      }
     }
-    impl.PsiTexture->Deactivate();
-    if (frame.OpaqueDepth)
-    {
-      impl.OpaqueDepthTexture->Deactivate();
-    }
+    state->vtkglDisable(GL_CULL_FACE);
     state->PopFramebufferBindings();
   }
   frame.Image = impl.Framebuffer->GetColorAttachmentAsTextureObject(0);
@@ -1261,6 +1658,8 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AdjacencyBuildTime: " << this->AdjacencyBuildTime << "\n";
   os << indent << "SortTime: " << this->SortTime << "\n";
   os << indent << "DrawTime: " << this->DrawTime << "\n";
+  os << indent << "SubmitTime: " << this->SubmitTime << "\n";
+  os << indent << "LastUploadBytes: " << this->LastUploadBytes << "\n";
   os << indent << "NumberOfCycleBreaks: " << this->NumberOfCycleBreaks << "\n";
   os << indent << "NumberOfTetsDrawn: " << this->NumberOfTetsDrawn << "\n";
 }

@@ -3,22 +3,27 @@
  * @brief   Projected tetrahedra in an exact visibility order, with exact ray integration (OpenGL).
  *
  * Each frame it orders the tets back to front with Williams' MPVO (uvr::MPVOSort over a face
- * adjacency built once per mesh), splits each projected tet into 1 to 4 triangles by Shirley
- * and Tuchman's classes (uvr::ProjectTetrahedron), and draws them with a fragment shader that
- * integrates the ray segment through the tet exactly: the entry and exit points are
- * interpolated perspective-correctly and the segment length is computed per fragment; the
+ * adjacency built once per mesh) and draws them with the mesh resident on the GPU: the points
+ * (floats relative to the mesh's centre), the scalars and the tets live in buffer textures,
+ * uploaded only when they change; per frame only the order goes up, one int32 per drawn tet.
+ * Each tet is one GL_POINTS vertex; a geometry shader fetches it and emits its faces, of which
+ * face culling keeps the back ones (each pixel of the tet's projection once, decided by the
+ * rasterizer); the fragment shader intersects the pixel's view ray with the tet's four planes,
+ * which gives the exact entry and exit (perspective-correct, starting at the near plane, so a
+ * camera inside the volume sees the tets cut by the near plane clipped there, not culled), the
  * scalar is linear along the segment; the segment is split at the transfer function's nodes
  * and each piece is integrated in closed form (Moreland and Angel's Psi, from a table).
  * The segments are blended back to front into a 32-bit floating-point buffer, which is then
  * composited (premultiplied "over") onto the renderer's framebuffer. Optical model as VTK's
  * ray caster: attenuation = opacity / ScalarOpacityUnitDistance, colour times attenuation is
- * the emission.
+ * the emission. Tets whose scalar range has zero attenuation under the current transfer
+ * function are not drawn (the filter is rebuilt when the function or the scalars change).
  *
- * Input: a vtkUnstructuredGrid with point scalars, selected by the usual ScalarMode /
+ * Input: a vtkUnstructuredGrid with point or cell scalars, selected by the usual ScalarMode /
  * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than
  * tetrahedra (hexahedra, wedges, pyramids, prisms, polyhedra, quadratic cells) are split
  * crack-free by vtkCrackFreeTetrahedralize first, once, and again only when the input changes.
- * A tet with a NaN scalar is not drawn (transparent).
+ * A tet with a NaN scalar is not drawn (transparent). Cell scalars are constant per tet.
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
  * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,
@@ -35,16 +40,15 @@
  * the opaque depth (a texture of view depths), not by a depth test.
  *
  * Limits: the OpenGL order is exact for convex, acyclic meshes (MPVONC, the default, approximates
- * non-convex ones; see uvrMPVOSort.h); with OPENGL, tets with a vertex behind the eye are not
- * drawn (a camera inside the volume shows holes there); the CPU backend models no horizontal view
- * angle, off-axis projection, window centre or view shear (it warns once and renders the plain
- * camera); composite blending only; shading is ignored. The depth buffer is read back to the
- * CPU every frame (a multisampled framebuffer cannot be read: opaque geometry is then ignored,
- * with a warning). The triangles are generated on the
- * CPU (5 vertices and 12 indices per tet, vtkSMPTools) and uploaded every frame in batches of
- * BatchSize tets. Transfer functions of up to 64 nodes go to the shader as uniform arrays,
- * larger ones as a texture. Optically thin pieces (depth < 0.02) use a series for Psi, the
- * others the 512x512 uvr::PsiTable texture.
+ * non-convex ones; see uvrMPVOSort.h); the CPU backend models no horizontal view angle,
+ * off-axis projection, window centre or view shear (it warns once and renders the plain camera);
+ * composite blending only; shading is ignored. The depth buffer
+ * is read back to the CPU every frame (a multisampled framebuffer cannot be read: opaque
+ * geometry is then ignored, with a warning). The OpenGL backend needs geometry shaders and
+ * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;
+ * it draws the order in batches of BatchSize tets. Transfer functions of up to 64 nodes go to
+ * the shader as uniform arrays, larger ones as a texture. Optically thin pieces (depth < 0.02)
+ * use a series for Psi, the others the 512x512 uvr::PsiTable texture.
  */
 #ifndef vtkMPVOProjectedTetrahedraMapper_h
 #define vtkMPVOProjectedTetrahedraMapper_h
@@ -122,15 +126,15 @@ public:
   vtkGetMacro(LastFrameUsedOpaqueDepth, bool);
 
   ///@{
-  /// Tets uploaded and drawn per batch. Default 65536.
+  /// Tets drawn per draw call (OpenGL backend). Default 65536.
   vtkSetClampMacro(BatchSize, int, 1024, VTK_INT_MAX);
   vtkGetMacro(BatchSize, int);
   ///@}
 
   ///@{
   /// Figures of the last Render(): seconds spent building the face adjacency (0 when cached),
-  /// sorting, and generating and submitting the triangles (CPU side, the GPU may still be
-  /// busy); cycles the sort had to break; tets drawn (not culled or transparent). With the CPU
+  /// sorting, and filtering, uploading and drawing (CPU side, the GPU may still be busy);
+  /// cycles the sort had to break; tets drawn (finite scalars, some attenuation). With the CPU
   /// backend, SortTime is 0, DrawTime covers the ray casting and the upload, and the tets drawn
   /// are those with finite scalars (it culls nothing else).
   vtkGetMacro(AdjacencyBuildTime, double);
@@ -139,6 +143,16 @@ public:
   vtkGetMacro(NumberOfCycleBreaks, vtkIdType);
   vtkGetMacro(NumberOfTetsDrawn, vtkIdType);
   ///@}
+
+  /// Seconds of DrawTime (OpenGL backend) spent in the draw calls themselves. On a hardware GPU
+  /// they only queue work; on a software OpenGL (llvmpipe) the geometry stage runs inside them, on
+  /// the CPU. SortTime + DrawTime - SubmitTime is the mapper's own CPU work per frame.
+  vtkGetMacro(SubmitTime, double);
+
+  /// Bytes the last frame uploaded to the GPU (OpenGL backend): the order (4 bytes a drawn tet),
+  /// the opaque depth image when there is opaque geometry, and the points, scalars and tets only
+  /// in a frame where they changed (or the context did).
+  vtkGetMacro(LastUploadBytes, vtkIdType);
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
@@ -167,6 +181,8 @@ protected:
   double AdjacencyBuildTime = 0.0;
   double SortTime = 0.0;
   double DrawTime = 0.0;
+  double SubmitTime = 0.0;
+  vtkIdType LastUploadBytes = 0;
   vtkIdType NumberOfCycleBreaks = 0;
   vtkIdType NumberOfTetsDrawn = 0;
 

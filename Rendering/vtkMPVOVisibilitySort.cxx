@@ -13,6 +13,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -39,7 +40,7 @@ struct vtkMPVOVisibilitySort::Internals
 };
 
 vtkMPVOVisibilitySort::vtkMPVOVisibilitySort()
-  : Internal(new Internals)
+  : Internal(std::make_unique<Internals>())
 {
 }
 

@@ -10,13 +10,30 @@ caster, composited as a texture) and AUTO.
    reference of the mesh transformed by the same matrix, 50 dB.
 4. Hexahedra given to the mapper as they are (hexa.vtk, not split): the mapper splits them with
    vtkCrackFreeTetrahedralize itself; both backends against the reference of the split, 50 dB.
+5. The camera inside a 20^3 wavelet (60 degree view angle, near plane 0.5, two-point and
+   five-point opacity): both backends against the marched reference (rays start at the near
+   plane), 40 dB. The scene can fail a mapper that culls: the reference of the mesh without the
+   tets that reach in front of the near plane must stay below 40 dB.
+6. Cell scalars (a 10^3 wavelet's point scalars averaged to its tets, no point data left):
+   both backends, 50 dB against the marched reference with cell scalars.
+7. The mesh stays on the GPU: with the OPENGL backend the first frame uploads the points,
+   scalars and tets, a second frame from another view uploads only the order (4 bytes a drawn
+   tet), and a change of the scalars uploads the points and scalars again but not the tets.
+8. Transparent cells are not drawn: with an opacity function zero below the middle of the range,
+   OPENGL draws exactly the tets whose largest vertex scalar lies above it (counted here) and
+   still reaches 50 dB; back on the full two-point ramp, the same mapper draws every tet with
+   some attenuation again (the filter follows the transfer function).
+9. Two volumes in one renderer (a 10^3 wavelet and a copy moved beside it, apart on screen), each
+   with its own OPENGL mapper: 50 dB against the marched reference of the two meshes as one.
 """
 import uvrtesting as T
 import uvr
 from uvr import data, scene
 from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkFiltersGeneral import vtkTransformFilter
-from vtkmodules.vtkCommonCore import vtkObject
+from vtkmodules.vtkCommonCore import vtkIdList, vtkObject
+from vtkmodules.vtkFiltersCore import vtkAppendFilter, vtkExtractCells, vtkPointDataToCellData
+from vtkmodules.vtkRenderingCore import vtkCamera, vtkVolume
 
 vtkObject.GlobalWarningDisplayOff()
 BAR = 50.0
@@ -28,8 +45,8 @@ camera = scene.standard_camera(grid.GetBounds())
 prop = scene.standard_property(grid, "two-point", name=name)
 
 
-def render(mapper, grid=grid, prop=prop, camera=camera, transform=None):
-    window = scene.Window(grid, mapper, prop, array=name, association=association)
+def render(mapper, grid=grid, prop=prop, camera=camera, transform=None, array=name):
+    window = scene.Window(grid, mapper, prop, array=array, association=association)
     if transform is not None:
         window.volume.SetUserTransform(transform)
     window.render(camera)
@@ -112,4 +129,154 @@ for backend in (M.CPU, M.OPENGL):
     value = scene.psnr(reference, image)
     T.figure("hexa.vtk as hexahedra, %s backend: PSNR (dB)" % NAMES[backend], value)
     T.check(value >= BAR, "hexa.vtk as hexahedra, %s backend: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
+
+# 5. The camera inside the volume.
+INSIDE_BAR = 40.0
+wavelet = scene.wavelet(20)
+inside = vtkCamera()
+inside.SetPosition(3.0, -2.0, 1.5)
+inside.SetFocalPoint(-6.0, 5.0, -2.0)
+inside.SetViewUp(0.0, 0.0, 1.0)
+inside.SetViewAngle(60.0)
+NEAR = 0.5
+inside.SetClippingRange(NEAR, 60.0)
+eye = inside.GetPosition()
+axis = inside.GetDirectionOfProjection()
+keep = vtkIdList()
+for c in range(wavelet.GetNumberOfCells()):
+    ids = wavelet.GetCell(c).GetPointIds()
+    if all(sum((wavelet.GetPoint(ids.GetId(k))[a] - eye[a]) * axis[a] for a in range(3)) > NEAR for k in range(4)):
+        keep.InsertNextId(c)
+extract = vtkExtractCells()
+extract.SetInputData(wavelet)
+extract.SetCellList(keep)
+extract.Update()
+for opacity in ("two-point", "five-point"):
+    p = scene.standard_property(wavelet, opacity)
+    reference = scene.reference(wavelet, p, inside)
+    culled = scene.psnr(reference, scene.reference(extract.GetOutput(), p, inside))
+    T.figure("camera inside, %s: the culled mesh's reference: PSNR (dB)" % opacity, culled)
+    T.check(culled < INSIDE_BAR, "camera inside, %s: culling the %d tets in front of the near plane fails the bar "
+            "(%.1f dB < %.0f)" % (opacity, wavelet.GetNumberOfCells() - keep.GetNumberOfIds(), culled, INSIDE_BAR))
+    for backend in (M.CPU, M.OPENGL):
+        mapper = M()
+        mapper.SetBackend(backend)
+        image, _ = render(mapper, grid=wavelet, prop=p, camera=inside, array=None)
+        value = scene.psnr(reference, image)
+        T.figure("camera inside, %s, %s backend: PSNR (dB)" % (opacity, NAMES[backend]), value)
+        T.check(value >= INSIDE_BAR, "camera inside, %s, %s backend: %.1f dB >= %.0f"
+                % (opacity, NAMES[backend], value, INSIDE_BAR))
+
+# 6. Cell scalars.
+small = scene.wavelet(10)
+to_cells = vtkPointDataToCellData()
+to_cells.SetInputData(small)
+to_cells.Update()
+cell_grid = to_cells.GetOutput()
+cell_grid.GetPointData().Initialize()
+T.check(cell_grid.GetCellData().GetArray("RTData") is not None and cell_grid.GetPointData().GetNumberOfArrays() == 0,
+        "the cell-scalar wavelet has cell data RTData and no point data")
+cell_camera = scene.standard_camera(cell_grid.GetBounds())
+for opacity in ("two-point", "five-point"):
+    p = scene.standard_property(cell_grid, opacity, name="RTData")
+    reference = scene.reference(cell_grid, p, cell_camera, array="RTData")
+    for backend in (M.CPU, M.OPENGL):
+        mapper = M()
+        mapper.SetBackend(backend)
+        window = scene.Window(cell_grid, mapper, p, array="RTData", association="cell")
+        window.render(cell_camera)
+        value = scene.psnr(reference, window.image())
+        window.close()
+        T.figure("cell scalars, %s, %s backend: PSNR (dB)" % (opacity, NAMES[backend]), value)
+        T.check(mapper.GetLastBackend() == backend and value >= BAR, "cell scalars, %s, %s backend: %.1f dB >= %.0f"
+                % (opacity, NAMES[backend], value, BAR))
+
+# 7. Uploads.
+mapper = M()
+mapper.SetBackendToOpenGL()
+p = scene.standard_property(small, "two-point")
+window = scene.Window(small, mapper, p)
+window.render(scene.standard_camera(small.GetBounds()))
+first = mapper.GetLastUploadBytes()
+mesh_bytes = 16 * small.GetNumberOfPoints() + 16 * small.GetNumberOfCells()
+window.render(scene.standard_camera(small.GetBounds(), 110.0, -30.0))
+second, drawn = mapper.GetLastUploadBytes(), mapper.GetNumberOfTetsDrawn()
+small.GetPointData().GetScalars().Modified()
+window.render(scene.standard_camera(small.GetBounds()))
+third = mapper.GetLastUploadBytes()
+window.close()
+T.figure("uploads: first frame (bytes)", first)
+T.figure("uploads: second frame (bytes)", second)
+T.figure("uploads: after a scalar change (bytes)", third)
+T.check(first >= mesh_bytes, "first frame uploads the mesh (%d bytes >= %d)" % (first, mesh_bytes))
+T.check(drawn > 0 and second == 4 * drawn, "second frame uploads the order only (%d bytes, %d tets drawn)"
+        % (second, drawn))
+T.check(16 * small.GetNumberOfPoints() + 4 * drawn <= third < mesh_bytes,
+        "a scalar change uploads the points and scalars again, not the tets (%d bytes)" % third)
+
+# 8. Transparent cells.
+lo, hi = scene.scalar_range(small)
+middle = 0.5 * (lo + hi)
+half = scene.standard_property(small, "two-point")
+half.GetScalarOpacity().RemoveAllPoints()
+half.GetScalarOpacity().AddPoint(lo, 0.0)
+half.GetScalarOpacity().AddPoint(middle, 0.0)
+half.GetScalarOpacity().AddPoint(hi, 0.3)
+scalars = small.GetPointData().GetScalars()
+expected = sum(1 for c in range(small.GetNumberOfCells())
+               if max(scalars.GetValue(small.GetCell(c).GetPointId(k)) for k in range(4)) > middle)
+camera10 = scene.standard_camera(small.GetBounds())
+reference = scene.reference(small, half, camera10)
+mapper = M()
+mapper.SetBackendToOpenGL()
+window = scene.Window(small, mapper, half)
+window.render(camera10)
+value = scene.psnr(reference, window.image())
+drawn_half = mapper.GetNumberOfTetsDrawn()
+T.figure("opacity zero below the middle: tets drawn", drawn_half)
+T.figure("opacity zero below the middle: PSNR (dB)", value)
+T.check(drawn_half == expected and expected < small.GetNumberOfCells(),
+        "opacity zero below the middle: %d tets drawn, %d expected of %d" % (drawn_half, expected,
+                                                                             small.GetNumberOfCells()))
+T.check(value >= BAR, "opacity zero below the middle: %.1f dB >= %.0f" % (value, BAR))
+window.volume.SetProperty(p)
+window.render(camera10)
+T.check(mapper.GetNumberOfTetsDrawn() > drawn_half, "back on the two-point ramp: %d tets drawn (> %d)"
+        % (mapper.GetNumberOfTetsDrawn(), drawn_half))
+window.close()
+
+# 9. Two volumes in one renderer.
+shift = vtkTransform()
+shift.Translate(14.0, 0.0, 0.0)
+moved = vtkTransformFilter()
+moved.SetInputData(small)
+moved.SetTransform(shift)
+moved.Update()
+second_grid = moved.GetOutput()
+union = vtkAppendFilter()
+union.AddInputData(small)
+union.AddInputData(second_grid)
+union.Update()
+both = union.GetOutput()
+p = scene.standard_property(both, "two-point")
+two_camera = scene.standard_camera(both.GetBounds(), 0.0, 15.0)
+reference = scene.reference(both, p, two_camera)
+first_mapper = M()
+first_mapper.SetBackendToOpenGL()
+window = scene.Window(small, first_mapper, p)
+second_mapper = M()
+second_mapper.SetBackendToOpenGL()
+second_mapper.SetInputData(second_grid)
+second_volume = vtkVolume()
+second_volume.SetMapper(second_mapper)
+second_volume.SetProperty(p)
+window.renderer.AddVolume(second_volume)
+window.render(two_camera)
+value = scene.psnr(reference, window.image())
+window.close()
+T.figure("two volumes in one renderer, OPENGL: PSNR (dB)", value)
+T.check(first_mapper.GetNumberOfTetsDrawn() > 0 and second_mapper.GetNumberOfTetsDrawn() > 0,
+        "two volumes: both mappers drew (%d, %d tets)" % (first_mapper.GetNumberOfTetsDrawn(),
+                                                          second_mapper.GetNumberOfTetsDrawn()))
+T.check(value >= BAR, "two volumes in one renderer: %.1f dB >= %.0f" % (value, BAR))
 T.finish()
