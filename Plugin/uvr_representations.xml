@@ -37,6 +37,7 @@
           <Entry value="0" text="MPVO" />
           <Entry value="1" text="MPVONC" />
           <Entry value="2" text="MPVONC, deferred boundary" />
+          <Entry value="3" text="Image-space exact" />
         </EnumerationDomain>
         <Documentation>
           Visibility ordering of the tetrahedra. MPVO: relations across interior faces
@@ -45,7 +46,10 @@
           released farthest first, which separates disconnected parts. MPVONC, deferred
           boundary: every boundary cell that becomes ready waits for its turn by depth;
           helps connected non-convex meshes (a U seen across its gap) at about twice the
-          sort time. None of the three is exact for non-convex meshes.
+          sort time. None of these three is exact for non-convex meshes. Image-space exact:
+          the boundary faces are also ray-tested at the frame's pixel centres, which orders
+          cells that see each other across empty space: exact along every pixel's ray for an
+          acyclic mesh, convex or not (with "MPVO sort + VTK PT", along a 512 x 512 grid).
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="IntegrationMode"

@@ -1356,10 +1356,29 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     worldToModel->MultiplyPoint(e, m);
     viewPoint[0] = m[0] / m[3], viewPoint[1] = m[1] / m[3], viewPoint[2] = m[2] / m[3];
   }
-  impl.Sort.SetMode(this->SortMode == MPVO
-      ? uvr::MPVOSort::MPVO
-      : (this->SortMode == MPVONC ? uvr::MPVOSort::MPVONC : uvr::MPVOSort::MPVONCDeferBoundary));
-  uvr::SortBackToFront(impl.Mesh, impl.Sort, viewPoint, parallel, impl.FaceOrder, impl.Order);
+  if (this->SortMode == IMAGE_SPACE_EXACT)
+  {
+    // The sample grid is the frame's: model -> world -> eye -> NDC, over the drawn pixels.
+    uvr::SampleView view;
+    view.Width = frame.Width;
+    view.Height = frame.Height;
+    view.Parallel = parallel;
+    std::copy(viewPoint, viewPoint + 3, view.ViewPoint);
+    vtkNew<vtkMatrix4x4> projectionView;
+    vtkMatrix4x4::Multiply4x4(frame.Projection, camera->GetViewTransformMatrix(), projectionView);
+    vtkNew<vtkMatrix4x4> modelToNDC;
+    vtkMatrix4x4::Multiply4x4(projectionView, modelToWorld, modelToNDC);
+    std::copy(modelToNDC->GetData(), modelToNDC->GetData() + 16, view.ModelToNDC);
+    impl.Sort.SetMode(uvr::MPVOSort::ImageSpaceExact);
+    uvr::SortBackToFront(impl.Mesh, impl.Sort, view, impl.FaceOrder, impl.Order);
+  }
+  else
+  {
+    impl.Sort.SetMode(this->SortMode == MPVO
+        ? uvr::MPVOSort::MPVO
+        : (this->SortMode == MPVONC ? uvr::MPVOSort::MPVONC : uvr::MPVOSort::MPVONCDeferBoundary));
+    uvr::SortBackToFront(impl.Mesh, impl.Sort, viewPoint, parallel, impl.FaceOrder, impl.Order);
+  }
   this->NumberOfCycleBreaks = impl.Sort.GetNumberOfCycleBreaks();
   timer->StopTimer();
   this->SortTime = timer->GetElapsedTime();
@@ -1647,8 +1666,8 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
-  os << indent << "SortMode: "
-     << (this->SortMode == MPVO ? "MPVO" : (this->SortMode == MPVONC ? "MPVONC" : "MPVONCDeferBoundary")) << "\n";
+  const char* sortModes[4] = { "MPVO", "MPVONC", "MPVONCDeferBoundary", "ImageSpaceExact" };
+  os << indent << "SortMode: " << sortModes[this->SortMode] << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
   const char* backends[3] = { "Auto", "OpenGL", "CPU" };
   os << indent << "Backend: " << backends[this->Backend] << "\n";

@@ -91,12 +91,16 @@ public:
   {
     MPVO = 0,               ///< plain MPVO (exact for convex meshes)
     MPVONC = 1,             ///< MPVONC: boundary sources released by depth (default)
-    MPVONC_DEFER_BOUNDARY = 2 ///< also boundary cells that become ready later (slower)
+    MPVONC_DEFER_BOUNDARY = 2, ///< also boundary cells that become ready later (slower)
+    IMAGE_SPACE_EXACT = 3      ///< MPVONC plus the boundary relations at the frame's pixels: exact there
   };
 
   ///@{
   /// The visibility sort's seeding for non-convex meshes (see uvrMPVOSort.h). Default MPVONC.
-  vtkSetClampMacro(SortMode, int, MPVO, MPVONC_DEFER_BOUNDARY);
+  /// IMAGE_SPACE_EXACT ray-tests the boundary faces at the pixel centres of the frame, so the
+  /// order is exact along every pixel's ray for an acyclic mesh, convex or not (it costs a
+  /// boundary-face raster per frame). The CPU backend needs no order and ignores this.
+  vtkSetClampMacro(SortMode, int, MPVO, IMAGE_SPACE_EXACT);
   vtkGetMacro(SortMode, int);
   ///@}
 

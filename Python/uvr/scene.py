@@ -214,6 +214,33 @@ def wavelet(n, tetrahedralize=True):
     return append.GetOutput()
 
 
+def wavelet_without(n, remove):
+    """The n^3-cell wavelet grid without the cells (i, j, k) for which remove(i, j, k) is true, in
+    tets: non-convex test meshes (a block with a tunnel, slabs with a gap)."""
+    from vtkmodules.vtkCommonCore import vtkIdList
+    from vtkmodules.vtkFiltersCore import vtkAppendFilter, vtkExtractCells
+    from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+    from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+    source = vtkRTAnalyticSource()
+    source.SetWholeExtent(0, n, 0, n, 0, n)
+    source.Update()
+    keep = vtkIdList()
+    for c in range(n * n * n):
+        i, j, k = c % n, (c // n) % n, c // (n * n)
+        if not remove(i, j, k):
+            keep.InsertNextId(c)
+    extract = vtkExtractCells()
+    extract.SetInputData(source.GetOutput())
+    extract.SetCellList(keep)
+    split = vtkDataSetTriangleFilter()
+    split.SetInputConnection(extract.GetOutputPort())
+    split.Update()
+    append = vtkAppendFilter()  # a plain vtkUnstructuredGrid
+    append.SetInputData(split.GetOutput())
+    append.Update()
+    return append.GetOutput()
+
+
 def write_png(image, path):
     """Write an RGB image (unsigned char, or float in [0, 1] as the reference gives) to PNG."""
     from vtkmodules.vtkIOImage import vtkPNGWriter

@@ -15,11 +15,7 @@ import time
 import uvrtesting as T
 import uvr
 from uvr import data, scene
-from vtkmodules.vtkCommonCore import vtkIdList, vtkSMPTools
-from vtkmodules.vtkFiltersCore import vtkAppendFilter
-from vtkmodules.vtkFiltersCore import vtkExtractCells
-from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
-from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+from vtkmodules.vtkCommonCore import vtkSMPTools
 
 Sort = uvr.vtkMPVOVisibilitySort
 MODES = (("MPVO", Sort.MPVO), ("MPVONC", Sort.MPVONC), ("exact", Sort.IMAGE_SPACE_EXACT))
@@ -27,36 +23,14 @@ VIEWS = ((30.0, 20.0, False), (-60.0, 70.0, False), (200.0, 35.0, True), (95.0, 
 SAMPLES = (320, 240)  # the sample grid: not square, so the aspect ratio is exercised
 
 
-def hex_grid_without(n, remove):
-    """The n^3-cell wavelet grid without the cells (i, j, k) for which remove is true, in tets."""
-    source = vtkRTAnalyticSource()
-    source.SetWholeExtent(0, n, 0, n, 0, n)
-    source.Update()
-    keep = vtkIdList()
-    for c in range(n * n * n):
-        i, j, k = c % n, (c // n) % n, c // (n * n)
-        if not remove(i, j, k):
-            keep.InsertNextId(c)
-    extract = vtkExtractCells()
-    extract.SetInputData(source.GetOutput())
-    extract.SetCellList(keep)
-    split = vtkDataSetTriangleFilter()
-    split.SetInputConnection(extract.GetOutputPort())
-    split.Update()
-    append = vtkAppendFilter()  # a plain vtkUnstructuredGrid
-    append.SetInputData(split.GetOutput())
-    append.Update()
-    return append.GetOutput()
-
-
 vtkSMPTools.SetBackend("STDThread")
 meshes = [("SPX", data.load(T.data("SPX.vtu"))[0], 32, VIEWS),
           ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[0], 24, VIEWS),
           ("Combustor", data.load(T.data("combxyz.bin"))[0], 24, VIEWS),
           # a tunnel along z through a 12^3 block: a ring
-          ("ring", hex_grid_without(12, lambda i, j, k: 4 <= i <= 7 and 3 <= j <= 8), 48, VIEWS),
+          ("ring", scene.wavelet_without(12, lambda i, j, k: 4 <= i <= 7 and 3 <= j <= 8), 48, VIEWS),
           # two slabs, z < 4 and z >= 7
-          ("two slabs", hex_grid_without(10, lambda i, j, k: 4 <= k <= 6), 48, VIEWS),
+          ("two slabs", scene.wavelet_without(10, lambda i, j, k: 4 <= k <= 6), 48, VIEWS),
           ("wavelet 60^3", scene.wavelet(60), 12, VIEWS[::2])]
 nonconvex_mpvo = 0
 for label, grid, rays, views in meshes:

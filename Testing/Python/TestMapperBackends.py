@@ -25,6 +25,9 @@ caster, composited as a texture) and AUTO.
    some attenuation again (the filter follows the transfer function).
 9. Two volumes in one renderer (a 10^3 wavelet and a copy moved beside it, apart on screen), each
    with its own OPENGL mapper: 50 dB against the marched reference of the two meshes as one.
+10. A non-convex mesh (a 12^3 block with a tunnel through it, where cells see each other across
+   the hole), OPENGL with SortMode IMAGE_SPACE_EXACT (the order exact at the frame's pixels):
+   50 dB against the marched reference from three oblique views; MPVONC's figure beside it.
 """
 import uvrtesting as T
 import uvr
@@ -279,4 +282,20 @@ T.check(first_mapper.GetNumberOfTetsDrawn() > 0 and second_mapper.GetNumberOfTet
         "two volumes: both mappers drew (%d, %d tets)" % (first_mapper.GetNumberOfTetsDrawn(),
                                                           second_mapper.GetNumberOfTetsDrawn()))
 T.check(value >= BAR, "two volumes in one renderer: %.1f dB >= %.0f" % (value, BAR))
+
+# 10. A ring: the image-space exact order.
+ring = scene.wavelet_without(12, lambda i, j, k: 4 <= i <= 7 and 3 <= j <= 8)
+ring_prop = scene.standard_property(ring, "five-point")
+for azimuth, elevation in ((30.0, 20.0), (-60.0, 70.0), (75.0, -35.0)):
+    ring_camera = scene.standard_camera(ring.GetBounds(), azimuth, elevation)
+    reference = scene.reference(ring, ring_prop, ring_camera)
+    values = {}
+    for label, mode in (("MPVONC", M.MPVONC), ("IMAGE_SPACE_EXACT", M.IMAGE_SPACE_EXACT)):
+        mapper = M()
+        mapper.SetBackendToOpenGL()
+        mapper.SetSortMode(mode)
+        values[label] = scene.psnr(reference, render(mapper, ring, ring_prop, ring_camera, array=None)[0])
+        T.figure("ring az %d el %d, OPENGL %s: PSNR (dB)" % (azimuth, elevation, label), values[label])
+    T.check(values["IMAGE_SPACE_EXACT"] >= BAR, "ring az %d el %d: the exact order reaches %.1f dB >= %.0f"
+            % (azimuth, elevation, values["IMAGE_SPACE_EXACT"], BAR))
 T.finish()
