@@ -11,7 +11,11 @@ mapper the part of that which is its own work (sort, filter, upload: its
 SortTime + DrawTime - SubmitTime, what the frame costs the CPU when a GPU runs
 the draw calls), and PSNR over the covered
 pixels at --reference-size against UVR's marched reference and against VTK's
-ray caster. The machine is noisy: compare ratios within one run.
+ray caster, and against VTK's ray caster at the full window size in the first
+view (covered pixels: where UVR's exact cell walk has any opacity). The
+-avg mappers are UVR's mapper in its Averaged integration mode (the classic
+thick-vertex model), beside the Exact default. The machine is noisy: compare
+ratios within one run.
 """
 import argparse
 import os
@@ -27,7 +31,8 @@ def parse(argv):
                         help="spx, bluntfin, combustor, tornado, tornadoN, waveletN (N^3 cells: 60 gives 1.08M "
                              "tets), all (every dataset file in Testing/Data), or file paths")
     parser.add_argument("--mappers", nargs="+", default=None,
-                        help="pt raycast zsweep cellwalk uvr uvr-gl (default: all available; zsweep only below "
+                        help="pt raycast zsweep cellwalk uvr uvr-gl uvr-avg uvr-gl-avg (default: all available; "
+                             "zsweep only below "
                              "50k tets: it takes minutes a frame above). uvr is UVR's mapper with its automatic "
                              "backend (the CPU cell walk under a software OpenGL), uvr-gl forces its OpenGL "
                              "projected tetrahedra")
@@ -101,10 +106,12 @@ def make(mapper, grid, prop, size, name, association):
     import uvr
     if mapper == "cellwalk":
         return CPURenderer(grid, prop, size, name)
-    if mapper in ("uvr", "uvr-gl"):
+    if mapper in ("uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg"):
         uvr_mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
-        if mapper == "uvr-gl":
+        if mapper.startswith("uvr-gl"):
             uvr_mapper.SetBackendToOpenGL()
+        if mapper.endswith("-avg"):
+            uvr_mapper.SetIntegrationModeToAveraged()
         return scene.Window(grid, uvr_mapper, prop, (size, size), array=name, association=association)
     return scene.Window(grid, scene.make_vtk_mapper(mapper), prop, (size, size), array=name,
                         association=association)
@@ -133,7 +140,7 @@ def main(argv=None):
     vtkObject.GlobalWarningDisplayOff()
     available = ["pt", "raycast", "zsweep", "cellwalk"]
     if hasattr(uvr, "vtkMPVOProjectedTetrahedraMapper"):
-        available += ["uvr", "uvr-gl"]
+        available += ["uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg"]
     mappers = args.mappers or available
     for mapper in mappers:
         if mapper not in available:
@@ -157,8 +164,9 @@ def main(argv=None):
         print("OpenGL: %s" % gl_info())
     print("window %dx%d, %d views, %s opacity, PSNR at %dx%d over the covered pixels"
           % (args.size, args.size, args.views, args.opacity, args.reference_size, args.reference_size))
-    header = "%-14s %9s %-9s %9s %9s %10s %10s %9s %9s" % ("dataset", "cells", "mapper", "first s", "median s",
-                                                           "16x16 s", "16x16 own", "PSNR ref", "PSNR VTKrc")
+    header = "%-14s %9s %-10s %9s %9s %10s %10s %9s %9s %9s" % (
+        "dataset", "cells", "mapper", "first s", "median s", "16x16 s", "16x16 own", "PSNR ref", "PSNR VTKrc",
+        "VTKrc %d" % args.size)
     print(header)
     print("-" * len(header))
     sys.stdout.flush()
@@ -168,7 +176,7 @@ def main(argv=None):
         prop = scene.standard_property(grid, args.opacity, name=name)
         bounds = grid.GetBounds()
         views = [scene.standard_camera(bounds, 30.0 + k * 360.0 / args.views, 20.0) for k in range(args.views)]
-        reference = rc_image = None
+        reference = rc_image = rc_full = full_mask = None
         if not args.no_psnr:
             small = (args.reference_size, args.reference_size)
             reference = scene.reference(grid, prop, views[0], small, array=name)
@@ -177,11 +185,22 @@ def main(argv=None):
                 window.render(views[0])
                 rc_image = window.image()
                 window.close()
+                if "cellwalk" in available:
+                    window = make("raycast", grid, prop, args.size, name, association)
+                    window.render(views[0])
+                    rc_full = window.image()
+                    window.close()
+                    walker = make("cellwalk", grid, prop, args.size, name, association)
+                    walker.render(views[0])
+                    full_mask = walker.image().GetPointData().GetArray("Alpha")
         for mapper in mappers:
             if mapper == "zsweep" and cells > 50000 and args.mappers is None:
                 continue
             renderer = make(mapper, grid, prop, args.size, name, association)
             first = renderer.render(views[0])
+            psnr_full = "-"
+            if rc_full is not None and mapper != "raycast":
+                psnr_full = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(rc_full, renderer.image(), full_mask)
             times = [renderer.render(view) for view in views]
             renderer.close()
             tiny = own = "-"
@@ -208,9 +227,8 @@ def main(argv=None):
                 if rc_image is not None and mapper != "raycast":
                     psnr_rc = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(
                         rc_image, image, scene.coverage(reference))
-            print("%-14s %9d %-9s %9.3f %9.3f %10s %10s %9s %9s" % (label, cells, mapper, first,
-                                                                    statistics.median(times), tiny, own, psnr_ref,
-                                                                    psnr_rc))
+            print("%-14s %9d %-10s %9.3f %9.3f %10s %10s %9s %9s %9s" % (
+                label, cells, mapper, first, statistics.median(times), tiny, own, psnr_ref, psnr_rc, psnr_full))
             sys.stdout.flush()
     return 0
 
