@@ -1,4 +1,5 @@
 #include "uvrCellWalkRayCaster.h"
+#include "uvrVector3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,18 +9,6 @@ namespace uvr
 {
 namespace
 {
-double Dot(const double* a, const double* b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-void Cross(const double* a, const double* b, double* out)
-{
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 bool Normalize(double* v)
 {
   const double n = std::sqrt(Dot(v, v));

@@ -1,4 +1,5 @@
 #include "uvrFaceAdjacency.h"
+#include "uvrVector3.h"
 
 #include <algorithm>
 #include <array>
@@ -61,17 +62,6 @@ struct WideRecord
   }
 };
 
-double Dot(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-void Cross(const double a[3], const double b[3], double r[3])
-{
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 std::uint8_t ClassifyTet(const TetMeshView& mesh, const std::int64_t* ids)
 {

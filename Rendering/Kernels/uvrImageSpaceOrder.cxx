@@ -1,4 +1,5 @@
 #include "uvrImageSpaceOrder.h"
+#include "uvrVector3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,21 +7,6 @@
 
 namespace uvr
 {
-namespace
-{
-double Dot(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-void Cross(const double a[3], const double b[3], double r[3])
-{
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
-}
-
 BoundaryFaceRaster::BoundaryFaceRaster() = default;
 BoundaryFaceRaster::~BoundaryFaceRaster() = default;
 

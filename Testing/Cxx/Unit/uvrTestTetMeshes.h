@@ -4,6 +4,7 @@
 #define uvrTestTetMeshes_h
 
 #include "uvrTetMesh.h"
+#include "uvrVisibilityOrderCheck.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -110,52 +111,14 @@ inline OwnedMesh MakeKuhnBlock(const int n[3], const double origin[3], double h,
 inline bool RayTetInterval(const OwnedMesh& m, std::int64_t t, const double o[3], const double d[3],
   double tMin, double& tIn, double& tOut)
 {
-  const std::int64_t* tet = m.Tets.data() + 4 * t;
-  tIn = tMin;
-  tOut = std::numeric_limits<double>::infinity();
-  for (int f = 0; f < 4; ++f)
+  uvr::Ray ray;
+  for (int k = 0; k < 3; ++k)
   {
-    const double* p0 = m.Points.data() + 3 * tet[uvr::kTetFaceVertices[f][0]];
-    const double* p1 = m.Points.data() + 3 * tet[uvr::kTetFaceVertices[f][1]];
-    const double* p2 = m.Points.data() + 3 * tet[uvr::kTetFaceVertices[f][2]];
-    const double* opp = m.Points.data() + 3 * tet[f];
-    double u[3], v[3], n[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      u[k] = p1[k] - p0[k];
-      v[k] = p2[k] - p0[k];
-    }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
-    double side = 0, num = 0, den = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      side += n[k] * (opp[k] - p0[k]);
-      num += n[k] * (o[k] - p0[k]);
-      den += n[k] * d[k];
-    }
-    if (side == 0)
-      return false;
-    if (side > 0) // make n point outwards
-    {
-      num = -num;
-      den = -den;
-    }
-    // inside where num + t den <= 0
-    if (den == 0)
-    {
-      if (num > 0)
-        return false;
-      continue;
-    }
-    const double tc = -num / den;
-    if (den > 0)
-      tOut = std::min(tOut, tc);
-    else
-      tIn = std::max(tIn, tc);
+    ray.Origin[k] = o[k];
+    ray.Direction[k] = d[k];
   }
-  return tOut > tIn;
+  ray.TMin = tMin;
+  return uvr::RayTetInterval(m.View(), t, ray, tIn, tOut);
 }
 
 /// Casts rays and checks that, for every two tets that follow each other along a ray, the
