@@ -1067,6 +1067,9 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderCPU(Frame& frame)
   }
   // Cell scalars are read in place (impl.Scalars outlives the frame).
   caster.SetCellScalars(impl.CellScalars ? impl.Scalars.data() : nullptr);
+  // The walk still crosses fully transparent tets but skips their integration.
+  impl.UpdateVisible(frame.TF);
+  caster.SetTetVisibility(impl.Visible.data());
   caster.SetTransferFunction(frame.TF);
   caster.SetIntegrationMode(
     this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);

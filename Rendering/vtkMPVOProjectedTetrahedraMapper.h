@@ -17,7 +17,8 @@
  * composited (premultiplied "over") onto the renderer's framebuffer. Optical model as VTK's
  * ray caster: attenuation = opacity / ScalarOpacityUnitDistance, colour times attenuation is
  * the emission. Tets whose scalar range has zero attenuation under the current transfer
- * function are not drawn (the filter is rebuilt when the function or the scalars change).
+ * function are not drawn (the filter is rebuilt when the function or the scalars change); the
+ * CPU backend's rays cross them without integrating them.
  *
  * Input: a vtkUnstructuredGrid with point or cell scalars, selected by the usual ScalarMode /
  * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than

@@ -899,7 +899,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
       const double b = std::min(t1, ray.TFar);
-      if (b > a)
+      if (b > a && (!this->TetVisibility || this->TetVisibility[cur]))
       {
         const double span = t1 - t0;
         double sa, sb;

@@ -84,6 +84,10 @@ public:
   void SetPointScalars(const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
   void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
+  /// Optional, one flag per tet: 0 marks a tet whose segments the transfer function makes fully
+  /// transparent (zero attenuation over its scalar range), whose integration the walk then skips:
+  /// the same image, for less work. nullptr (the default): every tet is integrated. Not copied.
+  void SetTetVisibility(const unsigned char* visibleOrNull) { this->TetVisibility = visibleOrNull; }
   void SetTransferFunction(const TransferFunction& tf) { this->TF = tf; }
   void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
   void SetBackground(double r, double g, double b);
@@ -155,6 +159,7 @@ private:
   std::vector<PackedTet> Tets;
   std::vector<PackedPoint> PointRecords;
   const double* CellScalars = nullptr;
+  const unsigned char* TetVisibility = nullptr;
   TransferFunction TF;
   IntegrationMode Mode = IntegrationMode::Exact;
   double Background[3] = { 0.0, 0.0, 0.0 };

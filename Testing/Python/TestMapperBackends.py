@@ -22,7 +22,8 @@ caster, composited as a texture) and AUTO.
 8. Transparent cells are not drawn: with an opacity function zero below the middle of the range,
    OPENGL draws exactly the tets whose largest vertex scalar lies above it (counted here) and
    still reaches 50 dB; back on the full two-point ramp, the same mapper draws every tet with
-   some attenuation again (the filter follows the transfer function).
+   some attenuation again (the filter follows the transfer function). The CPU backend, which
+   skips their integration, reaches the same bar.
 9. Two volumes in one renderer (a 10^3 wavelet and a copy moved beside it, apart on screen), each
    with its own OPENGL mapper: 50 dB against the marched reference of the two meshes as one.
 10. A non-convex mesh (a 12^3 block with a tunnel through it, where cells see each other across
@@ -247,6 +248,15 @@ window.render(camera10)
 T.check(mapper.GetNumberOfTetsDrawn() > drawn_half, "back on the two-point ramp: %d tets drawn (> %d)"
         % (mapper.GetNumberOfTetsDrawn(), drawn_half))
 window.close()
+# The CPU backend crosses the transparent tets without integrating them: the same bar.
+cpu = M()
+cpu.SetBackendToCPU()
+window = scene.Window(small, cpu, half)
+window.render(camera10)
+value = scene.psnr(reference, window.image())
+window.close()
+T.figure("opacity zero below the middle, CPU: PSNR (dB)", value)
+T.check(value >= BAR, "opacity zero below the middle, CPU: %.1f dB >= %.0f" % (value, BAR))
 
 # 9. Two volumes in one renderer.
 shift = vtkTransform()

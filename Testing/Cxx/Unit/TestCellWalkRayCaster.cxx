@@ -817,6 +817,71 @@ void Bench()
 }
 }
 
+// SetTetVisibility: tets marked transparent are crossed but not integrated. With a transfer
+// function that is zero below 0.5 and a mask of exactly the tets whose scalars stay below it, the
+// image is the same to the bit; marking every tet transparent empties it.
+void TestTetVisibility()
+{
+  const double lo[3] = { 0, 0, 0 };
+  Mesh m;
+  const int dims[3] = { 4, 4, 4 };
+  AddGrid(m, dims, lo, 0.25, [](const double* p) { return p[0]; }); // 0 .. 1 along x
+  m.BuildNeighbors();
+  uvr::TransferFunction tf;
+  tf.AddNode(0.0, 0.9, 0.5, 0.1, 0.0);
+  tf.AddNode(0.5, 0.9, 0.5, 0.1, 0.0);
+  tf.AddNode(1.0, 0.2, 0.4, 0.8, 3.0);
+  const std::size_t nt = m.Tets.size() / 4;
+  std::vector<unsigned char> visible(nt), none(nt, 0);
+  std::size_t hidden = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    double top = 0.0;
+    for (int k = 0; k < 4; ++k)
+    {
+      top = std::max(top, m.Scalars[m.Tets[4 * t + k]]);
+    }
+    visible[t] = top > 0.5;
+    hidden += !visible[t];
+  }
+  Check(hidden > 0 && hidden < nt, "some tets are transparent", double(hidden), double(nt));
+  uvr::CellWalkRayCaster rc;
+  rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
+  rc.SetTransferFunction(tf);
+  const double up[3] = { 0, 1, 0 };
+  const double eye[3] = { 3.0, 2.0, 4.0 };
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  uvr::Camera cam;
+  for (int k = 0; k < 3; ++k)
+  {
+    cam.Position[k] = eye[k];
+    cam.FocalPoint[k] = focal[k];
+    cam.ViewUp[k] = up[k];
+  }
+  cam.ClippingRange[0] = 0.1;
+  cam.ClippingRange[1] = 100.0;
+  Check(rc.SetCamera(cam, 24, 24), "SetCamera accepts the camera");
+  std::vector<float> all, masked, empty;
+  rc.Render(all);
+  rc.SetTetVisibility(visible.data());
+  rc.Render(masked);
+  rc.SetTetVisibility(none.data());
+  rc.Render(empty);
+  float alpha = 0.0f;
+  for (std::size_t p = 3; p < all.size(); p += 4)
+  {
+    alpha = std::max(alpha, all[p]);
+  }
+  Check(alpha > 0.1f, "the view sees the opaque half", alpha, 0.1);
+  Check(masked == all, "skipping the transparent tets changes no pixel");
+  float emptyAlpha = 0.0f;
+  for (std::size_t p = 3; p < empty.size(); p += 4)
+  {
+    emptyAlpha = std::max(emptyAlpha, empty[p]);
+  }
+  Check(emptyAlpha == 0.0f, "every tet marked transparent: nothing is drawn", emptyAlpha, 0.0);
+}
+
 int main()
 {
   TestAxisViews();
@@ -827,6 +892,7 @@ int main()
   TestDegenerate();
   TestImageAndTermination();
   TestFarLimits();
+  TestTetVisibility();
   Bench();
   if (failures)
   {
