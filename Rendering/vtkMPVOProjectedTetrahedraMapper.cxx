@@ -602,6 +602,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkMTimeType GPUCellsTime = 0;
   double Centre[3] = { 0.0, 0.0, 0.0 };
   int MaxTextureBufferSize = -1;
+  bool WarnedTextureBuffer = false;
   // Backend choice: the context's GL_RENDERER, read once; -1 until read.
   int SoftwareRenderer = -1;
   std::string RendererString;
@@ -895,7 +896,30 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend(vtkOpenGLRenderWindow*)
   {
     return this->Backend;
   }
-  return impl.SoftwareRenderer ? CPU : OPENGL;
+  if (impl.SoftwareRenderer)
+  {
+    return CPU;
+  }
+  // A mesh the OpenGL backend cannot hold (its buffer textures) goes to the CPU backend.
+  if (impl.MaxTextureBufferSize < 0)
+  {
+    GLint size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
+    impl.MaxTextureBufferSize = size;
+  }
+  const uvr::TetMeshView mesh = impl.Mesh.View();
+  if (mesh.NumberOfPoints > impl.MaxTextureBufferSize || mesh.NumberOfTets > impl.MaxTextureBufferSize)
+  {
+    if (!impl.WarnedTextureBuffer)
+    {
+      vtkWarningMacro("The mesh (" << mesh.NumberOfPoints << " points, " << mesh.NumberOfTets
+                                   << " tets) exceeds this OpenGL's texture buffer size ("
+                                   << impl.MaxTextureBufferSize << "): rendering with the CPU backend.");
+      impl.WarnedTextureBuffer = true;
+    }
+    return CPU;
+  }
+  return OPENGL;
 }
 
 bool vtkMPVOProjectedTetrahedraMapper::ReadOpaqueDepth(Frame& frame)

@@ -31,7 +31,8 @@
  * threads over vtkSMPTools) at the viewport's size, uploads it as a float RGBA texture and
  * composites it the same way; AUTO (the default) takes CPU on a software OpenGL (llvmpipe,
  * softpipe, swrast: the GL_RENDERER string, read once a context), where rasterizing millions of
- * fragments is slower than casting rays, and OPENGL otherwise. GetLastBackend says which one drew
+ * fragments is slower than casting rays, and OPENGL otherwise (CPU also when the mesh exceeds the
+ * OpenGL's GL_MAX_TEXTURE_BUFFER_SIZE, with a warning). GetLastBackend says which one drew
  * the last frame. The CPU backend handles a camera inside the volume (rays start at the near
  * plane), non-convex meshes exactly, and any affine volume matrix (it transforms the points).
  *
