@@ -29,6 +29,9 @@ caster, composited as a texture) and AUTO.
 10. A non-convex mesh (a 12^3 block with a tunnel through it, where cells see each other across
    the hole), OPENGL with SortMode IMAGE_SPACE_EXACT (the order exact at the frame's pixels):
    50 dB against the marched reference from three oblique views; MPVONC's figure beside it.
+11. The cell walk as the fast exact reference, where marching would be slow: the 1.08M-tet wavelet
+   at 256x256, both backends against vtkCellWalkRayCaster's float image, over the pixels it
+   covers, 50 dB.
 """
 import uvrtesting as T
 import uvr
@@ -308,4 +311,22 @@ for azimuth, elevation in ((30.0, 20.0), (-60.0, 70.0), (75.0, -35.0)):
         T.figure("ring az %d el %d, OPENGL %s: PSNR (dB)" % (azimuth, elevation, label), values[label])
     T.check(values["IMAGE_SPACE_EXACT"] >= BAR, "ring az %d el %d: the exact order reaches %.1f dB >= %.0f"
             % (azimuth, elevation, values["IMAGE_SPACE_EXACT"], BAR))
+
+# 11. The 1.08M-tet wavelet against the cell walk.
+big = scene.wavelet(60)
+big_prop = scene.standard_property(big, "two-point")
+big_camera = scene.standard_camera(big.GetBounds(), -40.0, 25.0)
+walk, seconds, walker = scene.cellwalk(big, big_prop, big_camera, size=(256, 256))
+walk_alpha = walk.GetPointData().GetArray("Alpha")
+covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(walk, walk_alpha)
+T.check(covered > 20000, "1.08M tets: the cell walk covers %d pixels" % covered)
+for backend in (M.OPENGL, M.CPU):
+    mapper = M()
+    mapper.SetBackend(backend)
+    window = scene.Window(big, mapper, big_prop, size=(256, 256))
+    window.render(big_camera)
+    value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, window.image(), walk_alpha)
+    window.close()
+    T.figure("1.08M tets, %s against the cell walk: PSNR (dB)" % NAMES[backend], value)
+    T.check(value >= BAR, "1.08M tets, %s against the cell walk: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
 T.finish()
