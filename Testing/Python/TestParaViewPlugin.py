@@ -104,6 +104,15 @@ def options(label, source, array, mpvo, reference):
     T.figure("%s: deferred boundary + averaged vs MPVONC + exact, PSNR" % label, value, "dB")
     T.figure("%s: deferred boundary + averaged vs the marched reference, PSNR" % label,
              scene.psnr(reference, image), "dB")
+    display.MPVOSortMode = "Image-space exact"
+    display.MPVOIntegrationMode = "Exact"
+    image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOExactOrder%s.png" % label))
+    T.check(mapper.GetSortMode() == mapper.IMAGE_SPACE_EXACT,
+            "%s: MPVOSortMode 'Image-space exact' reaches the mapper (%d)" % (label, mapper.GetSortMode()))
+    value = scene.psnr(reference, image)
+    T.figure("%s: image-space exact order vs the marched reference, PSNR" % label, value, "dB")
+    T.check(value >= 40.0, "%s: the image-space exact order renders (%.1f dB >= 40 against the reference)"
+            % (label, value))
     display.MPVOMapper = "MPVO sort + VTK PT"
     image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOSortVTKPT%s.png" % label))
     name = active.GetActiveVolumeMapper().GetClassName()
