@@ -593,13 +593,8 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkSmartPointer<vtkTextureObject> CellScalarTexture;
   vtkSmartPointer<vtkOpenGLBufferObject> OrderBuffer; // R32I, the frame's DrawOrder
   vtkSmartPointer<vtkTextureObject> OrderTexture;
-  bool GPUMeshCurrent = false;
+  bool GPUMeshCurrent = false; // false whenever Mesh rebuilds (new points or cells)
   bool GPUScalarsCurrent = false;
-  // What the uploaded points and tets came from: VTKTetMesh also rebuilds on a change of the
-  // scalars alone (the data set's MTime), which must not send the tets again.
-  vtkUnstructuredGrid* GPUGrid = nullptr;
-  vtkMTimeType GPUPointsTime = 0;
-  vtkMTimeType GPUCellsTime = 0;
   double Centre[3] = { 0.0, 0.0, 0.0 };
   int MaxTextureBufferSize = -1;
   bool WarnedTextureBuffer = false;
@@ -626,6 +621,19 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   void UpdateVisible(const uvr::TransferFunction& tf);
   /// Order's visible tets into DrawOrder; returns how many.
   vtkIdType FilterDrawOrder();
+  /// Whether the OpenGL backend's buffer textures can hold the mesh (the limit is read once a
+  /// context; needs a current context).
+  bool FitsTextureBuffers()
+  {
+    if (this->MaxTextureBufferSize < 0)
+    {
+      GLint size = 0;
+      glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
+      this->MaxTextureBufferSize = size;
+    }
+    const uvr::TetMeshView mesh = this->Mesh.View();
+    return mesh.NumberOfPoints <= this->MaxTextureBufferSize && mesh.NumberOfTets <= this->MaxTextureBufferSize;
+  }
   /// Uploads what changed of the points, scalars and tets; false (and why) on failure.
   bool UploadMesh(vtkOpenGLRenderWindow* window, std::string& error, vtkIdType& bytesUploaded);
 
@@ -735,6 +743,7 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateMesh()
   {
     impl.ScalarArray = nullptr;
     impl.CasterCurrent = false;
+    impl.GPUMeshCurrent = false;
     if (!impl.Mesh.Warnings().empty())
     {
       vtkWarningMacro(<< impl.Mesh.Warnings());
@@ -901,17 +910,11 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend(vtkOpenGLRenderWindow*)
     return CPU;
   }
   // A mesh the OpenGL backend cannot hold (its buffer textures) goes to the CPU backend.
-  if (impl.MaxTextureBufferSize < 0)
-  {
-    GLint size = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
-    impl.MaxTextureBufferSize = size;
-  }
-  const uvr::TetMeshView mesh = impl.Mesh.View();
-  if (mesh.NumberOfPoints > impl.MaxTextureBufferSize || mesh.NumberOfTets > impl.MaxTextureBufferSize)
+  if (!impl.FitsTextureBuffers())
   {
     if (!impl.WarnedTextureBuffer)
     {
+      const uvr::TetMeshView mesh = impl.Mesh.View();
       vtkWarningMacro("The mesh (" << mesh.NumberOfPoints << " points, " << mesh.NumberOfTets
                                    << " tets) exceeds this OpenGL's texture buffer size ("
                                    << impl.MaxTextureBufferSize << "): rendering with the CPU backend.");
@@ -1239,19 +1242,7 @@ bool vtkMPVOProjectedTetrahedraMapper::Internals::UploadMesh(
   vtkOpenGLRenderWindow* window, std::string& error, vtkIdType& bytesUploaded)
 {
   const uvr::TetMeshView mesh = this->Mesh.View();
-  const vtkMTimeType pointsTime = this->Grid->GetPoints() ? this->Grid->GetPoints()->GetMTime() : 0;
-  const vtkMTimeType cellsTime = this->Grid->GetCells() ? this->Grid->GetCells()->GetMTime() : 0;
-  if (this->GPUGrid != this->Grid || this->GPUPointsTime != pointsTime || this->GPUCellsTime != cellsTime)
-  {
-    this->GPUMeshCurrent = false;
-  }
-  if (this->MaxTextureBufferSize < 0)
-  {
-    GLint size = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
-    this->MaxTextureBufferSize = size;
-  }
-  if (mesh.NumberOfPoints > this->MaxTextureBufferSize || mesh.NumberOfTets > this->MaxTextureBufferSize)
+  if (!this->FitsTextureBuffers())
   {
     error = "The mesh (" + std::to_string(mesh.NumberOfPoints) + " points, " + std::to_string(mesh.NumberOfTets) +
       " tets) exceeds this OpenGL's texture buffer size (" + std::to_string(this->MaxTextureBufferSize) +
@@ -1345,9 +1336,6 @@ bool vtkMPVOProjectedTetrahedraMapper::Internals::UploadMesh(
   }
   this->GPUMeshCurrent = true;
   this->GPUScalarsCurrent = true;
-  this->GPUGrid = this->Grid;
-  this->GPUPointsTime = pointsTime;
-  this->GPUCellsTime = cellsTime;
   return true;
 }
 
