@@ -364,7 +364,6 @@ int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 void CellWalkRayCaster::SetMesh(
   const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars)
 {
-  this->Mesh = mesh;
   this->BoundaryFaces.clear();
   this->Tets.clear();
   this->PointRecords.clear();
@@ -373,16 +372,14 @@ void CellWalkRayCaster::SetMesh(
   if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets >= kMaxTets ||
     mesh.NumberOfPoints > kMaxPoints)
   {
-    this->Mesh = TetMeshView{};
     return;
   }
   this->PointRecords.resize(static_cast<std::size_t>(mesh.NumberOfPoints));
   for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
   {
-    PackedPoint& r = this->PointRecords[static_cast<std::size_t>(p)];
-    std::copy(mesh.Points + 3 * p, mesh.Points + 3 * p + 3, r.X);
-    r.S = pointScalars ? pointScalars[p] : 0.0;
+    std::copy(mesh.Points + 3 * p, mesh.Points + 3 * p + 3, this->PointRecords[static_cast<std::size_t>(p)].X);
   }
+  this->SetPointScalars(pointScalars);
   this->Tets.resize(static_cast<std::size_t>(mesh.NumberOfTets));
   // Each tet's points in increasing id order (face f stays opposite vertex f, so its neighbours move
   // with them): two tets then list the points of their shared face in the same order, and the walk
@@ -627,14 +624,28 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
   return true;
 }
 
+void CellWalkRayCaster::PixelOffset(int i, int j, double& ox, double& oy) const
+{
+  ox = (2.0 * (i + 0.5) / this->Width - 1.0) * this->HalfWidth;
+  oy = (2.0 * (j + 0.5) / this->Height - 1.0) * this->HalfHeight;
+}
+
+void CellWalkRayCaster::UnitDepthDirection(int i, int j, double d[3]) const
+{
+  double ox, oy;
+  this->PixelOffset(i, j, ox, oy);
+  for (int k = 0; k < 3; ++k)
+  {
+    d[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
+  }
+}
+
 void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
 {
-  const double x = 2.0 * (i + 0.5) / this->Width - 1.0;
-  const double y = 2.0 * (j + 0.5) / this->Height - 1.0;
-  const double ox = x * this->HalfWidth;
-  const double oy = y * this->HalfHeight;
   if (this->Parallel)
   {
+    double ox, oy;
+    this->PixelOffset(i, j, ox, oy);
     for (int k = 0; k < 3; ++k)
     {
       ray.O[k] = this->Eye[k] + ox * this->Right[k] + oy * this->Up[k];
@@ -645,11 +656,8 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
   }
   else
   {
-    for (int k = 0; k < 3; ++k)
-    {
-      ray.O[k] = this->Eye[k];
-      ray.D[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
-    }
+    std::copy(this->Eye, this->Eye + 3, ray.O);
+    this->UnitDepthDirection(i, j, ray.D);
     // The unnormalised direction has unit view depth, so its length converts depth to distance.
     const double len = std::sqrt(Dot(ray.D, ray.D));
     for (double& c : ray.D)
@@ -684,14 +692,8 @@ double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
   {
     return depth;
   }
-  // The perspective ray's unnormalised direction has unit view depth (MakeRay).
-  const double ox = (2.0 * (i + 0.5) / this->Width - 1.0) * this->HalfWidth;
-  const double oy = (2.0 * (j + 0.5) / this->Height - 1.0) * this->HalfHeight;
   double d[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    d[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
-  }
+  this->UnitDepthDirection(i, j, d);
   return depth * std::sqrt(Dot(d, d));
 }
 
@@ -821,7 +823,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   }
   std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
 
-  const std::int64_t maxSteps = this->Mesh.NumberOfTets + 16;
+  const std::int64_t maxSteps = static_cast<std::int64_t>(this->Tets.size()) + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
   IntervalHint interval; // the transfer-function interval of the last segment, along this ray
   // Segments wait in a small batch and are integrated together: the walk is one long chain of

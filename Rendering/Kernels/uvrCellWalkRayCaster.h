@@ -136,6 +136,10 @@ private:
   struct Ray;
   struct Entry;
   struct Vertex;
+  /// Pixel (i, j)'s centre on the view plane at unit depth, in HalfWidth / HalfHeight units.
+  void PixelOffset(int i, int j, double& ox, double& oy) const;
+  /// The perspective ray of pixel (i, j), unnormalised: its view depth is 1.
+  void UnitDepthDirection(int i, int j, double d[3]) const;
   void MakeRay(int i, int j, Ray& ray) const;
   RGBA Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const;
   void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
@@ -155,7 +159,6 @@ private:
     double S;
   };
 
-  TetMeshView Mesh;
   std::vector<PackedTet> Tets;
   std::vector<PackedPoint> PointRecords;
   const double* CellScalars = nullptr;

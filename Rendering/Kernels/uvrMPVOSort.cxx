@@ -130,18 +130,22 @@ void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double vie
   }
 }
 
+void MPVOSort::ComputeFaceOrders(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel)
+{
+  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
+  this->FaceOrders.resize(nf);
+  MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, 0, nf, this->FaceOrders.data());
+  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
+  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+}
+
 void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
   const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   if (this->SortMode == ImageSpaceExact)
     throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
-  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
-  this->FaceOrders.resize(nf);
-  std::uint8_t* faceOrder = this->FaceOrders.data();
-  MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, 0, nf, faceOrder);
-  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
-  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+  this->ComputeFaceOrders(adjacency, viewPoint, parallel);
   this->OrderCells(mesh, adjacency, this->FaceOrders.data(), viewPoint, parallel, orderBackToFront);
 }
 
@@ -154,11 +158,7 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
     return;
   }
   CheckAdjacency(mesh, adjacency);
-  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
-  this->FaceOrders.resize(nf);
-  MPVOSort::ComputeFaceOrder(adjacency, view.ViewPoint, view.Parallel, 0, nf, this->FaceOrders.data());
-  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
-  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+  this->ComputeFaceOrders(adjacency, view.ViewPoint, view.Parallel);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
   this->Cells.resize(mesh.NumberOfTets);
   MPVOSort::ComputeCellStates(adjacency, this->FaceOrders.data(), 0, mesh.NumberOfTets, this->Cells.data());

@@ -134,6 +134,9 @@ public:
   std::int64_t GetNumberOfExtraRelations() const { return this->NumberOfExtraRelations; }
 
 private:
+  /// FaceOrders for the whole mesh, with the ordered and edge-on counts (the serial Sorts).
+  void ComputeFaceOrders(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel);
+
   Mode SortMode = MPVONC;
   std::int64_t NumberOfCycleBreaks = 0;
   std::int64_t NumberOfOrderedFaces = 0;

@@ -423,7 +423,10 @@ RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, d
       }
     }
   }
-  hint.Interval = n > 0 ? tf.FindInterval(sBack) : -2; // where the next segment starts
+  if (mode == IntegrationMode::Exact) // the only mode that reads the hint
+  {
+    hint.Interval = n > 0 ? tf.FindInterval(sBack) : -2; // where the next segment starts
+  }
   double depth = 0.0;
   return IntegrateSegment(tf, sFront, sBack, length, mode, depth);
 }

@@ -1,4 +1,5 @@
 #include "uvrVisibilityOrderCheck.h"
+#include "uvrVector3.h"
 
 #include <algorithm>
 #include <array>
@@ -28,9 +29,7 @@ bool RayTetInterval(const TetMeshView& mesh, std::int64_t t, const Ray& ray, dou
       u[k] = p1[k] - p0[k];
       v[k] = p2[k] - p0[k];
     }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
+    Cross(u, v, n);
     double side = 0.0, num = 0.0, den = 0.0;
     for (int k = 0; k < 3; ++k)
     {
