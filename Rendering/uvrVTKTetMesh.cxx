@@ -3,9 +3,11 @@
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
+#include "vtkCamera.h"
 #include "vtkCellTypes.h"
 #include "vtkDataSet.h"
 #include "vtkIdList.h"
+#include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkSMPThreadLocal.h"
@@ -198,10 +200,7 @@ std::string VTKTetMesh::Warnings() const
   return text.str();
 }
 
-namespace
-{
-vtkIdType SortImpl(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
-  const SampleView* view, std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order)
 {
   const FaceAdjacency& adjacency = mesh.Adjacency();
   const TetMeshView tets = mesh.View();
@@ -210,8 +209,9 @@ vtkIdType SortImpl(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoin
     throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
   }
   const vtkIdType faces = adjacency.GetNumberOfInteriorFaces();
+  std::vector<std::uint8_t>& faceOrders = sort.FaceOrderScratch();
   faceOrders.resize(faces);
-  FaceTests tests{ &adjacency, viewPoint, parallel, faceOrders.data(), {} };
+  FaceTests tests{ &adjacency, view.ViewPoint, view.Parallel, faceOrders.data(), {} };
   // Large grains: a face test is a few flops, so small meshes stay on one thread.
   vtkSMPTools::For(0, faces, 1 << 16, tests);
   vtkIdType edgeOn = 0;
@@ -229,15 +229,15 @@ vtkIdType SortImpl(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoin
   });
   std::vector<CellRelation>& relations = sort.ExtraRelations();
   relations.clear();
-  if (view)
+  if (sort.GetMode() == MPVOSort::ImageSpaceExact)
   {
     BoundaryFaceRaster& raster = sort.Raster();
-    raster.Prepare(tets, adjacency, *view);
+    raster.Prepare(tets, adjacency, view);
     vtkSMPThreadLocal<BoundaryFaceRaster::Scratch> scratch;
     vtkSMPThreadLocal<std::vector<CellRelation>> found;
     const BoundaryFaceRaster& shared = raster;
     // Bands of 8 rows: enough of them to balance two to a few dozen threads.
-    vtkSMPTools::For(0, view->Height, 8, [&](vtkIdType begin, vtkIdType end) {
+    vtkSMPTools::For(0, view.Height, 8, [&](vtkIdType begin, vtkIdType end) {
       shared.Rasterize(static_cast<int>(begin), static_cast<int>(end), scratch.Local(), found.Local());
     });
     for (const std::vector<CellRelation>& part : found)
@@ -247,25 +247,52 @@ vtkIdType SortImpl(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoin
     BoundaryFaceRaster::SortUnique(relations); // the same set whatever the split
   }
   sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),
-    viewPoint, parallel, order);
+    view.ViewPoint, view.Parallel, order);
   return edgeOn;
 }
-}
 
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
-  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
+bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width, int height,
+  SampleView& view, std::string& error)
 {
-  if (sort.GetMode() == MPVOSort::ImageSpaceExact)
+  // The matrix is read here, not through a cached inverse, so one edited in place is honoured.
+  const double* model = *modelToWorld->Element;
+  if (vtkMatrix4x4::Determinant(model) == 0.0)
   {
-    throw std::invalid_argument("mode ImageSpaceExact needs the view: call SortBackToFront with a SampleView");
+    error = "The model transform is singular.";
+    return false;
   }
-  return SortImpl(mesh, sort, viewPoint, parallel, nullptr, faceOrders, order);
-}
-
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view,
-  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order)
-{
-  const bool exact = sort.GetMode() == MPVOSort::ImageSpaceExact;
-  return SortImpl(mesh, sort, view.ViewPoint, view.Parallel, exact ? &view : nullptr, faceOrders, order);
+  double inverse[16];
+  vtkMatrix4x4::Invert(model, inverse);
+  view.Parallel = camera->GetParallelProjection() != 0;
+  if (view.Parallel)
+  {
+    // A direction: the linear part only.
+    const double* d = camera->GetDirectionOfProjection();
+    for (int i = 0; i < 3; ++i)
+    {
+      view.ViewPoint[i] = inverse[4 * i] * d[0] + inverse[4 * i + 1] * d[1] + inverse[4 * i + 2] * d[2];
+    }
+  }
+  else
+  {
+    double eye[4] = { 0.0, 0.0, 0.0, 1.0 };
+    camera->GetPosition(eye);
+    double m[4];
+    vtkMatrix4x4::MultiplyPoint(inverse, eye, m);
+    if (m[3] == 0.0)
+    {
+      error = "The model transform sends the eye to infinity.";
+      return false;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      view.ViewPoint[i] = m[i] / m[3];
+    }
+  }
+  view.Width = width;
+  view.Height = height;
+  vtkMatrix4x4::Multiply4x4(
+    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element, model, view.ModelToNDC);
+  return true;
 }
 }

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+class vtkCamera;
 class vtkDataSet;
+class vtkMatrix4x4;
 
 namespace uvr
 {
@@ -54,17 +56,18 @@ private:
   std::string Message;
 };
 
-/// One frame's order, back to front: the face tests and the per-tet states over vtkSMPTools,
-/// then the kernel's serial topological sort (MPVOSort::OrderCellStates). viewPoint is the eye
-/// (perspective) or the direction of projection (parallel), in model coordinates. Returns the
-/// number of faces seen edge-on; throws what OrderCellStates throws, and std::invalid_argument
-/// for mode ImageSpaceExact, which needs the overload with a SampleView.
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const double viewPoint[3], bool parallel,
-  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order);
-/// The same for every mode, the view point and projection from `view`; for ImageSpaceExact the
-/// boundary faces are also ray-tested at view's pixel grid, over vtkSMPTools by bands of rows.
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view,
-  std::vector<std::uint8_t>& faceOrders, std::vector<std::int64_t>& order);
+/// One frame's order, back to front, for every mode: the face tests and the per-tet states over
+/// vtkSMPTools, for ImageSpaceExact also the boundary faces ray-tested at view's pixel grid by bands
+/// of rows, then the kernel's serial sort (its own scratch holds the face orders). Returns the number
+/// of faces seen edge-on; throws what OrderCellStates throws.
+vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order);
+
+/// The camera's view of a mesh placed by modelToWorld, in model coordinates: the eye (perspective)
+/// or the direction of projection (parallel) in view.ViewPoint and view.Parallel, and model to NDC
+/// for a width x height grid with the camera's projection at `aspect` in view.ModelToNDC. False,
+/// with `error` set, for a singular matrix or one that sends the eye to infinity.
+bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width, int height,
+  SampleView& view, std::string& error);
 }
 
 #endif

@@ -47,6 +47,13 @@
 
 vtkStandardNewMacro(vtkMPVOProjectedTetrahedraMapper);
 
+// SortMode's values are the kernel's modes.
+static_assert(int(vtkMPVOProjectedTetrahedraMapper::MPVO) == int(uvr::MPVOSort::MPVO) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MPVONC) == int(uvr::MPVOSort::MPVONC) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MPVONC_DEFER_BOUNDARY) == int(uvr::MPVOSort::MPVONCDeferBoundary) &&
+    int(vtkMPVOProjectedTetrahedraMapper::IMAGE_SPACE_EXACT) == int(uvr::MPVOSort::ImageSpaceExact),
+  "sort modes");
+
 namespace
 {
 constexpr int kPsiTableSize = 512;
@@ -568,7 +575,6 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   bool VisibleCurrent = false;
   // Per frame.
   uvr::MPVOSort Sort;
-  std::vector<std::uint8_t> FaceOrder;
   std::vector<std::int64_t> Order;
   std::vector<std::int32_t> DrawOrder; // the drawn tets of Order
   std::vector<vtkIdType> BlockOffsets;
@@ -840,7 +846,8 @@ struct vtkMPVOProjectedTetrahedraMapper::Frame
   int Viewport[4] = { 0, 0, 0, 0 }; ///< the renderer's GL viewport
   uvr::TransferFunction TF;
   vtkNew<vtkMatrix4x4> ModelToWorld;
-  vtkMatrix4x4* Projection = nullptr; ///< the camera's, for the tile's aspect
+  double Aspect = 1.0;                ///< the tile's, as vtkOpenGLCamera computes it
+  vtkMatrix4x4* Projection = nullptr; ///< the camera's, for that aspect
   bool OpaqueDepth = false;           ///< Internals::OpaqueDepth holds this frame's opaque surface
   vtkTextureObject* Image = nullptr;  ///< the premultiplied volume image to composite
 };
@@ -1036,7 +1043,8 @@ void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* 
   double aspect[2] = { 1.0, 1.0 };
   renderer->ComputeAspect();
   renderer->GetAspect(aspect);
-  frame.Projection = frame.Camera->GetProjectionTransformMatrix(aspect[0] / aspect[1], -1.0, 1.0);
+  frame.Aspect = aspect[0] / aspect[1];
+  frame.Projection = frame.Camera->GetProjectionTransformMatrix(frame.Aspect, -1.0, 1.0);
   frame.State->vtkglGetIntegerv(GL_VIEWPORT, frame.Viewport);
   frame.OpaqueDepth = this->ReadOpaqueDepth(frame);
   this->LastFrameUsedOpaqueDepth = frame.OpaqueDepth;
@@ -1351,49 +1359,16 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
   // 1. Visibility order, with the eye (or the direction of projection) in model coordinates.
   vtkCamera* camera = frame.Camera;
   vtkMatrix4x4* modelToWorld = frame.ModelToWorld;
-  vtkNew<vtkMatrix4x4> worldToModel;
-  vtkMatrix4x4::Invert(modelToWorld, worldToModel);
-  const bool parallel = camera->GetParallelProjection() != 0;
-  double viewPoint[3];
-  if (parallel)
+  // The sample grid of IMAGE_SPACE_EXACT is the frame's: the pixels drawn.
+  uvr::SampleView view;
+  std::string error;
+  if (!uvr::ComputeSampleView(camera, modelToWorld, frame.Aspect, frame.Width, frame.Height, view, error))
   {
-    double d[4] = { 0, 0, 0, 0 };
-    camera->GetDirectionOfProjection(d);
-    double m[4];
-    worldToModel->MultiplyPoint(d, m);
-    viewPoint[0] = m[0], viewPoint[1] = m[1], viewPoint[2] = m[2];
+    vtkErrorMacro(<< error);
+    return false;
   }
-  else
-  {
-    double e[4] = { 0, 0, 0, 1 };
-    camera->GetPosition(e);
-    double m[4];
-    worldToModel->MultiplyPoint(e, m);
-    viewPoint[0] = m[0] / m[3], viewPoint[1] = m[1] / m[3], viewPoint[2] = m[2] / m[3];
-  }
-  if (this->SortMode == IMAGE_SPACE_EXACT)
-  {
-    // The sample grid is the frame's: model -> world -> eye -> NDC, over the drawn pixels.
-    uvr::SampleView view;
-    view.Width = frame.Width;
-    view.Height = frame.Height;
-    view.Parallel = parallel;
-    std::copy(viewPoint, viewPoint + 3, view.ViewPoint);
-    vtkNew<vtkMatrix4x4> projectionView;
-    vtkMatrix4x4::Multiply4x4(frame.Projection, camera->GetViewTransformMatrix(), projectionView);
-    vtkNew<vtkMatrix4x4> modelToNDC;
-    vtkMatrix4x4::Multiply4x4(projectionView, modelToWorld, modelToNDC);
-    std::copy(modelToNDC->GetData(), modelToNDC->GetData() + 16, view.ModelToNDC);
-    impl.Sort.SetMode(uvr::MPVOSort::ImageSpaceExact);
-    uvr::SortBackToFront(impl.Mesh, impl.Sort, view, impl.FaceOrder, impl.Order);
-  }
-  else
-  {
-    impl.Sort.SetMode(this->SortMode == MPVO
-        ? uvr::MPVOSort::MPVO
-        : (this->SortMode == MPVONC ? uvr::MPVOSort::MPVONC : uvr::MPVOSort::MPVONCDeferBoundary));
-    uvr::SortBackToFront(impl.Mesh, impl.Sort, viewPoint, parallel, impl.FaceOrder, impl.Order);
-  }
+  impl.Sort.SetMode(static_cast<uvr::MPVOSort::Mode>(this->SortMode));
+  uvr::SortBackToFront(impl.Mesh, impl.Sort, view, impl.Order);
   this->NumberOfCycleBreaks = impl.Sort.GetNumberOfCycleBreaks();
   timer->StopTimer();
   this->SortTime = timer->GetElapsedTime();
@@ -1410,7 +1385,6 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
 
   // 3. GL resources: the mesh (when it changed), the float framebuffer (rebuilt on resize), the
   // Psi table, the transfer function.
-  std::string error;
   if (!impl.UploadMesh(renWin, error, this->LastUploadBytes))
   {
     vtkErrorMacro(<< error);

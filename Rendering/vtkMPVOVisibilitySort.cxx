@@ -21,16 +21,20 @@
 
 vtkStandardNewMacro(vtkMPVOVisibilitySort);
 
+// SortMode's values are the kernel's modes.
+static_assert(int(vtkMPVOVisibilitySort::MPVO) == int(uvr::MPVOSort::MPVO) &&
+    int(vtkMPVOVisibilitySort::MPVONC) == int(uvr::MPVOSort::MPVONC) &&
+    int(vtkMPVOVisibilitySort::MPVONC_DEFER_BOUNDARY) == int(uvr::MPVOSort::MPVONCDeferBoundary) &&
+    int(vtkMPVOVisibilitySort::IMAGE_SPACE_EXACT) == int(uvr::MPVOSort::ImageSpaceExact),
+  "sort modes");
+
 struct vtkMPVOVisibilitySort::Internals
 {
   uvr::VTKTetMesh Mesh;
   uvr::MPVOSort Sort;
-  std::vector<std::uint8_t> FaceOrders;
   std::vector<std::int64_t> Order; // back to front, whatever the Direction
   bool OrderValid = false;
-  double ViewPoint[3] = { 0.0, 0.0, 0.0 };
-  bool Parallel = false;
-  uvr::SampleView View; // of the last InitTraversal (its ViewPoint and Parallel as above)
+  uvr::SampleView View; // of the last InitTraversal: the eye or direction in model coordinates
 
   // Traversal state: the next position in Order, and the direction fixed at InitTraversal.
   std::size_t Next = 0;
@@ -93,67 +97,28 @@ bool vtkMPVOVisibilitySort::UpdateMesh()
   return true;
 }
 
-bool vtkMPVOVisibilitySort::ComputeViewPoint(double viewPoint[3], bool& parallel)
+bool vtkMPVOVisibilitySort::ComputeSampleView()
 {
+  Internals& in = *this->Internal;
   if (!this->Camera)
   {
     vtkErrorMacro("No camera: call SetCamera before InitTraversal.");
     return false;
   }
-  // The model matrix is read here, not through the superclass's cached inverse, so a matrix
-  // edited in place is still honoured.
-  const double* model = *this->ModelTransform->Element;
-  if (vtkMatrix4x4::Determinant(model) == 0.0)
-  {
-    vtkErrorMacro("The model transform is singular.");
-    return false;
-  }
-  double inverse[16];
-  vtkMatrix4x4::Invert(model, inverse);
-  parallel = this->Camera->GetParallelProjection() != 0;
-  if (parallel)
-  {
-    // A direction: the linear part only.
-    const double* d = this->Camera->GetDirectionOfProjection();
-    for (int i = 0; i < 3; ++i)
-    {
-      viewPoint[i] = inverse[4 * i] * d[0] + inverse[4 * i + 1] * d[1] + inverse[4 * i + 2] * d[2];
-    }
-    return true;
-  }
-  double eye[4] = { 0.0, 0.0, 0.0, 1.0 };
-  this->Camera->GetPosition(eye);
-  double m[4];
-  vtkMatrix4x4::MultiplyPoint(inverse, eye, m);
-  if (m[3] == 0.0)
-  {
-    vtkErrorMacro("The model transform sends the eye to infinity.");
-    return false;
-  }
-  for (int i = 0; i < 3; ++i)
-  {
-    viewPoint[i] = m[i] / m[3];
-  }
-  return true;
-}
-
-bool vtkMPVOVisibilitySort::ComputeSampleView()
-{
-  Internals& in = *this->Internal;
-  uvr::SampleView& view = in.View;
   if (this->SampleResolution[0] < 1 || this->SampleResolution[1] < 1)
   {
     vtkErrorMacro("SampleResolution must be at least 1 x 1.");
     return false;
   }
-  view.Width = this->SampleResolution[0];
-  view.Height = this->SampleResolution[1];
-  view.Parallel = in.Parallel;
-  std::copy(in.ViewPoint, in.ViewPoint + 3, view.ViewPoint);
-  // Model to NDC: the camera's world-to-NDC (for the grid's aspect) after the model matrix.
-  vtkMatrix4x4* projection = this->Camera->GetCompositeProjectionTransformMatrix(
-    static_cast<double>(view.Width) / view.Height, -1.0, 1.0);
-  vtkMatrix4x4::Multiply4x4(*projection->Element, *this->ModelTransform->Element, view.ModelToNDC);
+  // The camera's projection for the sample grid's aspect.
+  std::string error;
+  if (!uvr::ComputeSampleView(this->Camera, this->ModelTransform,
+        static_cast<double>(this->SampleResolution[0]) / this->SampleResolution[1], this->SampleResolution[0],
+        this->SampleResolution[1], in.View, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
   return true;
 }
 
@@ -178,27 +143,14 @@ void vtkMPVOVisibilitySort::InitTraversal()
     return;
   }
   const double start = vtkTimerLog::GetUniversalTime();
-  if (!this->ComputeViewPoint(in.ViewPoint, in.Parallel) || !this->ComputeSampleView())
+  if (!this->ComputeSampleView())
   {
     return;
   }
-  switch (this->SortMode)
-  {
-    case MPVO:
-      in.Sort.SetMode(uvr::MPVOSort::MPVO);
-      break;
-    case MPVONC:
-      in.Sort.SetMode(uvr::MPVOSort::MPVONC);
-      break;
-    case MPVONC_DEFER_BOUNDARY:
-      in.Sort.SetMode(uvr::MPVOSort::MPVONCDeferBoundary);
-      break;
-    default:
-      in.Sort.SetMode(uvr::MPVOSort::ImageSpaceExact);
-  }
+  in.Sort.SetMode(static_cast<uvr::MPVOSort::Mode>(this->SortMode));
   try
   {
-    this->NumberOfEdgeOnFaces += uvr::SortBackToFront(in.Mesh, in.Sort, in.View, in.FaceOrders, in.Order);
+    this->NumberOfEdgeOnFaces += uvr::SortBackToFront(in.Mesh, in.Sort, in.View, in.Order);
   }
   catch (const std::exception& e)
   {
@@ -253,7 +205,7 @@ vtkIdType vtkMPVOVisibilitySort::CountOrderViolations()
     vtkErrorMacro("No valid order: call InitTraversal first.");
     return -1;
   }
-  return uvr::CountOrderViolations(in.Mesh.View(), in.Mesh.Adjacency(), in.ViewPoint, in.Parallel, in.Order);
+  return uvr::CountOrderViolations(in.Mesh.View(), in.Mesh.Adjacency(), in.View.ViewPoint, in.View.Parallel, in.Order);
 }
 
 vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(

@@ -168,7 +168,6 @@ protected:
   ~vtkMPVOVisibilitySort() override;
 
   bool UpdateMesh();
-  bool ComputeViewPoint(double viewPoint[3], bool& parallel);
   bool ComputeSampleView();
 
   int SortMode = MPVONC;

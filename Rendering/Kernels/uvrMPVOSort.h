@@ -122,6 +122,7 @@ public:
   /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states, and
   /// the boundary rasterizer and its relations for ImageSpaceExact.
   std::vector<CellState>& CellStates() { return this->Cells; }
+  std::vector<std::uint8_t>& FaceOrderScratch() { return this->FaceOrders; }
   BoundaryFaceRaster& Raster() { return this->BoundaryRaster; }
   std::vector<CellRelation>& ExtraRelations() { return this->Relations; }
 
