@@ -103,17 +103,9 @@ class CPURenderer:
 
 def make(mapper, grid, prop, size, name, association):
     from uvr import scene
-    import uvr
     if mapper == "cellwalk":
         return CPURenderer(grid, prop, size, name)
-    if mapper in ("uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg"):
-        uvr_mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
-        if mapper.startswith("uvr-gl"):
-            uvr_mapper.SetBackendToOpenGL()
-        if mapper.endswith("-avg"):
-            uvr_mapper.SetIntegrationModeToAveraged()
-        return scene.Window(grid, uvr_mapper, prop, (size, size), array=name, association=association)
-    return scene.Window(grid, scene.make_vtk_mapper(mapper), prop, (size, size), array=name,
+    return scene.Window(grid, scene.make_mapper(mapper), prop, (size, size), array=name,
                         association=association)
 
 
@@ -140,7 +132,7 @@ def main(argv=None):
     vtkObject.GlobalWarningDisplayOff()
     available = ["pt", "raycast", "zsweep", "cellwalk"]
     if hasattr(uvr, "vtkMPVOProjectedTetrahedraMapper"):
-        available += ["uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg"]
+        available += list(scene.UVR_MAPPERS)
     mappers = args.mappers or available
     for mapper in mappers:
         if mapper not in available:

@@ -110,12 +110,7 @@ def main(argv=None):
         if not os.environ.get("DISPLAY"):
             return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
                         "or use --mapper cellwalk)" % args.mapper)
-        if mapper_name in ("uvr", "uvr-gl"):
-            mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
-            if mapper_name == "uvr-gl":
-                mapper.SetBackendToOpenGL()
-        else:
-            mapper = scene.make_vtk_mapper(mapper_name)
+        mapper = scene.make_mapper(mapper_name)
         window = scene.Window(grid, mapper, prop, size, array=name, association=association)
         window.render(camera)
         image = window.image()

@@ -56,32 +56,21 @@ struct CellKindInfo
 {
   CellKind Kind = CellKind::Unsupported;
   LinearCellType LinearType = LinearCellType::Tetra;
-  int Nodes = 0; // nodes used (corners only for higher-order cells other than the quadratic tet)
 };
 
 inline CellKindInfo ClassifyCell(int type, vtkIdType npts)
 {
   CellKindInfo info;
+  // A linear cell, or the corners of a higher-order one, when the cell has that many nodes.
+  const auto corners = [&](LinearCellType t) {
+    info.Kind = npts < NumberOfCellNodes(t) ? CellKind::Unsupported : CellKind::Linear;
+    info.LinearType = t;
+  };
   if (IsSplittableCellType(type))
   {
-    info.Kind = CellKind::Linear;
-    info.LinearType = static_cast<LinearCellType>(type);
-    info.Nodes = NumberOfCellNodes(info.LinearType);
-    if (npts < info.Nodes)
-    {
-      info.Kind = CellKind::Unsupported;
-    }
+    corners(static_cast<LinearCellType>(type));
     return info;
   }
-  const auto corners = [&](LinearCellType t) {
-    info.Kind = CellKind::Linear;
-    info.LinearType = t;
-    info.Nodes = NumberOfCellNodes(t);
-    if (npts < info.Nodes)
-    {
-      info.Kind = CellKind::Unsupported;
-    }
-  };
   switch (type)
   {
     case VTK_POLYHEDRON:
@@ -89,14 +78,12 @@ inline CellKindInfo ClassifyCell(int type, vtkIdType npts)
       return info;
     case VTK_QUADRATIC_TETRA:
       info.Kind = npts >= 10 ? CellKind::QuadraticTetra : CellKind::Unsupported;
-      info.Nodes = 10;
       return info;
     case VTK_LAGRANGE_TETRAHEDRON:
       // Order 2 Lagrange tets number their edge nodes like VTK_QUADRATIC_TETRA.
       if (npts == 10)
       {
         info.Kind = CellKind::QuadraticTetra;
-        info.Nodes = 10;
       }
       else
       {
@@ -192,27 +179,23 @@ public:
       }
     }
     std::copy(dims, dims + 3, this->Dims);
+    this->NumberOfCells = input->GetNumberOfCells();
     if (this->Structured)
     {
       // Only a full 3D block has volume cells; otherwise every cell is lower-dimensional.
       this->Structured3D = dims[0] > 1 && dims[1] > 1 && dims[2] > 1;
-      this->NumberOfCells = input->GetNumberOfCells();
     }
-    else
+    else if (!this->Grid && this->NumberOfCells > 0)
     {
-      this->NumberOfCells = input->GetNumberOfCells();
-      if (!this->Grid && this->NumberOfCells > 0)
-      {
-        vtkNew<vtkIdList> ids;
-        input->GetCellPoints(0, ids);
-      }
+      // The first GetCellPoints builds the data set's lazy cell structures: here, before threads read them.
+      vtkNew<vtkIdList> ids;
+      input->GetCellPoints(0, ids);
     }
   }
 
   vtkIdType GetNumberOfCells() const { return this->NumberOfCells; }
   bool IsStructured() const { return this->Structured; }
   bool IsStructured3D() const { return this->Structured3D; }
-  const int* GetDimensions() const { return this->Dims; }
 
   /// Structured cell (i,j,k) = cellId as a hexahedron, unmapped point ids.
   void StructuredHex(vtkIdType cellId, std::int64_t ids[8]) const

@@ -656,11 +656,14 @@ int vtkCrackFreeTetrahedralize::RequestData(
 
   const CellSource cells(input);
   // Exactly coincident points: merged (MergePoints), or identified only inside collapsed cells.
+  // The exact map is not needed when a tolerance merges the points.
   std::vector<std::int64_t> coincidence, map;
-  const vtkIdType duplicates = uvr::vtkinternal::ExactCoincidenceMap(points, numberOfPoints, coincidence);
+  const bool mergeWithTolerance = this->MergePoints && this->MergeTolerance > 0.0;
+  const vtkIdType duplicates =
+    mergeWithTolerance ? 0 : uvr::vtkinternal::ExactCoincidenceMap(points, numberOfPoints, coincidence);
   if (this->MergePoints)
   {
-    if (this->MergeTolerance > 0.0)
+    if (mergeWithTolerance)
     {
       vtkNew<vtkStaticPointLocator> locator;
       locator->SetDataSet(input);

@@ -187,7 +187,6 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     return false;
   }
   std::vector<float> farLimits;
-  caster.SetPixelFarLimits(nullptr);
   if (opaque)
   {
     // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
@@ -203,8 +202,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
         farLimits[p] = static_cast<float>(caster.DistanceOfViewDepth(i, j, camera.ClippingRange[0]) + distance);
       }
     }
-    caster.SetPixelFarLimits(farLimits.data());
   }
+  caster.SetPixelFarLimits(opaque ? farLimits.data() : nullptr);
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
   const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderTiles(caster, image.data());
   caster.SetPixelFarLimits(nullptr); // farLimits goes out of scope

@@ -209,11 +209,6 @@ def read(path, keep_structured=False):
     return _to_unstructured(data, path)
 
 
-def is_tetrahedral(grid):
-    from vtkmodules.vtkCommonDataModel import VTK_TETRA
-    return grid.IsHomogeneous() and grid.GetNumberOfCells() > 0 and grid.GetCellType(0) == VTK_TETRA
-
-
 def tetrahedralize(grid, merge_points=False):
     """Split every 3D cell into positively oriented tetrahedra, crack-free (vtkCrackFreeTetrahedralize).
 

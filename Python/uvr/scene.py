@@ -88,6 +88,23 @@ def standard_camera(bounds, azimuth=30.0, elevation=20.0, parallel=False, zoom=1
     return result
 
 
+UVR_MAPPERS = ("uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg")
+
+
+def make_mapper(name):
+    """A mapper by its short name: UVR's (uvr: Backend AUTO, uvr-gl: OPENGL, -avg: Averaged
+    integration) or one of VTK's (make_vtk_mapper)."""
+    if name not in UVR_MAPPERS:
+        return make_vtk_mapper(name)
+    from uvr import vtkMPVOProjectedTetrahedraMapper
+    mapper = vtkMPVOProjectedTetrahedraMapper()
+    if name.startswith("uvr-gl"):
+        mapper.SetBackendToOpenGL()
+    if name.endswith("-avg"):
+        mapper.SetIntegrationModeToAveraged()
+    return mapper
+
+
 def make_vtk_mapper(name):
     """One of VTK's own unstructured mappers by its short name: pt, raycast, zsweep."""
     from vtkmodules.vtkRenderingVolume import (
@@ -218,7 +235,7 @@ def wavelet_without(n, remove):
     """The n^3-cell wavelet grid without the cells (i, j, k) for which remove(i, j, k) is true, in
     tets: non-convex test meshes (a block with a tunnel, slabs with a gap)."""
     from vtkmodules.vtkCommonCore import vtkIdList
-    from vtkmodules.vtkFiltersCore import vtkAppendFilter, vtkExtractCells
+    from vtkmodules.vtkFiltersCore import vtkExtractCells
     from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
     from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
     source = vtkRTAnalyticSource()
@@ -235,10 +252,7 @@ def wavelet_without(n, remove):
     split = vtkDataSetTriangleFilter()
     split.SetInputConnection(extract.GetOutputPort())
     split.Update()
-    append = vtkAppendFilter()  # a plain vtkUnstructuredGrid
-    append.SetInputData(split.GetOutput())
-    append.Update()
-    return append.GetOutput()
+    return split.GetOutput()
 
 
 def write_png(image, path):

@@ -108,7 +108,7 @@ for name in FILES:
     variants = [("unstructured", uvr_data.read(T.data(name)))]
     if name.endswith("xyz.bin"):
         variants.append(("structured", uvr_data.read(T.data(name), keep_structured=True)))
-    outputs = {}
+    outputs, volumes = {}, {}
     for kind, grid in variants:
         label = "%s (%s)" % (name, kind)
         start = time.perf_counter()
@@ -116,6 +116,7 @@ for name in FILES:
         seconds = time.perf_counter() - start
         v = verify(tets, grid)
         outputs[kind] = tets
+        volumes[kind] = v.GetTotalVolume()
         print("      %s: %s" % (label, f.GetReport()))
         print("      %s: %s" % (label, v.GetSummary()))
         T.check(tets.GetNumberOfCells() > 0 and tets.IsHomogeneous() and tets.GetCellType(0) == VTK_TETRA,
@@ -143,7 +144,7 @@ for name in FILES:
         T.figure("%s split seconds" % label, seconds, "s")
     unstructured = variants[0][1]
     reference = cell_volume(unstructured)
-    difference = abs(verify(outputs["unstructured"], unstructured).GetTotalVolume() - reference) / reference
+    difference = abs(volumes["unstructured"] - reference) / reference
     nonplanar = max_nonplanarity(unstructured)
     if nonplanar < 1e-12:
         T.check(difference < 1e-9, "%s: planar faces, volume exact (relative difference %.2e)" % (name, difference))
