@@ -164,6 +164,15 @@ class Window:
         self.window.Finalize()
 
 
+def render_image(grid, mapper, prop, camera, array=None, association="point", size=(128, 128)):
+    """One frame of the scene through a mapper, in an off-screen Window: the RGB image."""
+    window = Window(grid, mapper, prop, size, array=array, association=association)
+    window.render(camera)
+    image = window.image()
+    window.close()
+    return image
+
+
 def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None):
     """The marched reference image (vtkMarchedVolumeReference) of the scene."""
     from uvr import vtkMarchedVolumeReference

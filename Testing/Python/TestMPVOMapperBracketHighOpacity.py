@@ -19,14 +19,6 @@ BAR = 50.0
 HIGH_OPACITY_FACTOR = 10.0
 
 
-def render(grid, mapper, prop, camera, name, association):
-    window = scene.Window(grid, mapper, prop, array=name, association=association)
-    window.render(camera)
-    image = window.image()
-    window.close()
-    return image
-
-
 def uvr_mapper(backend):
     mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
     mapper.SetBackend(backend)
@@ -56,7 +48,7 @@ def case(label, drawn, tets, name, association, prop, camera, opaque=False):
     for mapper_label, make in mappers:
         # VTK's mappers take the split mesh (they cannot draw quadratic cells); UVR's the one as read.
         grid = drawn if mapper_label in ("OPENGL", "CPU") else tets
-        psnr = scene.psnr(reference, render(grid, make(), prop, camera, name, association))
+        psnr = scene.psnr(reference, scene.render_image(grid, make(), prop, camera, name, association))
         T.figure("%s, %s: PSNR (dB)" % (label, mapper_label), psnr)
         worst[mapper_label] = min(worst.get(mapper_label, 1e9), psnr)
         if mapper_label in ("OPENGL", "CPU"):

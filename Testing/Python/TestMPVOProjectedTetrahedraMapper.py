@@ -23,14 +23,6 @@ vtkObject.GlobalWarningDisplayOff()
 BAR = 50.0  # measured worst case 55.8 dB (8-bit output: ~56 dB is the quantization floor)
 
 
-def render(grid, mapper, prop, camera, name=None, association="point", size=(128, 128)):
-    window = scene.Window(grid, mapper, prop, size=size, array=name, association=association)
-    window.render(camera)
-    image = window.image()
-    window.close()
-    return image
-
-
 def mpvo():
     # The OpenGL projected-tetrahedra backend, whatever AUTO would pick under this OpenGL
     # (the CPU backend is tested by TestMapperBackends and TestCellWalkRayCaster).
@@ -59,7 +51,7 @@ for label, grid, name, association in cases:
                 values = {}
                 for mapper in ("mpvo", "pt", "raycast"):
                     m = mpvo() if mapper == "mpvo" else scene.make_vtk_mapper(mapper)
-                    values[mapper] = scene.psnr(reference, render(grid, m, prop, camera, name, association))
+                    values[mapper] = scene.psnr(reference, scene.render_image(grid, m, prop, camera, name, association))
                     worst[mapper] = min(worst[mapper], values[mapper])
                     T.figure("%s, %s: PSNR (dB)" % (tag, mapper), values[mapper])
                 beats_pt = beats_pt and values["mpvo"] > values["pt"]
@@ -90,7 +82,7 @@ prop = scene.make_property(scene.scalar_range(wavelet), "five-point", "ramp", 1.
 reference = scene.reference(wavelet, prop, camera)
 
 empty = vtkUnstructuredGrid()
-image = render(empty, mpvo(), prop, camera)
+image = scene.render_image(empty, mpvo(), prop, camera)
 white = all(image.GetPointData().GetScalars().GetValue(i) == 255
             for i in range(image.GetPointData().GetScalars().GetNumberOfValues()))
 T.check(white, "empty input: nothing drawn, no crash")
@@ -100,7 +92,7 @@ hexes = scene.wavelet(4, tetrahedralize=False)
 mapper = mpvo()
 errors = Errors(mapper)
 vtkObject.GlobalWarningDisplayOn()
-render(hexes, mapper, prop, camera)
+scene.render_image(hexes, mapper, prop, camera)
 vtkObject.GlobalWarningDisplayOff()
 T.check(not errors.messages and mapper.GetNumberOfTetsDrawn() == 6 * hexes.GetNumberOfCells(),
         "voxel input split and drawn: %d tets for %d voxels, no error (%s)"
@@ -113,10 +105,10 @@ centre = nan_grid.FindPoint(0.0, 0.0, 0.0)
 scalars.SetValue(centre, float("nan"))
 scalars.Modified()
 mapper = mpvo()
-render(nan_grid, mapper, prop, camera)
+scene.render_image(nan_grid, mapper, prop, camera)
 with_nan = mapper.GetNumberOfTetsDrawn()
 mapper = mpvo()
-render(wavelet, mapper, prop, camera)
+scene.render_image(wavelet, mapper, prop, camera)
 without_nan = mapper.GetNumberOfTetsDrawn()
 using = sum(1 for c in range(wavelet.GetNumberOfCells())
             if centre in [wavelet.GetCell(c).GetPointId(k) for k in range(4)])
@@ -139,8 +131,8 @@ T.check(min(first, resized, back) >= BAR, "window resize between frames (%.1f, %
 
 mapper = mpvo()
 mapper.SetIntegrationModeToAveraged()
-averaged = scene.psnr(reference, render(wavelet, mapper, prop, camera))
-exact = scene.psnr(reference, render(wavelet, mpvo(), prop, camera))
+averaged = scene.psnr(reference, scene.render_image(wavelet, mapper, prop, camera))
+exact = scene.psnr(reference, scene.render_image(wavelet, mpvo(), prop, camera))
 T.figure("wavelet 10^3 five-point, exact integration: PSNR (dB)", exact)
 T.figure("wavelet 10^3 five-point, averaged integration: PSNR (dB)", averaged)
 T.check(exact > averaged, "exact integration beats averaged (%.1f > %.1f dB)" % (exact, averaged))

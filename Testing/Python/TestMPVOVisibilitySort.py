@@ -274,10 +274,7 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
             mapper.SetVisibilitySort(mpvo)
         elif sort_name != "vtkCellCenterDepthSort":
             mapper.SetVisibilitySort(exact)
-        window = scene.Window(grid, mapper, prop, array=name, association=association)
-        window.render(camera)
-        image = window.image()
-        window.close()
+        image = scene.render_image(grid, mapper, prop, camera, name, association)
         results[sort_name] = scene.psnr(reference, image)
         pixels[sort_name] = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()).astype(int)
         T.figure("%s two-point, VTK PT with %s: PSNR (dB)" % (label, sort_name), results[sort_name])

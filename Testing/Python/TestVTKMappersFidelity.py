@@ -28,10 +28,7 @@ MAPPERS = ("pt", "raycast", "zsweep")
 def render_all(grid, prop, camera, name=None, association="point"):
     images = {}
     for mapper in MAPPERS:
-        window = scene.Window(grid, scene.make_vtk_mapper(mapper), prop, array=name, association=association)
-        window.render(camera)
-        images[mapper] = window.image()
-        window.close()
+        images[mapper] = scene.render_image(grid, scene.make_vtk_mapper(mapper), prop, camera, name, association)
     return images
 
 
