@@ -308,13 +308,17 @@ inline bool AppendCellFaces(const CellKindInfo& info, const std::vector<std::int
   {
     case CellKind::Linear:
     {
-      std::vector<int> nodes, offsets;
-      CellSplitter::GetFaces(info.LinearType, nodes, offsets);
-      for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
+      const std::vector<int>* nodes;
+      const std::vector<int>* offsets;
+      if (!CellSplitter::FaceTable(info.LinearType, nodes, offsets))
       {
-        for (int k = offsets[f]; k < offsets[f + 1]; ++k)
+        return false;
+      }
+      for (std::size_t f = 0; f + 1 < offsets->size(); ++f)
+      {
+        for (int k = (*offsets)[f]; k < (*offsets)[f + 1]; ++k)
         {
-          faceIds.push_back(ids[nodes[k]]);
+          faceIds.push_back(ids[(*nodes)[k]]);
         }
         faceOffsets.push_back(static_cast<std::int64_t>(faceIds.size()));
         fromPolyhedron.push_back(0);

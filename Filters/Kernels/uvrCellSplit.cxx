@@ -214,43 +214,54 @@ void CellSplitter::AppendFanTriangulation(
   });
 }
 
-bool CellSplitter::AppendBoundaryTriangles(
-  LinearCellType type, const std::int64_t* ids, std::vector<std::int64_t>& triangles)
-{
-  std::vector<int> nodes, offsets;
-  if (!ids || !GetFaces(type, nodes, offsets))
-  {
-    return false;
-  }
-  for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
-  {
-    FanFromSmallest(nodes.data() + offsets[f], offsets[f + 1] - offsets[f], ids,
-      [&](int a, int b, int c) { triangles.insert(triangles.end(), { ids[a], ids[b], ids[c] }); });
-  }
-  return true;
-}
-
 namespace
 {
-// The face lists of every cell type, built once: Split runs per cell on large meshes.
+// The face lists of every linear cell type, Tetra (10) to HexagonalPrism (16), built once.
+constexpr int kNumberOfLinearTypes = 7;
 struct FaceLists
 {
-  std::array<std::vector<int>, 7> Nodes, Offsets;
+  std::array<std::vector<int>, kNumberOfLinearTypes> Nodes, Offsets;
   FaceLists()
   {
-    for (int t = 0; t < 7; ++t)
+    for (int t = 0; t < kNumberOfLinearTypes; ++t)
     {
       CellSplitter::GetFaces(static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t),
         this->Nodes[t], this->Offsets[t]);
     }
   }
 };
+}
 
-const FaceLists& CachedFaceLists()
+bool CellSplitter::FaceTable(
+  LinearCellType type, const std::vector<int>*& faceNodes, const std::vector<int>*& faceOffsets)
 {
   static const FaceLists lists;
-  return lists;
+  const int t = static_cast<int>(type) - static_cast<int>(LinearCellType::Tetra);
+  faceNodes = faceOffsets = nullptr;
+  if (t < 0 || t >= kNumberOfLinearTypes || lists.Offsets[t].empty())
+  {
+    return false;
+  }
+  faceNodes = &lists.Nodes[t];
+  faceOffsets = &lists.Offsets[t];
+  return true;
 }
+
+bool CellSplitter::AppendBoundaryTriangles(
+  LinearCellType type, const std::int64_t* ids, std::vector<std::int64_t>& triangles)
+{
+  const std::vector<int>* nodes;
+  const std::vector<int>* offsets;
+  if (!ids || !FaceTable(type, nodes, offsets))
+  {
+    return false;
+  }
+  for (std::size_t f = 0; f + 1 < offsets->size(); ++f)
+  {
+    FanFromSmallest(nodes->data() + (*offsets)[f], (*offsets)[f + 1] - (*offsets)[f], ids,
+      [&](int a, int b, int c) { triangles.insert(triangles.end(), { ids[a], ids[b], ids[c] }); });
+  }
+  return true;
 }
 
 CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids, const double* points,
@@ -302,10 +313,11 @@ CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids
     std::copy(ids, ids + n, cellIds.begin());
   }
 
-  const FaceLists& faces = CachedFaceLists();
-  const std::vector<int>& nodes = faces.Nodes[static_cast<int>(faceType) - static_cast<int>(LinearCellType::Tetra)];
-  const std::vector<int>& offsets =
-    faces.Offsets[static_cast<int>(faceType) - static_cast<int>(LinearCellType::Tetra)];
+  const std::vector<int>* faceNodes;
+  const std::vector<int>* faceOffsets;
+  FaceTable(faceType, faceNodes, faceOffsets); // a supported type: n > 0 above
+  const std::vector<int>& nodes = *faceNodes;
+  const std::vector<int>& offsets = *faceOffsets;
   std::array<int, 3 * kMaxTriangles> triangles;
   int numberOfTriangles = 0;
   for (std::size_t f = 0; f + 1 < offsets.size(); ++f)

@@ -90,6 +90,9 @@ public:
   /// positively oriented cell: `faceOffsets` gets numberOfFaces+1 entries into `faceNodes`.
   /// Voxels are reported in their own (voxel) node order. Returns false for unsupported types.
   static bool GetFaces(LinearCellType type, std::vector<int>& faceNodes, std::vector<int>& faceOffsets);
+  /// The same lists, built once for every type: for callers that run per cell. False (and null
+  /// pointers) for unsupported types.
+  static bool FaceTable(LinearCellType type, const std::vector<int>*& faceNodes, const std::vector<int>*& faceOffsets);
 
   /// Appends the cell's boundary triangles by the conformity rule, as global ids (3 per triangle).
   static bool AppendBoundaryTriangles(

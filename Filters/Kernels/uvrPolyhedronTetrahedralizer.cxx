@@ -151,19 +151,20 @@ void PolyhedronTetrahedralizer::TriangulateFace(
 PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType type, const std::int64_t* ids,
   const double* points, std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
 {
-  std::vector<int> nodes, offsets;
-  if (!ids || !CellSplitter::GetFaces(type, nodes, offsets))
+  const std::vector<int>* nodes;
+  const std::vector<int>* offsets;
+  if (!ids || !CellSplitter::FaceTable(type, nodes, offsets))
   {
     PolyhedronReport bad;
     bad.Error = "unsupported cell type";
     return bad;
   }
   std::vector<std::int64_t> faceIds, faceOffsets;
-  for (int node : nodes)
+  for (int node : *nodes)
   {
     faceIds.push_back(ids[node]);
   }
-  faceOffsets.assign(offsets.begin(), offsets.end());
+  faceOffsets.assign(offsets->begin(), offsets->end());
   return this->Tetrahedralize(faceIds.data(), faceOffsets.data(),
     static_cast<std::int64_t>(faceOffsets.size()) - 1, points, tets, steiner);
 }
