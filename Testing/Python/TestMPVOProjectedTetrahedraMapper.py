@@ -15,8 +15,7 @@ Speed is measured by uvr-bench, not here.
 import uvrtesting as T
 import uvr
 from uvr import data, scene
-from vtkmodules.util.misc import calldata_type
-from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkObject
+from vtkmodules.vtkCommonCore import vtkObject
 from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
 
 vtkObject.GlobalWarningDisplayOff()
@@ -62,20 +61,6 @@ T.check(beats_pt, "UVR MPVO PT beats VTK PT on every case")
 
 
 # 2. Robustness.
-class Errors:
-    """Collects the ErrorEvent messages of one object (vtkErrorMacro only fires with warnings on)."""
-
-    def __init__(self, obj):
-        self.messages = []
-
-        @calldata_type(VTK_STRING)
-        def on_error(caller, event, message):
-            self.messages.append(message)
-
-        self.callback = on_error
-        obj.AddObserver(vtkCommand.ErrorEvent, on_error)
-
-
 wavelet = scene.wavelet(10)
 camera = scene.standard_camera(wavelet.GetBounds())
 prop = scene.make_property(scene.scalar_range(wavelet), "five-point", "ramp", 1.0)
@@ -90,13 +75,13 @@ T.check(white, "empty input: nothing drawn, no crash")
 # Voxel input is split by the mapper itself (vtkCrackFreeTetrahedralize), 6 tets a voxel.
 hexes = scene.wavelet(4, tetrahedralize=False)
 mapper = mpvo()
-errors = Errors(mapper)
+errors = T.Messages(mapper)
 vtkObject.GlobalWarningDisplayOn()
 scene.render_image(hexes, mapper, prop, camera)
 vtkObject.GlobalWarningDisplayOff()
-T.check(not errors.messages and mapper.GetNumberOfTetsDrawn() == 6 * hexes.GetNumberOfCells(),
+T.check(not errors.errors and mapper.GetNumberOfTetsDrawn() == 6 * hexes.GetNumberOfCells(),
         "voxel input split and drawn: %d tets for %d voxels, no error (%s)"
-        % (mapper.GetNumberOfTetsDrawn(), hexes.GetNumberOfCells(), errors.messages[:1]))
+        % (mapper.GetNumberOfTetsDrawn(), hexes.GetNumberOfCells(), errors.errors[:1]))
 
 nan_grid = vtkUnstructuredGrid()
 nan_grid.DeepCopy(wavelet)

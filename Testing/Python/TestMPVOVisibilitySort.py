@@ -24,9 +24,7 @@ import uvrtesting as T
 import uvr
 from uvr import data, scene
 from vtkmodules.util import numpy_support
-from vtkmodules.util.misc import calldata_type
-from vtkmodules.util.vtkConstants import VTK_STRING
-from vtkmodules.vtkCommonCore import vtkCommand, vtkObject, vtkPoints, vtkSMPTools
+from vtkmodules.vtkCommonCore import vtkObject, vtkPoints, vtkSMPTools
 from vtkmodules.vtkCommonDataModel import VTK_TETRA, VTK_TRIANGLE, vtkUnstructuredGrid
 from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkRenderingCore import vtkCamera, vtkCellCenterDepthSort
@@ -61,24 +59,6 @@ def eye_of(camera):
 def violations(grid, order, camera):
     return Sort.CountOrderViolationsOf(grid, as_id_array(order), eye_of(camera),
                                        bool(camera.GetParallelProjection()))
-
-
-class Messages:
-    """Collects the error and warning messages an object sends, instead of printing them."""
-
-    def __init__(self, obj):
-        self.errors, self.warnings = [], []
-        obj.AddObserver(vtkCommand.ErrorEvent, self._error)
-        obj.AddObserver(vtkCommand.WarningEvent, self._warning)
-
-    # vtkCommand passes the text only to callbacks marked with its type.
-    @calldata_type(VTK_STRING)
-    def _error(self, caller, event, message=None):
-        self.errors.append(str(message))
-
-    @calldata_type(VTK_STRING)
-    def _warning(self, caller, event, message=None):
-        self.warnings.append(str(message))
 
 
 # 1. Face order on real meshes, with the face tests on threads.
@@ -205,7 +185,7 @@ def tet_grid(points, tets, extra_cell=None):
 
 def traverse(grid, times=2):
     sort = Sort()
-    messages = Messages(sort)
+    messages = T.Messages(sort)
     sort.SetInput(grid)
     sort.SetCamera(scene.standard_camera(grid.GetBounds()))
     orders = []

@@ -2,12 +2,34 @@
 import os
 import sys
 
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
+from vtkmodules.vtkCommonCore import vtkCommand
+
 DATA = os.environ.get("UVR_TEST_DATA", os.path.join(os.path.dirname(__file__), "..", "Data"))
 failures = []
 
 
 def data(name):
     return os.path.join(DATA, name)
+
+
+class Messages:
+    """Collects the error and warning messages an object sends, instead of printing them."""
+
+    def __init__(self, obj):
+        self.errors, self.warnings = [], []
+        obj.AddObserver(vtkCommand.ErrorEvent, self._error)
+        obj.AddObserver(vtkCommand.WarningEvent, self._warning)
+
+    # vtkCommand passes the text only to callbacks marked with its type.
+    @calldata_type(VTK_STRING)
+    def _error(self, caller, event, message=None):
+        self.errors.append(str(message))
+
+    @calldata_type(VTK_STRING)
+    def _warning(self, caller, event, message=None):
+        self.warnings.append(str(message))
 
 
 def figure(label, value, unit=""):
