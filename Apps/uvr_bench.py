@@ -12,7 +12,8 @@ SortTime + DrawTime - SubmitTime, what the frame costs the CPU when a GPU runs
 the draw calls), and PSNR over the covered
 pixels at --reference-size against UVR's marched reference and against VTK's
 ray caster, and against VTK's ray caster at the full window size in the first
-view (covered pixels: where UVR's exact cell walk has any opacity). The
+view (covered pixels: where UVR's exact cell walk has any opacity). uvr-gl-st
+is the OpenGL backend with ProjectionMethod SHIRLEY_TUCHMAN. The
 -avg mappers are UVR's mapper in its Averaged integration mode (the classic
 thick-vertex model), beside the Exact default. The machine is noisy: compare
 ratios within one run.
@@ -31,11 +32,12 @@ def parse(argv):
                         help="spx, bluntfin, combustor, tornado, tornadoN, waveletN (N^3 cells: 60 gives 1.08M "
                              "tets), all (every dataset file in Testing/Data), or file paths")
     parser.add_argument("--mappers", nargs="+", default=None,
-                        help="pt raycast zsweep cellwalk uvr uvr-gl uvr-avg uvr-gl-avg (default: all available; "
+                        help="pt raycast zsweep cellwalk uvr uvr-gl uvr-gl-st uvr-avg uvr-gl-avg (default: all available; "
                              "zsweep only below "
                              "50k tets: it takes minutes a frame above). uvr is UVR's mapper with its automatic "
                              "backend (the CPU cell walk under a software OpenGL), uvr-gl forces its OpenGL "
-                             "projected tetrahedra")
+                             "projected tetrahedra (back faces, planes per fragment), uvr-gl-st the same with "
+                             "Shirley-Tuchman classification")
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--views", type=int, default=5)
     parser.add_argument("--reference-size", type=int, default=128)

@@ -68,13 +68,16 @@ constexpr int kMaxUniformNodes = 64;
 // Per fragment, the view ray is intersected with the tet's 4 planes (exact entry and exit,
 // starting at the near plane).
 //
-// Why back faces and per-fragment planes rather than Shirley-Tuchman classification in the
-// shader: no class decision or degenerate case has to be made in floating point (the rasterizer's
-// own front/back decision, made on its snapped coordinates, keeps the pixels of each tet's
-// projection covered exactly once); a tet cut by the near plane is clipped there by the
-// rasterizer and its segments start at the near plane; perspective is exact per pixel; and a
-// tet is 2 triangles on average through setup instead of 3 to 4, which is what a software
-// rasterizer such as llvmpipe pays for.
+// Two projection methods share this program (UVR_SHIRLEY_TUCHMAN selects the second).
+// BACK_FACES: no class decision has to be made (the rasterizer's own front/back decision, made
+// on its snapped coordinates, keeps the pixels of each tet's projection covered exactly once); a
+// tet cut by the near plane is clipped there by the rasterizer and its segments start at the
+// near plane; a tet is 2 triangles on average through setup; each fragment pays 4 plane tests.
+// SHIRLEY_TUCHMAN: the classification runs here, decided exactly on positions snapped to the
+// rasterizer's usual 1/256-pixel grid (so it cannot contradict itself or the neighbours'
+// shared edges); 3 or 4 triangles a tet, and each fragment only divides its interpolated ends.
+// It needs the whole tet beyond the near plane (the thick vertex's ends are interpolated in
+// screen space), so tets that reach it are drawn as BACK_FACES.
 //
 // The order comes as a buffer texture indexed by gl_VertexID rather than as an integer vertex
 // attribute: vtkOpenGLVertexArrayObject binds attributes with glVertexAttribPointer, which
@@ -95,7 +98,11 @@ void main()
 // scalars).
 const char* kTetGeometryShader = R"(//VTK::System::Dec
 layout(points) in;
+#ifdef UVR_SHIRLEY_TUCHMAN
+layout(triangle_strip, max_vertices = 8) out;
+#else
 layout(triangle_strip, max_vertices = 6) out;
+#endif
 flat in int tetIdVS[];
 uniform isamplerBuffer tetTexture;
 uniform samplerBuffer pointTexture;
@@ -114,6 +121,194 @@ flat out vec4 scalarPlane;
 vec4 l[4];
 vec4 c[4];
 vec4 s;
+vec3 e[4];
+
+#ifdef UVR_SHIRLEY_TUCHMAN
+// The segment's ends, interpolated perspective-correctly by hand: (eye point, 1) / w and
+// scalar / w are affine in screen space over each output triangle's front surface (with the
+// front end's w) and over its back surface (with the back end's w).
+noperspective out vec4 frontH;
+noperspective out vec4 backH;
+noperspective out vec2 scalarH;
+flat out int thickSegment; // 1: the ends above; 0: the four planes (a tet cut by the near plane)
+
+dvec2 q[4]; // window positions snapped to 1/256 pixel, in those units
+float vs[4];
+
+bool snapVertex(int k)
+{
+  dvec2 px = (dvec2(c[k].xy / c[k].w) * 0.5 + 0.5) * dvec2(viewportSize) * 256.0;
+  q[k] = floor(px + 0.5);
+  return abs(q[k].x) < 16777216.0 && abs(q[k].y) < 16777216.0;
+}
+
+vec2 snappedNDC(dvec2 qk)
+{
+  return vec2(qk / 256.0) / viewportSize * 2.0 - 1.0;
+}
+
+// Exact on the snapped integers: |differences| < 2^25, so every product and sum fits a double.
+double orient(dvec2 a, dvec2 b, dvec2 cc)
+{
+  return (b.x - a.x) * (cc.y - a.y) - (b.y - a.y) * (cc.x - a.x);
+}
+
+struct End
+{
+  vec3 eye;
+  float s;
+  float w;
+};
+
+End vertexEnd(int k)
+{
+  End o;
+  o.eye = e[k];
+  o.s = vs[k];
+  o.w = c[k].w;
+  return o;
+}
+
+// The point of edge (a, b) that projects at screen parameter alpha: clip coordinates are affine
+// in 3D, so its 3D parameter is alpha w_a / ((1 - alpha) w_b + alpha w_a).
+End pointOnEdge(int a, int b, float alpha)
+{
+  float t = alpha * c[a].w / ((1.0 - alpha) * c[b].w + alpha * c[a].w);
+  End o;
+  o.eye = mix(e[a], e[b], t);
+  o.s = mix(vs[a], vs[b], t);
+  o.w = mix(c[a].w, c[b].w, t);
+  return o;
+}
+
+void emitEnds(vec2 ndc, End f, End b)
+{
+  thickSegment = 1;
+  frontH = vec4(f.eye, 1.0) / f.w;
+  backH = vec4(b.eye, 1.0) / b.w;
+  scalarH = vec2(f.s / f.w, b.s / b.w);
+  gl_Position = vec4(ndc, 0.0, 1.0);
+  EmitVertex();
+}
+
+// Silhouette vertex k (a segment of length 0).
+void emitSilhouette(int k)
+{
+  End ek = vertexEnd(k);
+  emitEnds(snappedNDC(q[k]), ek, ek);
+}
+
+// Shirley and Tuchman's classification, as uvr::ProjectTetrahedron (uvrTetProjection.cxx,
+// where the classes are unit-tested): exact orientation tests on the snapped positions decide
+// the class, each output triangle is wound counter-clockwise (kept by the culling), degenerate
+// projections give fewer triangles. False when the tet reaches the near plane or beyond the
+// snapping range: the caller then draws its back faces.
+bool drawShirleyTuchman()
+{
+  for (int k = 0; k < 4; ++k)
+  {
+    if (!(c[k].w > 0.0 && c[k].z > -c[k].w) || !snapVertex(k))
+    {
+      return false;
+    }
+  }
+  const ivec3 others[4] = ivec3[4](ivec3(1, 2, 3), ivec3(0, 2, 3), ivec3(0, 1, 3), ivec3(0, 1, 2));
+  for (int p = 0; p < 4; ++p)
+  {
+    // Class 1 and its degenerate forms: vertex p in the closed triangle of the others.
+    int ia = others[p].x;
+    int ib = others[p].y;
+    int ic = others[p].z;
+    double d = orient(q[ia], q[ib], q[ic]);
+    if (d == 0.0)
+    {
+      continue;
+    }
+    if (d < 0.0)
+    {
+      int t = ib;
+      ib = ic;
+      ic = t;
+      d = -d;
+    }
+    double oab = orient(q[ia], q[ib], q[p]);
+    double obc = orient(q[ib], q[ic], q[p]);
+    double oca = orient(q[ic], q[ia], q[p]);
+    if (oab < 0.0 || obc < 0.0 || oca < 0.0)
+    {
+      continue;
+    }
+    // The point of face (a, b, c) that projects onto p: screen barycentrics over w.
+    float ma = float(obc / d) / c[ia].w;
+    float mb = float(oca / d) / c[ib].w;
+    float mc = float(oab / d) / c[ic].w;
+    float sum = ma + mb + mc;
+    End face;
+    face.eye = (ma * e[ia] + mb * e[ib] + mc * e[ic]) / sum;
+    face.s = (ma * vs[ia] + mb * vs[ib] + mc * vs[ic]) / sum;
+    face.w = 1.0 / sum;
+    End own = vertexEnd(p);
+    bool ownFront = own.eye.z >= face.eye.z; // the eye looks down -z
+    End f = ownFront ? own : face;
+    End b = ownFront ? face : own;
+    // The fan (p, a, b), (p, b, c), (p, c, a) as the strip a, b, p, c, a (a side on which p
+    // lies gives a triangle of zero area, which covers no pixel).
+    vec2 ndc = snappedNDC(q[p]);
+    emitSilhouette(ia);
+    emitSilhouette(ib);
+    emitEnds(ndc, f, b);
+    emitSilhouette(ic);
+    emitSilhouette(ia);
+    EndPrimitive();
+    return true;
+  }
+  // Class 2: the projections in strictly convex position; the diagonals (a, b) and (cc, dd) cross.
+  const ivec4 pairs[3] = ivec4[3](ivec4(0, 1, 2, 3), ivec4(0, 2, 1, 3), ivec4(0, 3, 1, 2));
+  for (int k = 0; k < 3; ++k)
+  {
+    int a = pairs[k].x;
+    int b = pairs[k].y;
+    int cc = pairs[k].z;
+    int dd = pairs[k].w;
+    double abc = orient(q[a], q[b], q[cc]);
+    double abd = orient(q[a], q[b], q[dd]);
+    double cda = orient(q[cc], q[dd], q[a]);
+    double cdb = orient(q[cc], q[dd], q[b]);
+    if (!(sign(abc) * sign(abd) < 0.0 && sign(cda) * sign(cdb) < 0.0))
+    {
+      continue;
+    }
+    double alpha = cda / (cda - cdb);
+    double beta = abc / (abc - abd);
+    End onAB = pointOnEdge(a, b, float(alpha));
+    End onCD = pointOnEdge(cc, dd, float(beta));
+    bool abFront = onAB.eye.z >= onCD.eye.z;
+    End f = abFront ? onAB : onCD;
+    End bk = abFront ? onCD : onAB;
+    vec2 ndc = snappedNDC(q[a] + alpha * (q[b] - q[a]));
+    if (orient(q[a], q[cc], q[b]) < 0.0)
+    {
+      int t = cc;
+      cc = dd;
+      dd = t;
+    }
+    // The fan about the crossing over the hull a, cc, b, dd (counter-clockwise): the strip
+    // a, cc, X, b, dd, then the triangle X, dd, a.
+    emitSilhouette(a);
+    emitSilhouette(cc);
+    emitEnds(ndc, f, bk);
+    emitSilhouette(b);
+    emitSilhouette(dd);
+    EndPrimitive();
+    emitEnds(ndc, f, bk);
+    emitSilhouette(dd);
+    emitSilhouette(a);
+    EndPrimitive();
+    return true;
+  }
+  return true; // zero projected area: no pixel to cover
+}
+#endif
 
 vec4 barycentricPlane(vec3 a, vec3 b, vec3 c, vec3 opposite, out bool degenerate)
 {
@@ -135,6 +330,15 @@ void emitCorner(int k)
   lambda3 = l[3];
   scalarPlane = s;
   gl_Position = c[k];
+#ifdef UVR_SHIRLEY_TUCHMAN
+  thickSegment = 0;
+  // Corners in front of the eye on the 1/256-pixel grid of the thick segments, so that edges
+  // shared with a neighbour drawn that way match.
+  if (c[k].w > 0.0 && snapVertex(k))
+  {
+    gl_Position = vec4(snappedNDC(q[k]) * c[k].w, c[k].zw);
+  }
+#endif
   EmitVertex();
 }
 
@@ -168,7 +372,6 @@ void main()
       return;
     }
   }
-  vec3 e[4];
   for (int k = 0; k < 4; ++k)
   {
     e[k] = (centredToEye * vec4(p[k].xyz, 1.0)).xyz;
@@ -208,6 +411,16 @@ void main()
     float d3 = p[3].w - p[0].w;
     s = vec4(d1 * l[1].xyz + d2 * l[2].xyz + d3 * l[3].xyz, p[0].w + d1 * l[1].w + d2 * l[2].w + d3 * l[3].w);
   }
+#ifdef UVR_SHIRLEY_TUCHMAN
+  for (int k = 0; k < 4; ++k)
+  {
+    vs[k] = cellScalars != 0 ? s.w : p[k].w;
+  }
+  if (drawShirleyTuchman())
+  {
+    return;
+  }
+#endif
   // Which faces may face away from the eye (lambda of the face's opposite vertex grows toward
   // the eye): those clearly facing it are left out, the rasterizer's culling decides the rest.
   int back[4];
@@ -268,6 +481,12 @@ flat in vec4 lambda1;
 flat in vec4 lambda2;
 flat in vec4 lambda3;
 flat in vec4 scalarPlane;
+#ifdef UVR_SHIRLEY_TUCHMAN
+noperspective in vec4 frontH;
+noperspective in vec4 backH;
+noperspective in vec2 scalarH;
+flat in int thickSegment;
+#endif
 uniform vec4 inverseColumn0; // the columns of the inverse projection
 uniform vec4 inverseColumn1;
 uniform vec4 inverseColumn2;
@@ -361,9 +580,10 @@ void clipToPlane(vec4 lambda, vec3 origin, vec3 dir, inout float tIn, inout floa
   else if (a < 0.0) { tOut = -1.0; }
 }
 
-void main()
+// The segment of the pixel's ray in the tet from the four planes: from the near plane (t = 0)
+// to the far plane (t = 1) in eye coordinates, clipped to each half-space and the opaque depth.
+bool segmentFromPlanes(out vec3 frontEye, out vec3 backEye, out float sF, out float sB)
 {
-  // The pixel's ray from the near plane (t = 0) to the far plane (t = 1), in eye coordinates.
   vec2 ndc = 2.0 * gl_FragCoord.xy / viewportSize - 1.0;
   vec4 base = inverseColumn0 * ndc.x + inverseColumn1 * ndc.y + inverseColumn3;
   vec4 hNear = base - inverseColumn2;
@@ -384,12 +604,49 @@ void main()
     float dRate = -dir.z;
     if (dRate > 0.0) { tOut = min(tOut, (dO - dNear) / dRate); }
   }
-  if (!(tOut > tIn) || tfCount < 1) { discard; }
-  vec3 frontEye = origin + tIn * dir;
-  vec3 backEye = origin + tOut * dir;
-  float sF = dot(scalarPlane.xyz, frontEye) + scalarPlane.w;
-  float sB = dot(scalarPlane.xyz, backEye) + scalarPlane.w;
-  float len = (tOut - tIn) * length(dir);
+  frontEye = origin + tIn * dir;
+  backEye = origin + tOut * dir;
+  sF = dot(scalarPlane.xyz, frontEye) + scalarPlane.w;
+  sB = dot(scalarPlane.xyz, backEye) + scalarPlane.w;
+  return tOut > tIn;
+}
+
+void main()
+{
+  vec3 frontEye;
+  vec3 backEye;
+  float sF;
+  float sB;
+  bool inside;
+#ifdef UVR_SHIRLEY_TUCHMAN
+  if (thickSegment != 0)
+  {
+    frontEye = frontH.xyz / frontH.w;
+    backEye = backH.xyz / backH.w;
+    sF = scalarH.x / frontH.w;
+    sB = scalarH.y / backH.w;
+    inside = true;
+    if (useOpaqueDepth != 0)
+    {
+      float dO = texelFetch(opaqueDepth, ivec2(gl_FragCoord.xy), 0).r;
+      float dF = -frontEye.z;
+      float dB = -backEye.z;
+      inside = dO > dF;
+      if (inside && dB > dO)
+      {
+        float f = (dO - dF) / (dB - dF);
+        backEye = mix(frontEye, backEye, f);
+        sB = mix(sF, sB, f);
+      }
+    }
+  }
+  else
+#endif
+  {
+    inside = segmentFromPlanes(frontEye, backEye, sF, sB);
+  }
+  if (!inside || tfCount < 1) { discard; }
+  float len = distance(frontEye, backEye);
   if (!(len > 0.0)) { discard; }
   vec3 color = vec3(0.0);
   float transmit = 1.0;
@@ -589,6 +846,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO; // no attributes: the shaders fetch everything
   vtkShaderProgram* Program = nullptr;
   bool ProgramUsesTexture = false;
+  bool ProgramShirleyTuchman = false;
   std::unique_ptr<vtkOpenGLQuadHelper> Composite;
   // The mesh on the GPU, as buffer textures, uploaded when the mesh or the scalars change.
   vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer; // RGBA32F: xyz - Centre, point scalar
@@ -1485,16 +1743,23 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
 
   // 5. The tet program.
   const bool tfInTexture = nodes > kMaxUniformNodes;
-  if (!impl.Program || impl.ProgramUsesTexture != tfInTexture)
+  const bool shirleyTuchman = this->ProjectionMethod == SHIRLEY_TUCHMAN;
+  if (!impl.Program || impl.ProgramUsesTexture != tfInTexture || impl.ProgramShirleyTuchman != shirleyTuchman)
   {
-    std::string fs = kTetFragmentShader;
     const std::string dec = "//VTK::System::Dec\n";
+    const std::string method = shirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
+    std::string fs = kTetFragmentShader;
     fs.replace(0, dec.size(),
-      dec + (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
-                         : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
-    impl.Program =
-      renWin->GetShaderCache()->ReadyShaderProgram(kTetVertexShader, fs.c_str(), kTetGeometryShader);
+      dec + method +
+        (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
+                     : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
+    // The classification's exact orientation tests need doubles (core since OpenGL 4.0).
+    std::string gs = kTetGeometryShader;
+    gs.replace(0, dec.size(),
+      dec + (shirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method : std::string()));
+    impl.Program = renWin->GetShaderCache()->ReadyShaderProgram(kTetVertexShader, fs.c_str(), gs.c_str());
     impl.ProgramUsesTexture = tfInTexture;
+    impl.ProgramShirleyTuchman = shirleyTuchman;
     if (!impl.VAO)
     {
       impl.VAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
@@ -1507,7 +1772,10 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
   }
   if (!impl.Program || !impl.Program->GetCompiled())
   {
-    vtkErrorMacro("Cannot compile the projected-tetrahedra shaders.");
+    vtkErrorMacro("Cannot compile the projected-tetrahedra shaders"
+      << (shirleyTuchman ? " (SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64, core in OpenGL 4.0; BACK_FACES does not)"
+                         : "")
+      << ".");
     impl.Program = nullptr;
     return false;
   }
@@ -1658,6 +1926,8 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   const char* sortModes[4] = { "MPVO", "MPVONC", "MPVONCDeferBoundary", "ImageSpaceExact" };
   os << indent << "SortMode: " << sortModes[this->SortMode] << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
+  os << indent << "ProjectionMethod: " << (this->ProjectionMethod == SHIRLEY_TUCHMAN ? "ShirleyTuchman" : "BackFaces")
+     << "\n";
   const char* backends[3] = { "Auto", "OpenGL", "CPU" };
   os << indent << "Backend: " << backends[this->Backend] << "\n";
   os << indent << "LastBackend: " << backends[this->LastBackend] << "\n";

@@ -6,11 +6,13 @@
  * adjacency built once per mesh) and draws them with the mesh resident on the GPU: the points
  * (floats relative to the mesh's centre), the scalars and the tets live in buffer textures,
  * uploaded only when they change; per frame only the order goes up, one int32 per drawn tet.
- * Each tet is one GL_POINTS vertex; a geometry shader fetches it and emits its faces, of which
- * face culling keeps the back ones (each pixel of the tet's projection once, decided by the
- * rasterizer); the fragment shader intersects the pixel's view ray with the tet's four planes,
- * which gives the exact entry and exit (perspective-correct, starting at the near plane, so a
- * camera inside the volume sees the tets cut by the near plane clipped there, not culled), the
+ * Each tet is one GL_POINTS vertex; a geometry shader fetches it and turns it into triangles
+ * covering its projection once (ProjectionMethod): its back faces, whose fragments intersect the
+ * pixel's view ray with the tet's four planes (BACK_FACES, the default), or Shirley and
+ * Tuchman's 3 or 4 triangles about a thick vertex, whose entry and exit points and scalars are
+ * interpolated perspective-correctly (SHIRLEY_TUCHMAN). Either way each fragment has the exact
+ * entry and exit (a tet cut by the near plane starts its segments there, so a camera inside the
+ * volume sees it clipped, not culled), the
  * scalar is linear along the segment; the segment is split at the transfer function's nodes
  * and each piece is integrated in closed form (Moreland and Angel's Psi, from a table).
  * The segments are blended back to front into a 32-bit floating-point buffer, which is then
@@ -122,6 +124,28 @@ public:
   void SetBackendToCPU() { this->SetBackend(CPU); }
   ///@}
 
+  enum ProjectionMethods
+  {
+    BACK_FACES = 0,     ///< each tet's back faces; the fragment intersects the ray with its 4 planes
+    SHIRLEY_TUCHMAN = 1 ///< Shirley-Tuchman classes, thick vertex, ends interpolated per fragment
+  };
+
+  ///@{
+  /// How the OpenGL backend turns a tet into fragments; both give every pixel of its projection
+  /// once with the exact segment. BACK_FACES (the default) emits the 1 to 3 faces that face
+  /// away from the eye, and each fragment clips its view ray against the tet's four planes.
+  /// SHIRLEY_TUCHMAN classifies the projection in the geometry shader (class 1: a vertex inside
+  /// the others' triangle, 3 triangles; class 2: two edges cross, 4 triangles; decided exactly
+  /// on positions snapped to 1/256 pixel, degenerate projections giving fewer triangles) and
+  /// emits triangles about a thick vertex whose front and back ends (eye point and scalar) are
+  /// interpolated perspective-correctly, so a fragment does no plane tests; tets reaching the
+  /// near plane are drawn as BACK_FACES. SHIRLEY_TUCHMAN needs OpenGL 4.0 (doubles in shaders).
+  vtkSetClampMacro(ProjectionMethod, int, BACK_FACES, SHIRLEY_TUCHMAN);
+  vtkGetMacro(ProjectionMethod, int);
+  void SetProjectionMethodToBackFaces() { this->SetProjectionMethod(BACK_FACES); }
+  void SetProjectionMethodToShirleyTuchman() { this->SetProjectionMethod(SHIRLEY_TUCHMAN); }
+  ///@}
+
   /// The backend (OPENGL or CPU) that drew the last frame; AUTO before the first.
   vtkGetMacro(LastBackend, int);
 
@@ -182,6 +206,7 @@ protected:
   int SortMode = MPVONC;
   int BatchSize = 65536;
   int Backend = AUTO;
+  int ProjectionMethod = BACK_FACES;
   int LastBackend = AUTO;
   bool LastFrameUsedOpaqueDepth = false;
   double AdjacencyBuildTime = 0.0;

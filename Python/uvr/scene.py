@@ -88,18 +88,21 @@ def standard_camera(bounds, azimuth=30.0, elevation=20.0, parallel=False, zoom=1
     return result
 
 
-UVR_MAPPERS = ("uvr", "uvr-gl", "uvr-avg", "uvr-gl-avg")
+UVR_MAPPERS = ("uvr", "uvr-gl", "uvr-gl-st", "uvr-avg", "uvr-gl-avg")
 
 
 def make_mapper(name):
-    """A mapper by its short name: UVR's (uvr: Backend AUTO, uvr-gl: OPENGL, -avg: Averaged
-    integration) or one of VTK's (make_vtk_mapper)."""
+    """A mapper by its short name: UVR's (uvr: Backend AUTO, uvr-gl: OPENGL, uvr-gl-st: OPENGL
+    with ProjectionMethod SHIRLEY_TUCHMAN, -avg: Averaged integration) or one of VTK's
+    (make_vtk_mapper)."""
     if name not in UVR_MAPPERS:
         return make_vtk_mapper(name)
     from uvr import vtkMPVOProjectedTetrahedraMapper
     mapper = vtkMPVOProjectedTetrahedraMapper()
     if name.startswith("uvr-gl"):
         mapper.SetBackendToOpenGL()
+    if name.startswith("uvr-gl-st"):
+        mapper.SetProjectionMethodToShirleyTuchman()
     if name.endswith("-avg"):
         mapper.SetIntegrationModeToAveraged()
     return mapper

@@ -32,6 +32,12 @@ caster, composited as a texture) and AUTO.
 11. The cell walk as the fast exact reference, where marching would be slow: the 1.08M-tet wavelet
    at 256x256, both backends against vtkCellWalkRayCaster's float image, over the pixels it
    covers, 50 dB.
+12. Degenerate projections: a 10^3 wavelet seen along two axes and a face diagonal, parallel and
+   perspective (vertices projecting onto edges and onto each other, tets edge-on), OPENGL with
+   both projection methods, 50 dB against the marched reference.
+Cases 2-6 and 11 check the OpenGL backend with both ProjectionMethods (BACK_FACES and
+SHIRLEY_TUCHMAN); case 5 also covers SHIRLEY_TUCHMAN's fallback to back faces for the tets that
+reach the near plane.
 """
 import uvrtesting as T
 import uvr
@@ -46,6 +52,17 @@ vtkObject.GlobalWarningDisplayOff()
 BAR = 50.0
 M = uvr.vtkMPVOProjectedTetrahedraMapper
 NAMES = {M.AUTO: "AUTO", M.OPENGL: "OPENGL", M.CPU: "CPU"}
+# The renderers every picture below is checked for: the CPU backend and the OpenGL backend with
+# each of its two projection methods.
+VARIANTS = ("CPU", "OPENGL", "OPENGL SHIRLEY_TUCHMAN")
+
+
+def make(variant):
+    mapper = M()
+    mapper.SetBackend(M.CPU if variant == "CPU" else M.OPENGL)
+    if variant.endswith("SHIRLEY_TUCHMAN"):
+        mapper.SetProjectionMethodToShirleyTuchman()
+    return mapper
 
 grid, name, association = data.load(T.data("SPX.vtu"))
 camera = scene.standard_camera(grid.GetBounds())
@@ -89,14 +106,13 @@ for backend in (M.OPENGL, M.CPU):
 for opacity in ("two-point", "five-point"):
     p = scene.standard_property(grid, opacity, name=name)
     reference = scene.reference(grid, p, camera, array=name)
-    for backend in (M.CPU, M.OPENGL):
-        mapper = M()
-        mapper.SetBackend(backend)
+    for variant in VARIANTS:
+        mapper = make(variant)
         image, _ = render(mapper, prop=p)
         value = scene.psnr(reference, image)
-        T.figure("SPX %s, %s backend: PSNR (dB)" % (opacity, NAMES[backend]), value)
-        T.figure("SPX %s, %s backend: draw time (s)" % (opacity, NAMES[backend]), mapper.GetDrawTime(), "s")
-        T.check(value >= BAR, "SPX %s, %s backend: %.1f dB >= %.0f" % (opacity, NAMES[backend], value, BAR))
+        T.figure("SPX %s, %s: PSNR (dB)" % (opacity, variant), value)
+        T.figure("SPX %s, %s: draw time (s)" % (opacity, variant), mapper.GetDrawTime(), "s")
+        T.check(value >= BAR, "SPX %s, %s: %.1f dB >= %.0f" % (opacity, variant, value, BAR))
 
 # 3. A volume matrix.
 transform = vtkTransform()
@@ -110,13 +126,12 @@ moved.Update()
 moved_grid = moved.GetOutput()
 moved_camera = scene.standard_camera(moved_grid.GetBounds())
 reference = scene.reference(moved_grid, prop, moved_camera, array=name)
-for backend in (M.CPU, M.OPENGL):
-    mapper = M()
-    mapper.SetBackend(backend)
+for variant in VARIANTS:
+    mapper = make(variant)
     image, _ = render(mapper, camera=moved_camera, transform=transform)
     value = scene.psnr(reference, image)
-    T.figure("SPX with a volume matrix, %s backend: PSNR (dB)" % NAMES[backend], value)
-    T.check(value >= BAR, "SPX with a volume matrix, %s backend: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
+    T.figure("SPX with a volume matrix, %s: PSNR (dB)" % variant, value)
+    T.check(value >= BAR, "SPX with a volume matrix, %s: %.1f dB >= %.0f" % (variant, value, BAR))
 
 # 4. Non-tetrahedral input, split by the mapper.
 hexahedra = data.read(T.data("hexa.vtk"))
@@ -126,16 +141,15 @@ tets = data.tetrahedralize(hexahedra)
 hex_prop = scene.standard_property(tets, "two-point", name=hex_name)
 hex_camera = scene.standard_camera(tets.GetBounds())
 reference = scene.reference(tets, hex_prop, hex_camera, array=hex_name)
-for backend in (M.CPU, M.OPENGL):
-    mapper = M()
-    mapper.SetBackend(backend)
+for variant in VARIANTS:
+    mapper = make(variant)
     window = scene.Window(hexahedra, mapper, hex_prop, array=hex_name, association=hex_association)
     window.render(hex_camera)
     image = window.image()
     window.close()
     value = scene.psnr(reference, image)
-    T.figure("hexa.vtk as hexahedra, %s backend: PSNR (dB)" % NAMES[backend], value)
-    T.check(value >= BAR, "hexa.vtk as hexahedra, %s backend: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
+    T.figure("hexa.vtk as hexahedra, %s: PSNR (dB)" % variant, value)
+    T.check(value >= BAR, "hexa.vtk as hexahedra, %s: %.1f dB >= %.0f" % (variant, value, BAR))
 
 # 5. The camera inside the volume.
 INSIDE_BAR = 40.0
@@ -165,14 +179,13 @@ for opacity in ("two-point", "five-point"):
     T.figure("camera inside, %s: the culled mesh's reference: PSNR (dB)" % opacity, culled)
     T.check(culled < INSIDE_BAR, "camera inside, %s: culling the %d tets in front of the near plane fails the bar "
             "(%.1f dB < %.0f)" % (opacity, wavelet.GetNumberOfCells() - keep.GetNumberOfIds(), culled, INSIDE_BAR))
-    for backend in (M.CPU, M.OPENGL):
-        mapper = M()
-        mapper.SetBackend(backend)
+    for variant in VARIANTS:
+        mapper = make(variant)
         image, _ = render(mapper, grid=wavelet, prop=p, camera=inside, array=None)
         value = scene.psnr(reference, image)
-        T.figure("camera inside, %s, %s backend: PSNR (dB)" % (opacity, NAMES[backend]), value)
-        T.check(value >= INSIDE_BAR, "camera inside, %s, %s backend: %.1f dB >= %.0f"
-                % (opacity, NAMES[backend], value, INSIDE_BAR))
+        T.figure("camera inside, %s, %s: PSNR (dB)" % (opacity, variant), value)
+        T.check(value >= INSIDE_BAR, "camera inside, %s, %s: %.1f dB >= %.0f"
+                % (opacity, variant, value, INSIDE_BAR))
 
 # 6. Cell scalars.
 small = scene.wavelet(10)
@@ -187,13 +200,12 @@ cell_camera = scene.standard_camera(cell_grid.GetBounds())
 for opacity in ("two-point", "five-point"):
     p = scene.standard_property(cell_grid, opacity, name="RTData")
     reference = scene.reference(cell_grid, p, cell_camera, array="RTData")
-    for backend in (M.CPU, M.OPENGL):
-        mapper = M()
-        mapper.SetBackend(backend)
+    for variant in VARIANTS:
+        mapper = make(variant)
         value = scene.psnr(reference, scene.render_image(cell_grid, mapper, p, cell_camera, "RTData", "cell"))
-        T.figure("cell scalars, %s, %s backend: PSNR (dB)" % (opacity, NAMES[backend]), value)
-        T.check(mapper.GetLastBackend() == backend and value >= BAR, "cell scalars, %s, %s backend: %.1f dB >= %.0f"
-                % (opacity, NAMES[backend], value, BAR))
+        T.figure("cell scalars, %s, %s: PSNR (dB)" % (opacity, variant), value)
+        T.check(NAMES[mapper.GetLastBackend()] == variant.split()[0] and value >= BAR, "cell scalars, %s, %s: %.1f dB >= %.0f"
+                % (opacity, variant, value, BAR))
 
 # 7. Uploads.
 mapper = M()
@@ -314,11 +326,34 @@ walk, seconds, walker = scene.cellwalk(big, big_prop, big_camera, size=(256, 256
 walk_alpha = walk.GetPointData().GetArray("Alpha")
 covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(walk, walk_alpha)
 T.check(covered > 20000, "1.08M tets: the cell walk covers %d pixels" % covered)
-for backend in (M.OPENGL, M.CPU):
-    mapper = M()
-    mapper.SetBackend(backend)
+for variant in VARIANTS:
+    mapper = make(variant)
     image = scene.render_image(big, mapper, big_prop, big_camera, size=(256, 256))
     value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, walk_alpha)
-    T.figure("1.08M tets, %s against the cell walk: PSNR (dB)" % NAMES[backend], value)
-    T.check(value >= BAR, "1.08M tets, %s against the cell walk: %.1f dB >= %.0f" % (NAMES[backend], value, BAR))
+    T.figure("1.08M tets, %s against the cell walk: PSNR (dB)" % variant, value)
+    T.check(value >= BAR, "1.08M tets, %s against the cell walk: %.1f dB >= %.0f" % (variant, value, BAR))
+
+# 12. Degenerate projections: a grid-derived mesh seen along its axes and a face diagonal, parallel
+# and perspective, where many tets project with vertices on edges or on each other and whole
+# tets edge-on (Shirley-Tuchman's degenerate classes).
+degenerate_prop = scene.standard_property(small, "five-point")
+bounds = small.GetBounds()
+centre = [0.5 * (bounds[2 * a] + bounds[2 * a + 1]) for a in range(3)]
+for label, direction, up in (("x axis", (1, 0, 0), (0, 0, 1)), ("z axis", (0, 0, 1), (0, 1, 0)),
+                             ("xy diagonal", (1, 1, 0), (0, 0, 1))):
+    for parallel in (True, False):
+        axis_camera = vtkCamera()
+        axis_camera.SetFocalPoint(centre)
+        axis_camera.SetPosition([centre[a] + 40.0 * direction[a] for a in range(3)])
+        axis_camera.SetViewUp(up)
+        axis_camera.SetViewAngle(30.0)
+        axis_camera.SetParallelProjection(parallel)
+        axis_camera.SetParallelScale(13.0)
+        axis_camera.SetClippingRange(10.0, 80.0)
+        reference = scene.reference(small, degenerate_prop, axis_camera)
+        for variant in VARIANTS[1:]:
+            value = scene.psnr(reference, scene.render_image(small, make(variant), degenerate_prop, axis_camera))
+            what = "%s, %s, %s" % (label, "parallel" if parallel else "perspective", variant)
+            T.figure("degenerate projections, %s: PSNR (dB)" % what, value)
+            T.check(value >= BAR, "degenerate projections, %s: %.1f dB >= %.0f" % (what, value, BAR))
 T.finish()
