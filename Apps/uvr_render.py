@@ -19,7 +19,7 @@ def parse(argv):
                         help="uvr (the default: UVR's mapper, vtkMPVOProjectedTetrahedraMapper, in a render "
                              "window when there is an X display, with its automatic backend; without a display "
                              "its CPU backend, the cell walk, renders the same picture), uvr-gl (the mapper's "
-                             "OpenGL projected tetrahedra), "
+                             "OpenGL projected tetrahedra), uvr-gl-st (the same, Shirley-Tuchman projection), "
                              "cellwalk (UVR's exact CPU ray caster; no display needed), "
                              "reference (UVR's marched reference: exact, slow, no display needed), "
                              "pt, raycast, zsweep (VTK's own mappers; need an X display)")
@@ -44,7 +44,7 @@ def parse(argv):
     return parser.parse_args(argv)
 
 
-MAPPERS = ("uvr", "uvr-gl", "cellwalk", "reference", "pt", "raycast", "zsweep")
+MAPPERS = ("uvr", "uvr-gl", "uvr-gl-st", "cellwalk", "reference", "pt", "raycast", "zsweep")
 CPU_MAPPERS = ("cellwalk", "reference")
 
 

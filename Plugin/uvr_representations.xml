@@ -69,6 +69,38 @@
           opacity maps with interior nodes. Not used by "MPVO sort + VTK PT".
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Backend"
+                         command="SetBackend"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Auto" />
+          <Entry value="1" text="OpenGL" />
+          <Entry value="2" text="CPU" />
+        </EnumerationDomain>
+        <Documentation>
+          Which renderer the MPVO mapper uses. Auto (default): the CPU ray caster (UVR's exact
+          cell walk, on every core) under a software OpenGL such as Mesa's llvmpipe, where it
+          is faster, the OpenGL projected tetrahedra otherwise. OpenGL, CPU: that one always.
+          Both give the same exact picture. Not used by "MPVO sort + VTK PT".
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ProjectionMethod"
+                         command="SetProjectionMethod"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Back faces" />
+          <Entry value="1" text="Shirley-Tuchman" />
+        </EnumerationDomain>
+        <Documentation>
+          How the OpenGL backend turns each tetrahedron into fragments. Back faces (default):
+          its faces turned away from the eye, each fragment clips its ray against the four
+          planes. Shirley-Tuchman: the projection classified into 3 or 4 triangles about a
+          thick vertex whose ends are interpolated (needs OpenGL 4.0). The same picture; their
+          speed differs by GPU (under llvmpipe, Back faces is faster).
+        </Documentation>
+      </IntVectorProperty>
       <!-- end of MPVOVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -96,6 +128,8 @@
             <Property name="SelectMapper" exposed_name="MPVOMapper" />
             <Property name="SortMode" exposed_name="MPVOSortMode" />
             <Property name="IntegrationMode" exposed_name="MPVOIntegrationMode" />
+            <Property name="Backend" exposed_name="MPVOBackend" />
+            <Property name="ProjectionMethod" exposed_name="MPVOProjectionMethod" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

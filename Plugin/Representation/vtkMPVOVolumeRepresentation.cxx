@@ -46,6 +46,30 @@ int vtkMPVOVolumeRepresentation::GetIntegrationMode()
 }
 
 //------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetBackend(int backend)
+{
+  this->MPVOMapper->SetBackend(backend);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetBackend()
+{
+  return this->MPVOMapper->GetBackend();
+}
+
+//------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetProjectionMethod(int method)
+{
+  this->MPVOMapper->SetProjectionMethod(method);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetProjectionMethod()
+{
+  return this->MPVOMapper->GetProjectionMethod();
+}
+
+//------------------------------------------------------------------------------
 vtkIdType vtkMPVOVolumeRepresentation::GetNumberOfCycleBreaks()
 {
   return this->GetActiveVolumeMapper() == this->SortedPTMapper.GetPointer()
@@ -79,6 +103,8 @@ void vtkMPVOVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ActiveVolumeMapper: " << (active ? active->GetClassName() : "(none)") << "\n";
   os << indent << "SortMode: " << this->GetSortMode() << "\n";
   os << indent << "IntegrationMode: " << this->GetIntegrationMode() << "\n";
+  os << indent << "Backend: " << this->GetBackend() << "\n";
+  os << indent << "ProjectionMethod: " << this->GetProjectionMethod() << "\n";
   os << indent << "MPVOMapper:\n";
   this->MPVOMapper->PrintSelf(os, indent.GetNextIndent());
   os << indent << "Sort (of the VTK PT mapper):\n";

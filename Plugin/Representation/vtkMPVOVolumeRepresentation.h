@@ -13,7 +13,8 @@
  * SetActiveVolumeMapper picks one by name (the superclass's mappers, "Projected tetra",
  * "Bunyk ray cast", ..., stay available too; an unknown name gives VTK's PT mapper).
  *
- * SortMode and IntegrationMode are forwarded to the mappers; they change the next frame only
+ * SortMode, IntegrationMode, Backend and ProjectionMethod are forwarded to the mappers; they
+ * change the next frame only
  * (no pipeline update).
  */
 #ifndef vtkMPVOVolumeRepresentation_h
@@ -55,6 +56,25 @@ public:
    */
   void SetIntegrationMode(int mode);
   int GetIntegrationMode();
+  ///@}
+
+  ///@{
+  /**
+   * The UVR mapper's backend: vtkMPVOProjectedTetrahedraMapper::AUTO (0, default: the CPU cell
+   * walk under a software OpenGL such as Mesa's llvmpipe on cluster nodes, OpenGL otherwise),
+   * OPENGL (1) or CPU (2).
+   */
+  void SetBackend(int backend);
+  int GetBackend();
+  ///@}
+
+  ///@{
+  /**
+   * How the UVR mapper's OpenGL backend projects each tet: BACK_FACES (0, default) or
+   * SHIRLEY_TUCHMAN (1); see vtkMPVOProjectedTetrahedraMapper::SetProjectionMethod.
+   */
+  void SetProjectionMethod(int method);
+  int GetProjectionMethod();
   ///@}
 
   /// Of the last frame of the UVR mapper: cycles broken by the sort, and tets drawn.

@@ -6,7 +6,9 @@ Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py
 
 - The plugin loads; "MPVO Volume" is a representation type of unstructured grids; its active
   mapper is vtkMPVOProjectedTetrahedraMapper; the Crack-Free Tetrahedralize filter exists;
-  MPVOSortMode / MPVOIntegrationMode reach the mapper, MPVOMapper switches to VTK's PT.
+  MPVOSortMode / MPVOIntegrationMode reach the mapper, MPVOBackend "OpenGL" with
+  MPVOProjectionMethod "Shirley-Tuchman" reaches it and renders 40 dB against the reference,
+  MPVOMapper switches to VTK's PT.
 - SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
   standard scene (two-point opacity), 256 x 256: "MPVO Volume" against "Volume" with
   SelectMapper "Bunyk ray cast", PSNR over the pixels either covers >= 35 dB. (Bunyk is not
@@ -113,6 +115,19 @@ def options(label, source, array, mpvo, reference):
     T.figure("%s: image-space exact order vs the marched reference, PSNR" % label, value, "dB")
     T.check(value >= 40.0, "%s: the image-space exact order renders (%.1f dB >= 40 against the reference)"
             % (label, value))
+    display.MPVOBackend = "OpenGL"
+    display.MPVOProjectionMethod = "Shirley-Tuchman"
+    image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOShirleyTuchman%s.png" % label))
+    T.check(mapper.GetBackend() == mapper.OPENGL and mapper.GetLastBackend() == mapper.OPENGL
+            and mapper.GetProjectionMethod() == mapper.SHIRLEY_TUCHMAN,
+            "%s: MPVOBackend 'OpenGL' and MPVOProjectionMethod 'Shirley-Tuchman' reach the mapper (%d, %d, %d)"
+            % (label, mapper.GetBackend(), mapper.GetLastBackend(), mapper.GetProjectionMethod()))
+    value = scene.psnr(reference, image)
+    T.figure("%s: OpenGL backend, Shirley-Tuchman vs the marched reference, PSNR" % label, value, "dB")
+    T.check(value >= 40.0, "%s: the OpenGL Shirley-Tuchman projection renders (%.1f dB >= 40 against the "
+            "reference)" % (label, value))
+    display.MPVOBackend = "Auto"
+    display.MPVOProjectionMethod = "Back faces"
     display.MPVOMapper = "MPVO sort + VTK PT"
     image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOSortVTKPT%s.png" % label))
     name = active.GetActiveVolumeMapper().GetClassName()
