@@ -8,7 +8,8 @@ sphere intersection through the reference's own unprojection), over a white back
 premultiplied volume colour is RGB - (1 - Alpha) * white, composited over the sphere's colour where
 the ray hits the sphere and over white elsewhere. PSNR over the pixels the volume covers:
 - the CPU backend (per-pixel far limits of the cell-walk ray caster from the depth buffer) and the
-  OpenGL backend (each fragment's segment cut at the opaque depth) must reach 40 dB;
+  OpenGL backend (each fragment's segment cut at the opaque depth), with either ProjectionMethod,
+  must reach 40 dB;
 - VTK's vtkProjectedTetrahedraMapper (depth test per tet) is stated for the record, and both
   backends must beat it by 5 dB;
 - the test can fail: the sphere must cover many pixels and take opacity off the reference's rays;
@@ -166,12 +167,15 @@ T.check(ignored < BAR, "ignoring the opaque depth fails the bar (%.1f dB < %.0f)
 results = {}
 for label, make in (("VTK PT", lambda: scene.make_vtk_mapper("pt")),
                     ("CPU backend", lambda: uvr.vtkMPVOProjectedTetrahedraMapper()),
-                    ("OpenGL backend", lambda: uvr.vtkMPVOProjectedTetrahedraMapper())):
+                    ("OpenGL backend", lambda: uvr.vtkMPVOProjectedTetrahedraMapper()),
+                    ("OpenGL backend, Shirley-Tuchman", lambda: uvr.vtkMPVOProjectedTetrahedraMapper())):
     mapper = make()
     if label == "CPU backend":
         mapper.SetBackendToCPU()
-    elif label == "OpenGL backend":
+    elif label.startswith("OpenGL backend"):
         mapper.SetBackendToOpenGL()
+        if label.endswith("Shirley-Tuchman"):
+            mapper.SetProjectionMethodToShirleyTuchman()
     image = render(grid, mapper, prop, camera)
     if OUT:
         scene.write_png(image, os.path.join(OUT, "OpaqueGeometry %s.png" % label))
