@@ -847,6 +847,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkShaderProgram* Program = nullptr;
   bool ProgramUsesTexture = false;
   bool ProgramShirleyTuchman = false;
+  bool NoShaderDoubles = false; // the context failed to compile the SHIRLEY_TUCHMAN shaders
   std::unique_ptr<vtkOpenGLQuadHelper> Composite;
   // The mesh on the GPU, as buffer textures, uploaded when the mesh or the scalars change.
   vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer; // RGBA32F: xyz - Centre, point scalar
@@ -931,6 +932,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
     this->OpaqueDepthTexture = nullptr;
     this->CPUTexture = nullptr;
     this->SoftwareRenderer = -1;
+    this->NoShaderDoubles = false; // the next context may have them
     this->Framebuffer = nullptr;
     this->PsiTexture = nullptr;
     this->TFTexture = nullptr;
@@ -1743,11 +1745,10 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
 
   // 5. The tet program.
   const bool tfInTexture = nodes > kMaxUniformNodes;
-  const bool shirleyTuchman = this->ProjectionMethod == SHIRLEY_TUCHMAN;
-  if (!impl.Program || impl.ProgramUsesTexture != tfInTexture || impl.ProgramShirleyTuchman != shirleyTuchman)
-  {
+  const bool shirleyTuchman = this->ProjectionMethod == SHIRLEY_TUCHMAN && !impl.NoShaderDoubles;
+  auto buildProgram = [&](bool withShirleyTuchman) {
     const std::string dec = "//VTK::System::Dec\n";
-    const std::string method = shirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
+    const std::string method = withShirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
     std::string fs = kTetFragmentShader;
     fs.replace(0, dec.size(),
       dec + method +
@@ -1756,15 +1757,33 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     // The classification's exact orientation tests need doubles (core since OpenGL 4.0).
     std::string gs = kTetGeometryShader;
     gs.replace(0, dec.size(),
-      dec + (shirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method : std::string()));
+      dec + (withShirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method : std::string()));
     impl.Program = renWin->GetShaderCache()->ReadyShaderProgram(kTetVertexShader, fs.c_str(), gs.c_str());
     impl.ProgramUsesTexture = tfInTexture;
-    impl.ProgramShirleyTuchman = shirleyTuchman;
+    impl.ProgramShirleyTuchman = withShirleyTuchman;
     if (!impl.VAO)
     {
       impl.VAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
     }
     impl.VAO->ShaderProgramChanged();
+    return impl.Program && impl.Program->GetCompiled();
+  };
+  if (!impl.Program || impl.ProgramUsesTexture != tfInTexture || impl.ProgramShirleyTuchman != shirleyTuchman)
+  {
+    // A context without doubles in shaders still draws, by back faces. The extension is asked
+    // first, so that the usual case makes no failed compile; a compile that fails anyway
+    // falls back the same way.
+    if (shirleyTuchman && (!GLEW_ARB_gpu_shader_fp64 || !buildProgram(true)))
+    {
+      vtkWarningMacro("ProjectionMethod SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64 (doubles in shaders, "
+                      "OpenGL 4.0), which this context lacks; drawing with BACK_FACES instead.");
+      impl.NoShaderDoubles = true;
+      buildProgram(false);
+    }
+    else if (!shirleyTuchman)
+    {
+      buildProgram(false);
+    }
   }
   else
   {
@@ -1772,13 +1791,11 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
   }
   if (!impl.Program || !impl.Program->GetCompiled())
   {
-    vtkErrorMacro("Cannot compile the projected-tetrahedra shaders"
-      << (shirleyTuchman ? " (SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64, core in OpenGL 4.0; BACK_FACES does not)"
-                         : "")
-      << ".");
+    vtkErrorMacro("Cannot compile the projected-tetrahedra shaders.");
     impl.Program = nullptr;
     return false;
   }
+  this->LastProjectionMethod = impl.ProgramShirleyTuchman ? SHIRLEY_TUCHMAN : BACK_FACES;
   vtkShaderProgram* program = impl.Program;
   vtkMatrix4x4* projection = frame.Projection;
   vtkNew<vtkMatrix4x4> centredToEye;
@@ -1928,6 +1945,8 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BatchSize: " << this->BatchSize << "\n";
   os << indent << "ProjectionMethod: " << (this->ProjectionMethod == SHIRLEY_TUCHMAN ? "ShirleyTuchman" : "BackFaces")
      << "\n";
+  os << indent << "LastProjectionMethod: "
+     << (this->LastProjectionMethod == SHIRLEY_TUCHMAN ? "ShirleyTuchman" : "BackFaces") << "\n";
   const char* backends[3] = { "Auto", "OpenGL", "CPU" };
   os << indent << "Backend: " << backends[this->Backend] << "\n";
   os << indent << "LastBackend: " << backends[this->LastBackend] << "\n";

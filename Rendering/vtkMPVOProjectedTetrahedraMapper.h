@@ -139,12 +139,17 @@ public:
   /// on positions snapped to 1/256 pixel, degenerate projections giving fewer triangles) and
   /// emits triangles about a thick vertex whose front and back ends (eye point and scalar) are
   /// interpolated perspective-correctly, so a fragment does no plane tests; tets reaching the
-  /// near plane are drawn as BACK_FACES. SHIRLEY_TUCHMAN needs OpenGL 4.0 (doubles in shaders).
+  /// near plane are drawn as BACK_FACES. SHIRLEY_TUCHMAN needs OpenGL 4.0 (doubles in shaders);
+  /// without them the mapper warns and draws BACK_FACES (GetLastProjectionMethod).
   vtkSetClampMacro(ProjectionMethod, int, BACK_FACES, SHIRLEY_TUCHMAN);
   vtkGetMacro(ProjectionMethod, int);
   void SetProjectionMethodToBackFaces() { this->SetProjectionMethod(BACK_FACES); }
   void SetProjectionMethodToShirleyTuchman() { this->SetProjectionMethod(SHIRLEY_TUCHMAN); }
   ///@}
+
+  /// The projection method the last OpenGL frame drew with: SHIRLEY_TUCHMAN falls back to
+  /// BACK_FACES, with a warning, on a context whose shaders have no doubles.
+  vtkGetMacro(LastProjectionMethod, int);
 
   /// The backend (OPENGL or CPU) that drew the last frame; AUTO before the first.
   vtkGetMacro(LastBackend, int);
@@ -207,6 +212,7 @@ protected:
   int BatchSize = 65536;
   int Backend = AUTO;
   int ProjectionMethod = BACK_FACES;
+  int LastProjectionMethod = BACK_FACES;
   int LastBackend = AUTO;
   bool LastFrameUsedOpaqueDepth = false;
   double AdjacencyBuildTime = 0.0;

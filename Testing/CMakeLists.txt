@@ -59,6 +59,7 @@ uvr_add_python_test(TestHeadless)
 uvr_add_python_test(TestRenderExamples DISPLAY)
 uvr_add_python_test(TestOpaqueGeometry DISPLAY)
 uvr_add_python_test(TestMapperBackends DISPLAY TIMEOUT 1200)
+uvr_add_python_test(TestShirleyTuchmanFallback DISPLAY)
 uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
 
 # import uvr from the two interpreters users have.

@@ -113,6 +113,10 @@ for opacity in ("two-point", "five-point"):
         T.figure("SPX %s, %s: PSNR (dB)" % (opacity, variant), value)
         T.figure("SPX %s, %s: draw time (s)" % (opacity, variant), mapper.GetDrawTime(), "s")
         T.check(value >= BAR, "SPX %s, %s: %.1f dB >= %.0f" % (opacity, variant, value, BAR))
+        if variant.endswith("SHIRLEY_TUCHMAN"):
+            T.check(mapper.GetLastProjectionMethod() == M.SHIRLEY_TUCHMAN,
+                    "SPX %s: drew with SHIRLEY_TUCHMAN (LastProjectionMethod %d), not its fallback"
+                    % (opacity, mapper.GetLastProjectionMethod()))
 
 # 3. A volume matrix.
 transform = vtkTransform()
@@ -352,8 +356,10 @@ for label, direction, up in (("x axis", (1, 0, 0), (0, 0, 1)), ("z axis", (0, 0,
         axis_camera.SetClippingRange(10.0, 80.0)
         reference = scene.reference(small, degenerate_prop, axis_camera)
         for variant in VARIANTS[1:]:
-            value = scene.psnr(reference, scene.render_image(small, make(variant), degenerate_prop, axis_camera))
+            mapper = make(variant)
+            value = scene.psnr(reference, scene.render_image(small, mapper, degenerate_prop, axis_camera))
             what = "%s, %s, %s" % (label, "parallel" if parallel else "perspective", variant)
             T.figure("degenerate projections, %s: PSNR (dB)" % what, value)
-            T.check(value >= BAR, "degenerate projections, %s: %.1f dB >= %.0f" % (what, value, BAR))
+            T.check(value >= BAR and mapper.GetLastProjectionMethod() == mapper.GetProjectionMethod(),
+                    "degenerate projections, %s: %.1f dB >= %.0f" % (what, value, BAR))
 T.finish()
