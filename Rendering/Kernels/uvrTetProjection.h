@@ -20,6 +20,8 @@
 //   coincident projections 1; a tet seen edge-on (projected area zero) gives none.
 // Positions are meant in pixels (snapping to 1/256 pixel is invisible); |X|, |Y| must stay
 // below 2^30 / kSnapResolution, else the tet is rejected (0 triangles).
+// vtkMPVOProjectedTetrahedraMapper's geometry shader (ProjectionMethod SHIRLEY_TUCHMAN) applies
+// the same rules on the GPU, in doubles; this kernel is where they are unit-tested.
 #ifndef uvrTetProjection_h
 #define uvrTetProjection_h
 
