@@ -95,12 +95,21 @@ bool vtkCellWalkRayCaster::ConvertCamera(vtkCamera* source, uvr::Camera& camera)
     center[1] == 0.0 && shear[0] == 0.0 && shear[1] == 0.0;
 }
 
-uvr::RayCastStats vtkCellWalkRayCaster::RenderTiles(const uvr::CellWalkRayCaster& caster, float* image)
+uvr::RayCastStats vtkCellWalkRayCaster::RenderTiles(
+  const uvr::CellWalkRayCaster& caster, float* image, vtkCellWalkRayCaster* progress)
 {
   const int tilesX = (caster.GetWidth() + kTileSize - 1) / kTileSize;
   const int tilesY = (caster.GetHeight() + kTileSize - 1) / kTileSize;
   RenderTileRange tiles{ &caster, image, tilesX, {} };
-  vtkSMPTools::For(0, static_cast<vtkIdType>(tilesX) * tilesY, 1, tiles);
+  const vtkIdType count = static_cast<vtkIdType>(tilesX) * tilesY;
+  if (progress)
+  {
+    progress->ForInBands(count, [&](vtkIdType begin, vtkIdType end) { tiles(begin, end); });
+  }
+  else
+  {
+    vtkSMPTools::For(0, count, 1, tiles);
+  }
   uvr::RayCastStats total;
   for (const auto& stats : tiles.Stats)
   {
@@ -205,7 +214,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
   caster.SetPixelFarLimits(opaque ? farLimits.data() : nullptr);
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
-  const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderTiles(caster, image.data());
+  const uvr::RayCastStats total = vtkCellWalkRayCaster::RenderTiles(caster, image.data(), this);
   caster.SetPixelFarLimits(nullptr); // farLimits goes out of scope
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;

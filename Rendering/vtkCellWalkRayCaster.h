@@ -81,9 +81,10 @@ public:
   /// a window centre or view shear): it then stands for the plain camera.
   /// RenderTiles renders every pixel of a set-up kernel into image (4 floats a pixel, see
   /// uvr::CellWalkRayCaster::RenderRows), 16x16 tiles spread over vtkSMPTools, and returns the
-  /// summed counts.
+  /// summed counts; given a `progress` caster, in bands, with its progress events.
   static bool ConvertCamera(vtkCamera* camera, uvr::Camera& out);
-  static uvr::RayCastStats RenderTiles(const uvr::CellWalkRayCaster& caster, float* image);
+  static uvr::RayCastStats RenderTiles(
+    const uvr::CellWalkRayCaster& caster, float* image, vtkCellWalkRayCaster* progress = nullptr);
   ///@}
 #endif
 

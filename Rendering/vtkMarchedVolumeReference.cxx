@@ -306,7 +306,7 @@ bool vtkMarchedVolumeReference::RenderImage(
   vtkNew<vtkGenericCell> warm;
   this->Input->GetCell(0, warm);
 
-  vtkSMPTools::For(0, height, 1, march);
+  this->ForInBands(height, [&](vtkIdType begin, vtkIdType end) { march(begin, end); });
   return true;
 }
 

@@ -2,15 +2,18 @@
 
 #include "vtkCamera.h"
 #include "vtkCellData.h"
+#include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <cmath>
 
 vtkVolumeImageRenderer::vtkVolumeImageRenderer() = default;
@@ -168,10 +171,39 @@ bool vtkVolumeImageRenderer::Render()
   image->GetPointData()->SetScalars(rgb);
   image->GetPointData()->AddArray(alpha);
   this->Output = image;
+  this->InvokeEvent(vtkCommand::StartEvent);
+  this->ReportProgress(0.0);
   const bool ok = this->RenderImage(scalars, cellScalars, rgb->GetPointer(0), alpha->GetPointer(0));
+  if (ok)
+  {
+    this->ReportProgress(1.0);
+  }
+  this->InvokeEvent(vtkCommand::EndEvent);
   timer->StopTimer();
   this->LastRenderTime = timer->GetElapsedTime();
   return ok;
+}
+
+void vtkVolumeImageRenderer::ReportProgress(double fraction)
+{
+  this->Progress = fraction;
+  this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+}
+
+void vtkVolumeImageRenderer::ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
+{
+  // Events only from this thread; 20 bands keep every thread busy within each.
+  constexpr vtkIdType kBands = 20;
+  const vtkIdType band = std::max<vtkIdType>(1, (count + kBands - 1) / kBands);
+  for (vtkIdType begin = 0; begin < count; begin += band)
+  {
+    const vtkIdType end = std::min(count, begin + band);
+    vtkSMPTools::For(begin, end, 1, [&](vtkIdType b, vtkIdType e) { body(b, e); });
+    if (end < count)
+    {
+      this->ReportProgress(static_cast<double>(end) / static_cast<double>(count));
+    }
+  }
 }
 
 void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
@@ -187,4 +219,5 @@ void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
   os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "Progress: " << this->Progress << "\n";
 }

@@ -21,6 +21,8 @@
 #define vtkVolumeImageRenderer_h
 
 #include "uvrRenderingModule.h"
+
+#include <functional>
 #include "vtkObject.h"
 #include "vtkSmartPointer.h"
 
@@ -79,8 +81,14 @@ public:
   vtkImageData* GetOpaqueDistance();
   ///@}
 
-  /// Render the image. Returns false, with an error message, on unusable input.
+  /// Render the image. Returns false, with an error message, on unusable input. Invokes
+  /// StartEvent, ProgressEvent (call data: a double, the fraction of the image done, rising to
+  /// 1; GetProgress says the same) between bands of the image, and EndEvent, all from the
+  /// calling thread.
   bool Render();
+
+  /// The fraction of the image the current or last Render() has done.
+  vtkGetMacro(Progress, double);
 
   /// The image of the last successful Render().
   vtkImageData* GetOutput();
@@ -94,6 +102,13 @@ protected:
 
   /// The subclass's work: fill rgb (3 floats a pixel) and alpha (1 a pixel) of the output.
   virtual bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) = 0;
+
+  /// Runs body(begin, end) over [0, count) with vtkSMPTools, in bands (about 5% of count
+  /// each), and reports the progress after each band.
+  void ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body);
+
+  /// Sets Progress and invokes ProgressEvent.
+  void ReportProgress(double fraction);
 
   /// The OpaqueDistance values, checked against the image size; nullptr when none is set. False
   /// (with an error message) when one is set that does not hold one value per pixel.
@@ -112,6 +127,7 @@ protected:
   std::string ArrayName;
   int ArrayComponent = 0;
   double LastRenderTime = 0.0;
+  double Progress = 0.0;
 
 private:
   vtkVolumeImageRenderer(const vtkVolumeImageRenderer&) = delete;

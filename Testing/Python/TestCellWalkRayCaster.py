@@ -7,8 +7,12 @@ through vertices and edges; the quadratic bracket (cell scalars, split into
 linear tets); non-convex meshes (SPX, a block with holes, two separate
 blocks); the camera inside the volume. Every walk must end at the boundary:
 no dead ends, no walk cut by the step limit. One caster kept over several
-renders follows changes to the scalars and to the points.
+renders follows changes to the scalars and to the points. Both CPU renderers
+(the cell walk and the marched reference) report their work: StartEvent, then
+ProgressEvent with fractions that rise from 0 through several steps to exactly 1,
+then EndEvent, all from the calling thread.
 """
+import threading
 import uvrtesting as T
 import uvr
 from uvr import data, scene
@@ -154,4 +158,44 @@ for label, change in (("scalars", None), ("points", "points")):
     T.check(abs(after - before).max() > 0.05, "after a change of the %s: the image changed (%.3f)"
             % (label, abs(after - before).max()))
     before = after
+
+# Progress events.
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_DOUBLE
+
+
+class Events:
+    def __init__(self, obj):
+        self.names, self.fractions, self.threads = [], [], set()
+        for event in (vtkCommand.StartEvent, vtkCommand.EndEvent):
+            obj.AddObserver(event, self.plain)
+        obj.AddObserver(vtkCommand.ProgressEvent, self.progress)
+
+    def plain(self, caller, event):
+        self.names.append(event)
+        self.threads.add(threading.get_ident())
+
+    @calldata_type(VTK_DOUBLE)
+    def progress(self, caller, event, fraction=None):
+        self.names.append(event)
+        self.fractions.append(fraction)
+        self.threads.add(threading.get_ident())
+
+
+for label, renderer in (("cell walk", uvr.vtkCellWalkRayCaster()), ("marched reference", uvr.vtkMarchedVolumeReference())):
+    renderer.SetInputData(grid)
+    renderer.SetVolumeProperty(prop)
+    renderer.SetCamera(camera)
+    renderer.SetSize(64, 64)
+    events = Events(renderer)
+    T.check(renderer.Render(), "%s: renders" % label)
+    f = events.fractions
+    T.check(events.names[0] == "StartEvent" and events.names[-1] == "EndEvent"
+            and events.names.count("StartEvent") == 1 and events.names.count("EndEvent") == 1,
+            "%s: StartEvent first, EndEvent last, once each" % label)
+    T.check(len(f) >= 5 and f[0] == 0.0 and f[-1] == 1.0 and all(a < b for a, b in zip(f, f[1:])),
+            "%s: %d progress events rising from 0 to 1 (%s)" % (label, len(f), ", ".join("%.2f" % x for x in f)))
+    T.check(events.threads == {threading.get_ident()} and renderer.GetProgress() == 1.0,
+            "%s: every event from the calling thread; GetProgress() %.2f" % (label, renderer.GetProgress()))
 T.finish()
