@@ -192,9 +192,11 @@ void vtkVolumeImageRenderer::ReportProgress(double fraction)
 
 void vtkVolumeImageRenderer::ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
 {
-  // Events only from this thread; 20 bands keep every thread busy within each.
+  // Events only from this thread, between bands: up to 20 of them, each at least 8 items a
+  // thread, so that the threads stay balanced within a band.
   constexpr vtkIdType kBands = 20;
-  const vtkIdType band = std::max<vtkIdType>(1, (count + kBands - 1) / kBands);
+  const vtkIdType perThread = 8 * std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
+  const vtkIdType band = std::max<vtkIdType>(perThread, (count + kBands - 1) / kBands);
   for (vtkIdType begin = 0; begin < count; begin += band)
   {
     const vtkIdType end = std::min(count, begin + band);

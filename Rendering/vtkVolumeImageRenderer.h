@@ -103,8 +103,8 @@ protected:
   /// The subclass's work: fill rgb (3 floats a pixel) and alpha (1 a pixel) of the output.
   virtual bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) = 0;
 
-  /// Runs body(begin, end) over [0, count) with vtkSMPTools, in bands (about 5% of count
-  /// each), and reports the progress after each band.
+  /// Runs body(begin, end) over [0, count) with vtkSMPTools, in bands (5% of count each, or 8
+  /// items a thread if that is more), and reports the progress after each band.
   void ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body);
 
   /// Sets Progress and invokes ProgressEvent.

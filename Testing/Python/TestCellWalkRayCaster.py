@@ -10,7 +10,7 @@ no dead ends, no walk cut by the step limit. One caster kept over several
 renders follows changes to the scalars and to the points. Both CPU renderers
 (the cell walk and the marched reference) report their work: StartEvent, then
 ProgressEvent with fractions that rise from 0 through several steps to exactly 1,
-then EndEvent, all from the calling thread.
+then EndEvent, all from the calling thread (256x256, 2 threads: 16 bands).
 """
 import threading
 import uvrtesting as T
@@ -187,7 +187,9 @@ for label, renderer in (("cell walk", uvr.vtkCellWalkRayCaster()), ("marched ref
     renderer.SetInputData(grid)
     renderer.SetVolumeProperty(prop)
     renderer.SetCamera(camera)
-    renderer.SetSize(64, 64)
+    renderer.SetSize(256, 256)  # 256 tiles or rows: several bands on up to 8 threads
+    if label == "marched reference":
+        renderer.SetStepsPerDiagonal(50)  # the events are checked here, not the picture
     events = Events(renderer)
     T.check(renderer.Render(), "%s: renders" % label)
     f = events.fractions
