@@ -69,6 +69,15 @@ camera = scene.standard_camera(grid.GetBounds())
 prop = scene.standard_property(grid, "two-point", name=name)
 
 
+def transformed(mesh, transform):
+    """The mesh with its points moved by the transform."""
+    moved = vtkTransformFilter()
+    moved.SetInputData(mesh)
+    moved.SetTransform(transform)
+    moved.Update()
+    return moved.GetOutput()
+
+
 def render(mapper, grid=grid, prop=prop, camera=camera, transform=None, array=name):
     window = scene.Window(grid, mapper, prop, array=array, association=association)
     if transform is not None:
@@ -123,11 +132,7 @@ transform = vtkTransform()
 transform.Translate(0.4, -0.3, 0.2)
 transform.RotateWXYZ(35.0, 0.3, 1.0, 0.2)
 transform.Scale(1.3, 0.8, 1.1)
-moved = vtkTransformFilter()
-moved.SetInputData(grid)
-moved.SetTransform(transform)
-moved.Update()
-moved_grid = moved.GetOutput()
+moved_grid = transformed(grid, transform)
 moved_camera = scene.standard_camera(moved_grid.GetBounds())
 reference = scene.reference(moved_grid, prop, moved_camera, array=name)
 for variant in VARIANTS:
@@ -274,11 +279,7 @@ T.check(value >= BAR, "opacity zero below the middle, CPU: %.1f dB >= %.0f" % (v
 # 9. Two volumes in one renderer.
 shift = vtkTransform()
 shift.Translate(14.0, 0.0, 0.0)
-moved = vtkTransformFilter()
-moved.SetInputData(small)
-moved.SetTransform(shift)
-moved.Update()
-second_grid = moved.GetOutput()
+second_grid = transformed(small, shift)
 union = vtkAppendFilter()
 union.AddInputData(small)
 union.AddInputData(second_grid)
