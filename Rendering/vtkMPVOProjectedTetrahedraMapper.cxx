@@ -847,7 +847,7 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   vtkShaderProgram* Program = nullptr;
   bool ProgramUsesTexture = false;
   bool ProgramShirleyTuchman = false;
-  bool NoShaderDoubles = false; // the context failed to compile the SHIRLEY_TUCHMAN shaders
+  bool NoShaderDoubles = false; // the context lacks doubles in shaders: SHIRLEY_TUCHMAN draws BACK_FACES
   std::unique_ptr<vtkOpenGLQuadHelper> Composite;
   // The mesh on the GPU, as buffer textures, uploaded when the mesh or the scalars change.
   vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer; // RGBA32F: xyz - Centre, point scalar
@@ -1773,14 +1773,14 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(Frame& frame)
     // A context without doubles in shaders still draws, by back faces. The extension is asked
     // first, so that the usual case makes no failed compile; a compile that fails anyway
     // falls back the same way.
-    if (shirleyTuchman && (!GLEW_ARB_gpu_shader_fp64 || !buildProgram(true)))
+    const bool built = shirleyTuchman && GLEW_ARB_gpu_shader_fp64 && buildProgram(true);
+    if (shirleyTuchman && !built)
     {
       vtkWarningMacro("ProjectionMethod SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64 (doubles in shaders, "
                       "OpenGL 4.0), which this context lacks; drawing with BACK_FACES instead.");
       impl.NoShaderDoubles = true;
-      buildProgram(false);
     }
-    else if (!shirleyTuchman)
+    if (!built)
     {
       buildProgram(false);
     }
@@ -1943,10 +1943,9 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   const char* sortModes[4] = { "MPVO", "MPVONC", "MPVONCDeferBoundary", "ImageSpaceExact" };
   os << indent << "SortMode: " << sortModes[this->SortMode] << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
-  os << indent << "ProjectionMethod: " << (this->ProjectionMethod == SHIRLEY_TUCHMAN ? "ShirleyTuchman" : "BackFaces")
-     << "\n";
-  os << indent << "LastProjectionMethod: "
-     << (this->LastProjectionMethod == SHIRLEY_TUCHMAN ? "ShirleyTuchman" : "BackFaces") << "\n";
+  const char* projectionMethods[2] = { "BackFaces", "ShirleyTuchman" };
+  os << indent << "ProjectionMethod: " << projectionMethods[this->ProjectionMethod] << "\n";
+  os << indent << "LastProjectionMethod: " << projectionMethods[this->LastProjectionMethod] << "\n";
   const char* backends[3] = { "Auto", "OpenGL", "CPU" };
   os << indent << "Backend: " << backends[this->Backend] << "\n";
   os << indent << "LastBackend: " << backends[this->LastBackend] << "\n";

@@ -21,10 +21,10 @@
 #define vtkVolumeImageRenderer_h
 
 #include "uvrRenderingModule.h"
-
-#include <functional>
 #include "vtkObject.h"
 #include "vtkSmartPointer.h"
+
+#include <functional>
 
 #include <string>
 
