@@ -103,6 +103,7 @@ struct CellWalkRayCaster::Entry
   double S;
   std::int64_t Tet;
   int Face;
+  int Sign; ///< the face's FaceHit orientation
 };
 
 /// A point projected onto the ray's orthogonal plane (the ray passes through X = Y = 0), with its depth.
@@ -199,8 +200,14 @@ bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
 // walk's lengths telescope to the full chord.
 // detBC, detCA, detAB: EdgeDet of those edges, which a caller may already have.
 template <typename Vtx>
-void FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, double detCA, double detAB,
-  int sign, bool farEnd, double& t, double& s)
+void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, double& t, double& s);
+
+template <typename Vtx>
+#if defined(__GNUC__)
+__attribute__((always_inline)) // once per step; the rare edge-on case stays out of line
+#endif
+inline void FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, double detCA,
+  double detAB, int sign, bool farEnd, double& t, double& s)
 {
   const double wa = std::max(0.0, sign * detBC);
   const double wb = std::max(0.0, sign * detCA);
@@ -209,10 +216,20 @@ void FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, d
   const double size2 = std::max({ a.X * a.X + a.Y * a.Y, b.X * b.X + b.Y * b.Y, c.X * c.X + c.Y * c.Y });
   if (sum > 1e-12 * size2)
   {
-    t = (wa * a.T + wb * b.T + wc * c.T) / sum;
-    s = (wa * a.S + wb * b.S + wc * c.S) / sum;
+    const double inverse = 1.0 / sum;
+    t = (wa * a.T + wb * b.T + wc * c.T) * inverse;
+    s = (wa * a.S + wb * b.S + wc * c.S) * inverse;
     return;
   }
+  FacePointEdgeOn(a, b, c, farEnd, t, s);
+}
+
+template <typename Vtx>
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, double& t, double& s)
+{
   // Edge-on: the projected points lie on a line through the ray; intersect the ray with the triangle
   // inside its own plane, using the coordinate along that line.
   const Vtx* v[3] = { &a, &b, &c };
@@ -810,7 +827,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     FacePoint(v[0], v[1], v[2], sign, false, t, s);
     if (t < ray.TFar && this->ClassifyEntry(ray, bf.Tet, bf.Face, t))
     {
-      entries.push_back(Entry{ t, s, bf.Tet, bf.Face });
+      entries.push_back(Entry{ t, s, bf.Tet, bf.Face, sign });
     }
   };
   for (std::int64_t k = this->BinStart[ray.Bin]; k < this->BinStart[ray.Bin + 1]; ++k)
@@ -853,9 +870,18 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     pending = 0;
     return terminated;
   };
-  // Two cells, swapped at each step: the next tet takes the shared face's projections and edge
-  // signs from the current one and projects only its fourth vertex.
-  WalkCell<Vertex> cells[2];
+  // The walk carries the face it entered by: its three projected points (the ray crosses it with
+  // orientation Sign: EdgeSign(F[i], F[i+1]) == Sign for each of its edges), their edge
+  // determinants, and the tet's fourth point D. The ray leaves by one of the three faces that
+  // contain D, the one between the two face points on either side of the ray as seen from D:
+  // three new edge signs decide it, and that face, with D, is the next tet's entry face.
+  struct WalkFace
+  {
+    Vertex F[3];
+    double Det[3]; ///< EdgeDet(F[i], F[(i + 1) % 3])
+    int Sign;
+  };
+  WalkFace face;
   for (const Entry& e : entries)
   {
     if (e.T < lastExit)
@@ -871,9 +897,20 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     int in = e.Face;
     double t0 = e.T;
     double s0 = e.S;
-    int c = 0;
-    this->ProjectTet(ray, cur, cells[c].V);
-    std::fill(cells[c].Sign, cells[c].Sign + 6, 0);
+    {
+      const std::int32_t* ids = this->Tets[static_cast<std::size_t>(cur)].Points;
+      const int* fv = kTetFaceVertices[in];
+      for (int m = 0; m < 3; ++m)
+      {
+        ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[fv[m]])], ids[fv[m]], ray.O, ray.D, ray.E1,
+          ray.E2, face.F[m]);
+      }
+      for (int m = 0; m < 3; ++m)
+      {
+        face.Det[m] = EdgeDet(face.F[m], face.F[(m + 1) % 3]);
+      }
+      face.Sign = e.Sign;
+    }
     for (std::int64_t step = 0;; ++step)
     {
       if (step > maxSteps)
@@ -882,22 +919,85 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         flush();
         return acc;
       }
-      WalkCell<Vertex>& cell = cells[c];
-      const Vertex* v = cell.V;
-      int sign = 0;
-      const int out = cell.ExitFace(in, sign);
-      if (out < 0)
+      const PackedTet& tet = this->Tets[static_cast<std::size_t>(cur)];
+      Vertex d;
+      const std::int32_t dId = tet.Points[in];
+      ProjectRecord(this->PointRecords[static_cast<std::size_t>(dId)], dId, ray.O, ray.D, ray.E1, ray.E2, d);
+      Vertex* f = face.F;
+      int drop; // the entry-face point the exit face leaves out
+      int out;  // the exit face, as a local face of cur
+      double exitDet[3];
+      int exitSign = face.Sign;
+      if (d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id)
       {
-        ++stats.DeadEnds;
-        lastExit = t0;
-        break;
+        double dd[3];
+        int q[3];
+        for (int m = 0; m < 3; ++m)
+        {
+          q[m] = face.Sign * EdgeSign(f[m], d);
+          dd[m] = EdgeDet(f[m], d);
+        }
+        // Exit (F[k+1], F[k+2], D) leaves out F[k]: its edges F[k+2]->D and D->F[k+1] turn with
+        // the ray like the entry face's, i.e. q[k+2] > 0 and q[k+1] < 0; at most one k can.
+        // Which of the three it is, is a coin toss per step: arithmetic, not branches, picks it.
+        const int drop2 = (q[1] > 0) & (q[0] < 0);
+        const int drop0 = (q[2] > 0) & (q[1] < 0);
+        const int drop1 = (q[0] > 0) & (q[2] < 0);
+        if (!(drop0 | drop1 | drop2))
+        {
+          ++stats.DeadEnds;
+          lastExit = t0;
+          break;
+        }
+        drop = 2 * drop2 + drop1;
+        static constexpr int kNextOf[3] = { 1, 2, 0 };
+        static constexpr int kPrevOf[3] = { 2, 0, 1 };
+        const int k1 = kNextOf[drop];
+        const int k2 = kPrevOf[drop];
+        exitDet[0] = face.Det[k1];
+        exitDet[1] = dd[k2];
+        exitDet[2] = -dd[k1];
+        // The dropped point's local index, which is the exit face's: a point's rank in the tet's
+        // sorted ids, known for all three before the geometry has picked one.
+        int rank[3];
+        for (int m = 0; m < 3; ++m)
+        {
+          const std::int64_t id = f[m].Id;
+          rank[m] = (tet.Points[0] < id) + (tet.Points[1] < id) + (tet.Points[2] < id) + (tet.Points[3] < id);
+        }
+        out = rank[drop];
+        const Vertex a = f[k1];
+        const Vertex b = f[k2];
+        f[0] = a;
+        f[1] = b;
+        f[2] = d;
+      }
+      else
+      {
+        // A tet with a repeated point: every face test, as in ClassifyEntry (rare).
+        WalkCell<Vertex> cell;
+        this->ProjectTet(ray, cur, cell.V);
+        std::fill(cell.Sign, cell.Sign + 6, 0);
+        out = cell.ExitFace(in, exitSign);
+        if (out < 0)
+        {
+          ++stats.DeadEnds;
+          lastExit = t0;
+          break;
+        }
+        const int* fv = kTetFaceVertices[out];
+        for (int m = 0; m < 3; ++m)
+        {
+          f[m] = cell.V[fv[m]];
+          exitDet[m] = cell.DetOf(fv[m], fv[(m + 1) % 3]);
+        }
       }
       ++stats.Steps;
-      const int* fv = kTetFaceVertices[out];
       double t1;
       double s1;
-      FacePointFromDets(v[fv[0]], v[fv[1]], v[fv[2]], cell.DetOf(fv[1], fv[2]), cell.DetOf(fv[2], fv[0]),
-        cell.DetOf(fv[0], fv[1]), sign, true, t1, s1);
+      FacePointFromDets(f[0], f[1], f[2], exitDet[1], exitDet[2], exitDet[0], exitSign, true, t1, s1);
+      std::copy(exitDet, exitDet + 3, face.Det);
+      face.Sign = exitSign;
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
       const double b = std::min(t1, ray.TFar);
@@ -932,44 +1032,14 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         flush();
         return acc;
       }
-      const std::int32_t across = this->Tets[static_cast<std::size_t>(cur)].Neighbors[out];
+      const std::int32_t across = tet.Neighbors[out];
       if (across < 0)
       {
         lastExit = t1;
         break;
       }
-      const std::int64_t nb = across >> 2;
+      cur = across >> 2;
       in = across & 3;
-      // Both tets list the shared points in increasing id order (SetMesh): the m-th of one is the
-      // m-th of the other, with the same projection and, edge for edge, the same sign and
-      // determinant (both taken lower id first). Only the point opposite the face is projected.
-      WalkCell<Vertex>& next = cells[1 - c];
-      const int* from = kSortedOthers[out];
-      const int* to = kSortedOthers[in];
-      for (int m = 0; m < 3; ++m)
-      {
-        next.V[to[m]] = v[from[m]];
-      }
-      const std::int32_t newPoint = this->Tets[static_cast<std::size_t>(nb)].Points[in];
-      ProjectRecord(this->PointRecords[static_cast<std::size_t>(newPoint)], newPoint, ray.O, ray.D, ray.E1,
-        ray.E2, next.V[in]);
-      static constexpr int kPairs[3][2] = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
-      for (const auto& pair : kPairs)
-      {
-        const int src = kEdgeIndex[from[pair[0]]][from[pair[1]]];
-        const int dst = kEdgeIndex[to[pair[0]]][to[pair[1]]];
-        next.Sign[dst] = cell.Sign[src];
-        next.Det[dst] = cell.Det[src];
-      }
-      for (int k = 0; k < 4; ++k)
-      {
-        if (k != in)
-        {
-          next.Sign[kEdgeIndex[in][k]] = 0;
-        }
-      }
-      c = 1 - c;
-      cur = nb;
       t0 = t1;
       s0 = s1;
     }
