@@ -310,33 +310,13 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
     out[placed++] = t;
     const unsigned first = cells[t].Info;
     const std::int32_t* next = neighbors + 4 * t;
-    if (!deferBoundary)
+    for (int f = 0; f < 4; ++f)
     {
-      // Without branches: whether a face releases its neighbour is a coin toss per face, and
-      // mispredicted branches, not arithmetic, bound this loop. A face without the bit (a
-      // boundary face among them) decrements nothing and queues nothing; the unconditional
-      // queue write lands in the slot after the tail, which the queue has (nt + 1 slots).
-      for (int f = 0; f < 4; ++f)
-      {
-        const std::int32_t u = next[f];
-        const std::int32_t v = u < 0 ? 0 : u;
-        const int degree = cells[v].InDegree;
-        const int release = static_cast<int>((first >> f) & 1u) & (degree > 0);
-        cells[v].InDegree = static_cast<std::int8_t>(degree - release);
-        queue[tail] = v;
-        tail += release & (degree == 1);
-      }
-    }
-    else
-    {
-      for (int f = 0; f < 4; ++f)
-      {
-        if (!(first & (1u << f)))
-          continue;
-        const std::int32_t u = next[f];
-        if (cells[u].InDegree > 0 && --cells[u].InDegree == 0)
-          makeReady(u, true);
-      }
+      if (!(first & (1u << f)))
+        continue;
+      const std::int32_t u = next[f];
+      if (cells[u].InDegree > 0 && --cells[u].InDegree == 0)
+        makeReady(u, deferBoundary);
     }
     if (first & kExtraBit)
     {
