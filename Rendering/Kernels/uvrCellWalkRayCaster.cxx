@@ -173,10 +173,34 @@ inline int EdgeSign(const Vtx& a, const Vtx& b)
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
 
+// Exactly antisymmetric as it stands (a product rounds alike either way round, and so does a
+// difference negated), so both cells of a face get the same value without ordering by id.
 template <typename Vtx>
 double EdgeDet(const Vtx& a, const Vtx& b)
 {
-  return a.Id < b.Id ? a.X * b.Y - a.Y * b.X : -(b.X * a.Y - b.Y * a.X);
+  return a.X * b.Y - a.Y * b.X;
+}
+
+// EdgeSign(a, b) and EdgeDet(a, b) from one pair of products.
+template <typename Vtx>
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline int EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
+{
+  const double p = a.X * b.Y;
+  const double q = a.Y * b.X;
+  det = p - q;
+  const double bound = 4.0e-16 * (std::abs(p) + std::abs(q));
+  if (det > bound)
+  {
+    return 1;
+  }
+  if (det < -bound)
+  {
+    return -1;
+  }
+  return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
 
 template <typename Vtx>
@@ -934,8 +958,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         int q[3];
         for (int m = 0; m < 3; ++m)
         {
-          q[m] = face.Sign * EdgeSign(f[m], d);
-          dd[m] = EdgeDet(f[m], d);
+          q[m] = face.Sign * EdgeSignAndDet(f[m], d, dd[m]);
         }
         // Exit (F[k+1], F[k+2], D) leaves out F[k]: its edges F[k+2]->D and D->F[k+1] turn with
         // the ray like the entry face's, i.e. q[k+2] > 0 and q[k+1] < 0; at most one k can.
@@ -957,15 +980,10 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         exitDet[0] = face.Det[k1];
         exitDet[1] = dd[k2];
         exitDet[2] = -dd[k1];
-        // The dropped point's local index, which is the exit face's: a point's rank in the tet's
-        // sorted ids, known for all three before the geometry has picked one.
-        int rank[3];
-        for (int m = 0; m < 3; ++m)
-        {
-          const std::int64_t id = f[m].Id;
-          rank[m] = (tet.Points[0] < id) + (tet.Points[1] < id) + (tet.Points[2] < id) + (tet.Points[3] < id);
-        }
-        out = rank[drop];
+        // The exit face's local index is the dropped point's: its rank in the tet's sorted ids.
+        const std::int64_t dropped = f[drop].Id;
+        out = (tet.Points[0] < dropped) + (tet.Points[1] < dropped) + (tet.Points[2] < dropped) +
+          (tet.Points[3] < dropped);
         const Vertex a = f[k1];
         const Vertex b = f[k2];
         f[0] = a;
