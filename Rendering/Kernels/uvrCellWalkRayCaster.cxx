@@ -319,73 +319,8 @@ void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, 
   FacePointFromDets(a, b, c, EdgeDet(b, c), EdgeDet(c, a), EdgeDet(a, b), sign, farEnd, t, s);
 }
 
-// Local edge (i, j), i != j, of a tet as an index into a 6-entry cache.
-constexpr int kEdgeIndex[4][4] = { { -1, 0, 1, 2 }, { 0, -1, 3, 4 }, { 1, 3, -1, 5 }, { 2, 4, 5, -1 } };
 // The local vertices other than f, in increasing order.
 constexpr int kSortedOthers[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0, 1, 2 } };
-
-// The walk's current tet: its projected vertices and the SoS signs of its edges, computed on demand
-// (0 = not yet known; EdgeSign is never 0). The signs are pure functions of the two vertices, so
-// caching changes no decision; it only saves the orientations shared by two faces, or by two tets.
-template <typename Vtx>
-struct WalkCell
-{
-  Vtx V[4];
-  int Sign[6];   ///< EdgeSign(V[i], V[j]) for i < j
-  double Det[6]; ///< EdgeDet(V[i], V[j]) for i < j, where Sign is known
-
-  int EdgeSignOf(int i, int j)
-  {
-    const int e = kEdgeIndex[i][j];
-    int& s = this->Sign[e];
-    if (s == 0)
-    {
-      const int lo = i < j ? i : j;
-      const int hi = i < j ? j : i;
-      s = EdgeSign(this->V[lo], this->V[hi]);
-      this->Det[e] = EdgeDet(this->V[lo], this->V[hi]);
-    }
-    return i < j ? s : -s;
-  }
-  /// EdgeDet(V[i], V[j]); needs EdgeSignOf(i, j) first.
-  double DetOf(int i, int j) const { return i < j ? this->Det[kEdgeIndex[i][j]] : -this->Det[kEdgeIndex[i][j]]; }
-
-  /// The first face other than `in` that FaceHit accepts (-1 if none), and its orientation. All six
-  /// edge signs are computed first, then the faces are decided together: no chain of unpredictable
-  /// early exits per step.
-  int ExitFace(int in, int& sign)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      for (int j = i + 1; j < 4; ++j)
-      {
-        this->EdgeSignOf(i, j);
-      }
-    }
-    unsigned hits = 0;
-    int faceSign[4];
-    for (int f = 0; f < 4; ++f)
-    {
-      const int* fv = kTetFaceVertices[f];
-      const int s01 = this->SignOf(fv[0], fv[1]);
-      const int s12 = this->SignOf(fv[1], fv[2]);
-      const int s20 = this->SignOf(fv[2], fv[0]);
-      const bool distinct = this->V[fv[0]].Id != this->V[fv[1]].Id && this->V[fv[1]].Id != this->V[fv[2]].Id &&
-        this->V[fv[2]].Id != this->V[fv[0]].Id;
-      hits |= static_cast<unsigned>(distinct & (s01 == s12) & (s12 == s20) & (f != in)) << f;
-      faceSign[f] = s01;
-    }
-    if (hits == 0)
-    {
-      return -1;
-    }
-    const int out = hits & 1u ? 0 : (hits & 2u ? 1 : (hits & 4u ? 2 : 3));
-    sign = faceSign[out];
-    return out;
-  }
-  /// A cached sign; needs EdgeSignOf(i, j) first.
-  int SignOf(int i, int j) const { return i < j ? this->Sign[kEdgeIndex[i][j]] : -this->Sign[kEdgeIndex[i][j]]; }
-};
 
 // The local face of `tet` opposite the vertex that is not in `ids`, or -1.
 template <typename Index>
@@ -948,74 +883,55 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       const std::int32_t dId = tet.Points[in];
       ProjectRecord(this->PointRecords[static_cast<std::size_t>(dId)], dId, ray.O, ray.D, ray.E1, ray.E2, d);
       Vertex* f = face.F;
-      int drop; // the entry-face point the exit face leaves out
-      int out;  // the exit face, as a local face of cur
-      double exitDet[3];
-      int exitSign = face.Sign;
-      if (d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id)
+      // A tet with a repeated point is never walked into: SetMesh links no face to it (its three
+      // distinct points leave no opposite point) and ClassifyEntry finds that no boundary crossing
+      // of it enters the mesh. Should one still be reached, the walk ends there, as at a dead end.
+      const bool distinct = d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id;
+      if (!distinct)
       {
-        double dd[3];
-        int q[3];
-        for (int m = 0; m < 3; ++m)
-        {
-          q[m] = face.Sign * EdgeSignAndDet(f[m], d, dd[m]);
-        }
-        // Exit (F[k+1], F[k+2], D) leaves out F[k]: its edges F[k+2]->D and D->F[k+1] turn with
-        // the ray like the entry face's, i.e. q[k+2] > 0 and q[k+1] < 0; at most one k can.
-        // Which of the three it is, is a coin toss per step: arithmetic, not branches, picks it.
-        const int drop2 = (q[1] > 0) & (q[0] < 0);
-        const int drop0 = (q[2] > 0) & (q[1] < 0);
-        const int drop1 = (q[0] > 0) & (q[2] < 0);
-        if (!(drop0 | drop1 | drop2))
-        {
-          ++stats.DeadEnds;
-          lastExit = t0;
-          break;
-        }
-        drop = 2 * drop2 + drop1;
-        static constexpr int kNextOf[3] = { 1, 2, 0 };
-        static constexpr int kPrevOf[3] = { 2, 0, 1 };
-        const int k1 = kNextOf[drop];
-        const int k2 = kPrevOf[drop];
-        exitDet[0] = face.Det[k1];
-        exitDet[1] = dd[k2];
-        exitDet[2] = -dd[k1];
-        // The exit face's local index is the dropped point's: its rank in the tet's sorted ids.
-        const std::int64_t dropped = f[drop].Id;
-        out = (tet.Points[0] < dropped) + (tet.Points[1] < dropped) + (tet.Points[2] < dropped) +
-          (tet.Points[3] < dropped);
-        const Vertex a = f[k1];
-        const Vertex b = f[k2];
-        f[0] = a;
-        f[1] = b;
-        f[2] = d;
+        ++stats.DeadEnds;
+        lastExit = t0;
+        break;
       }
-      else
+      double dd[3];
+      int q[3];
+      for (int m = 0; m < 3; ++m)
       {
-        // A tet with a repeated point: every face test, as in ClassifyEntry (rare).
-        WalkCell<Vertex> cell;
-        this->ProjectTet(ray, cur, cell.V);
-        std::fill(cell.Sign, cell.Sign + 6, 0);
-        out = cell.ExitFace(in, exitSign);
-        if (out < 0)
-        {
-          ++stats.DeadEnds;
-          lastExit = t0;
-          break;
-        }
-        const int* fv = kTetFaceVertices[out];
-        for (int m = 0; m < 3; ++m)
-        {
-          f[m] = cell.V[fv[m]];
-          exitDet[m] = cell.DetOf(fv[m], fv[(m + 1) % 3]);
-        }
+        q[m] = face.Sign * EdgeSignAndDet(f[m], d, dd[m]);
       }
+      // Exit (F[k+1], F[k+2], D) leaves out F[k]: its edges F[k+2]->D and D->F[k+1] turn with
+      // the ray like the entry face's, i.e. q[k+2] > 0 and q[k+1] < 0; at most one k can.
+      // Which of the three it is, is a coin toss per step: arithmetic, not branches, picks it.
+      const int drop2 = (q[1] > 0) & (q[0] < 0);
+      const int drop0 = (q[2] > 0) & (q[1] < 0);
+      const int drop1 = (q[0] > 0) & (q[2] < 0);
+      if (!(drop0 | drop1 | drop2))
+      {
+        ++stats.DeadEnds;
+        lastExit = t0;
+        break;
+      }
+      const int drop = 2 * drop2 + drop1; // the entry-face point the exit face leaves out
+      static constexpr int kNextOf[3] = { 1, 2, 0 };
+      static constexpr int kPrevOf[3] = { 2, 0, 1 };
+      const int k1 = kNextOf[drop];
+      const int k2 = kPrevOf[drop];
+      const double exitDet[3] = { face.Det[k1], dd[k2], -dd[k1] };
+      // The exit face's local index is the dropped point's: its rank in the tet's sorted ids.
+      const std::int64_t dropped = f[drop].Id;
+      const int out = (tet.Points[0] < dropped) + (tet.Points[1] < dropped) + (tet.Points[2] < dropped) +
+        (tet.Points[3] < dropped);
+      const Vertex kept1 = f[k1];
+      const Vertex kept2 = f[k2];
+      f[0] = kept1;
+      f[1] = kept2;
+      f[2] = d;
       ++stats.Steps;
       double t1;
       double s1;
-      FacePointFromDets(f[0], f[1], f[2], exitDet[1], exitDet[2], exitDet[0], exitSign, true, t1, s1);
+      // The exit face keeps the entry face's orientation (its edge F[0]->F[1] is one of the entry face's).
+      FacePointFromDets(f[0], f[1], f[2], exitDet[1], exitDet[2], exitDet[0], face.Sign, true, t1, s1);
       std::copy(exitDet, exitDet + 3, face.Det);
-      face.Sign = exitSign;
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
       const double b = std::min(t1, ray.TFar);

@@ -14,6 +14,9 @@
 // simulation of simplicity on the point ids, so a ray exactly through a vertex or an edge crosses
 // exactly one of the faces around it, from both cells alike: the walk neither stops nor skips cells.
 // Tet orientation does not matter (all-negative meshes such as SPX render the same).
+// A step: the walk carries the face it entered by (its projected points and edge determinants),
+// projects the tet's fourth point and takes the three edge signs from it to the face's points;
+// those pick the exit among the three faces through it (at most one qualifies), without branches.
 // Opaque geometry: SetPixelFarLimits gives every pixel's ray a far end of its own (where an opaque
 // surface stops it); the walk integrates up to it exactly (the last segment is cut there).
 // Non-finite scalars (NaN) make the tets that use them transparent.
