@@ -39,15 +39,22 @@ __attribute__((noinline))
 #endif
 int ExactSignDet2Expansion(double px, double py, double qx, double qy, double a, double b);
 
-// The sign of px*qy - py*qx where the floating-point filter decides it, else 0. Symmetric: swapping
-// p and q swaps the two products, which negates the difference exactly and keeps the bound.
-inline int FilteredSignDet2(double px, double py, double qx, double qy)
+// The sign of px*qy - py*qx where the floating-point filter decides it, else 0; det: the
+// floating-point value of px*qy - py*qx. Symmetric: swapping p and q swaps the two products, which
+// negates the difference exactly and keeps the bound.
+inline int FilteredSignDet2(double px, double py, double qx, double qy, double& det)
 {
   const double a = px * qy;
   const double b = py * qx;
-  const double d = a - b;
+  det = a - b;
   const double bound = 4.0e-16 * (std::abs(a) + std::abs(b));
-  return d > bound ? 1 : (d < -bound ? -1 : 0);
+  return det > bound ? 1 : (det < -bound ? -1 : 0);
+}
+
+inline int FilteredSignDet2(double px, double py, double qx, double qy)
+{
+  double det;
+  return FilteredSignDet2(px, py, qx, qy, det);
 }
 
 // The filter is small enough to inline into every edge test; the rare exact path stays out of line.
@@ -159,20 +166,6 @@ inline int SoSOrient(const Vtx& p, const Vtx& q)
   return -1;
 }
 
-// Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
-// The filter is symmetric, so only the rare undecided case needs the order: no branch on the ids
-// before it.
-template <typename Vtx>
-inline int EdgeSign(const Vtx& a, const Vtx& b)
-{
-  const int s = FilteredSignDet2(a.X, a.Y, b.X, b.Y);
-  if (s != 0)
-  {
-    return s;
-  }
-  return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
-}
-
 // Exactly antisymmetric as it stands (a product rounds alike either way round, and so does a
 // difference negated), so both cells of a face get the same value without ordering by id.
 template <typename Vtx>
@@ -181,26 +174,29 @@ double EdgeDet(const Vtx& a, const Vtx& b)
   return a.X * b.Y - a.Y * b.X;
 }
 
-// EdgeSign(a, b) and EdgeDet(a, b) from one pair of products.
+// The sign of edge (a, b) against the ray, with EdgeDet(a, b) from the same pair of products.
+// Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
+// The filter is symmetric, so only the rare undecided case needs the order: no branch on the ids
+// before it.
 template <typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 inline int EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
 {
-  const double p = a.X * b.Y;
-  const double q = a.Y * b.X;
-  det = p - q;
-  const double bound = 4.0e-16 * (std::abs(p) + std::abs(q));
-  if (det > bound)
+  const int s = FilteredSignDet2(a.X, a.Y, b.X, b.Y, det);
+  if (s != 0)
   {
-    return 1;
-  }
-  if (det < -bound)
-  {
-    return -1;
+    return s;
   }
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
+}
+
+template <typename Vtx>
+inline int EdgeSign(const Vtx& a, const Vtx& b)
+{
+  double det;
+  return EdgeSignAndDet(a, b, det);
 }
 
 template <typename Vtx>
@@ -673,12 +669,27 @@ double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
   return depth * std::sqrt(Dot(d, d));
 }
 
+inline void CellWalkRayCaster::ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const
+{
+  ProjectRecord(this->PointRecords[static_cast<std::size_t>(id)], id, ray.O, ray.D, ray.E1, ray.E2, v);
+}
+
 void CellWalkRayCaster::ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const
 {
   const std::int32_t* ids = this->Tets[static_cast<std::size_t>(tet)].Points;
   for (int k = 0; k < 4; ++k)
   {
-    ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[k])], ids[k], ray.O, ray.D, ray.E1, ray.E2, v[k]);
+    this->ProjectPoint(ray, ids[k], v[k]);
+  }
+}
+
+void CellWalkRayCaster::ProjectFace(const Ray& ray, std::int64_t tet, int face, Vertex* v) const
+{
+  const std::int32_t* ids = this->Tets[static_cast<std::size_t>(tet)].Points;
+  const int* fv = kTetFaceVertices[face];
+  for (int k = 0; k < 3; ++k)
+  {
+    this->ProjectPoint(ray, ids[fv[k]], v[k]);
   }
 }
 
@@ -768,14 +779,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   entries.clear();
   auto test = [&](std::int64_t f) {
     const BoundaryFace& bf = this->BoundaryFaces[static_cast<std::size_t>(f)];
-    const std::int32_t* ids = this->Tets[static_cast<std::size_t>(bf.Tet)].Points;
-    const int* fv = kTetFaceVertices[bf.Face];
     Vertex v[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[fv[k]])], ids[fv[k]], ray.O, ray.D, ray.E1,
-        ray.E2, v[k]);
-    }
+    this->ProjectFace(ray, bf.Tet, bf.Face, v);
     int sign = 0;
     if (!FaceHit(v[0], v[1], v[2], sign))
     {
@@ -856,20 +861,12 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     int in = e.Face;
     double t0 = e.T;
     double s0 = e.S;
+    this->ProjectFace(ray, cur, in, face.F);
+    for (int m = 0; m < 3; ++m)
     {
-      const std::int32_t* ids = this->Tets[static_cast<std::size_t>(cur)].Points;
-      const int* fv = kTetFaceVertices[in];
-      for (int m = 0; m < 3; ++m)
-      {
-        ProjectRecord(this->PointRecords[static_cast<std::size_t>(ids[fv[m]])], ids[fv[m]], ray.O, ray.D, ray.E1,
-          ray.E2, face.F[m]);
-      }
-      for (int m = 0; m < 3; ++m)
-      {
-        face.Det[m] = EdgeDet(face.F[m], face.F[(m + 1) % 3]);
-      }
-      face.Sign = e.Sign;
+      face.Det[m] = EdgeDet(face.F[m], face.F[(m + 1) % 3]);
     }
+    face.Sign = e.Sign;
     for (std::int64_t step = 0;; ++step)
     {
       if (step > maxSteps)
@@ -880,19 +877,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       }
       const PackedTet& tet = this->Tets[static_cast<std::size_t>(cur)];
       Vertex d;
-      const std::int32_t dId = tet.Points[in];
-      ProjectRecord(this->PointRecords[static_cast<std::size_t>(dId)], dId, ray.O, ray.D, ray.E1, ray.E2, d);
+      this->ProjectPoint(ray, tet.Points[in], d);
       Vertex* f = face.F;
-      // A tet with a repeated point is never walked into: SetMesh links no face to it (its three
-      // distinct points leave no opposite point) and ClassifyEntry finds that no boundary crossing
-      // of it enters the mesh. Should one still be reached, the walk ends there, as at a dead end.
-      const bool distinct = d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id;
-      if (!distinct)
-      {
-        ++stats.DeadEnds;
-        lastExit = t0;
-        break;
-      }
       double dd[3];
       int q[3];
       for (int m = 0; m < 3; ++m)
@@ -905,7 +891,11 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       const int drop2 = (q[1] > 0) & (q[0] < 0);
       const int drop0 = (q[2] > 0) & (q[1] < 0);
       const int drop1 = (q[0] > 0) & (q[2] < 0);
-      if (!(drop0 | drop1 | drop2))
+      // A tet with a repeated point is never walked into: SetMesh links no face to it (its three
+      // distinct points leave no opposite point) and ClassifyEntry finds that no boundary crossing
+      // of it enters the mesh. Should one still be reached, it is a dead end like a tet without exit.
+      const bool distinct = d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id;
+      if (!distinct || !(drop0 | drop1 | drop2))
       {
         ++stats.DeadEnds;
         lastExit = t0;

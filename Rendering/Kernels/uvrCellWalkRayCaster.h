@@ -145,7 +145,10 @@ private:
   void UnitDepthDirection(int i, int j, double d[3]) const;
   void MakeRay(int i, int j, Ray& ray) const;
   RGBA Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const;
+  void ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const;
   void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
+  /// The points of local face `face` of `tet`, in kTetFaceVertices order.
+  void ProjectFace(const Ray& ray, std::int64_t tet, int face, Vertex* v) const;
   bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
 
   /// One tet of the walk, half a cache line: its point ids in increasing order (local face f opposite
