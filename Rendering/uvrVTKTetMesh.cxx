@@ -219,14 +219,25 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     edgeOn += count;
   }
-  // The per-tet states are independent per tet: the serial part is only Kahn's loop.
-  std::vector<MPVOSort::CellState>& cells = sort.CellStates();
-  cells.resize(tets.NumberOfTets);
+  // The per-tet states are independent per tet.
   const std::uint8_t* faceOrder = faceOrders.data();
-  MPVOSort::CellState* states = cells.data();
+  MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
   vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, [&](vtkIdType begin, vtkIdType end) {
     MPVOSort::ComputeCellStates(adjacency, faceOrder, begin, end, states);
   });
+  if (sort.SortsFromBothEnds(0))
+  {
+    // One thread from the back, one from the front; run one after the other if there is one.
+    sort.PrepareEnds(tets, adjacency);
+    vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
+      for (vtkIdType which = begin; which < end; ++which)
+      {
+        sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
+      }
+    });
+    sort.JoinEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order);
+    return edgeOn;
+  }
   std::vector<CellRelation>& relations = sort.ExtraRelations();
   relations.clear();
   if (sort.GetMode() == MPVOSort::ImageSpaceExact)

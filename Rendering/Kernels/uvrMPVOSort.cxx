@@ -84,6 +84,29 @@ bool HeapLess(const std::pair<double, std::int64_t>& x, const std::pair<double, 
   return x.first != y.first ? x.first < y.first : x.second > y.second;
 }
 
+std::int8_t Count(const std::atomic<std::int8_t>& c)
+{
+  return c.load(std::memory_order_relaxed);
+}
+
+void SetCount(std::atomic<std::int8_t>& c, int value)
+{
+  c.store(static_cast<std::int8_t>(value), std::memory_order_relaxed);
+}
+
+int BitCount4(unsigned bits)
+{
+  return static_cast<int>((bits & 1u) + ((bits >> 1) & 1u) + ((bits >> 2) & 1u) + ((bits >> 3) & 1u));
+}
+
+// One relation fewer to wait on: true when that was the last.
+bool Release(std::atomic<std::int8_t>& inDegree)
+{
+  const int left = Count(inDegree) - 1;
+  SetCount(inDegree, left);
+  return left == 0;
+}
+
 void CheckAdjacency(const TetMeshView& mesh, const FaceAdjacency& adjacency)
 {
   if (adjacency.GetNumberOfTets() != mesh.NumberOfTets)
@@ -160,9 +183,9 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
   CheckAdjacency(mesh, adjacency);
   this->ComputeFaceOrders(adjacency, view.ViewPoint, view.Parallel);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
-  this->Cells.resize(mesh.NumberOfTets);
-  MPVOSort::ComputeCellStates(adjacency, this->FaceOrders.data(), 0, mesh.NumberOfTets, this->Cells.data());
-  this->OrderCellStates(mesh, adjacency, this->Cells.data(), this->Relations.data(),
+  CellState* cells = this->CellStates(mesh.NumberOfTets);
+  MPVOSort::ComputeCellStates(adjacency, this->FaceOrders.data(), 0, mesh.NumberOfTets, cells);
+  this->OrderCellStates(mesh, adjacency, cells, this->Relations.data(),
     static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel, orderBackToFront);
 }
 
@@ -178,19 +201,30 @@ void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint
   for (std::int64_t t = begin; t < end; ++t)
   {
     const std::int32_t* r = refs + 4 * t;
-    unsigned rel[4];
-    unsigned boundary = 0;
+    unsigned waits = 0, first = 0, boundary = 0;
     for (int f = 0; f < 4; ++f)
     {
       const bool isBoundary = r[f] < 0;
       const unsigned code = isBoundary ? 6u : ((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1);
-      rel[f] = kRelation[code];
+      waits |= (kRelation[code] & 1u) << f;
+      first |= (kRelation[code] >> 1) << f;
       boundary |= isBoundary ? kBoundaryBit : 0u;
     }
-    cells[t].InDegree = static_cast<std::int8_t>((rel[0] & 1) + (rel[1] & 1) + (rel[2] & 1) + (rel[3] & 1));
-    cells[t].Info = static_cast<std::uint8_t>(boundary | (rel[0] >> 1) | ((rel[1] >> 1) << 1) |
-      ((rel[2] >> 1) << 2) | ((rel[3] >> 1) << 3));
+    SetCount(cells[t].InDegree, BitCount4(waits));
+    SetCount(cells[t].OutDegree, BitCount4(first));
+    cells[t].Info = static_cast<std::uint8_t>(boundary | first);
+    cells[t].Waits = static_cast<std::uint8_t>(waits);
   }
+}
+
+MPVOSort::CellState* MPVOSort::CellStates(std::int64_t count)
+{
+  if (count > this->CellCapacity)
+  {
+    this->Cells.reset(new CellState[static_cast<std::size_t>(count)]);
+    this->CellCapacity = count;
+  }
+  return this->Cells.get();
 }
 
 void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
@@ -198,9 +232,9 @@ void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacenc
   std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
-  this->Cells.resize(mesh.NumberOfTets);
-  MPVOSort::ComputeCellStates(adjacency, faceOrder, 0, mesh.NumberOfTets, this->Cells.data());
-  this->OrderCellStates(mesh, adjacency, this->Cells.data(), nullptr, 0, viewPoint, parallel, orderBackToFront);
+  CellState* cells = this->CellStates(mesh.NumberOfTets);
+  MPVOSort::ComputeCellStates(adjacency, faceOrder, 0, mesh.NumberOfTets, cells);
+  this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
 void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency,
@@ -208,6 +242,118 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
   bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
+  if (!this->SortsFromBothEnds(extraCount))
+  {
+    this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
+    return;
+  }
+  this->PrepareEnds(mesh, adjacency);
+  this->ReleaseFromEnd(adjacency, cells, Back);
+  this->ReleaseFromEnd(adjacency, cells, Front);
+  this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
+}
+
+void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency)
+{
+  CheckAdjacency(mesh, adjacency);
+  for (std::vector<std::int32_t>& queue : this->EndQueues)
+    queue.resize(static_cast<std::size_t>(mesh.NumberOfTets) + 1);
+  this->EndCounts[Back] = this->EndCounts[Front] = 0;
+}
+
+void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end)
+{
+  const std::int64_t nt = adjacency.GetNumberOfTets();
+  const std::int32_t* neighbors = adjacency.Neighbors32().data();
+  const bool fromBack = end == Back;
+  // This end counts down its own count over its own relations, and skips cells the other
+  // end has released (its count is -1). A stale read of the other's count only lets both
+  // take a cell, which JoinEnds resolves.
+  auto own = [&](std::int64_t t) -> std::atomic<std::int8_t>& {
+    return fromBack ? cells[t].InDegree : cells[t].OutDegree;
+  };
+  auto other = [&](std::int64_t t) -> const std::atomic<std::int8_t>& {
+    return fromBack ? cells[t].OutDegree : cells[t].InDegree;
+  };
+  // Ready cells wait in a FIFO queue, not a stack, so the cells to come are known some way
+  // ahead and their scattered data (the sort is bound by these reads) can be prefetched.
+  // The queue is also the end's order: a cell is released (queued) at most once per end.
+  std::int32_t* queue = this->EndQueues[end].data();
+  std::int64_t head = 0, tail = 0;
+  for (std::int64_t t = 0; t < nt; ++t)
+    if (Count(own(t)) == 0 && Count(other(t)) >= 0)
+    {
+      SetCount(own(t), -1);
+      queue[tail++] = static_cast<std::int32_t>(t);
+    }
+  while (head < tail)
+  {
+    // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
+    // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
+    if (head + 4 * kLookAhead < tail)
+      Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
+    if (head + kLookAhead < tail)
+    {
+      const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
+      for (int f = 0; f < 4; ++f)
+        Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
+    }
+    const std::int32_t t = queue[head++];
+    const unsigned relations = fromBack ? cells[t].Info : cells[t].Waits;
+    const std::int32_t* next = neighbors + 4 * t;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (!(relations & (1u << f)))
+        continue;
+      const std::int32_t u = next[f];
+      const int left = Count(own(u)) - 1;
+      if (left == 0 && Count(other(u)) >= 0)
+      {
+        SetCount(own(u), -1);
+        queue[tail++] = u;
+      }
+      else
+        SetCount(own(u), left);
+    }
+  }
+  this->EndCounts[end] = tail;
+}
+
+void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
+{
+  CheckAdjacency(mesh, adjacency);
+  const std::int64_t nt = mesh.NumberOfTets;
+  orderBackToFront.resize(nt);
+  std::int64_t* out = orderBackToFront.data();
+  const std::int32_t* back = this->EndQueues[Back].data();
+  const std::int32_t* front = this->EndQueues[Front].data();
+  const std::int64_t backCount = this->EndCounts[Back];
+  std::int64_t placed = 0;
+  if (backCount <= nt)
+  {
+    placed = std::copy(back, back + backCount, out) - out;
+    for (std::int64_t i = this->EndCounts[Front] - 1; i >= 0 && placed < nt; --i)
+      if (Count(cells[front[i]].InDegree) >= 0) // not also taken by the back
+        out[placed++] = front[i];
+  }
+  this->NumberOfCycleBreaks = 0;
+  this->NumberOfExtraRelations = 0;
+  if (placed == nt)
+    return;
+  // A cycle stopped both ends: sort again from the back alone, with its cycle breaks.
+  for (std::int64_t t = 0; t < nt; ++t)
+  {
+    SetCount(cells[t].InDegree, BitCount4(cells[t].Waits));
+    SetCount(cells[t].OutDegree, BitCount4(cells[t].Info & 15u));
+  }
+  this->OrderFromBack(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
+}
+
+void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
+  bool parallel, std::vector<std::int64_t>& orderBackToFront)
+{
   const std::int64_t nt = mesh.NumberOfTets;
   const std::int32_t* neighbors = adjacency.Neighbors32().data();
   const DepthMeasure depth = { { viewPoint[0], viewPoint[1], viewPoint[2] }, parallel };
@@ -230,7 +376,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
       if (r.First < 0 || r.First >= nt || r.Later < 0 || r.Later >= nt)
         throw std::invalid_argument("uvr::MPVOSort: an extra relation names a cell outside the mesh");
       if (extraIn[r.Later]++ == 0)
-        ++cells[r.Later].InDegree;
+        SetCount(cells[r.Later].InDegree, Count(cells[r.Later].InDegree) + 1);
       cells[r.First].Info |= kExtraBit;
     }
   }
@@ -253,7 +399,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
       queue[tail++] = static_cast<std::int32_t>(t);
   };
   for (std::int64_t t = 0; t < nt; ++t)
-    if (cells[t].InDegree == 0)
+    if (Count(cells[t].InDegree) == 0)
       makeReady(t, seedByDepth);
 
   orderBackToFront.resize(nt);
@@ -292,7 +438,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
       {
         this->Remaining.clear();
         for (std::int64_t u = 0; u < nt; ++u)
-          if (cells[u].InDegree > 0)
+          if (Count(cells[u].InDegree) > 0)
             this->Remaining.emplace_back(CellDepth(mesh, adjacency, depth, u), u);
         std::sort(this->Remaining.begin(), this->Remaining.end(),
           [](const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y) {
@@ -300,13 +446,13 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
           });
         remainingBuilt = true;
       }
-      while (cells[this->Remaining[remainingCursor].second].InDegree < 0)
+      while (Count(cells[this->Remaining[remainingCursor].second].InDegree) < 0)
         ++remainingCursor;
       t = this->Remaining[remainingCursor++].second;
       ++this->NumberOfCycleBreaks;
     }
 
-    cells[t].InDegree = -1; // placed; relations still pointing at it are ignored
+    SetCount(cells[t].InDegree, -1); // placed; relations still pointing at it are ignored
     out[placed++] = t;
     const unsigned first = cells[t].Info;
     const std::int32_t* next = neighbors + 4 * t;
@@ -315,7 +461,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
       if (!(first & (1u << f)))
         continue;
       const std::int32_t u = next[f];
-      if (cells[u].InDegree > 0 && --cells[u].InDegree == 0)
+      if (Count(cells[u].InDegree) > 0 && Release(cells[u].InDegree))
         makeReady(u, deferBoundary);
     }
     if (first & kExtraBit)
@@ -325,7 +471,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
            r != extra + extraCount && r->First == t; ++r)
       {
         const std::int32_t u = r->Later;
-        if (cells[u].InDegree > 0 && --extraIn[u] == 0 && --cells[u].InDegree == 0)
+        if (Count(cells[u].InDegree) > 0 && --extraIn[u] == 0 && Release(cells[u].InDegree))
           makeReady(u, deferBoundary);
       }
     }

@@ -48,7 +48,9 @@
 #include "uvrSampleView.h"
 #include "uvrTetMesh.h"
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -102,26 +104,56 @@ public:
     const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
-  /// Per tet, what the sort needs of its faces, so the sort itself reads no face data.
+  /// Per tet, what the sort needs of its faces, so the sort itself reads no face data. The
+  /// counts are atomic (relaxed loads and stores, never read-modify-write) because the two
+  /// ends of ReleaseFromEnd, one thread each, read each other's: each end writes only its own.
   struct CellState
   {
-    std::int8_t InDegree; ///< relations still to wait on; -1 once placed
-    std::uint8_t Info;    ///< bit f: goes first across face f; bit 4: has a boundary face;
-                          ///< bit 5: goes first in some extra relation
+    std::atomic<std::int8_t> InDegree;  ///< relations still to wait on; -1 once released from the back
+    std::atomic<std::int8_t> OutDegree; ///< cells still to go before (from the front); -1 once released
+    std::uint8_t Info;  ///< bit f: goes first across face f; bit 4: has a boundary face;
+                        ///< bit 5: goes first in some extra relation
+    std::uint8_t Waits; ///< bit f: waits on the cell across face f
   };
   /// Fills cells[begin..end) from the face relations; touches nothing else, so tet ranges may
   /// run concurrently (vtkMPVOVisibilitySort splits it over vtkSMPTools).
   static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
     std::int64_t begin, std::int64_t end, CellState* cells);
-  /// Kahn's sort from states filled by ComputeCellStates (consumed: InDegree ends at -1),
-  /// plus `extra` relations (sorted and without repeats, as BoundaryFaceRaster::SortUnique
-  /// leaves them; may be null when count is 0).
+  /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
+  /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
+  /// when count is 0). Serial: mode MPVO runs both ends of ReleaseFromEnd one after the other.
   void OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
-  /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states, and
-  /// the boundary rasterizer and its relations for ImageSpaceExact.
-  std::vector<CellState>& CellStates() { return this->Cells; }
+
+  /// Mode MPVO (no extra relations) sorts from both ends at once: from the back, Kahn's sort
+  /// over the "goes first" relations starting at the cells that wait on none; from the front,
+  /// the same over the reversed relations starting at the cells nothing waits on. An end
+  /// skips a cell the other has released. Every cell released from the back has had all its
+  /// predecessors released from the back, every one released from the front all its
+  /// successors from the front, so the back's cells in their order, then the front's not taken
+  /// by the back in reverse order, is a visibility order (a cell both took, in a race where the
+  /// ends meet, stays with the back). The order of cells no relation path joins then depends
+  /// on timing; cells whose projections overlap in a convex mesh are always joined by one.
+  /// Steps: PrepareEnds, ReleaseFromEnd(Back) and ReleaseFromEnd(Front) (concurrently, or
+  /// either first), JoinEnds.
+  enum End
+  {
+    Back,
+    Front
+  };
+  bool SortsFromBothEnds(std::int64_t extraCount) const { return this->SortMode == MPVO && extraCount == 0; }
+  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency);
+  /// One end's Kahn over states from ComputeCellStates. The two ends may run on two threads.
+  void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
+  /// The order from the two ends. If they left cells (a cycle), the states are reset and the
+  /// serial sort with its cycle breaks gives the order instead.
+  void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
+
+  /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states
+  /// (at least `count`), and the boundary rasterizer and its relations for ImageSpaceExact.
+  CellState* CellStates(std::int64_t count);
   std::vector<std::uint8_t>& FaceOrderScratch() { return this->FaceOrders; }
   BoundaryFaceRaster& Raster() { return this->BoundaryRaster; }
   std::vector<CellRelation>& ExtraRelations() { return this->Relations; }
@@ -137,6 +169,10 @@ public:
 private:
   /// FaceOrders for the whole mesh, with the ordered and edge-on counts (the serial Sorts).
   void ComputeFaceOrders(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel);
+  /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle breaks.
+  void OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
 
   Mode SortMode = MPVONC;
   std::int64_t NumberOfCycleBreaks = 0;
@@ -145,7 +181,10 @@ private:
   std::int64_t NumberOfExtraRelations = 0;
   // Scratch kept between frames so a frame allocates nothing once warmed up.
   std::vector<std::uint8_t> FaceOrders;
-  std::vector<CellState> Cells;
+  std::unique_ptr<CellState[]> Cells;
+  std::int64_t CellCapacity = 0;
+  std::vector<std::int32_t> EndQueues[2]; // per End: the cells it released, in order
+  std::int64_t EndCounts[2] = { 0, 0 };
   std::vector<std::int32_t> ExtraInDegree;
   std::vector<CellRelation> Relations;
   BoundaryFaceRaster BoundaryRaster;

@@ -68,8 +68,11 @@ meshes = [("SPX", data.load(T.data("SPX.vtu"))[0]),
           ("Combustor", data.load(T.data("combxyz.bin"))[0]),
           ("wavelet 20^3", scene.wavelet(20)),
           ("wavelet 60^3", scene.wavelet(60))]
-for label, grid in meshes:
+# MPVONC (the default, serial) and MPVO (sorted from both ends on two threads).
+for (label, grid), mode in [(m, mode) for m in meshes for mode in ("MPVONC", "MPVO")]:
+    label = "%s, %s" % (label, mode)
     mpvo = Sort()
+    getattr(mpvo, "SetSortModeTo" + mode)()
     mpvo.SetInput(grid)
     mpvo.SetMaxCellsReturned(1000)
     ccds = vtkCellCenterDepthSort()

@@ -329,6 +329,52 @@ void TestRangesSameOrder()
   }
 }
 
+// Mode MPVO sorts from both ends (two threads in vtkMPVOVisibilitySort). Whichever end runs
+// first takes every cell of an acyclic mesh and the other none; either way the join must be a
+// visibility order of every cell once; back first, it is the order OrderCells gives.
+void TestBothEnds()
+{
+  const int n[3] = { 7, 5, 4 };
+  const double origin[3] = { 0, 0, 0 };
+  const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1);
+  uvr::FaceAdjacency adj;
+  adj.Build(m.View());
+  const std::int64_t nt = adj.GetNumberOfTets(), nf = adj.GetNumberOfInteriorFaces();
+  const double views[4][3] = { { -9, 13, 20 }, { 3.5, 2.5, 2 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 } };
+  std::vector<std::uint8_t> faceOrder(nf);
+  for (int v = 0; v < 4; ++v)
+  {
+    const bool parallel = v >= 2;
+    uvr::MPVOSort::ComputeFaceOrder(adj, views[v], parallel, 0, nf, faceOrder.data());
+    for (int frontFirst = 0; frontFirst < 2; ++frontFirst)
+    {
+      uvr::MPVOSort sort;
+      sort.SetMode(uvr::MPVOSort::MPVO);
+      CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
+      uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
+      uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
+      sort.PrepareEnds(m.View(), adj);
+      const uvr::MPVOSort::End ends[2] = { frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back,
+        frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front };
+      sort.ReleaseFromEnd(adj, cells, ends[0]);
+      sort.ReleaseFromEnd(adj, cells, ends[1]);
+      std::vector<std::int64_t> order;
+      sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
+      CHECK(uvrtest::IsPermutation(order, nt));
+      CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
+      CHECK(sort.GetNumberOfCycleBreaks() == 0);
+      if (!frontFirst)
+      {
+        uvr::MPVOSort plain;
+        plain.SetMode(uvr::MPVOSort::MPVO);
+        std::vector<std::int64_t> again;
+        plain.OrderCells(m.View(), adj, faceOrder.data(), views[v], parallel, again);
+        CHECK(order == again);
+      }
+    }
+  }
+}
+
 // Degenerate tets inside a block: no crash, no endless loop, every cell once.
 void TestDegenerate()
 {
@@ -688,6 +734,7 @@ int main()
   TestSyntheticCycle();
   TestDegenerate();
   TestRangesSameOrder();
+  TestBothEnds();
   TestPixelRays();
   TestExactTwoSeparateTets();
   TestRayCheckBlock();
