@@ -59,23 +59,20 @@ std::string NotATetrahedron(vtkIdType cell, int type)
   return message.str();
 }
 
-struct FaceTests
+// The cell states from the view over tet ranges, counting the faces seen edge-on per thread.
+struct CellStateTests
 {
   const FaceAdjacency* Adjacency;
   const double* ViewPoint;
   bool Parallel;
-  std::uint8_t* FaceOrder;
+  MPVOSort::CellState* States;
   vtkSMPThreadLocal<vtkIdType> EdgeOn;
 
   void Initialize() { this->EdgeOn.Local() = 0; }
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    MPVOSort::ComputeFaceOrder(*this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->FaceOrder);
-    vtkIdType& edgeOn = this->EdgeOn.Local();
-    for (vtkIdType i = begin; i < end; ++i)
-    {
-      edgeOn += this->FaceOrder[i] == MPVOSort::NoOrder;
-    }
+    this->EdgeOn.Local() +=
+      MPVOSort::ComputeCellStatesForView(*this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->States);
   }
   void Reduce() {}
 };
@@ -208,27 +205,19 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
   }
-  const vtkIdType faces = adjacency.GetNumberOfInteriorFaces();
-  std::vector<std::uint8_t>& faceOrders = sort.FaceOrderScratch();
-  faceOrders.resize(faces);
-  FaceTests tests{ &adjacency, view.ViewPoint, view.Parallel, faceOrders.data(), {} };
-  // Large grains: a face test is a few flops, so small meshes stay on one thread.
-  vtkSMPTools::For(0, faces, 1 << 16, tests);
+  MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
+  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, states, {} };
+  // Large grains: a tet's face tests are a few flops, so small meshes stay on one thread.
+  vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, tests);
   vtkIdType edgeOn = 0;
   for (vtkIdType count : tests.EdgeOn)
   {
     edgeOn += count;
   }
-  // The per-tet states are independent per tet.
-  const std::uint8_t* faceOrder = faceOrders.data();
-  MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
-  vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, [&](vtkIdType begin, vtkIdType end) {
-    MPVOSort::ComputeCellStates(adjacency, faceOrder, begin, end, states);
-  });
   if (sort.SortsFromBothEnds(0))
   {
     // One thread from the back, one from the front; run one after the other if there is one.
-    sort.PrepareEnds(tets, adjacency);
+    sort.PrepareEnds(tets, adjacency, order);
     vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
       for (vtkIdType which = begin; which < end; ++which)
       {

@@ -100,7 +100,7 @@ int BitCount4(unsigned bits)
 }
 
 // One relation fewer to wait on: true when that was the last.
-bool Release(std::atomic<std::int8_t>& inDegree)
+bool LastWait(std::atomic<std::int8_t>& inDegree)
 {
   const int left = Count(inDegree) - 1;
   SetCount(inDegree, left);
@@ -114,52 +114,103 @@ void CheckAdjacency(const TetMeshView& mesh, const FaceAdjacency& adjacency)
 }
 }
 
+namespace
+{
+// A face's FaceOrder for one view: the side of its plane the eye is on, with each face's
+// tolerance taken per frame from a table by its error exponent.
+class FaceSideTest
+{
+public:
+  FaceSideTest(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel)
+    : Planes(adjacency.InteriorFacePlanes().data())
+    , Exponents(adjacency.InteriorFaceErrorExponents().data())
+    , E{ viewPoint[0], viewPoint[1], viewPoint[2] }
+    // The normal points from A into B. Perspective: s > 0 puts the eye on B's side, B nearer.
+    // Parallel: the eye is at -infinity along e, so n.e < 0 puts it on B's side.
+    , Flip(parallel ? -1.0 : 1.0)
+    , OffsetScale(parallel ? 0.0 : 1.0)
+  {
+    const double eNorm = std::sqrt(E[0] * E[0] + E[1] * E[1] + E[2] * E[2]);
+    double a, d;
+    if (parallel)
+    {
+      a = eNorm;
+      d = eNorm;
+    }
+    else
+    {
+      const double* c = adjacency.GetBoundsCenter();
+      const double dx = E[0] - c[0], dy = E[1] - c[1], dz = E[2] - c[2];
+      a = eNorm + adjacency.GetMaxPointNorm();
+      d = std::sqrt(dx * dx + dy * dy + dz * dz) + adjacency.GetBoundsRadius();
+    }
+    for (int k = 0; k < 256; ++k)
+      this->Tolerance[k] = kToleranceFactor * kEps * (a + std::ldexp(d, k));
+  }
+
+  std::uint8_t operator()(std::int64_t face) const
+  {
+    const FacePlane& p = this->Planes[face];
+    const double s = this->Flip *
+      (p.Normal[0] * E[0] + p.Normal[1] * E[1] + p.Normal[2] * E[2] - this->OffsetScale * p.Offset);
+    const double tol = this->Tolerance[this->Exponents[face]];
+    return s > tol ? MPVOSort::AFirst : (s < -tol ? MPVOSort::BFirst : MPVOSort::NoOrder);
+  }
+
+private:
+  const FacePlane* Planes;
+  const std::uint8_t* Exponents;
+  double E[3];
+  double Flip;
+  double OffsetScale;
+  double Tolerance[256];
+};
+
+// A tet's face r = 2 * face + side: the tet goes first across it when the face's FaceOrder
+// is 1 + side (AFirst for A, BFirst for B), and waits on it when it is 2 - side.
+void SetCellState(MPVOSort::CellState& cell, unsigned first, unsigned waits, bool boundary)
+{
+  SetCount(cell.InDegree, BitCount4(waits));
+  SetCount(cell.OutDegree, BitCount4(first));
+  cell.Info = static_cast<std::uint8_t>((boundary ? kBoundaryBit : 0u) | first);
+  cell.Waits = static_cast<std::uint8_t>(waits);
+}
+}
+
 void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
   bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder)
 {
-  const double e[3] = { viewPoint[0], viewPoint[1], viewPoint[2] };
-  const double eNorm = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-  // Per frame, the tolerance of a face depends only on its error exponent: tabulate it.
-  double a, d;
-  if (parallel)
-  {
-    a = eNorm;
-    d = eNorm;
-  }
-  else
-  {
-    const double* c = adjacency.GetBoundsCenter();
-    const double dx = e[0] - c[0], dy = e[1] - c[1], dz = e[2] - c[2];
-    a = eNorm + adjacency.GetMaxPointNorm();
-    d = std::sqrt(dx * dx + dy * dy + dz * dz) + adjacency.GetBoundsRadius();
-  }
-  double tolerance[256];
-  for (int k = 0; k < 256; ++k)
-    tolerance[k] = kToleranceFactor * kEps * (a + std::ldexp(d, k));
-
-  const FacePlane* planes = adjacency.InteriorFacePlanes().data();
-  const std::uint8_t* exponents = adjacency.InteriorFaceErrorExponents().data();
-  // The normal points from A into B. Perspective: s > 0 puts the eye on B's side, B nearer.
-  // Parallel: the eye is at -infinity along e, so n.e < 0 puts it on B's side.
-  const double flip = parallel ? -1.0 : 1.0;
-  const double offsetScale = parallel ? 0.0 : 1.0;
+  const FaceSideTest side(adjacency, viewPoint, parallel);
   for (std::int64_t i = begin; i < end; ++i)
-  {
-    const FacePlane& p = planes[i];
-    const double s = flip *
-      (p.Normal[0] * e[0] + p.Normal[1] * e[1] + p.Normal[2] * e[2] - offsetScale * p.Offset);
-    const double tol = tolerance[exponents[i]];
-    faceOrder[i] = s > tol ? AFirst : (s < -tol ? BFirst : NoOrder);
-  }
+    faceOrder[i] = side(i);
 }
 
-void MPVOSort::ComputeFaceOrders(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel)
+std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end, CellState* cells)
 {
-  const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();
-  this->FaceOrders.resize(nf);
-  MPVOSort::ComputeFaceOrder(adjacency, viewPoint, parallel, 0, nf, this->FaceOrders.data());
-  this->NumberOfEdgeOnFaces = std::count(this->FaceOrders.begin(), this->FaceOrders.end(), NoOrder);
-  this->NumberOfOrderedFaces = nf - this->NumberOfEdgeOnFaces;
+  const FaceSideTest side(adjacency, viewPoint, parallel);
+  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
+  std::int64_t edgeOn = 0;
+  for (std::int64_t t = begin; t < end; ++t)
+  {
+    const std::int32_t* r = refs + 4 * t;
+    unsigned first = 0, waits = 0;
+    bool boundary = false;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (r[f] < 0)
+      {
+        boundary = true;
+        continue;
+      }
+      const unsigned order = side(r[f] >> 1), onB = r[f] & 1;
+      first |= static_cast<unsigned>(order == 1 + onB) << f;
+      waits |= static_cast<unsigned>(order == 2 - onB) << f;
+      edgeOn += order == NoOrder && !onB;
+    }
+    SetCellState(cells[t], first, waits, boundary);
+  }
+  return edgeOn;
 }
 
 void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
@@ -168,8 +219,9 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
   if (this->SortMode == ImageSpaceExact)
     throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
-  this->ComputeFaceOrders(adjacency, viewPoint, parallel);
-  this->OrderCells(mesh, adjacency, this->FaceOrders.data(), viewPoint, parallel, orderBackToFront);
+  CellState* cells = this->CellStates(mesh.NumberOfTets);
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, viewPoint, parallel, 0, mesh.NumberOfTets, cells), adjacency);
+  this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
 void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
@@ -181,10 +233,9 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
     return;
   }
   CheckAdjacency(mesh, adjacency);
-  this->ComputeFaceOrders(adjacency, view.ViewPoint, view.Parallel);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  MPVOSort::ComputeCellStates(adjacency, this->FaceOrders.data(), 0, mesh.NumberOfTets, cells);
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, view.ViewPoint, view.Parallel, 0, mesh.NumberOfTets, cells), adjacency);
   this->OrderCellStates(mesh, adjacency, cells, this->Relations.data(),
     static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel, orderBackToFront);
 }
@@ -192,28 +243,24 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
 void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
   std::int64_t begin, std::int64_t end, CellState* cells)
 {
-  // A tet's face r = 2 * face + side: the tet goes first across it when the face's
-  // FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it when it is 2 - side.
-  // kRelation[2 * FaceOrder + side] is bit 0: waits, bit 1: goes first; boundary faces use
-  // entry 6: no relation.
-  static constexpr std::uint8_t kRelation[8] = { 0, 0, 2, 1, 1, 2, 0, 0 };
   const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
   for (std::int64_t t = begin; t < end; ++t)
   {
     const std::int32_t* r = refs + 4 * t;
-    unsigned waits = 0, first = 0, boundary = 0;
+    unsigned first = 0, waits = 0;
+    bool boundary = false;
     for (int f = 0; f < 4; ++f)
     {
-      const bool isBoundary = r[f] < 0;
-      const unsigned code = isBoundary ? 6u : ((faceOrder[r[f] >> 1] & 3u) << 1) | (r[f] & 1);
-      waits |= (kRelation[code] & 1u) << f;
-      first |= (kRelation[code] >> 1) << f;
-      boundary |= isBoundary ? kBoundaryBit : 0u;
+      if (r[f] < 0)
+      {
+        boundary = true;
+        continue;
+      }
+      const unsigned order = faceOrder[r[f] >> 1] & 3u, onB = r[f] & 1;
+      first |= static_cast<unsigned>(order == 1 + onB) << f;
+      waits |= static_cast<unsigned>(order == 2 - onB) << f;
     }
-    SetCount(cells[t].InDegree, BitCount4(waits));
-    SetCount(cells[t].OutDegree, BitCount4(first));
-    cells[t].Info = static_cast<std::uint8_t>(boundary | first);
-    cells[t].Waits = static_cast<std::uint8_t>(waits);
+    SetCellState(cells[t], first, waits, boundary);
   }
 }
 
@@ -247,44 +294,57 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
     this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->PrepareEnds(mesh, adjacency);
+  this->PrepareEnds(mesh, adjacency, orderBackToFront);
   this->ReleaseFromEnd(adjacency, cells, Back);
   this->ReleaseFromEnd(adjacency, cells, Front);
   this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency)
+void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
+{
+  this->NumberOfEdgeOnFaces = edgeOn;
+  this->NumberOfOrderedFaces = adjacency.GetNumberOfInteriorFaces() - edgeOn;
+}
+
+void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
-  for (std::vector<std::int32_t>& queue : this->EndQueues)
-    queue.resize(static_cast<std::size_t>(mesh.NumberOfTets) + 1);
+  orderBackToFront.resize(mesh.NumberOfTets);
+  this->BackOrder = orderBackToFront.data();
+  this->FrontQueue.resize(static_cast<std::size_t>(mesh.NumberOfTets));
   this->EndCounts[Back] = this->EndCounts[Front] = 0;
 }
 
 void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end)
 {
+  this->EndCounts[end] = end == Back ? this->ReleaseCells<true>(adjacency, cells, this->BackOrder)
+                                     : this->ReleaseCells<false>(adjacency, cells, this->FrontQueue.data());
+}
+
+template <bool FromBack, typename Id>
+std::int64_t MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue)
+{
   const std::int64_t nt = adjacency.GetNumberOfTets();
   const std::int32_t* neighbors = adjacency.Neighbors32().data();
-  const bool fromBack = end == Back;
   // This end counts down its own count over its own relations, and skips cells the other
   // end has released (its count is -1). A stale read of the other's count only lets both
   // take a cell, which JoinEnds resolves.
-  auto own = [&](std::int64_t t) -> std::atomic<std::int8_t>& {
-    return fromBack ? cells[t].InDegree : cells[t].OutDegree;
+  auto own = [cells](std::int64_t t) -> std::atomic<std::int8_t>& {
+    return FromBack ? cells[t].InDegree : cells[t].OutDegree;
   };
-  auto other = [&](std::int64_t t) -> const std::atomic<std::int8_t>& {
-    return fromBack ? cells[t].OutDegree : cells[t].InDegree;
+  auto other = [cells](std::int64_t t) -> const std::atomic<std::int8_t>& {
+    return FromBack ? cells[t].OutDegree : cells[t].InDegree;
   };
   // Ready cells wait in a FIFO queue, not a stack, so the cells to come are known some way
   // ahead and their scattered data (the sort is bound by these reads) can be prefetched.
   // The queue is also the end's order: a cell is released (queued) at most once per end.
-  std::int32_t* queue = this->EndQueues[end].data();
   std::int64_t head = 0, tail = 0;
   for (std::int64_t t = 0; t < nt; ++t)
     if (Count(own(t)) == 0 && Count(other(t)) >= 0)
     {
       SetCount(own(t), -1);
-      queue[tail++] = static_cast<std::int32_t>(t);
+      queue[tail++] = static_cast<Id>(t);
     }
   while (head < tail)
   {
@@ -298,8 +358,8 @@ void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, 
       for (int f = 0; f < 4; ++f)
         Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
     }
-    const std::int32_t t = queue[head++];
-    const unsigned relations = fromBack ? cells[t].Info : cells[t].Waits;
+    const std::int64_t t = queue[head++];
+    const unsigned relations = FromBack ? cells[t].Info : cells[t].Waits;
     const std::int32_t* next = neighbors + 4 * t;
     for (int f = 0; f < 4; ++f)
     {
@@ -316,7 +376,7 @@ void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, 
         SetCount(own(u), left);
     }
   }
-  this->EndCounts[end] = tail;
+  return tail;
 }
 
 void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
@@ -324,19 +384,15 @@ void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
 {
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nt = mesh.NumberOfTets;
-  orderBackToFront.resize(nt);
-  std::int64_t* out = orderBackToFront.data();
-  const std::int32_t* back = this->EndQueues[Back].data();
-  const std::int32_t* front = this->EndQueues[Front].data();
-  const std::int64_t backCount = this->EndCounts[Back];
-  std::int64_t placed = 0;
-  if (backCount <= nt)
-  {
-    placed = std::copy(back, back + backCount, out) - out;
-    for (std::int64_t i = this->EndCounts[Front] - 1; i >= 0 && placed < nt; --i)
-      if (Count(cells[front[i]].InDegree) >= 0) // not also taken by the back
-        out[placed++] = front[i];
-  }
+  if (orderBackToFront.data() != this->BackOrder || static_cast<std::int64_t>(orderBackToFront.size()) != nt)
+    throw std::invalid_argument("uvr::MPVOSort: JoinEnds needs the order given to PrepareEnds");
+  std::int64_t* out = this->BackOrder;
+  const std::int32_t* front = this->FrontQueue.data();
+  std::int64_t placed = this->EndCounts[Back];
+  for (std::int64_t i = this->EndCounts[Front] - 1; i >= 0 && placed < nt; --i)
+    if (Count(cells[front[i]].InDegree) >= 0) // not also taken by the back
+      out[placed++] = front[i];
+  this->BackOrder = nullptr;
   this->NumberOfCycleBreaks = 0;
   this->NumberOfExtraRelations = 0;
   if (placed == nt)
@@ -461,7 +517,7 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
       if (!(first & (1u << f)))
         continue;
       const std::int32_t u = next[f];
-      if (Count(cells[u].InDegree) > 0 && Release(cells[u].InDegree))
+      if (Count(cells[u].InDegree) > 0 && LastWait(cells[u].InDegree))
         makeReady(u, deferBoundary);
     }
     if (first & kExtraBit)
@@ -471,7 +527,7 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
            r != extra + extraCount && r->First == t; ++r)
       {
         const std::int32_t u = r->Later;
-        if (Count(cells[u].InDegree) > 0 && --extraIn[u] == 0 && Release(cells[u].InDegree))
+        if (Count(cells[u].InDegree) > 0 && --extraIn[u] == 0 && LastWait(cells[u].InDegree))
           makeReady(u, deferBoundary);
       }
     }

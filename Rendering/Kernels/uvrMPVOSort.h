@@ -91,10 +91,9 @@ public:
   void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
     std::vector<std::int64_t>& orderBackToFront);
 
-  /// The two steps of Sort. Sort is serial; a caller with threads (vtkMPVOVisibilitySort, with
-  /// vtkSMPTools) splits the first over face ranges, or supplies its own face relations.
-  /// ComputeFaceOrder writes FaceOrder values for interior faces [begin, end) into
-  /// faceOrder[begin..end); it touches nothing else, so ranges may run concurrently.
+  /// The face relations alone: FaceOrder values for interior faces [begin, end) into
+  /// faceOrder[begin..end); touches nothing else, so ranges may run concurrently. Sort itself
+  /// decides each face where it fills the cell states (ComputeCellStatesForView), the same way.
   static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
     bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
   /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
@@ -116,9 +115,16 @@ public:
     std::uint8_t Waits; ///< bit f: waits on the cell across face f
   };
   /// Fills cells[begin..end) from the face relations; touches nothing else, so tet ranges may
-  /// run concurrently (vtkMPVOVisibilitySort splits it over vtkSMPTools).
+  /// run concurrently.
   static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
     std::int64_t begin, std::int64_t end, CellState* cells);
+  /// The same from the view, deciding each face as ComputeFaceOrder does (a face twice, once
+  /// from each of its cells: a pass over the tets and their face planes instead of one over
+  /// the faces and another over the tets). Returns the interior faces seen edge-on among those
+  /// whose cell A lies in [begin, end). Tet ranges may run concurrently (vtkMPVOVisibilitySort
+  /// splits it over vtkSMPTools).
+  static std::int64_t ComputeCellStatesForView(const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::int64_t begin, std::int64_t end, CellState* cells);
   /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
   /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
   /// when count is 0). Serial: mode MPVO runs both ends of ReleaseFromEnd one after the other.
@@ -142,19 +148,21 @@ public:
     Back,
     Front
   };
+  std::int64_t GetEndCount(End end) const { return this->EndCounts[end]; }
   bool SortsFromBothEnds(std::int64_t extraCount) const { return this->SortMode == MPVO && extraCount == 0; }
-  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency);
+  /// Sizes the order to the mesh: the back end writes its cells straight into it.
+  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+    std::vector<std::int64_t>& orderBackToFront);
   /// One end's Kahn over states from ComputeCellStates. The two ends may run on two threads.
   void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
-  /// The order from the two ends. If they left cells (a cycle), the states are reset and the
-  /// serial sort with its cycle breaks gives the order instead.
+  /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
+  /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
   void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
 
   /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states
   /// (at least `count`), and the boundary rasterizer and its relations for ImageSpaceExact.
   CellState* CellStates(std::int64_t count);
-  std::vector<std::uint8_t>& FaceOrderScratch() { return this->FaceOrders; }
   BoundaryFaceRaster& Raster() { return this->BoundaryRaster; }
   std::vector<CellRelation>& ExtraRelations() { return this->Relations; }
 
@@ -167,8 +175,10 @@ public:
   std::int64_t GetNumberOfExtraRelations() const { return this->NumberOfExtraRelations; }
 
 private:
-  /// FaceOrders for the whole mesh, with the ordered and edge-on counts (the serial Sorts).
-  void ComputeFaceOrders(const FaceAdjacency& adjacency, const double viewPoint[3], bool parallel);
+  void CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency);
+  /// One end's Kahn, queueing (and so ordering) its cells in `queue`.
+  template <bool FromBack, typename Id>
+  std::int64_t ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue);
   /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle breaks.
   void OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
@@ -180,10 +190,10 @@ private:
   std::int64_t NumberOfEdgeOnFaces = 0;
   std::int64_t NumberOfExtraRelations = 0;
   // Scratch kept between frames so a frame allocates nothing once warmed up.
-  std::vector<std::uint8_t> FaceOrders;
   std::unique_ptr<CellState[]> Cells;
   std::int64_t CellCapacity = 0;
-  std::vector<std::int32_t> EndQueues[2]; // per End: the cells it released, in order
+  std::int64_t* BackOrder = nullptr; // the cells the back released, in order: the sort's output
+  std::vector<std::int32_t> FrontQueue; // the cells the front released, in order
   std::int64_t EndCounts[2] = { 0, 0 };
   std::vector<std::int32_t> ExtraInDegree;
   std::vector<CellRelation> Relations;

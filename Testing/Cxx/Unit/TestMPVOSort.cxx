@@ -353,12 +353,12 @@ void TestBothEnds()
       CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
       uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
       uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
-      sort.PrepareEnds(m.View(), adj);
+      std::vector<std::int64_t> order;
+      sort.PrepareEnds(m.View(), adj, order);
       const uvr::MPVOSort::End ends[2] = { frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back,
         frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front };
       sort.ReleaseFromEnd(adj, cells, ends[0]);
       sort.ReleaseFromEnd(adj, cells, ends[1]);
-      std::vector<std::int64_t> order;
       sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
       CHECK(uvrtest::IsPermutation(order, nt));
       CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
