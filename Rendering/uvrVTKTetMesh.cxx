@@ -214,19 +214,6 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     edgeOn += count;
   }
-  if (sort.SortsFromBothEnds(0))
-  {
-    // One thread from the back, one from the front; run one after the other if there is one.
-    sort.PrepareEnds(tets, adjacency, order);
-    vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType which = begin; which < end; ++which)
-      {
-        sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
-      }
-    });
-    sort.JoinEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order);
-    return edgeOn;
-  }
   std::vector<CellRelation>& relations = sort.ExtraRelations();
   relations.clear();
   if (sort.GetMode() == MPVOSort::ImageSpaceExact)
@@ -245,6 +232,23 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
       relations.insert(relations.end(), part.begin(), part.end());
     }
     BoundaryFaceRaster::SortUnique(relations); // the same set whatever the split
+  }
+  if (sort.SortsFromBothEnds(static_cast<std::int64_t>(relations.size())))
+  {
+    // Per round one thread from the back, one from the front (one after the other if there
+    // is one thread: the same order).
+    sort.PrepareEnds(tets, adjacency, view.ViewPoint, view.Parallel, order);
+    while (sort.NextRound())
+    {
+      vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
+        for (vtkIdType which = begin; which < end; ++which)
+        {
+          sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
+        }
+      });
+    }
+    sort.JoinEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order);
+    return edgeOn;
   }
   sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),
     view.ViewPoint, view.Parallel, order);

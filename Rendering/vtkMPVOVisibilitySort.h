@@ -55,7 +55,7 @@ public:
 
   enum SortModes
   {
-    MPVO = 0,                 ///< plain MPVO: relations across interior faces only; sorted from both ends on two threads
+    MPVO = 0,                 ///< plain MPVO: relations across interior faces only
     MPVONC = 1,               ///< boundary sources released farthest first (Williams' MPVONC)
     MPVONC_DEFER_BOUNDARY = 2, ///< every boundary cell that becomes ready, by depth (slower)
     IMAGE_SPACE_EXACT = 3      ///< MPVONC plus boundary relations at the sample rays (exact there)
@@ -69,11 +69,9 @@ public:
    * meshes (a U seen across its gap) at about twice the sort time. None of the
    * three is exact for non-convex meshes; IMAGE_SPACE_EXACT is, at the rays of
    * the SampleResolution grid, for the cost of ray-testing the boundary faces.
-   * MPVO is the fastest, for convex meshes: it sorts from the back and from
-   * the front at once on two vtkSMPTools threads, so the order of cells that no
-   * chain of face relations joins (cells whose projections do not overlap, in a
-   * convex mesh) may differ from one sort to the next; the other modes are
-   * serial and give the same order every time.
+   * All but IMAGE_SPACE_EXACT sort from the back and from the front at once,
+   * on two vtkSMPTools threads, in rounds that make the order the same whatever
+   * the threads' timing and number.
    */
   vtkSetClampMacro(SortMode, int, MPVO, IMAGE_SPACE_EXACT);
   vtkGetMacro(SortMode, int);

@@ -45,14 +45,14 @@ double CellDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency, const 
   return depth(c);
 }
 
-// The farthest boundary face: a cell seen across empty space sits behind the gap by the
-// depth of the face that borders the gap, not by its centroid.
+// The farthest boundary face (the nearest, seen from the front): a cell seen across empty
+// space sits behind the gap by the depth of the face that borders the gap, not by its centroid.
 double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const DepthMeasure& depth, std::int64_t t)
+  const DepthMeasure& depth, std::int64_t t, bool farthest = true)
 {
   if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
     return std::numeric_limits<double>::infinity();
-  double best = -std::numeric_limits<double>::infinity();
+  double best = farthest ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   for (int f = 0; f < 4; ++f)
   {
     if (adjacency.Neighbor(t, f) >= 0)
@@ -64,7 +64,7 @@ double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
       for (int k = 0; k < 3; ++k)
         c[k] += p[k] / 3.0;
     }
-    best = std::max(best, depth(c));
+    best = farthest ? std::max(best, depth(c)) : std::min(best, depth(c));
   }
   return best;
 }
@@ -294,9 +294,12 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
     this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->PrepareEnds(mesh, adjacency, orderBackToFront);
-  this->ReleaseFromEnd(adjacency, cells, Back);
-  this->ReleaseFromEnd(adjacency, cells, Front);
+  this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
+  while (this->NextRound())
+  {
+    this->ReleaseFromEnd(adjacency, cells, Back);
+    this->ReleaseFromEnd(adjacency, cells, Front);
+  }
   this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
 }
 
@@ -307,52 +310,128 @@ void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
 }
 
 void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  std::vector<std::int64_t>& orderBackToFront)
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   orderBackToFront.resize(mesh.NumberOfTets);
   this->BackOrder = orderBackToFront.data();
   this->FrontQueue.resize(static_cast<std::size_t>(mesh.NumberOfTets));
-  this->EndCounts[Back] = this->EndCounts[Front] = 0;
+  for (EndState& end : this->Ends)
+  {
+    end.Head = end.Tail = 0;
+    end.Seeded = false;
+    end.Heap.clear();
+  }
+  this->EndMesh = mesh;
+  std::copy(viewPoint, viewPoint + 3, this->EndViewPoint);
+  this->EndParallel = parallel;
+  this->Round = -1;
+  // Rounds stamp the cells they place (-1 - round, in int8): at most kLastRound of them, the
+  // last unbounded. The size trades the rounds' overhead against the cells both ends place
+  // in the round where they meet (at most a round's worth each).
+  this->RoundSize = std::max<std::int64_t>(1 << 14, mesh.NumberOfTets / 8 + 1);
+}
+
+namespace
+{
+constexpr int kLastRound = 120;
+}
+
+bool MPVOSort::NextRound()
+{
+  if (this->Round >= 0)
+  {
+    bool more = false;
+    for (const EndState& end : this->Ends)
+      more |= end.Head < end.Tail || !end.Heap.empty();
+    if (!more)
+      return false;
+  }
+  ++this->Round;
+  return true;
 }
 
 void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end)
 {
-  this->EndCounts[end] = end == Back ? this->ReleaseCells<true>(adjacency, cells, this->BackOrder)
-                                     : this->ReleaseCells<false>(adjacency, cells, this->FrontQueue.data());
+  if (end == Back)
+    this->ReleaseCells<true>(adjacency, cells, this->BackOrder);
+  else
+    this->ReleaseCells<false>(adjacency, cells, this->FrontQueue.data());
 }
 
 template <bool FromBack, typename Id>
-std::int64_t MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue)
+void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue)
 {
   const std::int64_t nt = adjacency.GetNumberOfTets();
   const std::int32_t* neighbors = adjacency.Neighbors32().data();
-  // This end counts down its own count over its own relations, and skips cells the other
-  // end has released (its count is -1). A stale read of the other's count only lets both
-  // take a cell, which JoinEnds resolves.
+  EndState& state = this->Ends[FromBack ? Back : Front];
+  const int round = this->Round;
+  const std::int8_t stamp = static_cast<std::int8_t>(-1 - std::min(round, kLastRound));
+  // A round processes up to RoundSize cells (the last all that are left).
+  const std::int64_t limit = round >= kLastRound ? nt : state.Head + this->RoundSize;
+  // An end counts down its own count over its own relations and sets it to its round's stamp
+  // when it places the cell. It skips a cell the other end placed in an earlier round; one
+  // placed in this round (or being placed: the read may see either value) it takes as well,
+  // and JoinEnds keeps the back's. So no decision depends on timing.
   auto own = [cells](std::int64_t t) -> std::atomic<std::int8_t>& {
     return FromBack ? cells[t].InDegree : cells[t].OutDegree;
   };
-  auto other = [cells](std::int64_t t) -> const std::atomic<std::int8_t>& {
-    return FromBack ? cells[t].OutDegree : cells[t].InDegree;
+  auto placedBefore = [cells, stamp](std::int64_t t) {
+    const std::int8_t c = Count(FromBack ? cells[t].OutDegree : cells[t].InDegree);
+    return c < 0 && c > stamp;
   };
-  // Ready cells wait in a FIFO queue, not a stack, so the cells to come are known some way
-  // ahead and their scattered data (the sort is bound by these reads) can be prefetched.
-  // The queue is also the end's order: a cell is released (queued) at most once per end.
-  std::int64_t head = 0, tail = 0;
-  for (std::int64_t t = 0; t < nt; ++t)
-    if (Count(own(t)) == 0 && Count(other(t)) >= 0)
+  const bool byDepth = this->SortMode != MPVO;
+  const bool deferBoundary = this->SortMode == MPVONCDeferBoundary;
+  const DepthMeasure depth = { { this->EndViewPoint[0], this->EndViewPoint[1], this->EndViewPoint[2] },
+    this->EndParallel };
+  std::vector<std::pair<double, std::int64_t>>& heap = state.Heap;
+  // MPVONC's boundary cells wait in a heap, farthest first from the back, nearest first from
+  // the front (keyed by minus the depth), placed only when no other cell is ready.
+  auto makeReady = [&](std::int64_t t, bool toHeap) {
+    if (toHeap && (cells[t].Info & kBoundaryBit))
     {
-      SetCount(own(t), -1);
-      queue[tail++] = static_cast<Id>(t);
+      const double d = BoundaryDepth(this->EndMesh, adjacency, depth, t, FromBack);
+      heap.emplace_back(FromBack ? d : -d, t);
+      std::push_heap(heap.begin(), heap.end(), HeapLess);
+      SetCount(own(t), 0); // ready, not placed
     }
-  while (head < tail)
+    else
+    {
+      SetCount(own(t), stamp);
+      queue[state.Tail++] = static_cast<Id>(t);
+    }
+  };
+  if (!state.Seeded)
   {
+    state.Seeded = true;
+    for (std::int64_t t = 0; t < nt; ++t)
+      if (Count(own(t)) == 0 && !placedBefore(t))
+        makeReady(t, byDepth);
+  }
+  // The queue is the end's order: FIFO, so the cells to come are known some way ahead and
+  // their scattered data (the sort is bound by these reads) can be prefetched.
+  std::int64_t head = state.Head;
+  while (head < limit)
+  {
+    if (head == state.Tail)
+    {
+      // Nothing else ready: the heap's first cell not placed by the other end already.
+      while (!heap.empty() && head == state.Tail)
+      {
+        std::pop_heap(heap.begin(), heap.end(), HeapLess);
+        const std::int64_t t = heap.back().second;
+        heap.pop_back();
+        if (!placedBefore(t))
+          makeReady(t, false);
+      }
+      if (head == state.Tail)
+        break;
+    }
     // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
     // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
-    if (head + 4 * kLookAhead < tail)
+    if (head + 4 * kLookAhead < state.Tail)
       Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
-    if (head + kLookAhead < tail)
+    if (head + kLookAhead < state.Tail)
     {
       const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
       for (int f = 0; f < 4; ++f)
@@ -367,16 +446,13 @@ std::int64_t MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* c
         continue;
       const std::int32_t u = next[f];
       const int left = Count(own(u)) - 1;
-      if (left == 0 && Count(other(u)) >= 0)
-      {
-        SetCount(own(u), -1);
-        queue[tail++] = u;
-      }
+      if (left == 0 && !placedBefore(u))
+        makeReady(u, deferBoundary);
       else
         SetCount(own(u), left);
     }
   }
-  return tail;
+  state.Head = head;
 }
 
 void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
@@ -388,8 +464,8 @@ void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     throw std::invalid_argument("uvr::MPVOSort: JoinEnds needs the order given to PrepareEnds");
   std::int64_t* out = this->BackOrder;
   const std::int32_t* front = this->FrontQueue.data();
-  std::int64_t placed = this->EndCounts[Back];
-  for (std::int64_t i = this->EndCounts[Front] - 1; i >= 0 && placed < nt; --i)
+  std::int64_t placed = this->Ends[Back].Tail;
+  for (std::int64_t i = this->Ends[Front].Tail - 1; i >= 0 && placed < nt; --i)
     if (Count(cells[front[i]].InDegree) >= 0) // not also taken by the back
       out[placed++] = front[i];
   this->BackOrder = nullptr;

@@ -10,7 +10,8 @@
 //   empty space. Mode MPVONC (the default) lowers that risk without making it exact: the
 //   sources (cells that wait on none) with a boundary face go into a priority queue, keyed by
 //   the depth of their farthest boundary face centroid, and the farthest is released whenever
-//   no other cell is ready. Disconnected parts thus come out farthest part first.
+//   no other cell is ready. Disconnected parts thus come out farthest part first. (Sorting
+//   from the front, see PrepareEnds, mirrors this: the nearest boundary cell goes last.)
 //   MPVONCDeferBoundary queues every boundary cell that becomes ready, not only the sources:
 //   better for connected non-convex meshes (a U seen across its gap), but the depth-ordered
 //   releases scatter the memory accesses (about 2x slower on a 1M-tet block).
@@ -28,6 +29,9 @@
 // - Cycles (possible in non-Delaunay, folded or duplicated cells): when no cell is ready, the
 //   remaining cell whose centroid is farthest goes next; GetNumberOfCycleBreaks() counts these.
 // - Degenerate tets (see uvrFaceAdjacency.h) have no relations and come out by their depth.
+// - Two threads: without extra relations the sort runs from both ends of the order at once,
+//   in rounds that make the result independent of timing (PrepareEnds). On a 1.08M-tet block
+//   on two cores this halves the sort's serial part, which is bound by scattered reads.
 //
 // Edge-on faces and the tolerance. With unit normal n and offset o of a face, the eye e is on
 // the side of s = n.e - o (perspective) or of -n.d for the direction of projection d (parallel).
@@ -127,38 +131,47 @@ public:
     bool parallel, std::int64_t begin, std::int64_t end, CellState* cells);
   /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
   /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
-  /// when count is 0). Serial: mode MPVO runs both ends of ReleaseFromEnd one after the other.
+  /// when count is 0). Serial: without extra relations it runs the two ends' rounds one after
+  /// the other, which gives the same order as two threads.
   void OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
-  /// Mode MPVO (no extra relations) sorts from both ends at once: from the back, Kahn's sort
-  /// over the "goes first" relations starting at the cells that wait on none; from the front,
-  /// the same over the reversed relations starting at the cells nothing waits on. An end
-  /// skips a cell the other has released. Every cell released from the back has had all its
-  /// predecessors released from the back, every one released from the front all its
-  /// successors from the front, so the back's cells in their order, then the front's not taken
-  /// by the back in reverse order, is a visibility order (a cell both took, in a race where the
-  /// ends meet, stays with the back). The order of cells no relation path joins then depends
-  /// on timing; cells whose projections overlap in a convex mesh are always joined by one.
-  /// Steps: PrepareEnds, ReleaseFromEnd(Back) and ReleaseFromEnd(Front) (concurrently, or
-  /// either first), JoinEnds.
+  /// Without extra relations (every mode but ImageSpaceExact) the sort runs from both ends
+  /// at once: from the back, Kahn's sort over the "goes first" relations from the cells that
+  /// wait on none; from the front, the same over the reversed relations from the cells that
+  /// none waits on, with the mode's seeding mirrored (MPVONC: the boundary cell whose nearest
+  /// boundary face is nearest goes first). Every cell the back places has had all its
+  /// predecessors placed by the back, every one the front places all its successors placed by
+  /// the front; so the back's cells in their order, then the front's not also placed by the
+  /// back in reverse order, is a visibility order, and each end may skip the cells the other
+  /// has placed. The ends run in rounds of at most RoundSize placements each; an end skips
+  /// only cells the other placed in an earlier round, which makes the order the same whether
+  /// the two run on two threads or one after the other, in either order: the same every time.
+  /// Steps: PrepareEnds; then, while NextRound(), ReleaseFromEnd(Back) and
+  /// ReleaseFromEnd(Front) (concurrently, or one after the other); then JoinEnds.
   enum End
   {
     Back,
     Front
   };
-  std::int64_t GetEndCount(End end) const { return this->EndCounts[end]; }
-  bool SortsFromBothEnds(std::int64_t extraCount) const { return this->SortMode == MPVO && extraCount == 0; }
-  /// Sizes the order to the mesh: the back end writes its cells straight into it.
-  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-    std::vector<std::int64_t>& orderBackToFront);
-  /// One end's Kahn over states from ComputeCellStates. The two ends may run on two threads.
+  bool SortsFromBothEnds(std::int64_t extraCount) const { return extraCount == 0; }
+  /// Sizes the order to the mesh (the back end writes its cells straight into it) and keeps
+  /// the view for the seeding; the mesh and the order must stay until JoinEnds.
+  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  /// Starts the next round: false once neither end has cells left to place.
+  bool NextRound();
+  /// One round of one end over states from ComputeCellStates. The two ends of a round may run
+  /// on two threads.
   void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
   /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
   /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
   void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  /// Of the last JoinEnds: the cells each end placed (a cell both placed counts twice), and the rounds.
+  std::int64_t GetEndCount(End end) const { return this->Ends[end].Tail; }
+  int GetNumberOfRounds() const { return this->Round + 1; }
 
   /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states
   /// (at least `count`), and the boundary rasterizer and its relations for ImageSpaceExact.
@@ -176,9 +189,9 @@ public:
 
 private:
   void CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency);
-  /// One end's Kahn, queueing (and so ordering) its cells in `queue`.
+  /// One round of one end, queueing (and so ordering) its cells in `queue`.
   template <bool FromBack, typename Id>
-  std::int64_t ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue);
+  void ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue);
   /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle breaks.
   void OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
@@ -192,9 +205,22 @@ private:
   // Scratch kept between frames so a frame allocates nothing once warmed up.
   std::unique_ptr<CellState[]> Cells;
   std::int64_t CellCapacity = 0;
-  std::int64_t* BackOrder = nullptr; // the cells the back released, in order: the sort's output
-  std::vector<std::int32_t> FrontQueue; // the cells the front released, in order
-  std::int64_t EndCounts[2] = { 0, 0 };
+  // The two ends: the back queues its cells into the sort's output, the front into FrontQueue.
+  struct EndState
+  {
+    std::int64_t Head = 0;
+    std::int64_t Tail = 0;
+    bool Seeded = false;
+    std::vector<std::pair<double, std::int64_t>> Heap; // MPVONC's boundary cells by depth
+  };
+  EndState Ends[2];
+  std::int64_t* BackOrder = nullptr;
+  std::vector<std::int32_t> FrontQueue;
+  TetMeshView EndMesh;
+  double EndViewPoint[3] = { 0.0, 0.0, 0.0 };
+  bool EndParallel = false;
+  int Round = -1;
+  std::int64_t RoundSize = 0;
   std::vector<std::int32_t> ExtraInDegree;
   std::vector<CellRelation> Relations;
   BoundaryFaceRaster BoundaryRaster;

@@ -109,21 +109,25 @@ for (label, grid), mode in [(m, mode) for m in meshes for mode in ("MPVONC", "MP
             "%s: vtkCellCenterDepthSort has many face violations (%d over %d views, MPVO at most %d per view)"
             % (label, total_ccds, len(VIEWS), worst))
 
-# The face tests split over vtkSMPTools threads: the order must not depend on the backend.
+# The face tests and the two ends of the sort run on vtkSMPTools threads: the order must not
+# depend on the backend.
 grid = meshes[-1][1]
 camera = scene.standard_camera(grid.GetBounds())
-by_backend = {}
-for backend in ("Sequential", "STDThread"):
-    vtkSMPTools.SetBackend(backend)
-    sort = Sort()
-    sort.SetInput(grid)
-    sort.SetCamera(camera)
-    sort.InitTraversal()
-    by_backend[backend] = (drain(sort), sort.GetNumberOfEdgeOnFaces(), vtkSMPTools.GetEstimatedNumberOfThreads())
-T.check(np.array_equal(by_backend["Sequential"][0], by_backend["STDThread"][0])
-        and by_backend["Sequential"][1] == by_backend["STDThread"][1],
-        "%s: the same order and edge-on count with Sequential and STDThread (%d threads)"
-        % (meshes[-1][0], by_backend["STDThread"][2]))
+for mode in ("MPVONC", "MPVO", "MPVONCDeferBoundary"):
+    by_backend = {}
+    for backend in ("Sequential", "STDThread"):
+        vtkSMPTools.SetBackend(backend)
+        sort = Sort()
+        getattr(sort, "SetSortModeTo" + mode)()
+        sort.SetInput(grid)
+        sort.SetCamera(camera)
+        sort.InitTraversal()
+        by_backend[backend] = (drain(sort), sort.GetNumberOfEdgeOnFaces(), vtkSMPTools.GetEstimatedNumberOfThreads())
+    T.check(np.array_equal(by_backend["Sequential"][0], by_backend["STDThread"][0])
+            and by_backend["Sequential"][1] == by_backend["STDThread"][1],
+            "%s, %s: the same order and edge-on count with Sequential and STDThread (%d threads)"
+            % (meshes[-1][0], mode, by_backend["STDThread"][2]))
+vtkSMPTools.SetBackend("STDThread")
 
 # FRONT_TO_BACK is the reverse; batches respect MaxCellsReturned.
 grid = meshes[0][1]

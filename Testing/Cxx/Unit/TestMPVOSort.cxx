@@ -329,50 +329,55 @@ void TestRangesSameOrder()
   }
 }
 
-// Mode MPVO sorts from both ends (two threads in vtkMPVOVisibilitySort). Whichever end runs
-// first takes every cell of an acyclic mesh and the other none; either way the join must be a
-// visibility order of every cell once; back first, it is the order OrderCells gives.
+// The sort runs from both ends in rounds (two threads in vtkMPVOVisibilitySort). Within a
+// round the ends may run in any order, or at once: the order must come out the same, be a
+// visibility order of every cell once, and use both ends.
 void TestBothEnds()
 {
-  const int n[3] = { 7, 5, 4 };
+  const int n[3] = { 30, 20, 20 }; // 72000 tets: five rounds of 16384 cells
   const double origin[3] = { 0, 0, 0 };
   const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   const std::int64_t nt = adj.GetNumberOfTets(), nf = adj.GetNumberOfInteriorFaces();
-  const double views[4][3] = { { -9, 13, 20 }, { 3.5, 2.5, 2 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 } };
+  const double views[4][3] = { { -9, 53, 70 }, { 15.5, 10.5, 10 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 } };
   std::vector<std::uint8_t> faceOrder(nf);
-  for (int v = 0; v < 4; ++v)
-  {
-    const bool parallel = v >= 2;
-    uvr::MPVOSort::ComputeFaceOrder(adj, views[v], parallel, 0, nf, faceOrder.data());
-    for (int frontFirst = 0; frontFirst < 2; ++frontFirst)
+  for (uvr::MPVOSort::Mode mode : kModes)
+    for (int v = 0; v < 4; ++v)
     {
-      uvr::MPVOSort sort;
-      sort.SetMode(uvr::MPVOSort::MPVO);
-      CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
-      uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
-      uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
-      std::vector<std::int64_t> order;
-      sort.PrepareEnds(m.View(), adj, order);
-      const uvr::MPVOSort::End ends[2] = { frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back,
-        frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front };
-      sort.ReleaseFromEnd(adj, cells, ends[0]);
-      sort.ReleaseFromEnd(adj, cells, ends[1]);
-      sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
-      CHECK(uvrtest::IsPermutation(order, nt));
-      CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
-      CHECK(sort.GetNumberOfCycleBreaks() == 0);
-      if (!frontFirst)
+      const bool parallel = v >= 2;
+      uvr::MPVOSort::ComputeFaceOrder(adj, views[v], parallel, 0, nf, faceOrder.data());
+      std::vector<std::int64_t> orders[3];
+      for (int interleave = 0; interleave < 3; ++interleave)
       {
-        uvr::MPVOSort plain;
-        plain.SetMode(uvr::MPVOSort::MPVO);
-        std::vector<std::int64_t> again;
-        plain.OrderCells(m.View(), adj, faceOrder.data(), views[v], parallel, again);
-        CHECK(order == again);
+        uvr::MPVOSort sort;
+        sort.SetMode(mode);
+        CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
+        uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
+        uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
+        std::vector<std::int64_t>& order = orders[interleave];
+        sort.PrepareEnds(m.View(), adj, views[v], parallel, order);
+        // back first, front first, or alternating by round
+        for (int round = 0; sort.NextRound(); ++round)
+        {
+          const bool frontFirst = interleave == 1 || (interleave == 2 && round % 2);
+          sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
+          sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
+        }
+        CHECK(sort.GetNumberOfRounds() > 2);
+        CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 && sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
+        sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
+        CHECK(uvrtest::IsPermutation(order, nt));
+        CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
+        CHECK(sort.GetNumberOfCycleBreaks() == 0);
       }
+      CHECK(orders[0] == orders[1] && orders[0] == orders[2]);
+      uvr::MPVOSort whole;
+      whole.SetMode(mode);
+      std::vector<std::int64_t> again;
+      whole.OrderCells(m.View(), adj, faceOrder.data(), views[v], parallel, again);
+      CHECK(orders[0] == again);
     }
-  }
 }
 
 // Degenerate tets inside a block: no crash, no endless loop, every cell once.
