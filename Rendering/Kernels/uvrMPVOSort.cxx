@@ -326,15 +326,15 @@ void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacen
   std::copy(viewPoint, viewPoint + 3, this->EndViewPoint);
   this->EndParallel = parallel;
   this->Round = -1;
-  // Rounds stamp the cells they place (-1 - round, in int8): at most kLastRound of them, the
-  // last unbounded. The size trades the rounds' overhead against the cells both ends place
-  // in the round where they meet (at most a round's worth each).
-  this->RoundSize = std::max<std::int64_t>(1 << 14, mesh.NumberOfTets / 8 + 1);
+  this->EndTets = mesh.NumberOfTets;
 }
 
 namespace
 {
+// Rounds stamp the cells they place (-1 - round, in int8): at most kLastRound of them, the
+// last unbounded.
 constexpr int kLastRound = 120;
+constexpr std::int64_t kSmallestRound = 4096;
 }
 
 bool MPVOSort::NextRound()
@@ -348,6 +348,11 @@ bool MPVOSort::NextRound()
       return false;
   }
   ++this->Round;
+  // Each end may place up to a quarter of the cells neither has placed yet: few rounds while
+  // the ends are far apart, small ones where they meet, for in its round an end may also
+  // place cells the other placed in the same round (as many as the round's size at most).
+  const std::int64_t left = this->EndTets - this->Ends[Back].Tail - this->Ends[Front].Tail;
+  this->RoundSize = std::max(kSmallestRound, left / 4);
   return true;
 }
 

@@ -145,7 +145,7 @@ public:
   /// predecessors placed by the back, every one the front places all its successors placed by
   /// the front; so the back's cells in their order, then the front's not also placed by the
   /// back in reverse order, is a visibility order, and each end may skip the cells the other
-  /// has placed. The ends run in rounds of at most RoundSize placements each; an end skips
+  /// has placed. The ends run in rounds of a bounded number of cells each; an end skips
   /// only cells the other placed in an earlier round, which makes the order the same whether
   /// the two run on two threads or one after the other, in either order: the same every time.
   /// Steps: PrepareEnds; then, while NextRound(), ReleaseFromEnd(Back) and
@@ -221,6 +221,7 @@ private:
   bool EndParallel = false;
   int Round = -1;
   std::int64_t RoundSize = 0;
+  std::int64_t EndTets = 0;
   std::vector<std::int32_t> ExtraInDegree;
   std::vector<CellRelation> Relations;
   BoundaryFaceRaster BoundaryRaster;
