@@ -390,6 +390,9 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
   const DepthMeasure depth = { { this->EndViewPoint[0], this->EndViewPoint[1], this->EndViewPoint[2] },
     this->EndParallel };
   std::vector<std::pair<double, std::int64_t>>& heap = state.Heap;
+  // Head and tail in locals: the queue's stores could alias the members, and the loop is
+  // bound by every cycle it waits.
+  std::int64_t head = state.Head, tail = state.Tail;
   // MPVONC's boundary cells wait in a heap, farthest first from the back, nearest first from
   // the front (keyed by minus the depth), placed only when no other cell is ready.
   auto makeReady = [&](std::int64_t t, bool toHeap) {
@@ -403,7 +406,7 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
     else
     {
       SetCount(own(t), stamp);
-      queue[state.Tail++] = static_cast<Id>(t);
+      queue[tail++] = static_cast<Id>(t);
     }
   };
   if (!state.Seeded)
@@ -415,13 +418,12 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
   }
   // The queue is the end's order: FIFO, so the cells to come are known some way ahead and
   // their scattered data (the sort is bound by these reads) can be prefetched.
-  std::int64_t head = state.Head;
   while (head < limit)
   {
-    if (head == state.Tail)
+    if (head == tail)
     {
       // Nothing else ready: the heap's first cell not placed by the other end already.
-      while (!heap.empty() && head == state.Tail)
+      while (!heap.empty() && head == tail)
       {
         std::pop_heap(heap.begin(), heap.end(), HeapLess);
         const std::int64_t t = heap.back().second;
@@ -429,14 +431,14 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
         if (!placedBefore(t))
           makeReady(t, false);
       }
-      if (head == state.Tail)
+      if (head == tail)
         break;
     }
     // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
     // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
-    if (head + 4 * kLookAhead < state.Tail)
+    if (head + 4 * kLookAhead < tail)
       Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
-    if (head + kLookAhead < state.Tail)
+    if (head + kLookAhead < tail)
     {
       const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
       for (int f = 0; f < 4; ++f)
@@ -458,6 +460,7 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
     }
   }
   state.Head = head;
+  state.Tail = tail;
 }
 
 void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,

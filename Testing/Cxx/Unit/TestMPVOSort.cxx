@@ -334,7 +334,7 @@ void TestRangesSameOrder()
 // visibility order of every cell once, and use both ends.
 void TestBothEnds()
 {
-  const int n[3] = { 30, 20, 20 }; // 72000 tets: five rounds of 16384 cells
+  const int n[3] = { 30, 20, 20 }; // 72000 tets: rounds of at least 4096 cells
   const double origin[3] = { 0, 0, 0 };
   const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1);
   uvr::FaceAdjacency adj;
