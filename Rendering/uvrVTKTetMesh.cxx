@@ -65,14 +65,15 @@ struct CellStateTests
   const FaceAdjacency* Adjacency;
   const double* ViewPoint;
   bool Parallel;
+  std::uint8_t* FaceOrder;
   MPVOSort::CellState* States;
   vtkSMPThreadLocal<vtkIdType> EdgeOn;
 
   void Initialize() { this->EdgeOn.Local() = 0; }
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    this->EdgeOn.Local() +=
-      MPVOSort::ComputeCellStatesForView(*this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->States);
+    this->EdgeOn.Local() += MPVOSort::ComputeCellStatesForView(
+      *this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->FaceOrder, this->States);
   }
   void Reduce() {}
 };
@@ -206,7 +207,7 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
     throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
   }
   MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
-  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, states, {} };
+  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency), states, {} };
   // Large grains: a tet's face tests are a few flops, so small meshes stay on one thread.
   vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, tests);
   vtkIdType edgeOn = 0;

@@ -186,10 +186,15 @@ void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double vie
 }
 
 std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end, CellState* cells)
+  const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end,
+  std::uint8_t* faceOrder, CellState* cells)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
   const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
+  // Interior faces are numbered in order of their cell A, the one with the smaller id: a
+  // face met from its B has been decided at its A already if that A lies in this range, that
+  // is if the face's number is at least that of the range's first face met from A.
+  std::int64_t firstFromA = std::numeric_limits<std::int64_t>::max();
   std::int64_t edgeOn = 0;
   for (std::int64_t t = begin; t < end; ++t)
   {
@@ -203,10 +208,19 @@ std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
         boundary = true;
         continue;
       }
-      const unsigned order = side(r[f] >> 1), onB = r[f] & 1;
+      const std::int32_t face = r[f] >> 1;
+      const unsigned onB = r[f] & 1;
+      unsigned order;
+      if (!onB)
+      {
+        order = faceOrder[face] = side(face);
+        firstFromA = std::min<std::int64_t>(firstFromA, face);
+        edgeOn += order == NoOrder;
+      }
+      else
+        order = face >= firstFromA ? faceOrder[face] : side(face);
       first |= static_cast<unsigned>(order == 1 + onB) << f;
       waits |= static_cast<unsigned>(order == 2 - onB) << f;
-      edgeOn += order == NoOrder && !onB;
     }
     SetCellState(cells[t], first, waits, boundary);
   }
@@ -220,7 +234,9 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, viewPoint, parallel, 0, mesh.NumberOfTets, cells), adjacency);
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, viewPoint, parallel, 0, mesh.NumberOfTets,
+                     this->FaceOrderScratch(adjacency), cells),
+    adjacency);
   this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
@@ -235,7 +251,9 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
   CheckAdjacency(mesh, adjacency);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, view.ViewPoint, view.Parallel, 0, mesh.NumberOfTets, cells), adjacency);
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, view.ViewPoint, view.Parallel, 0,
+                     mesh.NumberOfTets, this->FaceOrderScratch(adjacency), cells),
+    adjacency);
   this->OrderCellStates(mesh, adjacency, cells, this->Relations.data(),
     static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel, orderBackToFront);
 }
@@ -262,6 +280,12 @@ void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint
     }
     SetCellState(cells[t], first, waits, boundary);
   }
+}
+
+std::uint8_t* MPVOSort::FaceOrderScratch(const FaceAdjacency& adjacency)
+{
+  this->FaceOrders.resize(static_cast<std::size_t>(adjacency.GetNumberOfInteriorFaces()));
+  return this->FaceOrders.data();
 }
 
 MPVOSort::CellState* MPVOSort::CellStates(std::int64_t count)

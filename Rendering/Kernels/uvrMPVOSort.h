@@ -122,13 +122,14 @@ public:
   /// run concurrently.
   static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
     std::int64_t begin, std::int64_t end, CellState* cells);
-  /// The same from the view, deciding each face as ComputeFaceOrder does (a face twice, once
-  /// from each of its cells: a pass over the tets and their face planes instead of one over
-  /// the faces and another over the tets). Returns the interior faces seen edge-on among those
-  /// whose cell A lies in [begin, end). Tet ranges may run concurrently (vtkMPVOVisibilitySort
-  /// splits it over vtkSMPTools).
+  /// The same from the view, deciding each face as ComputeFaceOrder does, once, at its cell
+  /// A, and keeping the decision in faceOrder (FaceOrderScratch) for its cell B: one pass over
+  /// the tets instead of one over the faces and another over the tets. Tet ranges may run
+  /// concurrently (vtkMPVOVisibilitySort splits it over vtkSMPTools): a range writes the
+  /// faces whose A it holds, and decides again those whose A lies in another. Returns the
+  /// interior faces seen edge-on among those whose A lies in [begin, end).
   static std::int64_t ComputeCellStatesForView(const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::int64_t begin, std::int64_t end, CellState* cells);
+    bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder, CellState* cells);
   /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
   /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
   /// when count is 0). Serial: without extra relations it runs the two ends' rounds one after
@@ -176,6 +177,7 @@ public:
   /// Scratch a caller may fill for OrderCellStates, kept between frames: the cell states
   /// (at least `count`), and the boundary rasterizer and its relations for ImageSpaceExact.
   CellState* CellStates(std::int64_t count);
+  std::uint8_t* FaceOrderScratch(const FaceAdjacency& adjacency);
   BoundaryFaceRaster& Raster() { return this->BoundaryRaster; }
   std::vector<CellRelation>& ExtraRelations() { return this->Relations; }
 
@@ -204,6 +206,7 @@ private:
   std::int64_t NumberOfExtraRelations = 0;
   // Scratch kept between frames so a frame allocates nothing once warmed up.
   std::unique_ptr<CellState[]> Cells;
+  std::vector<std::uint8_t> FaceOrders;
   std::int64_t CellCapacity = 0;
   // The two ends: the back queues its cells into the sort's output, the front into FrontQueue.
   struct EndState

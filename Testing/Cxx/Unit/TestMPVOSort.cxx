@@ -321,6 +321,29 @@ void TestRangesSameOrder()
         uvr::MPVOSort::ComputeFaceOrder(adj, v, parallel != 0, cuts[i], cuts[i + 1], ranges.data());
       CHECK(one == ranges);
       split.OrderCells(m.View(), adj, ranges.data(), v, parallel != 0, b);
+      // The cell states from the view over the same ranges: a range decides again the faces
+      // whose cell A lies in another, so the states and the edge-on count must not change.
+      const std::int64_t nt = adj.GetNumberOfTets();
+      uvr::MPVOSort wholeStates, splitStates;
+      uvr::MPVOSort::CellState* x = wholeStates.CellStates(nt);
+      uvr::MPVOSort::CellState* y = splitStates.CellStates(nt);
+      const std::int64_t edgeOn = uvr::MPVOSort::ComputeCellStatesForView(
+        adj, v, parallel != 0, 0, nt, wholeStates.FaceOrderScratch(adj), x);
+      const std::int64_t tetCuts[] = { 0, 0, 1, 999, 1000, nt / 3, nt / 3, nt - 5, nt };
+      std::int64_t splitEdgeOn = 0;
+      for (int i = ncuts - 2; i >= 0; --i)
+        splitEdgeOn += uvr::MPVOSort::ComputeCellStatesForView(
+          adj, v, parallel != 0, tetCuts[i], tetCuts[i + 1], splitStates.FaceOrderScratch(adj), y);
+      CHECK(edgeOn == splitEdgeOn && edgeOn == whole.GetNumberOfEdgeOnFaces());
+      bool sameStates = true;
+      for (std::int64_t t = 0; t < nt; ++t)
+        sameStates = sameStates && x[t].Info == y[t].Info && x[t].Waits == y[t].Waits &&
+          x[t].InDegree.load() == y[t].InDegree.load() && x[t].OutDegree.load() == y[t].OutDegree.load();
+      CHECK(sameStates);
+      uvr::MPVOSort::ComputeCellStates(adj, one.data(), 0, nt, y);
+      for (std::int64_t t = 0; t < nt; ++t)
+        sameStates = sameStates && x[t].Info == y[t].Info && x[t].Waits == y[t].Waits;
+      CHECK(sameStates);
       CHECK(a == b);
       CHECK(uvrtest::IsPermutation(b, adj.GetNumberOfTets()));
       CHECK(uvr::CountOrderViolations(m.View(), adj, v, parallel != 0, b) == 0);
