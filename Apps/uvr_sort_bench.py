@@ -5,7 +5,8 @@ against VTK's vtkCellCenterDepthSort on tetrahedralised wavelets, in one run.
 
 Per size N (scene.wavelet(N): 5 N^3 tets; the defaults give 98k, 1.08M and 5M tets) it
 prints the face adjacency's build time (once per mesh) and memory per tet, then one row per
-sort: the per-frame time as the median over 5 views (3 perspective, 2 parallel),
+sort: the per-frame time as the median over 5 views (3 perspective, 2 parallel; for the MPVO
+sorts over --repeats passes over them, 3 by default, against the machine's noise),
 InitTraversal plus draining GetNextCells in batches of 1000 (as vtkProjectedTetrahedraMapper
 asks); the sort's own time (MPVO: GetLastSortTime, no Python in it); the first frame (VTK:
 its cell centres); the interior faces out of order in view 1 (perspective); and the cycle
@@ -44,7 +45,7 @@ def frame(sort, camera, keep=None):
     return time.perf_counter() - start
 
 
-def bench(n, modes, samples):
+def bench(n, modes, samples, repeats):
     start = time.perf_counter()
     grid = scene.wavelet(n)
     make = time.perf_counter() - start
@@ -62,10 +63,11 @@ def bench(n, modes, samples):
         if mesh is None:
             mesh = dict(build=mpvo.GetAdjacencyBuildTime(), memory=mpvo.GetAdjacencyMemorySize() / float(tets))
         times, sort_times, breaks = [], [], 0
-        for camera in cameras:
-            times.append(frame(mpvo, camera))
-            sort_times.append(mpvo.GetLastSortTime())
-            breaks += mpvo.GetNumberOfCycleBreaks()
+        for rep in range(repeats):
+            for camera in cameras:
+                times.append(frame(mpvo, camera))
+                sort_times.append(mpvo.GetLastSortTime())
+                breaks += mpvo.GetNumberOfCycleBreaks() if rep == 0 else 0
         frame(mpvo, cameras[0])
         rows.append(dict(name=mode, frame=statistics.median(times), sort=statistics.median(sort_times),
                          first=first, violations=mpvo.CountOrderViolations(), breaks=breaks))
@@ -75,7 +77,7 @@ def bench(n, modes, samples):
     ccds.SetInput(grid)
     ccds.SetMaxCellsReturned(1000)
     first = frame(ccds, cameras[0])
-    times = [frame(ccds, camera) for camera in cameras]
+    times = [frame(ccds, camera) for camera in cameras]  # one pass: it takes seconds a frame at 5M
     order = vtkIdTypeArray()
     frame(ccds, cameras[0], order)
     # One more adjacency build, untimed.
@@ -93,6 +95,8 @@ def main():
     parser.add_argument("--samples", default="512x512", help="IMAGE_SPACE_EXACT sample grid, WxH")
     parser.add_argument("--backend", default="STDThread", help="vtkSMPTools backend (Sequential, STDThread, ...)")
     parser.add_argument("--threads", type=int, default=0, help="vtkSMPTools threads (0: all cores)")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="passes over the views for the MPVO sorts (their median over all frames)")
     args = parser.parse_args()
     modes = [m for m in args.modes.split(",") if m]
     for mode in modes:
@@ -105,14 +109,16 @@ def main():
         return 1
     if args.threads > 0:
         vtkSMPTools.Initialize(args.threads)
-    print("vtkSMPTools: %s, %d threads; median of %d views, batches of 1000; exact mode on %dx%d samples"
-          % ((vtkSMPTools.GetBackend(), vtkSMPTools.GetEstimatedNumberOfThreads(), len(VIEWS)) + samples))
+    print("vtkSMPTools: %s, %d threads; median of %d views (MPVO: of %d passes over them), batches of 1000; "
+          "exact mode on %dx%d samples"
+          % ((vtkSMPTools.GetBackend(), vtkSMPTools.GetEstimatedNumberOfThreads(), len(VIEWS), args.repeats)
+             + samples))
     print("%5s %9s %8s %9s %7s  %-24s %9s %9s %9s %10s %7s"
           % ("N", "tets", "grid s", "adj. ms", "B/tet", "sort", "frame ms", "(sort ms)", "1st ms",
              "face viol.", "breaks"))
     sys.stdout.flush()
     for size in (int(s) for s in args.sizes.split(",") if s):
-        r = bench(size, modes, samples)
+        r = bench(size, modes, samples, max(1, args.repeats))
         for i, row in enumerate(r["rows"]):
             lead = ("%5d %9d %8.2f %9.1f %7.1f" % (r["n"], r["tets"], r["make"], 1e3 * r["build"], r["memory"])
                     if i == 0 else " " * 42)
