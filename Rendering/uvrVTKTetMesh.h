@@ -58,8 +58,9 @@ private:
 
 /// One frame's order, back to front, for every mode: the face tests and the per-tet states over
 /// vtkSMPTools, for ImageSpaceExact also the boundary faces ray-tested at view's pixel grid by bands
-/// of rows, then the kernel's serial sort (its own scratch holds the face orders). Returns the number
-/// of faces seen edge-on; throws what OrderCellStates throws.
+/// of rows; then, without extra relations, the sort from both ends in rounds over vtkSMPTools (two
+/// tasks a round), else the kernel's serial sort. Returns the number of faces seen edge-on; throws
+/// what OrderCellStates throws.
 vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order);
 
 /// The camera's view of a mesh placed by modelToWorld, in model coordinates: the eye (perspective)

@@ -14,9 +14,10 @@
  * (InitTraversal): the eye in model coordinates (the camera position through
  * the inverse of ModelTransform; for a parallel camera the direction of
  * projection, transformed as a direction), the face tests and the per-tet
- * states in parallel (vtkSMPTools over face and tet ranges), in
- * IMAGE_SPACE_EXACT the boundary faces ray-tested by bands of pixel rows in
- * parallel too, then the serial topological sort.
+ * states in parallel (vtkSMPTools over tet ranges), in IMAGE_SPACE_EXACT the
+ * boundary faces ray-tested by bands of pixel rows in parallel too, then the
+ * topological sort: from both ends at once (two vtkSMPTools tasks per round)
+ * in every mode but IMAGE_SPACE_EXACT, whose extra relations keep it serial.
  * FRONT_TO_BACK returns the same order reversed.
  *
  * Input: tetrahedra only (split other cells first, vtkDataSetTriangleFilter).

@@ -291,8 +291,8 @@ void TestSyntheticCycle()
   CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) == 0);
 }
 
-// The kernel is serial; callers with threads split ComputeFaceOrder over face ranges. Uneven
-// ranges in any order must give the face relations, and so the order, of one Sort.
+// Callers with threads split ComputeFaceOrder over face ranges, ComputeCellStatesForView over tet
+// ranges. Uneven ranges in any order must give the face relations, and so the order, of one Sort.
 void TestRangesSameOrder()
 {
   const int n[3] = { 24, 24, 24 }; // 82944 tets
