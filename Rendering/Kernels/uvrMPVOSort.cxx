@@ -166,14 +166,42 @@ private:
   double Tolerance[256];
 };
 
-// A tet's face r = 2 * face + side: the tet goes first across it when the face's FaceOrder
-// is 1 + side (AFirst for A, BFirst for B), and waits on it when it is 2 - side.
 void SetCellState(MPVOSort::CellState& cell, unsigned first, unsigned waits, bool boundary)
 {
   SetCount(cell.InDegree, BitCount4(waits));
   SetCount(cell.OutDegree, BitCount4(first));
   cell.Info = static_cast<std::uint8_t>((boundary ? kBoundaryBit : 0u) | first);
   cell.Waits = static_cast<std::uint8_t>(waits);
+}
+
+// The states of tets [begin, end) from decide(face, onB), the FaceOrder of an interior face met
+// from its cell A (onB 0) or B (onB 1). A tet's face r = 2 * face + side: the tet goes first
+// across it when the face's FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it
+// when it is 2 - side.
+template <typename Decide>
+void FillCellStates(
+  const FaceAdjacency& adjacency, std::int64_t begin, std::int64_t end, MPVOSort::CellState* cells, Decide&& decide)
+{
+  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
+  for (std::int64_t t = begin; t < end; ++t)
+  {
+    const std::int32_t* r = refs + 4 * t;
+    unsigned first = 0, waits = 0;
+    bool boundary = false;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (r[f] < 0)
+      {
+        boundary = true;
+        continue;
+      }
+      const unsigned onB = r[f] & 1;
+      const unsigned order = decide(r[f] >> 1, onB);
+      first |= static_cast<unsigned>(order == 1 + onB) << f;
+      waits |= static_cast<unsigned>(order == 2 - onB) << f;
+    }
+    SetCellState(cells[t], first, waits, boundary);
+  }
 }
 }
 
@@ -190,40 +218,19 @@ std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
   std::uint8_t* faceOrder, CellState* cells)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
-  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
   // Interior faces are numbered in order of their cell A, the one with the smaller id: a
   // face met from its B has been decided at its A already if that A lies in this range, that
   // is if the face's number is at least that of the range's first face met from A.
   std::int64_t firstFromA = std::numeric_limits<std::int64_t>::max();
   std::int64_t edgeOn = 0;
-  for (std::int64_t t = begin; t < end; ++t)
-  {
-    const std::int32_t* r = refs + 4 * t;
-    unsigned first = 0, waits = 0;
-    bool boundary = false;
-    for (int f = 0; f < 4; ++f)
-    {
-      if (r[f] < 0)
-      {
-        boundary = true;
-        continue;
-      }
-      const std::int32_t face = r[f] >> 1;
-      const unsigned onB = r[f] & 1;
-      unsigned order;
-      if (!onB)
-      {
-        order = faceOrder[face] = side(face);
-        firstFromA = std::min<std::int64_t>(firstFromA, face);
-        edgeOn += order == NoOrder;
-      }
-      else
-        order = face >= firstFromA ? faceOrder[face] : side(face);
-      first |= static_cast<unsigned>(order == 1 + onB) << f;
-      waits |= static_cast<unsigned>(order == 2 - onB) << f;
-    }
-    SetCellState(cells[t], first, waits, boundary);
-  }
+  FillCellStates(adjacency, begin, end, cells, [&](std::int32_t face, unsigned onB) -> unsigned {
+    if (onB)
+      return face >= firstFromA ? faceOrder[face] : side(face);
+    const std::uint8_t order = faceOrder[face] = side(face);
+    firstFromA = std::min<std::int64_t>(firstFromA, face);
+    edgeOn += order == NoOrder;
+    return order;
+  });
   return edgeOn;
 }
 
@@ -261,25 +268,8 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
 void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
   std::int64_t begin, std::int64_t end, CellState* cells)
 {
-  const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
-  for (std::int64_t t = begin; t < end; ++t)
-  {
-    const std::int32_t* r = refs + 4 * t;
-    unsigned first = 0, waits = 0;
-    bool boundary = false;
-    for (int f = 0; f < 4; ++f)
-    {
-      if (r[f] < 0)
-      {
-        boundary = true;
-        continue;
-      }
-      const unsigned order = faceOrder[r[f] >> 1] & 3u, onB = r[f] & 1;
-      first |= static_cast<unsigned>(order == 1 + onB) << f;
-      waits |= static_cast<unsigned>(order == 2 - onB) << f;
-    }
-    SetCellState(cells[t], first, waits, boundary);
-  }
+  FillCellStates(adjacency, begin, end, cells,
+    [faceOrder](std::int32_t face, unsigned) -> unsigned { return faceOrder[face] & 3u; });
 }
 
 std::uint8_t* MPVOSort::FaceOrderScratch(const FaceAdjacency& adjacency)
