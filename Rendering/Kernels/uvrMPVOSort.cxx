@@ -78,6 +78,23 @@ inline void Prefetch(const void* p)
 #endif
 }
 
+// The sort is bound by scattered reads. Two-stage prefetch along a FIFO queue of cells: the
+// neighbour ids of a cell far ahead, then the states of the neighbours of a cell nearer ahead,
+// whose ids have arrived by then.
+template <typename Id>
+void PrefetchAhead(const Id* queue, std::int64_t head, std::int64_t tail, const std::int32_t* neighbors,
+  const MPVOSort::CellState* cells)
+{
+  if (head + 4 * kLookAhead < tail)
+    Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
+  if (head + kLookAhead < tail)
+  {
+    const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
+    for (int f = 0; f < 4; ++f)
+      Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
+  }
+}
+
 // Max-heap on depth; among equal depths the smaller cell id comes out first.
 bool HeapLess(const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y)
 {
@@ -448,16 +465,7 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
       if (head == tail)
         break;
     }
-    // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
-    // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
-    if (head + 4 * kLookAhead < tail)
-      Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
-    if (head + kLookAhead < tail)
-    {
-      const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
-      for (int f = 0; f < 4; ++f)
-        Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
-    }
+    PrefetchAhead(queue, head, tail, neighbors, cells);
     const std::int64_t t = queue[head++];
     const unsigned relations = FromBack ? cells[t].Info : cells[t].Waits;
     const std::int32_t* next = neighbors + 4 * t;
@@ -566,16 +574,7 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
     std::int64_t t;
     if (head < tail)
     {
-      // Two-stage prefetch along the queue: the neighbour ids of a cell far ahead, then the
-      // states of the neighbours of a cell nearer ahead, whose ids have arrived by then.
-      if (head + 4 * kLookAhead < tail)
-        Prefetch(neighbors + 4 * queue[head + 4 * kLookAhead]);
-      if (head + kLookAhead < tail)
-      {
-        const std::int32_t* n = neighbors + 4 * queue[head + kLookAhead];
-        for (int f = 0; f < 4; ++f)
-          Prefetch(cells + (n[f] < 0 ? 0 : n[f]));
-      }
+      PrefetchAhead(queue, head, tail, neighbors, cells);
       t = queue[head++];
     }
     else if (!heap.empty())
