@@ -82,7 +82,10 @@ inline void Prefetch(const void* p)
 // neighbour ids of a cell far ahead, then the states of the neighbours of a cell nearer ahead,
 // whose ids have arrived by then.
 template <typename Id>
-void PrefetchAhead(const Id* queue, std::int64_t head, std::int64_t tail, const std::int32_t* neighbors,
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline)) // once per cell placed; left to the compiler, it halved the ends' speed
+#endif
+inline void PrefetchAhead(const Id* queue, std::int64_t head, std::int64_t tail, const std::int32_t* neighbors,
   const MPVOSort::CellState* cells)
 {
   if (head + 4 * kLookAhead < tail)
