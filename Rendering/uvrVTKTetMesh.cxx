@@ -238,17 +238,14 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     // Per round one thread from the back, one from the front (one after the other if there
     // is one thread: the same order).
-    sort.PrepareEnds(tets, adjacency, view.ViewPoint, view.Parallel, order);
-    while (sort.NextRound())
-    {
+    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order, [&] {
       vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
         for (vtkIdType which = begin; which < end; ++which)
         {
           sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
         }
       });
-    }
-    sort.JoinEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order);
+    });
     return edgeOn;
   }
   sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),

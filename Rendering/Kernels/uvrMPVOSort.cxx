@@ -328,13 +328,10 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
     this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
-  while (this->NextRound())
-  {
+  this->OrderFromBothEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront, [&] {
     this->ReleaseFromEnd(adjacency, cells, Back);
     this->ReleaseFromEnd(adjacency, cells, Front);
-  }
-  this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
+  });
 }
 
 void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
@@ -360,7 +357,6 @@ void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacen
   std::copy(viewPoint, viewPoint + 3, this->EndViewPoint);
   this->EndParallel = parallel;
   this->Round = -1;
-  this->EndTets = mesh.NumberOfTets;
 }
 
 namespace
@@ -385,7 +381,7 @@ bool MPVOSort::NextRound()
   // Each end may place up to a quarter of the cells neither has placed yet: few rounds while
   // the ends are far apart, small ones where they meet, for in its round an end may also
   // place cells the other placed in the same round (as many as the round's size at most).
-  const std::int64_t left = this->EndTets - this->Ends[Back].Tail - this->Ends[Front].Tail;
+  const std::int64_t left = this->EndMesh.NumberOfTets - this->Ends[Back].Tail - this->Ends[Front].Tail;
   this->RoundSize = std::max(kSmallestRound, left / 4);
   return true;
 }
@@ -508,10 +504,7 @@ void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     return;
   // A cycle stopped both ends: sort again from the back alone, with its cycle breaks.
   for (std::int64_t t = 0; t < nt; ++t)
-  {
-    SetCount(cells[t].InDegree, BitCount4(cells[t].Waits));
-    SetCount(cells[t].OutDegree, BitCount4(cells[t].Info & 15u));
-  }
+    SetCellState(cells[t], cells[t].Info & 15u, cells[t].Waits, (cells[t].Info & kBoundaryBit) != 0);
   this->OrderFromBack(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 

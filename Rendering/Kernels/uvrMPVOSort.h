@@ -112,8 +112,10 @@ public:
   /// ends of ReleaseFromEnd, one thread each, read each other's: each end writes only its own.
   struct CellState
   {
-    std::atomic<std::int8_t> InDegree;  ///< relations still to wait on; -1 once released from the back
-    std::atomic<std::int8_t> OutDegree; ///< cells still to go before (from the front); -1 once released
+    std::atomic<std::int8_t> InDegree;  ///< relations still to wait on; negative once placed from the
+                                        ///< back (-1 - the round that placed it; -1 in the serial sort)
+    std::atomic<std::int8_t> OutDegree; ///< cells still to go before it (from the front); negative
+                                        ///< once placed from the front (-1 - its round)
     std::uint8_t Info;  ///< bit f: goes first across face f; bit 4: has a boundary face;
                         ///< bit 5: goes first in some extra relation
     std::uint8_t Waits; ///< bit f: waits on the cell across face f
@@ -142,7 +144,7 @@ public:
   /// at once: from the back, Kahn's sort over the "goes first" relations from the cells that
   /// wait on none; from the front, the same over the reversed relations from the cells that
   /// none waits on, with the mode's seeding mirrored (MPVONC: the boundary cell whose nearest
-  /// boundary face is nearest goes first). Every cell the back places has had all its
+  /// boundary face is nearest is placed first from the front, so drawn last). Every cell the back places has had all its
   /// predecessors placed by the back, every one the front places all its successors placed by
   /// the front; so the back's cells in their order, then the front's not also placed by the
   /// back in reverse order, is a visibility order, and each end may skip the cells the other
@@ -151,6 +153,7 @@ public:
   /// the two run on two threads or one after the other, in either order: the same every time.
   /// Steps: PrepareEnds; then, while NextRound(), ReleaseFromEnd(Back) and
   /// ReleaseFromEnd(Front) (concurrently, or one after the other); then JoinEnds.
+  /// OrderFromBothEnds runs them, with runRound() running the two ends of a round.
   enum End
   {
     Back,
@@ -170,6 +173,15 @@ public:
   /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
   void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  template <typename RunRound>
+  void OrderFromBothEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront, RunRound&& runRound)
+  {
+    this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
+    while (this->NextRound())
+      runRound();
+    this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
+  }
   /// Of the last JoinEnds: the cells each end placed (a cell both placed counts twice), and the rounds.
   std::int64_t GetEndCount(End end) const { return this->Ends[end].Tail; }
   int GetNumberOfRounds() const { return this->Round + 1; }
@@ -224,7 +236,6 @@ private:
   bool EndParallel = false;
   int Round = -1;
   std::int64_t RoundSize = 0;
-  std::int64_t EndTets = 0;
   std::vector<std::int32_t> ExtraInDegree;
   std::vector<CellRelation> Relations;
   BoundaryFaceRaster BoundaryRaster;
