@@ -4,5 +4,7 @@ set(classes
   vtkTornadoSource)
 
 vtk_module_add_module(UVR::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  SOURCES uvrSMPScope.cxx
+  HEADERS uvrSMPScope.h)
 vtk_module_link(UVR::Filters PRIVATE uvrKernels)

@@ -1,3 +1,4 @@
+#include "uvrSMPScope.h"
 #include "vtkCrackFreeTetrahedralize.h"
 
 #include "uvrCellSplit.h"
@@ -625,6 +626,14 @@ std::string vtkCrackFreeTetrahedralize::Verify(vtkUnstructuredGrid* tets, vtkDat
 
 int vtkCrackFreeTetrahedralize::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // Every core by default (uvrSMPScope.h), the host's SMP configuration restored after.
+  int result = 0;
+  uvr::RunOnAllCores([&] { result = this->Split(inputVector, outputVector); });
+  return result;
+}
+
+int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);

@@ -130,6 +130,7 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int Split(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
 
   bool MergePoints = false;
   double MergeTolerance = 0.0;

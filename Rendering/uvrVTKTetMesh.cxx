@@ -189,11 +189,12 @@ std::string VTKTetMesh::Warnings() const
     text << this->Faces.GetNumberOfNonManifoldFaces()
          << " faces are used by more than two tets (non-manifold); they are treated as boundary. ";
   }
-  if (this->Faces.HasDuplicatePoints())
+  if (this->Faces.GetNumberOfUnjoinedDuplicateFaces() > 0)
   {
-    text << this->Faces.GetNumberOfDuplicateBoundaryFaces()
-         << " boundary faces coincide with another one (duplicate, unmerged points): the mesh is cracked "
-            "there. Merge its points (vtkCrackFreeTetrahedralize with MergePoints on).";
+    text << this->Faces.GetNumberOfUnjoinedDuplicateFaces()
+         << " boundary faces coincide with more than one other (duplicate, unmerged points on a "
+            "non-manifold triangle): the mesh is cracked there. Merge its points (vtkCrackFreeTetrahedralize "
+            "with MergePoints on).";
   }
   return text.str();
 }

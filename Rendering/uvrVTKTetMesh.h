@@ -34,6 +34,12 @@ public:
   void Clear();
 
   TetMeshView View() const;
+  /// The tets with their seams joined (uvr::FaceAdjacency::JoinedTets), nullptr when none was:
+  /// what the cell walk is given beside View().
+  const std::int64_t* JoinedTets() const
+  {
+    return this->Faces.JoinedTets().empty() ? nullptr : this->Faces.JoinedTets().data();
+  }
   const FaceAdjacency& Adjacency() const { return this->Faces; }
   const std::vector<double>& Points() const { return this->PointCoordinates; }
   /// Seconds the last Update spent building the adjacency; 0 when it was reused.

@@ -162,7 +162,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   const double* pointScalars = cellScalars ? nullptr : cache.Scalars.data();
   if (!cache.CasterCurrent)
   {
-    caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), pointScalars);
+    caster.SetMesh(view, cache.Mesh.Adjacency().Neighbors(), pointScalars, cache.Mesh.JoinedTets());
     cache.CasterCurrent = cache.ScalarsCurrent = true;
   }
   else if (!cache.ScalarsCurrent)

@@ -3,6 +3,7 @@
 #include "vtkCrackFreeTetrahedralize.h"
 
 #include "uvrCellWalkRayCaster.h"
+#include "uvrSMPScope.h"
 #include "uvrRayIntegration.h"
 #include "uvrTetProjection.h"
 #include "uvrTransferFunction.h"
@@ -719,7 +720,7 @@ bool HasOpacity(const uvr::TransferFunction& tf, const std::vector<int>& nonZero
   return nonZeroBefore[k1 + 1] - nonZeroBefore[k0 + 1] > 0;
 }
 
-// Per tet: drawn (1) or not (0: a NaN scalar, or zero attenuation over its scalar range).
+// Per tet: drawn (1) or not (0: a non-finite scalar, or zero attenuation over its scalar range).
 struct ClassifyTets
 {
   const std::int64_t* Tets;
@@ -746,13 +747,14 @@ struct ClassifyTets
           const double s = this->Scalars[ids[k]];
           lo = std::min(lo, s);
           hi = std::max(hi, s);
-          if (std::isnan(s))
+          if (!std::isfinite(s))
           {
             lo = s;
           }
         }
       }
-      this->Visible[t] = !std::isnan(lo) && !std::isnan(hi) && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
+      // NaN and +-Inf (divergence, masked cells) make the tet transparent, as in the cell walk.
+      this->Visible[t] = std::isfinite(lo) && std::isfinite(hi) && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
     }
   }
 };
@@ -1241,6 +1243,11 @@ bool vtkMPVOProjectedTetrahedraMapper::ReadOpaqueDepth(Frame& frame)
 
 void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
+  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { this->RenderFrame(renderer, volume); });
+}
+
+void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVolume* volume)
+{
   vtkOpenGLClearErrorMacro();
   this->NumberOfTetsDrawn = 0;
   this->SortTime = this->DrawTime = this->SubmitTime = 0.0;
@@ -1350,7 +1357,7 @@ bool vtkMPVOProjectedTetrahedraMapper::RenderCPU(Frame& frame)
       vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
       mesh.Points = impl.WorldPoints.data();
     }
-    caster.SetMesh(mesh, impl.Mesh.Adjacency().Neighbors(), pointScalars);
+    caster.SetMesh(mesh, impl.Mesh.Adjacency().Neighbors(), pointScalars, impl.Mesh.JoinedTets());
     std::vector<double>().swap(impl.WorldPoints);
     std::copy(matrix, matrix + 16, impl.CasterMatrix);
     impl.CasterCurrent = impl.CasterScalarsCurrent = true;
@@ -1940,6 +1947,7 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
   const char* sortModes[4] = { "MPVO", "MPVONC", "MPVONCDeferBoundary", "ImageSpaceExact" };
   os << indent << "SortMode: " << sortModes[this->SortMode] << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";

@@ -189,6 +189,10 @@ public:
   /// in a frame where they changed (or the context did).
   vtkGetMacro(LastUploadBytes, vtkIdType);
 
+  /// Threads vtkSMPTools had for the last Render() (see vtkVolumeImageRenderer: every core by
+  /// default, the user's backend when one is chosen).
+  vtkGetMacro(LastNumberOfThreads, int);
+
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -205,6 +209,7 @@ protected:
   bool RenderOpenGL(Frame& frame);
   bool RenderCPU(Frame& frame);
   bool Composite(Frame& frame);
+  void RenderFrame(vtkRenderer* renderer, vtkVolume* volume);
 
   int IntegrationMode = EXACT;
   int ScalarComponent = 0;
@@ -222,6 +227,7 @@ protected:
   vtkIdType LastUploadBytes = 0;
   vtkIdType NumberOfCycleBreaks = 0;
   vtkIdType NumberOfTetsDrawn = 0;
+  int LastNumberOfThreads = 1;
 
 private:
   vtkMPVOProjectedTetrahedraMapper(const vtkMPVOProjectedTetrahedraMapper&) = delete;

@@ -1,5 +1,6 @@
 #include "vtkMPVOVisibilitySort.h"
 
+#include "uvrSMPScope.h"
 #include "uvrVTKTetMesh.h"
 #include "uvrVisibilityOrderCheck.h"
 
@@ -123,6 +124,11 @@ bool vtkMPVOVisibilitySort::ComputeSampleView()
 }
 
 void vtkMPVOVisibilitySort::InitTraversal()
+{
+  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { this->SortOnCores(); });
+}
+
+void vtkMPVOVisibilitySort::SortOnCores()
 {
   Internals& in = *this->Internal;
   in.Order.clear();
@@ -268,4 +274,5 @@ void vtkMPVOVisibilitySort::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AdjacencyMemorySize (bytes): " << this->AdjacencyMemorySize << "\n";
   os << indent << "NumberOfNonManifoldFaces: " << this->NumberOfNonManifoldFaces << "\n";
   os << indent << "NumberOfDuplicateBoundaryFaces: " << this->NumberOfDuplicateBoundaryFaces << "\n";
+  os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
 }

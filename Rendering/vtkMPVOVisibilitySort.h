@@ -167,12 +167,17 @@ public:
   vtkGetMacro(RayCheckPairs, vtkIdType);
   vtkGetMacro(RayCheckHits, vtkIdType);
 
+  /// Threads vtkSMPTools had for the last InitTraversal() (every core by default: see
+  /// vtkVolumeImageRenderer).
+  vtkGetMacro(LastNumberOfThreads, int);
+
 protected:
   vtkMPVOVisibilitySort();
   ~vtkMPVOVisibilitySort() override;
 
   bool UpdateMesh();
   bool ComputeSampleView();
+  void SortOnCores();
 
   int SortMode = MPVONC;
   vtkIdType NumberOfCycleBreaks = 0;
@@ -186,6 +191,7 @@ protected:
   vtkIdType NumberOfExtraRelations = 0;
   vtkIdType RayCheckPairs = 0;
   vtkIdType RayCheckHits = 0;
+  int LastNumberOfThreads = 1;
 
 private:
   vtkMPVOVisibilitySort(const vtkMPVOVisibilitySort&) = delete;

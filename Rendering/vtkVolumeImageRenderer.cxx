@@ -10,6 +10,7 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkSMPTools.h"
+#include "uvrSMPScope.h"
 #include "vtkTimerLog.h"
 #include "vtkVolumeProperty.h"
 
@@ -100,6 +101,13 @@ double vtkVolumeImageRenderer::ScalarValue(vtkDataArray* scalars, vtkIdType id) 
 }
 
 bool vtkVolumeImageRenderer::Render()
+{
+  bool ok = false;
+  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { ok = this->RenderOnCores(); });
+  return ok;
+}
+
+bool vtkVolumeImageRenderer::RenderOnCores()
 {
   if (!this->Input || this->Input->GetNumberOfCells() == 0)
   {
@@ -221,5 +229,6 @@ void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
   os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
   os << indent << "Progress: " << this->Progress << "\n";
 }

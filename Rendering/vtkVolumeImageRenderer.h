@@ -96,6 +96,11 @@ public:
   /// Seconds the last Render() took.
   vtkGetMacro(LastRenderTime, double);
 
+  /// Threads vtkSMPTools had for the last Render(). UVR uses every core by default: on VTK's
+  /// default Sequential backend, with VTK_SMP_BACKEND_IN_USE unset, it renders on STDThread in a
+  /// local scope (uvrSMPScope.h); any backend the user chose is used as it is.
+  vtkGetMacro(LastNumberOfThreads, int);
+
 protected:
   vtkVolumeImageRenderer();
   ~vtkVolumeImageRenderer() override;
@@ -128,8 +133,10 @@ protected:
   int ArrayComponent = 0;
   double LastRenderTime = 0.0;
   double Progress = 0.0;
+  int LastNumberOfThreads = 1;
 
 private:
+  bool RenderOnCores();
   vtkVolumeImageRenderer(const vtkVolumeImageRenderer&) = delete;
   void operator=(const vtkVolumeImageRenderer&) = delete;
 };

@@ -61,6 +61,7 @@ uvr_add_python_test(TestOpaqueGeometry DISPLAY)
 uvr_add_python_test(TestMapperBackends DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestShirleyTuchmanFallback DISPLAY)
 uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
+uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

@@ -301,7 +301,9 @@ def load(path, array=None, merge_points=False, original=None):
     data = grid.GetPointData() if association == "point" else grid.GetCellData()
     data.SetActiveScalars(name)
     scalars = data.GetArray(name)
-    lo, hi = scalars.GetRange(-1 if scalars.GetNumberOfComponents() > 1 else 0)
-    if not (math.isfinite(lo) and math.isfinite(hi)):
+    # NaN and +-Inf (divergence, masked cells) are transparent; only an array without one finite
+    # value is refused.
+    lo, hi = scalars.GetFiniteRange(-1 if scalars.GetNumberOfComponents() > 1 else 0)
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
         raise LoadError("%s: array '%s' has no finite values" % (path, name))
     return grid, name, association

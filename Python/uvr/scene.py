@@ -31,7 +31,9 @@ def scalar_range(grid, name=None):
     if array is None:
         data = grid.GetCellData()
         array = data.GetArray(name) if name else data.GetScalars()
-    lo, hi = array.GetRange(0)
+    lo, hi = array.GetFiniteRange(0)  # NaN and +-Inf are transparent: they set no range
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+        lo, hi = 0.0, 1.0
     if hi <= lo:
         hi = lo + 1.0
     return lo, hi

@@ -318,27 +318,34 @@ void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, 
 // The local vertices other than f, in increasing order.
 constexpr int kSortedOthers[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0, 1, 2 } };
 
-// The local face of `tet` opposite the vertex that is not in `ids`, or -1.
+// The local face of `tet` opposite its one vertex that is not in `ids`, or -1 when the tet does
+// not hold all three (a seam whose sides keep their own points, a corrupt adjacency).
 template <typename Index>
 int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 {
+  int opposite = -1;
+  int missing = 0;
   for (int k = 0; k < 4; ++k)
   {
     if (tetIds[k] != ids[0] && tetIds[k] != ids[1] && tetIds[k] != ids[2])
     {
-      return k;
+      opposite = k;
+      ++missing;
     }
   }
-  return -1;
+  return missing == 1 ? opposite : -1;
 }
 }
 
-void CellWalkRayCaster::SetMesh(
-  const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars)
+void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors,
+  const double* pointScalars, const std::int64_t* joinedTets)
 {
   this->BoundaryFaces.clear();
   this->Tets.clear();
   this->PointRecords.clear();
+  this->OwnIds.clear();
+  this->JoinedIds.clear();
+  this->AdjacentTets.clear();
   constexpr std::int64_t kMaxPoints = std::numeric_limits<std::int32_t>::max();
   constexpr std::int64_t kMaxTets = std::int64_t(1) << 29; // 4 * tet + face fits an int32
   if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets >= kMaxTets ||
@@ -347,27 +354,87 @@ void CellWalkRayCaster::SetMesh(
     return;
   }
   this->PointRecords.resize(static_cast<std::size_t>(mesh.NumberOfPoints));
+  double maxNorm = 0.0;
   for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
   {
-    std::copy(mesh.Points + 3 * p, mesh.Points + 3 * p + 3, this->PointRecords[static_cast<std::size_t>(p)].X);
+    const double* x = mesh.Points + 3 * p;
+    std::copy(x, x + 3, this->PointRecords[static_cast<std::size_t>(p)].X);
+    const double norm = std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]);
+    if (std::isfinite(norm))
+    {
+      maxNorm = std::max(maxNorm, norm);
+    }
   }
-  this->SetPointScalars(pointScalars);
+  this->CoordinateScale = maxNorm;
   this->Tets.resize(static_cast<std::size_t>(mesh.NumberOfTets));
+  const bool joined = joinedTets && !std::equal(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets, joinedTets);
+  if (joined)
+  {
+    // Kept: which corners join depends on the scalars, so new scalars repack the tets.
+    this->OwnIds.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
+    this->JoinedIds.assign(joinedTets, joinedTets + 4 * mesh.NumberOfTets);
+    this->AdjacentTets.assign(neighbors.begin(), neighbors.end());
+  }
+  this->SetScalarsAndPack(pointScalars, mesh.Tets, joined ? joinedTets : nullptr, neighbors.data());
+}
+
+void CellWalkRayCaster::SetPointScalars(const double* pointScalars)
+{
+  if (this->OwnIds.empty())
+  {
+    for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
+    {
+      this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
+    }
+    return;
+  }
+  this->SetScalarsAndPack(pointScalars, this->OwnIds.data(), this->JoinedIds.data(), this->AdjacentTets.data());
+}
+
+void CellWalkRayCaster::SetScalarsAndPack(
+  const double* pointScalars, const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors)
+{
+  const std::int64_t numberOfPoints = static_cast<std::int64_t>(this->PointRecords.size());
+  const std::int64_t numberOfTets = static_cast<std::int64_t>(this->Tets.size());
+  for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
+  {
+    this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
+  }
+  // A corner on a joined seam takes its joined id only where its own scalar equals the joined
+  // point's: where the field jumps across the seam both sides keep their own points (and so
+  // their own values), the face stays boundary and the walk re-enters across it.
+  auto cornerId = [&](std::int64_t t, int k) {
+    const std::int64_t own = ownIds[4 * t + k];
+    if (!joinedIds)
+    {
+      return own;
+    }
+    const std::int64_t other = joinedIds[4 * t + k];
+    if (other == own || own < 0 || own >= numberOfPoints || other < 0 || other >= numberOfPoints)
+    {
+      return own;
+    }
+    const double a = this->PointRecords[static_cast<std::size_t>(own)].S;
+    const double b = this->PointRecords[static_cast<std::size_t>(other)].S;
+    return a == b || (std::isnan(a) && std::isnan(b)) ? other : own;
+  };
+  this->BoundaryFaces.clear();
   // Each tet's points in increasing id order (face f stays opposite vertex f, so its neighbours move
   // with them): two tets then list the points of their shared face in the same order, and the walk
   // carries that face's projections and edge signs over without searching or flipping.
-  std::vector<bool> valid(static_cast<std::size_t>(mesh.NumberOfTets));
-  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  std::vector<bool> valid(static_cast<std::size_t>(numberOfTets));
+  for (std::int64_t t = 0; t < numberOfTets; ++t)
   {
-    const std::int64_t* ids = mesh.Tets + 4 * t;
+    std::int64_t ids[4];
     bool ok = true;
     for (int k = 0; k < 4; ++k)
     {
-      ok = ok && ids[k] >= 0 && ids[k] < mesh.NumberOfPoints;
+      ids[k] = cornerId(t, k);
+      ok = ok && ids[k] >= 0 && ids[k] < numberOfPoints;
     }
     valid[static_cast<std::size_t>(t)] = ok;
     int order[4] = { 0, 1, 2, 3 };
-    std::sort(order, order + 4, [ids](int a, int b) { return ids[a] < ids[b]; });
+    std::sort(order, order + 4, [&ids](int a, int b) { return ids[a] < ids[b]; });
     PackedTet& record = this->Tets[static_cast<std::size_t>(t)];
     for (int k = 0; k < 4; ++k)
     {
@@ -375,12 +442,13 @@ void CellWalkRayCaster::SetMesh(
       // neighbours of valid tets never point at it), but reads stay in bounds.
       record.Points[k] = ok ? static_cast<std::int32_t>(ids[order[k]]) : 0;
       const std::int64_t nb = neighbors[4 * t + order[k]];
-      record.Neighbors[k] = nb >= 0 && nb < mesh.NumberOfTets ? static_cast<std::int32_t>(nb) : -1;
+      record.Neighbors[k] = nb >= 0 && nb < numberOfTets ? static_cast<std::int32_t>(nb) : -1;
     }
   }
   // Neighbours as 4 * tet + the local face of the neighbour that is the shared face, -1 at the
-  // boundary and where the two tets do not share the face's three points (a corrupt adjacency).
-  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  // boundary and where the two tets do not share the face's three points (a corrupt adjacency, or
+  // a seam the scalars keep apart).
+  for (std::int64_t t = 0; t < numberOfTets; ++t)
   {
     PackedTet& record = this->Tets[static_cast<std::size_t>(t)];
     for (int f = 0; f < 4; ++f)
@@ -395,25 +463,20 @@ void CellWalkRayCaster::SetMesh(
       const int in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
       record.Neighbors[f] = in >= 0 ? 4 * nb + in : -1;
     }
+  }
+  for (std::int64_t t = 0; t < numberOfTets; ++t)
+  {
     if (!valid[static_cast<std::size_t>(t)])
     {
       continue;
     }
     for (int f = 0; f < 4; ++f)
     {
-      if (record.Neighbors[f] < 0)
+      if (this->Tets[static_cast<std::size_t>(t)].Neighbors[f] < 0)
       {
         this->BoundaryFaces.push_back(BoundaryFace{ t, f });
       }
     }
-  }
-}
-
-void CellWalkRayCaster::SetPointScalars(const double* pointScalars)
-{
-  for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
-  {
-    this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
   }
 }
 
@@ -848,7 +911,11 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   WalkFace face;
   for (const Entry& e : entries)
   {
-    if (e.T < lastExit)
+    // A boundary face the walk left by may lie on another one (a seam kept apart, blocks that
+    // touch): the same point computed from the other face's points differs by rounding, so an
+    // entry that far before the last exit is that face's twin, not a cell already walked through.
+    const double slack = 1e-10 * (std::fabs(lastExit) + this->CoordinateScale);
+    if (e.T < lastExit - slack)
     {
       continue;
     }

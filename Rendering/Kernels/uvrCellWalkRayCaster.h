@@ -79,11 +79,16 @@ class CellWalkRayCaster
 {
 public:
   /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per point.
+  /// joinedTets (optional): the tets with their seams joined (uvr::FaceAdjacency::JoinedTets(), for
+  /// which `neighbors` was built); a corner takes its joined id where its scalar equals the joined
+  /// point's, so a continuous field crosses the seam as if merged and a jump across it is kept.
   /// Packs the mesh, its neighbours and the scalars (O(points + tets)) and collects the boundary faces;
   /// none of the arrays is read after this call.
-  void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars);
+  void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars,
+    const std::int64_t* joinedTets = nullptr);
   /// New point scalars (one per point, nullptr for none) for the mesh of the last SetMesh: O(points),
-  /// the rest of the packed mesh stays. Copied.
+  /// the rest of the packed mesh stays (O(tets) when seams were joined: the joins follow the scalars).
+  /// Copied.
   void SetPointScalars(const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
   void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
@@ -150,6 +155,8 @@ private:
   /// The points of local face `face` of `tet`, in kTetFaceVertices order.
   void ProjectFace(const Ray& ray, std::int64_t tet, int face, Vertex* v) const;
   bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
+  void SetScalarsAndPack(const double* pointScalars, const std::int64_t* ownIds, const std::int64_t* joinedIds,
+    const std::int64_t* neighbors);
 
   /// One tet of the walk, half a cache line: its point ids in increasing order (local face f opposite
   /// point f), and across each face 4 * neighbour + the neighbour's local face there (-1: boundary).
@@ -167,6 +174,11 @@ private:
 
   std::vector<PackedTet> Tets;
   std::vector<PackedPoint> PointRecords;
+  double CoordinateScale = 0.0; ///< max |x| + |y| + |z| over the points: the scale of rounding errors
+  // Only for a mesh with joined seams: its own and joined ids and its neighbours (4 per tet each).
+  std::vector<std::int64_t> OwnIds;
+  std::vector<std::int64_t> JoinedIds;
+  std::vector<std::int64_t> AdjacentTets;
   const double* CellScalars = nullptr;
   const unsigned char* TetVisibility = nullptr;
   TransferFunction TF;

@@ -97,6 +97,70 @@ std::uint8_t ClassifyTet(const TetMeshView& mesh, const std::int64_t* ids)
 
 void FaceAdjacency::Build(const TetMeshView& mesh)
 {
+  this->Joined.clear();
+  this->NumberOfJoinedSeamFaces = 0;
+  this->BuildTopology(mesh);
+  const std::int64_t seamFaces = this->NumberOfDuplicateBoundaryFaces;
+  if (seamFaces == 0)
+    return;
+  const std::vector<std::int64_t> seamCandidates = this->BoundaryFaces;
+  this->JoinSeams(mesh);
+  this->BuildTopology(this->Topology(mesh));
+  for (std::int64_t tf : seamCandidates)
+    if (this->NeighborIds[tf] >= 0)
+      ++this->NumberOfJoinedSeamFaces;
+  this->NumberOfDuplicateBoundaryFaces = seamFaces;
+}
+
+void FaceAdjacency::JoinSeams(const TetMeshView& mesh)
+{
+  // Only boundary points can lie on a seam; renumbering them all (not only those of coincident
+  // faces) changes nothing elsewhere, since points that meet without a shared face share no face.
+  std::vector<std::int64_t> points;
+  points.reserve(3 * this->BoundaryFaces.size());
+  for (std::int64_t tf : this->BoundaryFaces)
+    for (int i = 0; i < 3; ++i)
+      points.push_back(mesh.Tets[4 * (tf / 4) + kTetFaceVertices[tf % 4][i]]);
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  auto coordinate = [&mesh](std::int64_t p, int k) {
+    const double x = mesh.Points[3 * p + k];
+    return x == 0.0 ? 0.0 : x; // -0 and +0 are one coordinate
+  };
+  auto less = [&](std::int64_t a, std::int64_t b) {
+    for (int k = 0; k < 3; ++k)
+      if (coordinate(a, k) != coordinate(b, k))
+        return coordinate(a, k) < coordinate(b, k);
+    return a < b;
+  };
+  std::sort(points.begin(), points.end(), less);
+  this->Joined.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
+  std::vector<std::int64_t> smallest(static_cast<std::size_t>(mesh.NumberOfPoints), -1);
+  bool any = false;
+  for (std::size_t run = 0; run < points.size();)
+  {
+    std::size_t runEnd = run + 1;
+    while (runEnd < points.size() && coordinate(points[run], 0) == coordinate(points[runEnd], 0) &&
+      coordinate(points[run], 1) == coordinate(points[runEnd], 1) &&
+      coordinate(points[run], 2) == coordinate(points[runEnd], 2))
+      ++runEnd;
+    for (std::size_t i = run + 1; i < runEnd; ++i)
+      smallest[points[i]] = points[run]; // ids increase within a run
+    any = any || runEnd - run > 1;
+    run = runEnd;
+  }
+  if (!any)
+  {
+    this->Joined.clear();
+    return;
+  }
+  for (std::int64_t& id : this->Joined)
+    if (id >= 0 && id < mesh.NumberOfPoints && smallest[id] >= 0)
+      id = smallest[id];
+}
+
+void FaceAdjacency::BuildTopology(const TetMeshView& mesh)
+{
   const std::int64_t nt = mesh.NumberOfTets;
   if (nt >= (std::int64_t(1) << 31))
     throw std::length_error("uvr::FaceAdjacency: more than 2^31 - 1 tets");

@@ -8,8 +8,12 @@
 //   treated as a boundary face (Neighbor() == -1).
 // - Tets with a repeated or out-of-range point id, or a non-finite coordinate, take no part in the adjacency (all four
 //   neighbours are -1). Tets of (numerically) zero volume with distinct ids do take part.
-// - Boundary faces whose three point coordinates coincide with those of another boundary face
-//   (duplicate, unmerged points, e.g. the seam of an O-grid) are counted but stay boundary.
+// - Seams: boundary faces whose three point coordinates coincide exactly with those of another
+//   boundary face (duplicate, unmerged points: the seam of an O-grid, blocks glued without merging)
+//   are joined as if their points were merged. When there are any, boundary points with equal
+//   coordinates get one id (the smallest), the tets are renumbered with it (JoinedTets) and the
+//   adjacency is built again on those: a seam face used twice becomes interior, for the sort and the
+//   walk alike. The mesh's own ids stay untouched; a walk over the mesh must use Topology(mesh).
 // - Tets of either orientation are accepted; nothing depends on the winding of a face.
 #ifndef uvrFaceAdjacency_h
 #define uvrFaceAdjacency_h
@@ -43,6 +47,19 @@ public:
 
   /// Rebuilds everything from the mesh. The view's arrays must stay alive only during the call.
   void Build(const TetMeshView& mesh);
+
+  /// The mesh with its seams joined: the same points, the tets renumbered with JoinedTets() when
+  /// Build joined seams, else `mesh` itself. What a cell walk must step through (its face matching
+  /// is by point id); the mesh's own ids still index its point data.
+  TetMeshView Topology(const TetMeshView& mesh) const
+  {
+    TetMeshView joined = mesh;
+    if (!this->Joined.empty() && static_cast<std::int64_t>(this->Joined.size()) == 4 * mesh.NumberOfTets)
+      joined.Tets = this->Joined.data();
+    return joined;
+  }
+  /// 4 ids per tet with coincident boundary points renumbered to one; empty when no seam was joined.
+  const std::vector<std::int64_t>& JoinedTets() const { return this->Joined; }
 
   /// The tet across local face `face` (opposite local vertex `face`, vertices
   /// kTetFaceVertices[face]) of `tet`, or -1 for a boundary face.
@@ -79,10 +96,17 @@ public:
   std::int64_t GetNumberOfNonManifoldFaces() const { return this->NumberOfNonManifoldFaces; }
   /// Tets with status other than TetValid.
   std::int64_t GetNumberOfDegenerateTets() const { return this->NumberOfDegenerateTets; }
-  /// Boundary faces (not non-manifold uses) whose point coordinates equal those of at least one
-  /// other boundary face: two tets glued geometrically but not by ids count 2.
+  /// Boundary faces of the mesh as given (not non-manifold uses) whose point coordinates equal those
+  /// of at least one other boundary face: two tets glued geometrically but not by ids count 2.
   std::int64_t GetNumberOfDuplicateBoundaryFaces() const { return this->NumberOfDuplicateBoundaryFaces; }
   bool HasDuplicatePoints() const { return this->NumberOfDuplicateBoundaryFaces > 0; }
+  /// Of those, the faces the join made interior (two per joined triangle).
+  std::int64_t GetNumberOfJoinedSeamFaces() const { return this->NumberOfJoinedSeamFaces; }
+  /// Coincident boundary faces left after the join: more than two on one triangle (non-manifold).
+  std::int64_t GetNumberOfUnjoinedDuplicateFaces() const
+  {
+    return this->NumberOfDuplicateBoundaryFaces - this->NumberOfJoinedSeamFaces;
+  }
   /// Interior faces whose two cells lie on the same side of the face (a folded or overlapping mesh).
   std::int64_t GetNumberOfFoldedFaces() const { return this->NumberOfFoldedFaces; }
 
@@ -93,6 +117,9 @@ public:
   double GetBoundsRadius() const { return this->Radius; }
 
 private:
+  void BuildTopology(const TetMeshView& mesh);
+  /// Fills Joined: the tets with the boundary points of equal coordinates renumbered to the smallest id.
+  void JoinSeams(const TetMeshView& mesh);
   template <typename Record>
   void MatchFaces(const TetMeshView& mesh, const std::vector<std::int64_t>& sortedFaceIds);
   void AddInteriorFace(const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB);
@@ -108,7 +135,9 @@ private:
   std::vector<std::uint8_t> ErrorExponents;
   std::vector<std::uint8_t> Status;
   std::vector<std::int64_t> BoundaryFaces;
+  std::vector<std::int64_t> Joined;
   std::int64_t NumberOfBoundaryFaces = 0;
+  std::int64_t NumberOfJoinedSeamFaces = 0;
   std::int64_t NumberOfNonManifoldFaces = 0;
   std::int64_t NumberOfDegenerateTets = 0;
   std::int64_t NumberOfDuplicateBoundaryFaces = 0;

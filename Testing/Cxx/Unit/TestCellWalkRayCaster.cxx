@@ -2,6 +2,7 @@
 // and diagonal views (rays exactly through vertices and edges), non-convex meshes, a linear scalar
 // field, an eye inside the mesh, clipping planes, flat and inverted tets. UVR_BENCH=1 prints a timing.
 #include "uvrCellWalkRayCaster.h"
+#include "uvrFaceAdjacency.h"
 #include "uvrRayIntegration.h"
 #include "uvrTetMesh.h"
 #include "uvrTransferFunction.h"
@@ -779,6 +780,90 @@ void TestFarLimits()
   Check(std::abs(got - want) < 1e-6, "NaN scalar: its tets are transparent", got, want);
 }
 
+// Two 2x2x2 blocks of Kuhn-split cubes side by side, x in [0, 2] and [2, 4], each with its own
+// points on the plane x = 2 (a seam glued without merging). Joined by uvr::FaceAdjacency, a field
+// continuous across the seam renders as the merged block does, one walk per ray; a field that
+// jumps across it (or is NaN on one side) keeps both sides' own values: the picture is the
+// composite of the two blocks rendered alone.
+void TestSeams()
+{
+  const int n[3] = { 2, 2, 2 };
+  const int whole[3] = { 4, 2, 2 };
+  const double o0[3] = { 0, 0, 0 };
+  const double o1[3] = { 2, 0, 0 };
+  auto field = [](const double* p) { return 0.25 * p[0] + 0.1 * p[1] * p[2]; };
+  uvr::TransferFunction tf;
+  tf.AddNode(0.0, 0.9, 0.5, 0.1, 0.2);
+  tf.AddNode(2.0, 0.1, 0.5, 0.9, 1.5);
+  const double eye[3] = { -5.0, 1.03, 0.97 };
+  const double focal[3] = { 2.0, 1.03, 0.97 };
+  const double up[3] = { 0, 0, 1 };
+  auto render = [&](const Mesh& m, const std::vector<std::int64_t>& neighbors, const std::int64_t* joined,
+                  std::vector<float>& image) {
+    uvr::CellWalkRayCaster rc;
+    rc.SetMesh(m.View(), neighbors, m.Scalars.data(), joined);
+    rc.SetTransferFunction(tf);
+    rc.SetCamera(Parallel(eye, focal, up, 1.2), 17, 17); // odd: the middle rows run in the cube faces
+    return rc.Render(image);
+  };
+  Mesh merged;
+  AddGrid(merged, whole, o0, 1.0, field);
+  merged.BuildNeighbors();
+  Mesh first, second;
+  AddGrid(first, n, o0, 1.0, field);
+  AddGrid(second, n, o1, 1.0, field);
+  first.BuildNeighbors();
+  second.BuildNeighbors();
+  for (int jump = 0; jump < 3; ++jump)
+  {
+    Mesh seam;
+    AddGrid(seam, n, o0, 1.0, field);
+    const std::size_t half = seam.Scalars.size();
+    AddGrid(seam, n, o1, 1.0, [&](const double* p) {
+      return jump == 0 ? field(p) : jump == 1 ? field(p) + 0.5 : std::numeric_limits<double>::quiet_NaN();
+    });
+    uvr::FaceAdjacency adjacency;
+    adjacency.Build(seam.View());
+    Check(adjacency.GetNumberOfJoinedSeamFaces() == 16, "the seam's 8 triangles are joined",
+      static_cast<double>(adjacency.GetNumberOfJoinedSeamFaces()), 16.0);
+    std::vector<float> image, expected;
+    const uvr::RayCastStats stats = render(seam, adjacency.Neighbors(), adjacency.JoinedTets().data(), image);
+    Check(stats.DeadEnds == 0, "seam: no dead ends", static_cast<double>(stats.DeadEnds), 0.0);
+    if (jump == 0)
+    {
+      const uvr::RayCastStats whole = render(merged, merged.Neighbors, nullptr, expected);
+      Check(stats.Entries == whole.Entries, "continuous across the seam: one walk a ray, as merged",
+        static_cast<double>(stats.Entries), static_cast<double>(whole.Entries));
+    }
+    else
+    {
+      // The second block alone, with the values it has in the seam mesh, composited behind the first.
+      Mesh back = second;
+      std::copy(seam.Scalars.begin() + static_cast<std::ptrdiff_t>(half), seam.Scalars.end(), back.Scalars.begin());
+      std::vector<float> front, behind;
+      render(first, first.Neighbors, nullptr, front);
+      render(back, back.Neighbors, nullptr, behind);
+      expected.assign(front.size(), 0.0f);
+      for (std::size_t p = 0; p < front.size() / 4; ++p)
+      {
+        // Over a black background the RGB is the premultiplied colour: front + (1 - aFront) * back.
+        for (int c = 0; c < 4; ++c)
+        {
+          expected[4 * p + c] = front[4 * p + c] + (1.0f - front[4 * p + 3]) * behind[4 * p + c];
+        }
+      }
+    }
+    double worst = 0.0;
+    for (std::size_t v = 0; v < image.size(); ++v)
+    {
+      worst = std::max(worst, static_cast<double>(std::abs(image[v] - expected[v])));
+    }
+    const char* what[3] = { "continuous seam: the merged block's picture",
+      "a jump across the seam: each side's own values", "NaN on one side of the seam: that side transparent" };
+    Check(worst < 2e-6, what[jump], worst, 0.0);
+  }
+}
+
 void Bench()
 {
   const char* env = std::getenv("UVR_BENCH");
@@ -893,6 +978,7 @@ int main()
   TestImageAndTermination();
   TestFarLimits();
   TestTetVisibility();
+  TestSeams();
   Bench();
   if (failures)
   {

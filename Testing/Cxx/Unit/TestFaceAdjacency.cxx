@@ -191,20 +191,57 @@ void TestDuplicatePoints()
   m.AddTet(5, 6, 4, 7);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfInteriorFaces() == 0);
-  CHECK(adj.GetNumberOfBoundaryFaces() == 8);
+  // The seam is joined: one interior face between the two tets, as if points 4..6 were 0..2.
+  CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  CHECK(adj.GetNumberOfBoundaryFaces() == 6);
   CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
   CHECK(adj.HasDuplicatePoints());
-  CHECK(adj.Neighbor(0, 0) == -1 && adj.Neighbor(1, 3) == -1);
+  CHECK(adj.GetNumberOfJoinedSeamFaces() == 2);
+  CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 0);
+  CHECK(adj.Neighbor(0, 0) == 1 && adj.Neighbor(1, 3) == 0);
+  // The topology renumbers the copies; the mesh's own ids are untouched.
+  const uvr::TetMeshView joined = adj.Topology(m.View());
+  CHECK(joined.Tets != m.View().Tets);
+  CHECK(joined.Tets[4] == 1 && joined.Tets[5] == 2 && joined.Tets[6] == 0 && joined.Tets[7] == 7);
+  CHECK(m.Tets[4] == 5 && m.Tets[5] == 6 && m.Tets[6] == 4);
+  CHECK(adj.InteriorFacePlanes()[0].Normal[2] < -0.99); // from tet 0 (above) into tet 1 (below)
 
   // -0.0 and 0.0 are the same coordinate.
   m.Points[3 * 4 + 2] = -0.0;
   adj.Build(m.View());
   CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
-  // Moving one copy apart removes the duplicate.
+  CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  // Moving one copy apart removes the duplicate, and the join.
   m.Points[3 * 4 + 0] = 1e-9;
   adj.Build(m.View());
   CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
+  CHECK(adj.GetNumberOfInteriorFaces() == 0);
+  CHECK(adj.JoinedTets().empty());
+  CHECK(adj.Topology(m.View()).Tets == m.View().Tets);
+  CHECK(adj.Neighbor(0, 0) == -1 && adj.Neighbor(1, 3) == -1);
+}
+
+// Three tets on one geometric triangle, each with its own copies of its points: joined, the
+// triangle is non-manifold, so all three copies stay boundary and count as unjoined.
+void TestSeamOfThree()
+{
+  OwnedMesh m;
+  const double apex[3][3] = { { 0.2, 0.2, 1 }, { 0.3, 0.3, -1 }, { 0.3, 0.2, 2 } };
+  for (int t = 0; t < 3; ++t)
+  {
+    m.AddPoint(0, 0, 0);
+    m.AddPoint(1, 0, 0);
+    m.AddPoint(0, 1, 0);
+    m.AddPoint(apex[t][0], apex[t][1], apex[t][2]);
+    m.AddTet(4 * t + 3, 4 * t, 4 * t + 1, 4 * t + 2);
+  }
+  uvr::FaceAdjacency adj;
+  adj.Build(m.View());
+  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 3);
+  CHECK(adj.GetNumberOfJoinedSeamFaces() == 0);
+  CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 3);
+  CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
+  CHECK(adj.GetNumberOfInteriorFaces() == 0);
 }
 
 // Three tets on the triangle (0,1,2): non-manifold, every use a boundary face.
@@ -335,6 +372,7 @@ int main()
   TestKuhnBlock(1);
   TestKuhnBlock(-1);
   TestDuplicatePoints();
+  TestSeamOfThree();
   TestNonManifold();
   TestDegenerate();
   TestFolded();
