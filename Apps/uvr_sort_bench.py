@@ -11,6 +11,10 @@ InitTraversal plus draining GetNextCells in batches of 1000 (as vtkProjectedTetr
 asks); the sort's own time (MPVO: GetLastSortTime, no Python in it); the first frame (VTK:
 its cell centres); the interior faces out of order in view 1 (perspective); and the cycle
 breaks over all views. IMAGE_SPACE_EXACT samples a --samples grid (default 512x512).
+A second table gives the adjacency's build time for the same mesh cut at x = 0 into two blocks
+whose shared points are duplicated (a seam glued without merging, which the build joins by
+coordinates: FaceAdjacency builds twice, the second time on the joined ids), beside the merged
+mesh's, and the seam faces it joined.
 vtkSMPTools runs with the backend given (default STDThread, all cores).
 """
 import argparse
@@ -87,6 +91,55 @@ def bench(n, modes, samples, repeats):
     return dict(n=n, tets=tets, make=make, rows=rows, **mesh)
 
 
+def seamed(grid):
+    """The tets with the points shared by tets on both sides of x = 0 duplicated for the x > 0 side."""
+    import numpy
+    from vtkmodules.util import numpy_support as ns
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkUnstructuredGrid
+    from vtkmodules.util.vtkConstants import VTK_TETRA
+    points = ns.vtk_to_numpy(grid.GetPoints().GetData()).astype(numpy.float64)
+    tets = ns.vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4).astype(numpy.int64)
+    scalars = ns.vtk_to_numpy(grid.GetPointData().GetScalars())
+    right = points[tets].mean(axis=1)[:, 0] > 0.0
+    used_left = numpy.zeros(len(points), bool)
+    used_left[tets[~right].ravel()] = True
+    used_right = numpy.zeros(len(points), bool)
+    used_right[tets[right].ravel()] = True
+    shared = numpy.nonzero(used_left & used_right)[0]
+    copy_of = numpy.arange(len(points))
+    copy_of[shared] = len(points) + numpy.arange(len(shared))
+    tets[right] = copy_of[tets[right]]
+    all_points = numpy.vstack([points, points[shared]])
+    out = vtkUnstructuredGrid()
+    vtk_points = vtkPoints()
+    vtk_points.SetData(ns.numpy_to_vtk(all_points, deep=True))
+    out.SetPoints(vtk_points)
+    cells = vtkCellArray()
+    cells.SetData(ns.numpy_to_vtk(numpy.arange(0, 4 * len(tets) + 1, 4, dtype=numpy.int64), deep=True),
+                  ns.numpy_to_vtk(tets.ravel(), deep=True))
+    out.SetCells(VTK_TETRA, cells)
+    values = ns.numpy_to_vtk(numpy.concatenate([scalars, scalars[shared]]), deep=True)
+    values.SetName("RTData")
+    out.GetPointData().SetScalars(values)
+    return out, len(shared)
+
+
+def seam_row(n):
+    grid = scene.wavelet(n)
+    cut, duplicated = seamed(grid)
+    camera = scene.standard_camera(grid.GetBounds())
+    row = dict(n=n, tets=grid.GetNumberOfCells(), duplicated=duplicated)
+    for key, mesh in (("merged", grid), ("seam", cut)):
+        sort = uvr.vtkMPVOVisibilitySort()
+        sort.SetInput(mesh)
+        frame(sort, camera)
+        row[key] = sort.GetAdjacencyBuildTime()
+        row[key + "_faces"] = sort.GetNumberOfDuplicateBoundaryFaces()
+        row[key + "_violations"] = sort.CountOrderViolations()
+    return row
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", default="27,60,100", help="wavelet sizes N, comma separated (5 N^3 tets)")
@@ -125,6 +178,14 @@ def main():
             print("%s  %-24s %9.2f %9.2f %9.1f %10d %7d"
                   % (lead, row["name"], 1e3 * row["frame"], 1e3 * row["sort"], 1e3 * row["first"],
                      row["violations"], row["breaks"]))
+        sys.stdout.flush()
+    print()
+    print("%5s %9s %11s %14s %13s %12s %12s" % ("N", "tets", "dup. points", "adj. ms merged", "adj. ms seam",
+                                                 "seam faces", "face viol."))
+    for size in (int(s) for s in args.sizes.split(",") if s):
+        r = seam_row(size)
+        print("%5d %9d %11d %14.1f %13.1f %12d %12d" % (r["n"], r["tets"], r["duplicated"], 1e3 * r["merged"],
+                                                       1e3 * r["seam"], r["seam_faces"], r["seam_violations"]))
         sys.stdout.flush()
     print("adj. ms: MPVO face adjacency build (once per mesh); B/tet: its memory per tet; frame ms: per frame,\n"
           "InitTraversal + draining GetNextCells; (sort ms): MPVO's GetLastSortTime; 1st ms: the first frame\n"

@@ -576,6 +576,15 @@ void clipToPlane(vec4 lambda, vec3 origin, vec3 dir, inout float tIn, inout floa
 {
   float a = dot(lambda.xyz, origin) + lambda.w;
   float b = dot(lambda.xyz, dir);
+  // A ray in the plane of a face (a pixel centre on an edge-on face: views along a grid's planes)
+  // has a and b at rounding level, and the sign of -a / b is noise. It runs along the face, and
+  // the rasterizer gave the pixel to this tet alone, so the face does not cut it.
+  float scale = length(lambda.xyz);
+  if (abs(b) <= 1.0e-5 * scale * length(dir))
+  {
+    if (a < -1.0e-5 * (scale * length(origin) + abs(lambda.w))) { tOut = -1.0; }
+    return;
+  }
   if (b > 0.0) { tIn = max(tIn, -a / b); }
   else if (b < 0.0) { tOut = min(tOut, -a / b); }
   else if (a < 0.0) { tOut = -1.0; }

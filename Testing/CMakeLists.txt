@@ -25,8 +25,8 @@ set(uvr_python_env
   "PYTHONPATH=${CMAKE_BINARY_DIR}/${UVR_PYTHON_DESTINATION}:${CMAKE_CURRENT_SOURCE_DIR}/Python"
   "UVR_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/Data"
   "UVR_BINARY_DIR=${CMAKE_BINARY_DIR}"
-  "UVR_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/Output"
-  "VTK_SMP_BACKEND_IN_USE=STDThread")
+  "UVR_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/Output")
+# No VTK_SMP_BACKEND_IN_USE: the tests run UVR's default threading, every core without a setting.
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/Output")
 
 function (uvr_add_python_test name)
@@ -62,6 +62,7 @@ uvr_add_python_test(TestMapperBackends DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestShirleyTuchmanFallback DISPLAY)
 uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
 uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
+uvr_add_python_test(TestThreading DISPLAY)
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

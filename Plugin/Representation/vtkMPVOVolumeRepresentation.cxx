@@ -3,8 +3,15 @@
 #include "vtkAbstractVolumeMapper.h"
 #include "vtkMPVOProjectedTetrahedraMapper.h"
 #include "vtkMPVOVisibilitySort.h"
+#include "vtkDataSet.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
+#include "vtkPassThrough.h"
 #include "vtkProjectedTetrahedraMapper.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeRepresentationPreprocessor.h"
 
 vtkStandardNewMacro(vtkMPVOVolumeRepresentation);
 
@@ -19,6 +26,40 @@ vtkMPVOVolumeRepresentation::vtkMPVOVolumeRepresentation()
 
 //------------------------------------------------------------------------------
 vtkMPVOVolumeRepresentation::~vtkMPVOVolumeRepresentation() = default;
+
+//------------------------------------------------------------------------------
+bool vtkMPVOVolumeRepresentation::PassCellsThrough()
+{
+  return this->GetActiveVolumeMapper() == this->MPVOMapper.GetPointer() && !this->UseSeparateOpacityArray;
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  this->PassesCellsThrough = false;
+  if (!this->PassCellsThrough() || inputVector[0]->GetNumberOfInformationObjects() != 1 ||
+    !vtkUnstructuredGrid::SafeDownCast(vtkDataObject::GetData(inputVector[0], 0)))
+  {
+    return this->Superclass::RequestData(request, inputVector, outputVector);
+  }
+  // The superclass's RequestData without its vtkDataSetTriangleFilter: the preprocessor's output,
+  // which the superclass hands to the view as the piece to redistribute and render, holds the
+  // cells as they are, and the mapper splits them. The preprocessor itself does not run.
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->Cells->SetInputConnection(this->GetInternalOutputPort());
+  this->Cells->Update();
+  auto* piece = vtkUnstructuredGrid::SafeDownCast(this->Preprocessor->GetOutputDataObject(0));
+  auto* cells = vtkUnstructuredGrid::SafeDownCast(this->Cells->GetOutputDataObject(0));
+  if (!piece || !cells)
+  {
+    return this->Superclass::RequestData(request, inputVector, outputVector);
+  }
+  piece->ShallowCopy(cells);
+  piece->GetBounds(this->DataBounds);
+  this->PassesCellsThrough = true;
+  return this->vtkVolumeRepresentation::RequestData(request, inputVector, outputVector);
+}
 
 //------------------------------------------------------------------------------
 void vtkMPVOVolumeRepresentation::SetSortMode(int mode)
@@ -105,6 +146,7 @@ void vtkMPVOVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMode: " << this->GetIntegrationMode() << "\n";
   os << indent << "Backend: " << this->GetBackend() << "\n";
   os << indent << "ProjectionMethod: " << this->GetProjectionMethod() << "\n";
+  os << indent << "PassesCellsThrough: " << this->PassesCellsThrough << "\n";
   os << indent << "MPVOMapper:\n";
   this->MPVOMapper->PrintSelf(os, indent.GetNextIndent());
   os << indent << "Sort (of the VTK PT mapper):\n";

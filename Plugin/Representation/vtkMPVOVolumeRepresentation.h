@@ -3,9 +3,13 @@
  * @brief   ParaView's unstructured-grid volume representation, drawn by UVR's MPVO mapper.
  *
  * The "MPVO Volume" representation type of ParaView's UnstructuredGridRepresentation. It is
- * vtkUnstructuredGridVolumeRepresentation (so the same data path: ParaView splits the input into
- * tets, redistributes it for ordered compositing under MPI, and shares the colour map, opacity
- * map and ScalarOpacityUnitDistance with the "Volume" type) with two more volume mappers:
+ * vtkUnstructuredGridVolumeRepresentation (it redistributes the data for ordered compositing under
+ * MPI and shares the colour map, opacity map and ScalarOpacityUnitDistance with the "Volume" type)
+ * with two more volume mappers. With the "MPVO" mapper the cells of a single data set go to it as
+ * they are: the superclass would first split them with vtkDataSetTriangleFilter (not crack-free on
+ * mixed meshes, and slower than UVR's split); the mapper splits them itself with
+ * vtkCrackFreeTetrahedralize, once per mesh (cached by MTime). Composite inputs, a separate
+ * opacity array and the other mappers keep the superclass's path. The mappers:
  *  - "MPVO" (the default): vtkMPVOProjectedTetrahedraMapper, projected tetrahedra in Williams'
  *    MPVO order with exact ray integration per tet, composited in floating point;
  *  - "MPVO sort + VTK PT": VTK's own vtkProjectedTetrahedraMapper with vtkMPVOVisibilitySort in
@@ -26,6 +30,7 @@
 
 class vtkMPVOProjectedTetrahedraMapper;
 class vtkMPVOVisibilitySort;
+class vtkPassThrough;
 class vtkProjectedTetrahedraMapper;
 
 class UVRPARAVIEWREPRESENTATION_EXPORT vtkMPVOVolumeRepresentation
@@ -84,13 +89,22 @@ public:
   vtkMPVOProjectedTetrahedraMapper* GetMPVOMapper();
   vtkProjectedTetrahedraMapper* GetSortedPTMapper();
 
+  /// Whether the last update handed the mapper the cells as they are (see above).
+  vtkGetMacro(PassesCellsThrough, bool);
+
 protected:
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The cells go through as they are: UVR's mapper is active and the input one unstructured grid.
+  bool PassCellsThrough();
+
   vtkMPVOVolumeRepresentation();
   ~vtkMPVOVolumeRepresentation() override;
 
   vtkNew<vtkMPVOProjectedTetrahedraMapper> MPVOMapper;
   vtkNew<vtkProjectedTetrahedraMapper> SortedPTMapper;
   vtkNew<vtkMPVOVisibilitySort> Sort;
+  vtkNew<vtkPassThrough> Cells; ///< the input as it is, for the MPVO mapper
+  bool PassesCellsThrough = false;
 
 private:
   vtkMPVOVolumeRepresentation(const vtkMPVOVolumeRepresentation&) = delete;

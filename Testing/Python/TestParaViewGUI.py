@@ -36,6 +36,14 @@ mpvo_png = os.path.join(OUT, "ParaViewGUIMPVOVolumeSPX.png")
 pv.Render(view)
 pv.SaveScreenshot(mpvo_png, view, ImageResolution=[256, 256], TransparentBackground=0)
 mpvo = P.read_png(mpvo_png)
+# All cores by default in the GUI too, the GUI's own SMP backend left as it was.
+from vtkmodules.vtkCommonCore import vtkSMPTools  # noqa: E402
+mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
+cores = os.cpu_count() or 1
+T.check(mapper.GetLastNumberOfThreads() == cores or "VTK_SMP_BACKEND_IN_USE" in os.environ,
+        "GUI: the mapper ran on %d threads (cores: %d)" % (mapper.GetLastNumberOfThreads(), cores))
+T.check(vtkSMPTools.GetBackend() == os.environ.get("VTK_SMP_BACKEND_IN_USE", "Sequential"),
+        "GUI: the GUI's vtkSMPTools backend is still %s" % vtkSMPTools.GetBackend())
 pv.Hide(spx, view)
 
 P.show(spx, view, "density", "Volume", mapper="Bunyk ray cast")

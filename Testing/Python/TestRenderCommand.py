@@ -23,6 +23,7 @@ def run(*args):
 datasets = sorted(f for f in os.listdir(T.DATA)
                   if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin", ".pvtu")))
 datasets.append(os.path.join("blood_vessels", "T0000000500.pvtu"))
+datasets += sorted(os.path.join("Stress", f) for f in os.listdir(T.data("Stress")) if f.endswith(".vtu"))
 # These two files hold no data array at all: the right answer is the clear error.
 NO_ARRAYS = ("mesh_fs8.exo", "polyhedron2pieces.vtu")
 rows = []

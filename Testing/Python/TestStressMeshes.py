@@ -14,7 +14,8 @@ vtkMarchedVolumeReference; for the seams also no covered pixel more than 10/255 
 2. Non-finite scalars: NaN, +Inf and -Inf among finite values make the cells that use them
    transparent: every backend against the reference of the mesh without those cells; uvr-render
    renders the file (no "no finite values" refusal) to the same picture as the file without them.
-3. The corpus: a pole (an O-grid from radius 0: cells collapsed onto the axis), cells of aspect
+3. The corpus (Testing/Data/Stress, written by Scripts/generate-stress-meshes.py; sections 1 and 3
+   read it from there): a pole (an O-grid from radius 0: cells collapsed onto the axis), cells of aspect
    ratio 1000, coordinates offset by 1e6, scaled by 1e-6, and cells 1e-9 in size.
 """
 import math
@@ -106,9 +107,14 @@ def check_all(label, grid, prop, camera, reference_grid=None, pixels=False):
         T.check(ok, message)
 
 
+def stress(name):
+    """A mesh of the corpus as Testing/Data/Stress holds it (Scripts/generate-stress-meshes.py)."""
+    return data.read(T.data(os.path.join("Stress", name + ".vtu")))
+
+
 # 1. Seams.
-ring = S.o_grid()
-blocks = S.glued_blocks()
+ring = stress("ogrid-seam")
+blocks = stress("glued-blocks")
 sector = data.read(T.data("AngularSector.vtk"))
 sector_name = data.pick_array(sector)[0]
 sector.GetPointData().SetActiveScalars(sector_name)
@@ -193,15 +199,13 @@ T.check(result.returncode == 1 and len(lines) == 1 and "no finite values" in lin
         "uvr-render: an array without one finite value is refused in one line (%r)" % lines)
 
 # 3. The corpus.
-corpus = [
-    ("pole (cells collapsed onto the axis)", S.o_grid(nr=4, nt=12, nz=4, pole=True)),
-    ("aspect ratio 1000", S.slab()),
-    ("offset by 1e6", S.moved(S.glued_blocks(), offset=(1e6, -2e6, 1e6))),
-    ("scaled by 1e-6", S.moved(S.o_grid(nr=3, nt=12, nz=3), scale=1e-6)),
-    ("cells of 1e-9", S.moved(S.glued_blocks(4), scale=4e-9)),
-]
-for label, grid in corpus:
-    tets = uvr_split(grid)
+corpus = [("pole (cells collapsed onto the axis)", "pole"), ("aspect ratio 1000", "aspect-1000"),
+          ("offset by 1e6", "offset-1e6"), ("scaled by 1e-6", "scaled-1e-6"), ("cells of 1e-9", "cells-1e-9")]
+T.check(sorted(name for name, _ in S.corpus()) == sorted(f[:-4] for f in os.listdir(T.data("Stress"))
+                                                         if f.endswith(".vtu")),
+        "Testing/Data/Stress holds the corpus uvrstress.corpus() generates")
+for label, name in corpus:
+    tets = uvr_split(stress(name))
     prop = scene.standard_property(tets, "two-point", name="s")
     for view, (a, e) in (("oblique", (30, 20)), ("side", (90, 5))):
         check_all("%s, %s" % (label, view), tets, prop, scene.standard_camera(tets.GetBounds(), a, e))

@@ -150,3 +150,47 @@ def psnr(a, b, mask=None):
         mask = coverage(a, b)
     return vtkVolumeImageComparison.ComputePSNR(a, b, mask), \
         vtkVolumeImageComparison.CountMaskedPixels(a, mask)
+
+
+# The documented multi-rank pvbatch command. --disable-xdisplay-test: pvbatch otherwise probes the
+# X display and an OpenGL context on every rank and AND-reduces the answer; a probe that fails on
+# one rank (a transient GLX failure under Xvfb) turns remote rendering off, ParaView then renders
+# on rank 0 alone, and rank 0 waits forever in the collective redistribution for ordered
+# compositing (vtkDIYKdTreeUtilities::GenerateCuts) while rank 1 waits for RMIs: the hang.
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1",
+           # containers often forbid the shared-memory transport's single-copy (CMA) transfers
+           "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
+PVBATCH_FLAGS = ["--force-offscreen-rendering", "--disable-xdisplay-test"]
+
+
+def mpi_command(ranks, script, *args, mpiexec="mpiexec", pvbatch="pvbatch"):
+    return [mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", str(ranks), pvbatch] + \
+        PVBATCH_FLAGS + [script] + list(args)
+
+
+def run_mpi(command, env, timeout):
+    """Runs an MPI job in its own process group: ("ok" | "abort" | "hang", exit status, output).
+    A job still running after `timeout` seconds is a hang: its whole group is killed."""
+    import signal
+    import subprocess
+    process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               universal_newlines=True, start_new_session=True)
+    try:
+        output, _ = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        output, _ = process.communicate()
+        return "hang", None, output
+    return ("ok" if process.returncode == 0 else "abort"), process.returncode, output
+
+
+def mapper_gets_cells_unsplit(display):
+    """Whether the active volume mapper of a volume display was given cells other than tetrahedra
+    (on this rank): "MPVO Volume" hands UVR's mapper the cells as they are."""
+    active = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
+    mapper = active.GetActiveVolumeMapper() if active is not None else None
+    grid = mapper.GetInput() if mapper is not None else None
+    if grid is None:
+        return False
+    return any(grid.GetCellType(c) != 10 for c in range(min(grid.GetNumberOfCells(), 1000)))

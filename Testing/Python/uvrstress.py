@@ -126,3 +126,16 @@ def with_non_finite(grid, every=7):
     extract.SetCellList(keep)
     extract.Update()
     return out, extract.GetOutput()
+
+
+def corpus():
+    """(file name, grid) of the stress corpus in Testing/Data/Stress (Scripts/generate-stress-meshes.py)."""
+    return [
+        ("ogrid-seam", o_grid()),
+        ("glued-blocks", glued_blocks()),
+        ("pole", o_grid(nr=4, nt=12, nz=4, pole=True)),
+        ("aspect-1000", slab()),
+        ("offset-1e6", moved(glued_blocks(), offset=(1e6, -2e6, 1e6))),
+        ("scaled-1e-6", moved(o_grid(nr=3, nt=12, nz=3), scale=1e-6)),
+        ("cells-1e-9", moved(glued_blocks(4), scale=4e-9)),
+    ]
