@@ -868,7 +868,8 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
   {
     vtkWarningMacro(<< this->NumberOfCoincidentBoundaryFaces
                     << " boundary faces lie on other boundary faces through " << this->NumberOfDuplicatePoints
-                    << " duplicated points (unmerged seams are cracks); turn MergePoints on to close them.");
+                    << " duplicated points: an unmerged seam, a crack for whatever matches faces by point id (VTK's own "
+                       "mappers, most filters; UVR's renderers join it by coordinates). Turn MergePoints on to close it.");
   }
   vtkDebugMacro(<< this->GetReport() << "; fallback cells " << ListCells(fallback, this->NumberOfFallbackCells));
   return 1;

@@ -7,7 +7,8 @@
    order has many such faces on every mesh. FRONT_TO_BACK is the reverse; a model transform
    moves the eye into model coordinates (the order is right for the untransformed view).
 2. Bad input: a non-tetrahedral cell is an error naming the cell, and no cells come back;
-   duplicate points and non-manifold faces are warned about once per mesh; degenerate tets
+   duplicated seams are joined (ordered across) without a warning, non-manifold faces are
+   warned about once per mesh; degenerate tets
    are ordered without a word.
 3. VTK's vtkProjectedTetrahedraMapper with this sort (SetVisibilitySort) against the marched
    reference, SPX, Blunt Fin, Combustor, 128x128, standard view, two-point opacity, beside the
@@ -214,18 +215,32 @@ sort, messages, orders = traverse(hexes, 1)
 T.check(len(orders[-1]) == 0 and len(messages.errors) == 1 and "Cell 0" in messages.errors[0],
         "hexahedral input: one error naming cell 0, no cells")
 
-# Two tets glued by coordinates but not by ids: warned once, and again after the mesh changes.
+# Two tets glued by coordinates but not by ids (a duplicated seam): counted, joined without a word,
+# and ordered across the joined face (tet 0 lies above it, tet 1 below); counted again after the
+# mesh changes.
 duplicated = tet_grid(base + [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(3, 0, 1, 2), (6, 7, 5, 4)])
 sort, messages, orders = traverse(duplicated, 3)
-T.check(len(messages.warnings) == 1 and "2 boundary faces coincide" in messages.warnings[0]
-        and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
-        "duplicate points: one warning over 3 traversals, counting 2 coincident boundary faces")
-T.check(all(sorted(o) == [0, 1] for o in orders), "duplicate points: both cells still returned")
+T.check(len(messages.warnings) == 0 and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
+        "duplicate points: the seam is counted (%d coincident boundary faces) and joined without a warning (%s)"
+        % (sort.GetNumberOfDuplicateBoundaryFaces(), messages.warnings))
+T.check(all(sorted(o) == [0, 1] for o in orders), "duplicate points: both cells returned")
+for eye, expected in (((0.3, 0.3, 6.0), [1, 0]), ((0.3, 0.3, -6.0), [0, 1])):
+    camera = vtkCamera()
+    camera.SetPosition(*eye)
+    camera.SetFocalPoint(0.3, 0.3, 0.0)
+    camera.SetViewUp(0, 1, 0)
+    sort.SetCamera(camera)
+    sort.SetSortMode(Sort.MPVO)
+    sort.InitTraversal()
+    order = list(drain(sort))
+    T.check(order == expected and sort.CountOrderViolations() == 0,
+            "duplicate points, eye at z = %g: the order %s crosses the joined face (%s expected)"
+            % (eye[2], order, expected))
 duplicated.GetPoints().SetPoint(0, 0.0, 0.0, 0.0)
 duplicated.GetPoints().Modified()
 sort.InitTraversal()
-T.check(len(messages.warnings) == 2 and sort.GetAdjacencyBuildTime() > 0,
-        "duplicate points: the adjacency is rebuilt, and the warning repeated, once the points change")
+T.check(len(messages.warnings) == 0 and sort.GetAdjacencyBuildTime() > 0 and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
+        "duplicate points: the adjacency is rebuilt once the points change, the seam joined again")
 sort.InitTraversal()
 T.check(sort.GetAdjacencyBuildTime() == 0, "an unchanged mesh keeps its adjacency")
 
