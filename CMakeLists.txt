@@ -47,15 +47,13 @@ find_package(TetGen REQUIRED)
 find_package(CGAL REQUIRED)
 
 # Plain C++ kernels: no vtkObject, unit-tested on their own; the VTK modules link them privately.
-# They live beside the VTK classes that call them (Filters/Kernels, Rendering/Kernels).
-file(GLOB uvr_kernel_sources CONFIGURE_DEPENDS
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Kernels/*.cxx"
-  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Kernels/*.cxx")
-add_library(uvrKernels STATIC ${uvr_kernel_sources})
-target_include_directories(uvrKernels PUBLIC
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Kernels"
-  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Kernels")
-target_link_libraries(uvrKernels PUBLIC TetGen::TetGen CGAL::CGAL)
+# Three layers, each a target that sees only its own headers and those of the layers it links, so
+# the build refuses a kernel that includes a VTK header, or a rendering kernel that includes a
+# tetrahedralization kernel: Common/Kernels (the mesh view), Filters/Kernels (tetrahedralization,
+# the only users of TetGen and CGAL), Rendering/Kernels (adjacency, ordering, integration, walk).
+add_subdirectory(Common/Kernels)
+add_subdirectory(Filters/Kernels)
+add_subdirectory(Rendering/Kernels)
 
 vtk_module_scan(
   MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"

@@ -10,4 +10,4 @@ vtk_module_add_module(UVR::Rendering
   CLASSES ${classes}
   SOURCES uvrVTKTetMesh.cxx uvrVTKTransferFunction.cxx
   PRIVATE_HEADERS uvrVTKTetMesh.h uvrVTKTransferFunction.h)
-vtk_module_link(UVR::Rendering PRIVATE uvrKernels)
+vtk_module_link(UVR::Rendering PRIVATE uvrRenderingKernels)

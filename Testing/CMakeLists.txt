@@ -1,18 +1,42 @@
-# Unit tests of the plain C++ kernels: standalone programs, no VTK.
-set(uvr_unit_tests
+# Unit tests of the plain C++ kernels: standalone programs, no VTK; each links its layer only (the
+# rendering kernels' tests without TetGen and CGAL).
+set(uvr_filter_unit_tests
   TestCellSplit
+  TestPolyhedronTetrahedralizer
+  TestTetMeshVerifier)
+set(uvr_rendering_unit_tests
   TestCellWalkRayCaster
   TestFaceAdjacency
   TestMPVOSort
-  TestPolyhedronTetrahedralizer
   TestRayIntegration
-  TestTetMeshVerifier
   TestTetProjection)
-foreach (test IN LISTS uvr_unit_tests)
+foreach (test IN LISTS uvr_filter_unit_tests uvr_rendering_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
-  target_link_libraries(${test} PRIVATE uvrKernels)
+  if (test IN_LIST uvr_filter_unit_tests)
+    target_link_libraries(${test} PRIVATE uvrFilterKernels)
+  else ()
+    target_link_libraries(${test} PRIVATE uvrRenderingKernels)
+  endif ()
   add_test(NAME unit.${test} COMMAND ${test})
   set_tests_properties(unit.${test} PROPERTIES LABELS "unit")
+endforeach ()
+
+# The kernels' layering, checked by the build: each probe compiles with one kernel layer's own
+# settings and must fail on the header it names (a VTK header, or a tetrahedralization kernel seen
+# from a rendering kernel). The probes are not part of the normal build.
+foreach (probe IN ITEMS RenderingKernelIncludesVTK:uvrRenderingKernels:vtkObject.h
+                        RenderingKernelIncludesFilterKernel:uvrRenderingKernels:uvrCellSplit.h
+                        FilterKernelIncludesVTK:uvrFilterKernels:vtkObject.h)
+  string(REPLACE ":" ";" parts "${probe}")
+  list(GET parts 0 name)
+  list(GET parts 1 layer)
+  list(GET parts 2 header)
+  add_library(uvrLayering${name} OBJECT EXCLUDE_FROM_ALL Cxx/Layering/${name}.cxx)
+  target_link_libraries(uvrLayering${name} PRIVATE ${layer})
+  add_test(NAME build.Layering${name}
+    COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target uvrLayering${name})
+  set_tests_properties(build.Layering${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${header}: No such file or directory" RUN_SERIAL ON LABELS "unit")
 endforeach ()
 
 if (NOT UVR_WRAP_PYTHON)
