@@ -8,6 +8,6 @@ set(classes
 
 vtk_module_add_module(UVR::Rendering
   CLASSES ${classes}
-  SOURCES uvrVTKTetMesh.cxx uvrVTKTransferFunction.cxx
-  PRIVATE_HEADERS uvrVTKTetMesh.h uvrVTKTransferFunction.h)
+  SOURCES uvrVTKScalars.cxx uvrVTKTetMesh.cxx uvrVTKTransferFunction.cxx
+  PRIVATE_HEADERS uvrVTKScalars.h uvrVTKTetMesh.h uvrVTKTransferFunction.h)
 vtk_module_link(UVR::Rendering PRIVATE uvrRenderingKernels)

@@ -4,6 +4,7 @@
 
 #include "uvrCellWalkRayCaster.h"
 #include "uvrSMPScope.h"
+#include "uvrVTKScalars.h"
 #include "uvrRayIntegration.h"
 #include "uvrTetProjection.h"
 #include "uvrTransferFunction.h"
@@ -1067,25 +1068,7 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateScalars()
                                           << (cells ? " cells." : " points."));
     return false;
   }
-  impl.Scalars.resize(n);
-  const int nc = scalars->GetNumberOfComponents();
-  for (vtkIdType p = 0; p < n; ++p)
-  {
-    if (component >= 0)
-    {
-      impl.Scalars[p] = scalars->GetComponent(p, component);
-    }
-    else
-    {
-      double sum = 0.0;
-      for (int c = 0; c < nc; ++c)
-      {
-        const double v = scalars->GetComponent(p, c);
-        sum += v * v;
-      }
-      impl.Scalars[p] = std::sqrt(sum);
-    }
-  }
+  uvr::ConvertScalars(scalars, n, component, impl.Scalars);
   impl.ScalarArray = scalars;
   impl.ScalarTime = scalars->GetMTime();
   impl.ScalarComponent = component;

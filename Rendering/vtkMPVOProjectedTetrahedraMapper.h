@@ -26,7 +26,7 @@
  * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than
  * tetrahedra (hexahedra, wedges, pyramids, prisms, polyhedra, quadratic cells) are split
  * crack-free by vtkCrackFreeTetrahedralize first, once, and again only when the input changes.
- * A tet with a NaN scalar is not drawn (transparent). Cell scalars are constant per tet.
+ * A tet with a NaN or infinite scalar is not drawn (transparent). Cell scalars are constant per tet.
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
  * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,
@@ -86,7 +86,9 @@ public:
   ///@}
 
   ///@{
-  /// The component of the scalars rendered; -1 renders their magnitude. Default 0.
+  /// The component of the scalars rendered; -1 renders their magnitude (a one-component array its
+  /// signed value, as VTK's colour mapping does). Default 0. The same rule on every backend and in
+  /// vtkCellWalkRayCaster (uvrVTKScalars.h).
   vtkSetClampMacro(ScalarComponent, int, -1, VTK_INT_MAX);
   vtkGetMacro(ScalarComponent, int);
   ///@}

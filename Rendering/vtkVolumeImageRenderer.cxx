@@ -11,6 +11,7 @@
 #include "vtkPointData.h"
 #include "vtkSMPTools.h"
 #include "uvrSMPScope.h"
+#include "uvrVTKScalars.h"
 #include "vtkTimerLog.h"
 #include "vtkVolumeProperty.h"
 
@@ -87,17 +88,7 @@ vtkImageData* vtkVolumeImageRenderer::GetOutput()
 
 double vtkVolumeImageRenderer::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
 {
-  if (this->ArrayComponent >= 0 || scalars->GetNumberOfComponents() == 1)
-  {
-    return scalars->GetComponent(id, this->ArrayComponent < 0 ? 0 : this->ArrayComponent);
-  }
-  double sum = 0;
-  for (int c = 0; c < scalars->GetNumberOfComponents(); ++c)
-  {
-    const double v = scalars->GetComponent(id, c);
-    sum += v * v;
-  }
-  return std::sqrt(sum);
+  return uvr::ScalarAt(scalars, id, this->ArrayComponent);
 }
 
 bool vtkVolumeImageRenderer::Render()

@@ -69,7 +69,8 @@ public:
   ///@}
 
   ///@{
-  /// Component of a multi-component array; -1 uses the magnitude. Default 0.
+  /// Component of a multi-component array; -1 uses the magnitude (a one-component array its signed
+  /// value, as in vtkMPVOProjectedTetrahedraMapper). Default 0.
   vtkSetMacro(ArrayComponent, int);
   vtkGetMacro(ArrayComponent, int);
   ///@}

@@ -17,6 +17,10 @@ vtkMarchedVolumeReference; for the seams also no covered pixel more than 10/255 
 3. The corpus (Testing/Data/Stress, written by Scripts/generate-stress-meshes.py; sections 1 and 3
    read it from there): a pole (an O-grid from radius 0: cells collapsed onto the axis), cells of aspect
    ratio 1000, coordinates offset by 1e6, scaled by 1e-6, and cells 1e-9 in size.
+4. One scalar rule on every backend: component -1 ("magnitude") of a one-component array with
+   negative values is its signed value (as VTK's colour mapping takes it), for the mapper's CPU
+   and OpenGL backends and vtkCellWalkRayCaster alike, and magnitude of a 3-component array is the
+   vector's length; both against the reference of the array those rules give.
 """
 import math
 import os
@@ -27,7 +31,7 @@ import uvrstress as S
 import uvrtesting as T
 import uvr
 from uvr import data, scene
-from vtkmodules.vtkCommonCore import vtkObject
+from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkObject
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
@@ -134,8 +138,6 @@ seam_views = {
 }
 for name, grid in (("ring", ring), ("blocks", blocks), ("AngularSector.vtk", sector)):
     for split_label, split in (("vtkDataSetTriangleFilter", vtk_split), ("vtkCrackFreeTetrahedralize", uvr_split)):
-        if name == "AngularSector.vtk" and split is vtk_split:
-            continue  # hexahedra beside pyramids: VTK's split is not conforming there, seams or not
         tets = split(grid)
         sort = uvr.vtkMPVOVisibilitySort()
         sort.SetInput(tets)
@@ -209,4 +211,48 @@ for label, name in corpus:
     prop = scene.standard_property(tets, "two-point", name="s")
     for view, (a, e) in (("oblique", (30, 20)), ("side", (90, 5))):
         check_all("%s, %s" % (label, view), tets, prop, scene.standard_camera(tets.GetBounds(), a, e))
+
+# 4. One scalar rule.
+signed = uvr_split(stress("glued-blocks"))
+values = signed.GetPointData().GetArray("s")
+shift = 0.5 * (values.GetRange()[0] + values.GetRange()[1])
+for p in range(values.GetNumberOfTuples()):
+    values.SetValue(p, values.GetValue(p) - shift)  # negative and positive values
+vectors = vtkDoubleArray()
+vectors.SetName("v")
+vectors.SetNumberOfComponents(3)
+length = vtkDoubleArray()
+length.SetName("length")
+for p in range(values.GetNumberOfTuples()):
+    x = values.GetValue(p)
+    vectors.InsertNextTuple3(0.6 * x, -0.8 * x, 0.0)
+    length.InsertNextValue(abs(x))
+signed.GetPointData().AddArray(vectors)
+signed.GetPointData().AddArray(length)
+camera = scene.standard_camera(signed.GetBounds())
+for array, component, expected in (("s", -1, "s"), ("v", -1, "length")):
+    prop = scene.standard_property(signed, "two-point", name=expected)
+    reference = scene.reference(signed, prop, camera, size=SIZE, array=expected)
+    for label, backend in (("CPU", M.CPU), ("OPENGL", M.OPENGL), ("vtkCellWalkRayCaster", None)):
+        if backend is None:
+            from uvr import vtkCellWalkRayCaster
+            caster = vtkCellWalkRayCaster()
+            caster.SetInputData(signed)
+            caster.SetVolumeProperty(prop)
+            caster.SetCamera(camera)
+            caster.SetSize(*SIZE)
+            caster.SetArrayName(array)
+            caster.SetArrayComponent(component)
+            caster.Render()
+            image = caster.GetOutput()
+        else:
+            mapper = M()
+            mapper.SetBackend(backend)
+            mapper.SetScalarComponent(component)
+            image = scene.render_image(signed, mapper, prop, camera, array=array, size=SIZE)
+        value = scene.psnr(reference, image)
+        T.figure("component %d of '%s', %s: PSNR against '%s' (dB)" % (component, array, label, expected), value)
+        T.check(value >= BAR, "component %d of '%s' (%d component(s)), %s: renders '%s', %.1f dB >= %.0f"
+                % (component, array, signed.GetPointData().GetArray(array).GetNumberOfComponents(), label,
+                   expected, value, BAR))
 T.finish()

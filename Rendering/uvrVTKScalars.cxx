@@ -1,0 +1,33 @@
+#include "uvrVTKScalars.h"
+
+#include "vtkDataArray.h"
+
+#include <cmath>
+
+namespace uvr
+{
+double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component)
+{
+  const int components = scalars->GetNumberOfComponents();
+  if (component >= 0 || components == 1)
+  {
+    return scalars->GetComponent(id, component < 0 ? 0 : component);
+  }
+  double sum = 0.0;
+  for (int c = 0; c < components; ++c)
+  {
+    const double v = scalars->GetComponent(id, c);
+    sum += v * v;
+  }
+  return std::sqrt(sum);
+}
+
+void ConvertScalars(vtkDataArray* scalars, vtkIdType count, int component, std::vector<double>& out)
+{
+  out.resize(static_cast<std::size_t>(count));
+  for (vtkIdType id = 0; id < count; ++id)
+  {
+    out[static_cast<std::size_t>(id)] = ScalarAt(scalars, id, component);
+  }
+}
+}
