@@ -29,7 +29,8 @@ from vtkmodules.vtkRenderingCore import vtkCellCenterDepthSort
 
 VIEWS = ((30.0, 20.0, False), (120.0, -40.0, False), (-60.0, 70.0, False),
          (200.0, 35.0, True), (-75.0, -15.0, True))
-MODES = {"MPVO": 0, "MPVONC": 1, "MPVONC_DEFER_BOUNDARY": 2, "IMAGE_SPACE_EXACT": 3}
+MODES = {name: getattr(uvr.vtkMPVOVisibilitySort, name)  # the class's own values and names
+         for name in ("MPVO", "MPVONC", "MPVONC_DEFER_BOUNDARY", "IMAGE_SPACE_EXACT")}
 
 
 def drain(sort, keep=None):

@@ -1,4 +1,5 @@
 #include "vtkMPVOProjectedTetrahedraMapper.h"
+#include "vtkMPVOVisibilitySort.h"
 
 #include "vtkCrackFreeTetrahedralize.h"
 
@@ -1940,8 +1941,7 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
-  const char* sortModes[4] = { "MPVO", "MPVONC", "MPVONCDeferBoundary", "ImageSpaceExact" };
-  os << indent << "SortMode: " << sortModes[this->SortMode] << "\n";
+  os << indent << "SortMode: " << vtkMPVOVisibilitySort::GetSortModeName(this->SortMode) << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
   const char* projectionMethods[2] = { "BackFaces", "ShirleyTuchman" };
   os << indent << "ProjectionMethod: " << projectionMethods[this->ProjectionMethod] << "\n";

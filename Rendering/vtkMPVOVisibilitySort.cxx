@@ -51,9 +51,9 @@ vtkMPVOVisibilitySort::vtkMPVOVisibilitySort()
 
 vtkMPVOVisibilitySort::~vtkMPVOVisibilitySort() = default;
 
-const char* vtkMPVOVisibilitySort::GetSortModeAsString()
+const char* vtkMPVOVisibilitySort::GetSortModeName(int mode)
 {
-  switch (this->SortMode)
+  switch (mode)
   {
     case MPVO:
       return "MPVO";
@@ -61,8 +61,10 @@ const char* vtkMPVOVisibilitySort::GetSortModeAsString()
       return "MPVONC";
     case MPVONC_DEFER_BOUNDARY:
       return "MPVONC_DEFER_BOUNDARY";
-    default:
+    case IMAGE_SPACE_EXACT:
       return "IMAGE_SPACE_EXACT";
+    default:
+      return "unknown";
   }
 }
 

@@ -80,7 +80,10 @@ public:
   void SetSortModeToMPVONC() { this->SetSortMode(MPVONC); }
   void SetSortModeToMPVONCDeferBoundary() { this->SetSortMode(MPVONC_DEFER_BOUNDARY); }
   void SetSortModeToImageSpaceExact() { this->SetSortMode(IMAGE_SPACE_EXACT); }
-  const char* GetSortModeAsString();
+  const char* GetSortModeAsString() { return vtkMPVOVisibilitySort::GetSortModeName(this->SortMode); }
+  /// The name of a sort mode value (MPVO, MPVONC, MPVONC_DEFER_BOUNDARY, IMAGE_SPACE_EXACT), the one
+  /// spelling vtkMPVOProjectedTetrahedraMapper's PrintSelf uses too; "unknown" for another value.
+  static const char* GetSortModeName(int mode);
   ///@}
 
   ///@{
