@@ -1,6 +1,6 @@
-#include "uvrSMPScope.h"
 #include "vtkCrackFreeTetrahedralize.h"
 
+#include "uvrSMPScope.h"
 #include "uvrCellSplit.h"
 #include "uvrDataSetCells.h"
 #include "uvrExactPredicates.h"

@@ -1,6 +1,7 @@
 #include "vtkCellWalkRayCaster.h"
 
 #include "uvrCellWalkRayCaster.h"
+#include "uvrVTKScalars.h"
 #include "uvrVTKTetMesh.h"
 #include "uvrVTKTransferFunction.h"
 
@@ -135,11 +136,7 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
     !cache.ScalarsCurrent)
   {
     const vtkIdType nvalues = cellScalars ? this->Input->GetNumberOfCells() : view.NumberOfPoints;
-    cache.Scalars.resize(nvalues);
-    for (vtkIdType id = 0; id < nvalues; ++id)
-    {
-      cache.Scalars[id] = this->ScalarValue(scalars, id);
-    }
+    uvr::ConvertScalars(scalars, nvalues, this->ArrayComponent, cache.Scalars);
     cache.ScalarArray = scalars;
     cache.ScalarTime = scalars->GetMTime();
     cache.ScalarComponent = this->ArrayComponent;

@@ -1,7 +1,7 @@
 #include "vtkMPVOProjectedTetrahedraMapper.h"
-#include "vtkMPVOVisibilitySort.h"
 
 #include "vtkCrackFreeTetrahedralize.h"
+#include "vtkMPVOVisibilitySort.h"
 
 #include "uvrCellWalkRayCaster.h"
 #include "uvrSMPScope.h"
@@ -745,27 +745,27 @@ struct ClassifyTets
     for (vtkIdType t = begin; t < end; ++t)
     {
       double lo, hi;
+      bool finite;
       if (this->CellScalars)
       {
         lo = hi = this->Scalars[t];
+        finite = std::isfinite(lo);
       }
       else
       {
         const std::int64_t* ids = this->Tets + 4 * t;
         lo = hi = this->Scalars[ids[0]];
+        finite = std::isfinite(lo);
         for (int k = 1; k < 4; ++k)
         {
           const double s = this->Scalars[ids[k]];
           lo = std::min(lo, s);
           hi = std::max(hi, s);
-          if (!std::isfinite(s))
-          {
-            lo = s;
-          }
+          finite = finite && std::isfinite(s);
         }
       }
       // NaN and +-Inf (divergence, masked cells) make the tet transparent, as in the cell walk.
-      this->Visible[t] = std::isfinite(lo) && std::isfinite(hi) && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
+      this->Visible[t] = finite && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
     }
   }
 };

@@ -1,5 +1,8 @@
 #include "vtkVolumeImageRenderer.h"
 
+#include "uvrSMPScope.h"
+#include "uvrVTKScalars.h"
+
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
@@ -10,8 +13,6 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkSMPTools.h"
-#include "uvrSMPScope.h"
-#include "uvrVTKScalars.h"
 #include "vtkTimerLog.h"
 #include "vtkVolumeProperty.h"
 

@@ -375,31 +375,31 @@ void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::
     this->JoinedIds.assign(joinedTets, joinedTets + 4 * mesh.NumberOfTets);
     this->AdjacentTets.assign(neighbors.begin(), neighbors.end());
   }
-  this->SetScalarsAndPack(pointScalars, mesh.Tets, joined ? joinedTets : nullptr, neighbors.data());
+  this->CopyPointScalars(pointScalars);
+  this->PackTets(mesh.Tets, joined ? joinedTets : nullptr, neighbors.data());
 }
 
 void CellWalkRayCaster::SetPointScalars(const double* pointScalars)
 {
-  if (this->OwnIds.empty())
+  this->CopyPointScalars(pointScalars);
+  if (!this->OwnIds.empty())
   {
-    for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
-    {
-      this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
-    }
-    return;
+    this->PackTets(this->OwnIds.data(), this->JoinedIds.data(), this->AdjacentTets.data());
   }
-  this->SetScalarsAndPack(pointScalars, this->OwnIds.data(), this->JoinedIds.data(), this->AdjacentTets.data());
 }
 
-void CellWalkRayCaster::SetScalarsAndPack(
-  const double* pointScalars, const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors)
+void CellWalkRayCaster::CopyPointScalars(const double* pointScalars)
 {
-  const std::int64_t numberOfPoints = static_cast<std::int64_t>(this->PointRecords.size());
-  const std::int64_t numberOfTets = static_cast<std::int64_t>(this->Tets.size());
   for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
   {
     this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
   }
+}
+
+void CellWalkRayCaster::PackTets(const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors)
+{
+  const std::int64_t numberOfPoints = static_cast<std::int64_t>(this->PointRecords.size());
+  const std::int64_t numberOfTets = static_cast<std::int64_t>(this->Tets.size());
   // A corner on a joined seam takes its joined id only where its own scalar equals the joined
   // point's: where the field jumps across the seam both sides keep their own points (and so
   // their own values), the face stays boundary and the walk re-enters across it.

@@ -155,8 +155,10 @@ private:
   /// The points of local face `face` of `tet`, in kTetFaceVertices order.
   void ProjectFace(const Ray& ray, std::int64_t tet, int face, Vertex* v) const;
   bool ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const;
-  void SetScalarsAndPack(const double* pointScalars, const std::int64_t* ownIds, const std::int64_t* joinedIds,
-    const std::int64_t* neighbors);
+  void CopyPointScalars(const double* pointScalars);
+  /// Packs the tets from their own ids, their joined ids (nullptr: none) and their neighbours, with
+  /// the joins the current point scalars allow, and collects the boundary faces.
+  void PackTets(const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors);
 
   /// One tet of the walk, half a cache line: its point ids in increasing order (local face f opposite
   /// point f), and across each face 4 * neighbour + the neighbour's local face there (-1: boundary).

@@ -133,16 +133,17 @@ void FaceAdjacency::JoinSeams(const TetMeshView& mesh)
         return coordinate(a, k) < coordinate(b, k);
     return a < b;
   };
+  auto same = [&](std::int64_t a, std::int64_t b) {
+    return coordinate(a, 0) == coordinate(b, 0) && coordinate(a, 1) == coordinate(b, 1) &&
+      coordinate(a, 2) == coordinate(b, 2);
+  };
   std::sort(points.begin(), points.end(), less);
-  this->Joined.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
   std::vector<std::int64_t> smallest(static_cast<std::size_t>(mesh.NumberOfPoints), -1);
   bool any = false;
   for (std::size_t run = 0; run < points.size();)
   {
     std::size_t runEnd = run + 1;
-    while (runEnd < points.size() && coordinate(points[run], 0) == coordinate(points[runEnd], 0) &&
-      coordinate(points[run], 1) == coordinate(points[runEnd], 1) &&
-      coordinate(points[run], 2) == coordinate(points[runEnd], 2))
+    while (runEnd < points.size() && same(points[run], points[runEnd]))
       ++runEnd;
     for (std::size_t i = run + 1; i < runEnd; ++i)
       smallest[points[i]] = points[run]; // ids increase within a run
@@ -150,10 +151,8 @@ void FaceAdjacency::JoinSeams(const TetMeshView& mesh)
     run = runEnd;
   }
   if (!any)
-  {
-    this->Joined.clear();
     return;
-  }
+  this->Joined.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
   for (std::int64_t& id : this->Joined)
     if (id >= 0 && id < mesh.NumberOfPoints && smallest[id] >= 0)
       id = smallest[id];

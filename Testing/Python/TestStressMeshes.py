@@ -31,6 +31,7 @@ import uvrstress as S
 import uvrtesting as T
 import uvr
 from uvr import data, scene
+from vtkmodules.util.vtkConstants import VTK_UNSIGNED_CHAR
 from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkObject
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
 from vtkmodules.vtkIOImage import vtkPNGReader
@@ -85,13 +86,13 @@ def far_off_pixels(reference, image, limit=10.0 / 255.0):
     ref = reference.GetPointData().GetScalars()
     img = image.GetPointData().GetScalars()
     cover = scene.coverage(reference)
+    # the reference and the cell walk are float in [0, 1]; the window images are 8-bit
+    scale = 255.0 if img.GetDataType() == VTK_UNSIGNED_CHAR else 1.0
     count = 0
     for p in range(ref.GetNumberOfTuples()):
         if cover.GetValue(p) == 0:
             continue
         a, b = ref.GetTuple3(p), img.GetTuple3(p)
-        # the reference is float in [0, 1]; the window images are 8-bit
-        scale = 255.0 if max(b) > 1.0 or img.GetDataTypeAsString() == "unsigned_char" else 1.0
         if max(abs(a[k] - b[k] / scale) for k in range(3)) > limit:
             count += 1
     return count

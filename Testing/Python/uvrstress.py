@@ -74,10 +74,9 @@ def glued_blocks(n=6, seam=None):
 def moved(grid, scale=1.0, offset=(0.0, 0.0, 0.0)):
     """The grid with its points at scale * p + offset (the scalars stay): geo-referenced meshes
     (offset 1e6), micro-scale ones (scale 1e-6), cells of 1e-9."""
-    from vtkmodules.vtkCommonCore import vtkPoints as Points
     out = vtkUnstructuredGrid()
     out.DeepCopy(grid)
-    points = Points()
+    points = vtkPoints()
     points.SetDataTypeToDouble()
     source = grid.GetPoints()
     for p in range(source.GetNumberOfPoints()):
