@@ -17,6 +17,7 @@ option(UVR_WRAP_PYTHON "Build the Python package 'uvr'" ON)
 option(BUILD_TESTING "Build the tests" ON)
 option(BUILD_SHARED_LIBS "Build the UVR modules as shared libraries (the plugin and Python share them)" ON)
 option(UVR_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UVR_ENABLE_OPENGL "Build UVR::RenderingOpenGL2 (the mapper) and the ParaView plugin; OFF builds the CPU renderers alone, without OpenGL" ON)
 
 if (UVR_ENABLE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -28,8 +29,10 @@ set(uvr_vtk_components
   FiltersCore FiltersGeneral FiltersGeometry
   IOLegacy IOXML IOParallelXML IOExodus IOImage
   ImagingCore
-  RenderingCore RenderingVolume RenderingVolumeOpenGL2 RenderingOpenGL2
-  TestingRendering)
+  RenderingCore)
+if (UVR_ENABLE_OPENGL)
+  list(APPEND uvr_vtk_components RenderingVolume RenderingOpenGL2)
+endif ()
 
 if (UVR_USE_PARAVIEW)
   # Only the components UVR uses: each one pulls its own external dependencies into the configure.
@@ -55,10 +58,19 @@ add_subdirectory(Common/Kernels)
 add_subdirectory(Filters/Kernels)
 add_subdirectory(Rendering/Kernels)
 
+# VTK's own split: UVR::Rendering (the CPU renderers, the sort) needs no OpenGL;
+# UVR::RenderingOpenGL2 holds the mapper.
+set(uvr_module_files
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
+set(uvr_requested_modules UVR::Filters UVR::Rendering)
+if (UVR_ENABLE_OPENGL)
+  list(APPEND uvr_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/OpenGL2/vtk.module")
+  list(APPEND uvr_requested_modules UVR::RenderingOpenGL2)
+endif ()
 vtk_module_scan(
-  MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
-                    "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
-  REQUEST_MODULES   UVR::Filters UVR::Rendering
+  MODULE_FILES      ${uvr_module_files}
+  REQUEST_MODULES   ${uvr_requested_modules}
   PROVIDES_MODULES  uvr_modules
   ENABLE_TESTS      OFF)
 
@@ -88,9 +100,9 @@ if (UVR_WRAP_PYTHON)
   add_subdirectory(Apps)
 endif ()
 
-if (UVR_USE_PARAVIEW)
+if (UVR_USE_PARAVIEW AND UVR_ENABLE_OPENGL)
   # The ParaView plugin (Plugin/): its representation module needs ParaView::RemotingViews,
-  # so it is scanned and built here, beside UVR's two modules, and not Python-wrapped.
+  # so it is scanned and built here, beside UVR's own modules, and not Python-wrapped.
   vtk_module_scan(
     MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/Representation/vtk.module"
     REQUEST_MODULES   UVR::ParaViewRepresentation

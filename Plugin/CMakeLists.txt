@@ -1,4 +1,4 @@
-# The ParaView plugin "UVR": UVR's two VTK modules and the representation module
+# The ParaView plugin "UVR": UVR's three VTK modules and the representation module
 # (Representation/, built at the top level because it needs ParaView::RemotingViews),
 # client-server wrapped, plus the server-manager XML. paraview_plugin_build() in the
 # top-level CMakeLists.txt puts the plugin at
@@ -8,7 +8,7 @@ paraview_add_plugin(UVR
   VERSION "${PROJECT_VERSION}"
   # The in-GUI help pages need Qt's xmlpatterns, which Debian's ParaView does not bring.
   XML_DOCUMENTATION OFF
-  MODULES UVR::Filters UVR::Rendering UVR::ParaViewRepresentation
+  MODULES UVR::Filters UVR::Rendering UVR::RenderingOpenGL2 UVR::ParaViewRepresentation
   SERVER_MANAGER_XML
     uvr_filters.xml
     uvr_representations.xml)

@@ -15,8 +15,8 @@
  * vtkSMPTools over 16x16 tiles. No OpenGL and no display.
  *
  * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with
- * point scalars (linear in each tet) or cell scalars (constant in each tet). The face adjacency is built once per mesh and kept until the
- * input changes.
+ * point scalars (linear in each tet) or cell scalars (constant in each tet). The face adjacency
+ * is built once per mesh and kept until the input changes.
  */
 #ifndef vtkCellWalkRayCaster_h
 #define vtkCellWalkRayCaster_h
@@ -26,15 +26,6 @@
 
 #include <memory>
 
-class vtkCamera;
-#ifndef __VTK_WRAP__
-namespace uvr
-{
-class CellWalkRayCaster;
-struct Camera;
-struct RayCastStats;
-}
-#endif
 
 class UVRRENDERING_EXPORT vtkCellWalkRayCaster : public vtkVolumeImageRenderer
 {
@@ -73,27 +64,12 @@ public:
   /// Seconds the last Render() spent building the face adjacency (0 when it was cached).
   vtkGetMacro(AdjacencyBuildTime, double);
 
-#ifndef __VTK_WRAP__
-  ///@{
-  /// C++ only, shared with the CPU backend of vtkMPVOProjectedTetrahedraMapper.
-  /// ConvertCamera fills the kernel's camera from a vtkCamera (world coordinates); false when the
-  /// camera uses what the kernel does not model (a horizontal view angle, an off-axis projection,
-  /// a window centre or view shear): it then stands for the plain camera.
-  /// RenderTiles renders every pixel of a set-up kernel into image (4 floats a pixel, see
-  /// uvr::CellWalkRayCaster::RenderRows), 16x16 tiles spread over vtkSMPTools, and returns the
-  /// summed counts; given a `progress` caster, in bands, with its progress events.
-  static bool ConvertCamera(vtkCamera* camera, uvr::Camera& out);
-  static uvr::RayCastStats RenderTiles(
-    const uvr::CellWalkRayCaster& caster, float* image, vtkCellWalkRayCaster* progress = nullptr);
-  ///@}
-#endif
 
 protected:
   vtkCellWalkRayCaster();
   ~vtkCellWalkRayCaster() override;
 
   bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) override;
-  bool UpdateMesh();
 
   int IntegrationMode = EXACT;
   double TerminationOpacity = 0.995;
@@ -107,8 +83,8 @@ private:
   vtkCellWalkRayCaster(const vtkCellWalkRayCaster&) = delete;
   void operator=(const vtkCellWalkRayCaster&) = delete;
 
-  struct MeshCache;
-  std::unique_ptr<MeshCache> Cache;
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
 };
 
 #endif

@@ -39,7 +39,20 @@ foreach (probe IN ITEMS RenderingKernelIncludesVTK:uvrRenderingKernels:vtkObject
     PASS_REGULAR_EXPRESSION "${header}: No such file or directory" RUN_SERIAL ON LABELS "unit")
 endforeach ()
 
-if (NOT UVR_WRAP_PYTHON)
+# The VTK classes of UVR::Rendering without OpenGL or Python (also in the sanitizer build, which
+# is configured with UVR_ENABLE_OPENGL=OFF).
+add_executable(TestCPURenderers Cxx/VTK/TestCPURenderers.cxx)
+target_link_libraries(TestCPURenderers PRIVATE UVR::Rendering UVR::Filters)
+add_test(NAME vtk.TestCPURenderers COMMAND TestCPURenderers)
+set_tests_properties(vtk.TestCPURenderers PROPERTIES LABELS "unit")
+# UVR::Rendering links no OpenGL: its library needs neither VTK's OpenGL module nor GL itself.
+add_test(NAME build.RenderingWithoutOpenGL
+  COMMAND "${CMAKE_COMMAND}" "-DLIBRARY=$<TARGET_FILE:UVR::Rendering>"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckNoOpenGL.cmake")
+set_tests_properties(build.RenderingWithoutOpenGL PROPERTIES LABELS "unit")
+
+# The Python tests drive the mapper as well: they need the OpenGL module.
+if (NOT UVR_WRAP_PYTHON OR NOT UVR_ENABLE_OPENGL)
   return ()
 endif ()
 

@@ -12,3 +12,9 @@ add_library(uvrRenderingKernels STATIC
   uvrVisibilityOrderCheck.cxx)
 target_include_directories(uvrRenderingKernels PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(uvrRenderingKernels PUBLIC uvrCommonKernels)
+
+# The rendering kernels' headers without their code, for UVR::RenderingOpenGL2: it links
+# UVR::Rendering, which holds (and exports) the kernels, so linking them again would copy them.
+add_library(uvrRenderingKernelHeaders INTERFACE)
+target_include_directories(uvrRenderingKernelHeaders INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(uvrRenderingKernelHeaders INTERFACE uvrCommonKernels)

@@ -57,14 +57,20 @@
 #ifndef vtkMPVOProjectedTetrahedraMapper_h
 #define vtkMPVOProjectedTetrahedraMapper_h
 
-#include "uvrRenderingModule.h"
+#include "uvrRenderingOpenGL2Module.h"
 #include "vtkUnstructuredGridVolumeMapper.h"
 
 #include <memory>
 
-class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+#ifndef __VTK_WRAP__
+namespace uvr
+{
+struct OpenGLVolumeFrame;
+}
+#endif
 
-class UVRRENDERING_EXPORT vtkMPVOProjectedTetrahedraMapper : public vtkUnstructuredGridVolumeMapper
+class UVRRENDERINGOPENGL2_EXPORT vtkMPVOProjectedTetrahedraMapper : public vtkUnstructuredGridVolumeMapper
 {
 public:
   static vtkMPVOProjectedTetrahedraMapper* New();
@@ -202,16 +208,17 @@ protected:
   vtkMPVOProjectedTetrahedraMapper();
   ~vtkMPVOProjectedTetrahedraMapper() override;
 
-  bool UpdateMesh();
-  bool UpdateScalars();
-
-  struct Frame;
-  int ResolveBackend(vtkOpenGLRenderWindow* window);
-  bool ReadOpaqueDepth(Frame& frame);
-  bool RenderOpenGL(Frame& frame);
-  bool RenderCPU(Frame& frame);
-  bool Composite(Frame& frame);
+  /// The input's tetrahedra (split when needed) and the selected scalars; false, with an error
+  /// message, on unusable input.
+  bool UpdateInput();
+  /// OPENGL or CPU for this frame (needs the current context).
+  int ResolveBackend();
   void RenderFrame(vtkRenderer* renderer, vtkVolume* volume);
+#ifndef __VTK_WRAP__
+  /// The backends: the premultiplied volume image of the frame, nullptr when there is none.
+  vtkTextureObject* RenderOpenGL(uvr::OpenGLVolumeFrame& frame);
+  vtkTextureObject* RenderCPU(uvr::OpenGLVolumeFrame& frame);
+#endif
 
   int IntegrationMode = EXACT;
   int ScalarComponent = 0;

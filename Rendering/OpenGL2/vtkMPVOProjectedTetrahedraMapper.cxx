@@ -1,0 +1,382 @@
+#include "vtkMPVOProjectedTetrahedraMapper.h"
+
+#include "vtkMPVOVisibilitySort.h"
+
+#include "uvrCellWalkRayCaster.h"
+#include "uvrMPVOSort.h"
+#include "uvrOpenGLTetDrawer.h"
+#include "uvrOpenGLVolumeCompositor.h"
+#include "uvrOpenGLVolumeFrame.h"
+#include "uvrSMPScope.h"
+#include "uvrVTKCellWalk.h"
+#include "uvrVTKTransferFunction.h"
+#include "uvrVTKVolumeInput.h"
+
+#include "vtkCamera.h"
+#include "vtkDataArray.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLError.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtkRenderer.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+#include <cctype>
+#include <memory>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkMPVOProjectedTetrahedraMapper);
+
+// SortMode's values are the kernel's modes.
+static_assert(int(vtkMPVOProjectedTetrahedraMapper::MPVO) == int(uvr::MPVOSort::MPVO) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MPVONC) == int(uvr::MPVOSort::MPVONC) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MPVONC_DEFER_BOUNDARY) == int(uvr::MPVOSort::MPVONCDeferBoundary) &&
+    int(vtkMPVOProjectedTetrahedraMapper::IMAGE_SPACE_EXACT) == int(uvr::MPVOSort::ImageSpaceExact),
+  "sort modes");
+
+struct vtkMPVOProjectedTetrahedraMapper::Internals
+{
+  uvr::VTKVolumeInput Input;
+  uvr::OpenGLTetDrawer Drawer;
+  uvr::VTKCellWalk Walk;
+  std::vector<float> CPUImage;
+  uvr::OpenGLVolumeCompositor Compositor;
+  vtkOpenGLRenderWindow* Context = nullptr;
+  // Backend choice: the context's GL_RENDERER, read once; -1 until read.
+  int SoftwareRenderer = -1;
+  std::string RendererString;
+  bool WarnedTextureBuffer = false;
+  bool WarnedDepth = false;
+  bool WarnedCamera = false;
+
+  void Release(vtkWindow* window)
+  {
+    this->Drawer.ReleaseGraphicsResources(window);
+    this->Compositor.ReleaseGraphicsResources(window);
+    this->SoftwareRenderer = -1;
+    this->Context = nullptr;
+  }
+};
+
+vtkMPVOProjectedTetrahedraMapper::vtkMPVOProjectedTetrahedraMapper()
+  : Impl(std::make_unique<Internals>())
+{
+}
+
+vtkMPVOProjectedTetrahedraMapper::~vtkMPVOProjectedTetrahedraMapper()
+{
+  this->ReleaseGraphicsResources(nullptr);
+}
+
+void vtkMPVOProjectedTetrahedraMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  this->Impl->Release(window);
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
+{
+  uvr::VTKVolumeInput& input = this->Impl->Input;
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
+  if (!grid)
+  {
+    vtkErrorMacro("The input is a " << (this->GetInput() ? this->GetInput()->GetClassName() : "null")
+                                    << ", not a vtkUnstructuredGrid of tetrahedra.");
+    return false;
+  }
+  // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
+  const bool meshOk = input.UpdateMesh(grid, true);
+  this->AdjacencyBuildTime = input.GetMesh().GetAdjacencyBuildTime();
+  if (!input.GetSplitReport().empty())
+  {
+    vtkDebugMacro(<< "Split the non-tetrahedral input: " << input.GetSplitReport());
+  }
+  if (!meshOk)
+  {
+    vtkErrorMacro(<< input.GetError());
+    return false;
+  }
+  if (!input.GetWarnings().empty())
+  {
+    vtkWarningMacro(<< input.GetWarnings());
+  }
+
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input.GetTetrahedra(), this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("No scalars to render: the input has no scalars"
+      << (this->ArrayName ? std::string(" and no array named '") + this->ArrayName + "'" : std::string()) << ".");
+    return false;
+  }
+  if (cellFlag == 2)
+  {
+    vtkErrorMacro("The scalars '" << (scalars->GetName() ? scalars->GetName() : "")
+                                  << "' are field data; this mapper needs point or cell data.");
+    return false;
+  }
+  if (this->ScalarComponent >= scalars->GetNumberOfComponents())
+  {
+    vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
+                                     << scalars->GetNumberOfComponents() << " components.");
+    return false;
+  }
+  if (!input.UpdateScalars(scalars, cellFlag == 1, this->ScalarComponent))
+  {
+    vtkErrorMacro(<< input.GetError());
+    return false;
+  }
+  return true;
+}
+
+namespace
+{
+bool IsSoftwareRenderer(const std::string& name)
+{
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower.find("llvmpipe") != std::string::npos || lower.find("softpipe") != std::string::npos ||
+    lower.find("swrast") != std::string::npos;
+}
+}
+
+const char* vtkMPVOProjectedTetrahedraMapper::GetOpenGLRenderer()
+{
+  return this->Impl->RendererString.c_str();
+}
+
+int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
+{
+  Internals& impl = *this->Impl;
+  if (impl.SoftwareRenderer < 0)
+  {
+    const GLubyte* name = glGetString(GL_RENDERER);
+    impl.RendererString = name ? reinterpret_cast<const char*>(name) : "";
+    impl.SoftwareRenderer = IsSoftwareRenderer(impl.RendererString) ? 1 : 0;
+  }
+  if (this->Backend != AUTO)
+  {
+    return this->Backend;
+  }
+  // On a software OpenGL, rasterizing millions of fragments is slower than casting rays.
+  if (impl.SoftwareRenderer)
+  {
+    return CPU;
+  }
+  // A mesh the OpenGL backend cannot hold (its buffer textures) goes to the CPU backend.
+  const uvr::TetMeshView mesh = impl.Input.GetMesh().View();
+  if (!impl.Drawer.FitsTextureBuffers(mesh))
+  {
+    if (!impl.WarnedTextureBuffer)
+    {
+      vtkWarningMacro("The mesh (" << mesh.NumberOfPoints << " points, " << mesh.NumberOfTets
+                                   << " tets) exceeds this OpenGL's texture buffer size ("
+                                   << impl.Drawer.GetMaxTextureBufferSize() << "): rendering with the CPU backend.");
+      impl.WarnedTextureBuffer = true;
+    }
+    return CPU;
+  }
+  return OPENGL;
+}
+
+void vtkMPVOProjectedTetrahedraMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
+{
+  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { this->RenderFrame(renderer, volume); });
+}
+
+void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVolume* volume)
+{
+  vtkOpenGLClearErrorMacro();
+  this->NumberOfTetsDrawn = 0;
+  this->SortTime = this->DrawTime = this->SubmitTime = 0.0;
+  this->LastUploadBytes = 0;
+  this->LastFrameUsedOpaqueDepth = false;
+  Internals& impl = *this->Impl;
+  auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  if (!renWin)
+  {
+    vtkErrorMacro("This mapper needs an OpenGL render window (vtkOpenGLRenderWindow).");
+    return;
+  }
+  if (!this->GetInput() || this->GetInput()->GetNumberOfCells() == 0 || this->GetInput()->GetNumberOfPoints() == 0)
+  {
+    return;
+  }
+  if (this->BlendMode != COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("Only composite blending is supported.");
+    return;
+  }
+  if (!this->UpdateInput())
+  {
+    return;
+  }
+  uvr::OpenGLVolumeFrame frame;
+  vtkVolumeProperty* property = volume->GetProperty();
+  if (!property || !uvr::ConvertTransferFunction(property, frame.TF))
+  {
+    vtkErrorMacro("The volume property has no colour or no opacity transfer function.");
+    return;
+  }
+  if (frame.TF.GetNumberOfNodes() == 0)
+  {
+    return;
+  }
+  int originX = 0, originY = 0;
+  renderer->GetTiledSizeAndOrigin(&frame.Width, &frame.Height, &originX, &originY);
+  if (frame.Width < 1 || frame.Height < 1)
+  {
+    return;
+  }
+  if (impl.Context && impl.Context != renWin)
+  {
+    impl.Release(impl.Context);
+  }
+  impl.Context = renWin;
+  const int backend = this->ResolveBackend();
+  this->LastBackend = backend;
+
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  frame.Renderer = renderer;
+  frame.Volume = volume;
+  frame.Window = renWin;
+  frame.State = renWin->GetState();
+  frame.Camera = renderer->GetActiveCamera();
+  volume->GetModelToWorldMatrix(frame.ModelToWorld);
+  // The aspect of the tile drawn, as vtkOpenGLCamera does (not the transposed GL form).
+  double aspect[2] = { 1.0, 1.0 };
+  renderer->ComputeAspect();
+  renderer->GetAspect(aspect);
+  frame.Aspect = aspect[0] / aspect[1];
+  frame.Projection = frame.Camera->GetProjectionTransformMatrix(frame.Aspect, -1.0, 1.0);
+  frame.State->vtkglGetIntegerv(GL_VIEWPORT, frame.Viewport);
+  std::string message;
+  if (!impl.Compositor.ReadOpaqueDepth(frame, message) && !impl.WarnedDepth)
+  {
+    vtkWarningMacro(<< message);
+    impl.WarnedDepth = true;
+  }
+  this->LastFrameUsedOpaqueDepth = !frame.OpaqueDepth.empty();
+
+  {
+    vtkOpenGLState::ScopedglEnableDisable blendSaver(frame.State, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable depthSaver(frame.State, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable cullSaver(frame.State, GL_CULL_FACE);
+    vtkOpenGLState::ScopedglEnableDisable scissorSaver(frame.State, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(frame.State);
+    vtkOpenGLState::ScopedglClearColor clearSaver(frame.State);
+    vtkOpenGLState::ScopedglDepthMask depthMaskSaver(frame.State);
+    vtkTextureObject* image = backend == CPU ? this->RenderCPU(frame) : this->RenderOpenGL(frame);
+    frame.State->vtkglViewport(frame.Viewport[0], frame.Viewport[1], frame.Viewport[2], frame.Viewport[3]);
+    if (image && !impl.Compositor.Composite(frame, image, message))
+    {
+      vtkErrorMacro(<< message);
+    }
+  }
+  timer->StopTimer();
+  this->DrawTime = timer->GetElapsedTime() - this->SortTime;
+  vtkOpenGLCheckErrorMacro("failed after Render");
+}
+
+vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(uvr::OpenGLVolumeFrame& frame)
+{
+  Internals& impl = *this->Impl;
+  uvr::OpenGLTetDrawer::Settings settings;
+  settings.SortMode = static_cast<uvr::MPVOSort::Mode>(this->SortMode);
+  settings.ShirleyTuchman = this->ProjectionMethod == SHIRLEY_TUCHMAN;
+  settings.Averaged = this->IntegrationMode == AVERAGED;
+  settings.BatchSize = this->BatchSize;
+  uvr::OpenGLTetDrawer::Stats stats;
+  std::string error, warning;
+  vtkTextureObject* image = impl.Drawer.Draw(frame, impl.Input, settings, stats, error, warning);
+  this->SortTime = stats.SortTime;
+  this->SubmitTime = stats.SubmitTime;
+  this->NumberOfCycleBreaks = stats.CycleBreaks;
+  this->NumberOfTetsDrawn = stats.TetsDrawn;
+  this->LastUploadBytes = stats.UploadBytes;
+  if (!warning.empty())
+  {
+    vtkWarningMacro(<< warning);
+  }
+  if (!error.empty())
+  {
+    vtkErrorMacro(<< error);
+    return nullptr;
+  }
+  if (image)
+  {
+    this->LastProjectionMethod = stats.ShirleyTuchman ? SHIRLEY_TUCHMAN : BACK_FACES;
+  }
+  return image;
+}
+
+vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeFrame& frame)
+{
+  Internals& impl = *this->Impl;
+  impl.Walk.SetInput(impl.Input, frame.ModelToWorld->GetData());
+  uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
+  // The walk still crosses fully transparent tets but skips their integration.
+  caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
+  caster.SetTransferFunction(frame.TF);
+  caster.SetIntegrationMode(
+    this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);
+  caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
+  caster.SetTerminationAlpha(0.999);
+  bool approximated = false;
+  if (!impl.Walk.SetCamera(frame.Camera, frame.Width, frame.Height, approximated))
+  {
+    vtkErrorMacro("Degenerate camera (position on the focal point, or a zero view angle).");
+    return nullptr;
+  }
+  if (approximated && !impl.WarnedCamera)
+  {
+    vtkWarningMacro("The CPU backend does not model horizontal view angles, off-axis projections, window "
+                    "centres or view shears; it renders with a plain vertical view angle.");
+    impl.WarnedCamera = true;
+  }
+  impl.Walk.SetFarLimitsFromViewDepths(frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data());
+  impl.CPUImage.resize(4 * static_cast<std::size_t>(frame.Width) * frame.Height);
+  impl.Walk.Render(impl.CPUImage.data());
+  impl.Walk.SetFarLimitsFromViewDepths(nullptr);
+  this->NumberOfTetsDrawn = impl.Input.GetNumberOfFiniteTets();
+  vtkTextureObject* image = impl.Compositor.UploadImage(frame, impl.CPUImage.data());
+  if (!image)
+  {
+    vtkErrorMacro("Cannot upload the ray-cast image as a floating-point texture.");
+  }
+  return image;
+}
+
+void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
+  os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
+  os << indent << "SortMode: " << vtkMPVOVisibilitySort::GetSortModeName(this->SortMode) << "\n";
+  os << indent << "BatchSize: " << this->BatchSize << "\n";
+  const char* projectionMethods[2] = { "BackFaces", "ShirleyTuchman" };
+  os << indent << "ProjectionMethod: " << projectionMethods[this->ProjectionMethod] << "\n";
+  os << indent << "LastProjectionMethod: " << projectionMethods[this->LastProjectionMethod] << "\n";
+  const char* backends[3] = { "Auto", "OpenGL", "CPU" };
+  os << indent << "Backend: " << backends[this->Backend] << "\n";
+  os << indent << "LastBackend: " << backends[this->LastBackend] << "\n";
+  os << indent << "OpenGLRenderer: " << this->Impl->RendererString << "\n";
+  os << indent << "LastFrameUsedOpaqueDepth: " << this->LastFrameUsedOpaqueDepth << "\n";
+  os << indent << "AdjacencyBuildTime: " << this->AdjacencyBuildTime << "\n";
+  os << indent << "SortTime: " << this->SortTime << "\n";
+  os << indent << "DrawTime: " << this->DrawTime << "\n";
+  os << indent << "SubmitTime: " << this->SubmitTime << "\n";
+  os << indent << "LastUploadBytes: " << this->LastUploadBytes << "\n";
+  os << indent << "NumberOfCycleBreaks: " << this->NumberOfCycleBreaks << "\n";
+  os << indent << "NumberOfTetsDrawn: " << this->NumberOfTetsDrawn << "\n";
+}

@@ -1,0 +1,192 @@
+#include "uvrVTKCellWalk.h"
+
+#include "uvrVTKVolumeInput.h"
+
+#include "vtkCamera.h"
+#include "vtkDataArray.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace uvr
+{
+namespace
+{
+// Square tiles: the rays of a tile walk mostly the same cells, which stay in cache between them.
+constexpr int kTileSize = 16;
+
+struct RenderTileRange
+{
+  const CellWalkRayCaster* Caster;
+  float* Image;
+  int TilesX;
+  vtkSMPThreadLocal<RayCastStats> Stats;
+  void operator()(vtkIdType begin, vtkIdType end)
+  {
+    RayCastStats& stats = this->Stats.Local();
+    for (vtkIdType tile = begin; tile < end; ++tile)
+    {
+      const int x0 = static_cast<int>(tile % this->TilesX) * kTileSize;
+      const int y0 = static_cast<int>(tile / this->TilesX) * kTileSize;
+      stats.Add(this->Caster->RenderTile(x0, x0 + kTileSize, y0, y0 + kTileSize, this->Image));
+    }
+  }
+};
+
+struct TransformToWorld
+{
+  const double* In;
+  double* Out;
+  const double* M;
+  void operator()(vtkIdType begin, vtkIdType end)
+  {
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      const double* p = this->In + 3 * i;
+      double h[4];
+      for (int r = 0; r < 4; ++r)
+      {
+        h[r] = this->M[4 * r] * p[0] + this->M[4 * r + 1] * p[1] + this->M[4 * r + 2] * p[2] + this->M[4 * r + 3];
+      }
+      for (int r = 0; r < 3; ++r)
+      {
+        this->Out[3 * i + r] = h[r] / h[3];
+      }
+    }
+  }
+};
+
+bool IsIdentity(const double* m)
+{
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      if (m[4 * r + c] != (r == c ? 1.0 : 0.0))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+}
+
+void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWorld)
+{
+  static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  const double* matrix = modelToWorld ? modelToWorld : identity;
+  const VTKTetMesh& tets = input.GetMesh();
+  if (this->MeshVersion != input.GetMeshVersion() || !std::equal(matrix, matrix + 16, this->Matrix))
+  {
+    TetMeshView mesh = tets.View();
+    if (!IsIdentity(matrix))
+    {
+      this->WorldPoints.resize(3 * static_cast<std::size_t>(mesh.NumberOfPoints));
+      TransformToWorld transform{ mesh.Points, this->WorldPoints.data(), matrix };
+      vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
+      mesh.Points = this->WorldPoints.data();
+    }
+    this->Caster.SetMesh(mesh, tets.Adjacency().Neighbors(), input.GetPointScalarValues(), tets.JoinedTets());
+    std::vector<double>().swap(this->WorldPoints); // the kernel keeps its own packed copy
+    std::copy(matrix, matrix + 16, this->Matrix);
+    this->MeshVersion = input.GetMeshVersion();
+    this->ScalarsVersion = input.GetScalarsVersion();
+  }
+  else if (this->ScalarsVersion != input.GetScalarsVersion())
+  {
+    this->Caster.SetPointScalars(input.GetPointScalarValues());
+    this->ScalarsVersion = input.GetScalarsVersion();
+  }
+  this->Caster.SetCellScalars(input.GetCellScalarValues());
+}
+
+bool VTKCellWalk::SetCamera(vtkCamera* source, int width, int height, bool& approximated)
+{
+  Camera camera;
+  source->GetPosition(camera.Position);
+  source->GetFocalPoint(camera.FocalPoint);
+  source->GetViewUp(camera.ViewUp);
+  camera.ViewAngle = source->GetViewAngle();
+  camera.ParallelProjection = source->GetParallelProjection() != 0;
+  camera.ParallelScale = source->GetParallelScale();
+  source->GetClippingRange(camera.ClippingRange);
+  const double* center = source->GetWindowCenter();
+  const double* shear = source->GetViewShear();
+  approximated = source->GetUseHorizontalViewAngle() || source->GetUseOffAxisProjection() || center[0] != 0.0 ||
+    center[1] != 0.0 || shear[0] != 0.0 || shear[1] != 0.0;
+  this->NearPlane = camera.ClippingRange[0];
+  return this->Caster.SetCamera(camera, width, height);
+}
+
+void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
+{
+  if (!depths)
+  {
+    this->Caster.SetPixelFarLimits(nullptr);
+    return;
+  }
+  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
+  this->FarLimits.resize(static_cast<std::size_t>(width) * height);
+  for (int j = 0; j < height; ++j)
+  {
+    for (int i = 0; i < width; ++i)
+    {
+      const std::size_t p = static_cast<std::size_t>(j) * width + i;
+      const float depth = depths[p];
+      this->FarLimits[p] = std::isfinite(depth) ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depth))
+                                                : std::numeric_limits<float>::infinity();
+    }
+  }
+  this->Caster.SetPixelFarLimits(this->FarLimits.data());
+}
+
+void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
+{
+  if (!distances)
+  {
+    this->Caster.SetPixelFarLimits(nullptr);
+    return;
+  }
+  // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
+  // these distances start at the near plane, which lies at DistanceOfViewDepth(near) on the ray.
+  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
+  this->FarLimits.resize(static_cast<std::size_t>(width) * height);
+  for (int j = 0; j < height; ++j)
+  {
+    for (int i = 0; i < width; ++i)
+    {
+      const vtkIdType p = static_cast<vtkIdType>(j) * width + i;
+      const double distance = distances->GetComponent(p, 0);
+      // NaN and +inf stay what they are: no limit.
+      this->FarLimits[p] = static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) + distance);
+    }
+  }
+  this->Caster.SetPixelFarLimits(this->FarLimits.data());
+}
+
+RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const
+{
+  const int tilesX = (this->Caster.GetWidth() + kTileSize - 1) / kTileSize;
+  const int tilesY = (this->Caster.GetHeight() + kTileSize - 1) / kTileSize;
+  RenderTileRange tiles{ &this->Caster, image, tilesX, {} };
+  const vtkIdType count = static_cast<vtkIdType>(tilesX) * tilesY;
+  if (runner)
+  {
+    runner(count, [&](vtkIdType begin, vtkIdType end) { tiles(begin, end); });
+  }
+  else
+  {
+    vtkSMPTools::For(0, count, 1, tiles);
+  }
+  RayCastStats total;
+  for (const auto& stats : tiles.Stats)
+  {
+    total.Add(stats);
+  }
+  return total;
+}
+}

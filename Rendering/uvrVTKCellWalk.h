@@ -1,0 +1,70 @@
+// uvrVTKCellWalk: the one set-up of the cell-walk ray caster (uvr::CellWalkRayCaster) from VTK's
+// objects, shared by vtkCellWalkRayCaster and the CPU backend of vtkMPVOProjectedTetrahedraMapper:
+// the mesh and scalars of a uvr::VTKVolumeInput (packed again only when they change), a vtkCamera,
+// per-pixel far limits, and the image rendered in tiles over vtkSMPTools. Private to UVR's modules.
+#ifndef uvrVTKCellWalk_h
+#define uvrVTKCellWalk_h
+
+#include "uvrRenderingModule.h"
+
+#include "uvrCellWalkRayCaster.h"
+
+#include "vtkType.h"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+class vtkCamera;
+class vtkDataArray;
+
+namespace uvr
+{
+class VTKVolumeInput;
+
+class UVRRENDERING_EXPORT VTKCellWalk
+{
+public:
+  /// Hands the kernel the input's mesh and scalars. modelToWorld (a row-major 4x4; nullptr for the
+  /// identity) places the points in world coordinates, so that lengths, and with them
+  /// ScalarOpacityUnitDistance, are world lengths under any affine volume matrix. Only what changed
+  /// since the last call is packed again. Cell scalars are read in place from `input`.
+  void SetInput(const VTKVolumeInput& input, const double* modelToWorld = nullptr);
+
+  /// The kernel, for the per-frame settings (transfer function, integration, background...).
+  CellWalkRayCaster& GetCaster() { return this->Caster; }
+
+  /// The camera for a width x height image. False for a degenerate camera (position on the focal
+  /// point, a zero view angle) or size. `approximated` is set when the camera uses what the kernel
+  /// does not model (a horizontal view angle, an off-axis projection, a window centre or view
+  /// shear): the plain vertical view angle stands for it.
+  bool SetCamera(vtkCamera* camera, int width, int height, bool& approximated);
+
+  ///@{
+  /// Per-pixel far limits (one value a pixel, row 0 at the bottom, of the size given to SetCamera;
+  /// kept here until the next call): view depths of an opaque surface (a depth buffer read back;
+  /// +inf where none), or distances along each ray from the near plane (vtkVolumeImageRenderer's
+  /// OpaqueDistance; +inf and NaN where none). nullptr clears them.
+  void SetFarLimitsFromViewDepths(const float* depths);
+  void SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances);
+  ///@}
+
+  /// Runs body(begin, end) over [0, count): a driver that reports progress between parts, say.
+  using RangeRunner = std::function<void(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)>;
+
+  /// Renders the image (4 floats a pixel, see uvr::CellWalkRayCaster::RenderRows) in 16x16 tiles,
+  /// over vtkSMPTools or through `runner`, and returns the summed counts.
+  RayCastStats Render(float* image, const RangeRunner& runner = nullptr) const;
+
+private:
+  CellWalkRayCaster Caster;
+  std::uint64_t MeshVersion = 0; ///< of the input the kernel holds; 0: none
+  std::uint64_t ScalarsVersion = 0;
+  double Matrix[16] = {};
+  std::vector<double> WorldPoints;
+  std::vector<float> FarLimits;
+  double NearPlane = 0.0;
+};
+}
+
+#endif

@@ -1,0 +1,193 @@
+#include "uvrVTKVolumeInput.h"
+
+#include "uvrTransferFunction.h"
+#include "uvrVTKScalars.h"
+
+#include "vtkCellType.h"
+#include "vtkCrackFreeTetrahedralize.h"
+#include "vtkDataArray.h"
+#include "vtkDataSet.h"
+#include "vtkNew.h"
+#include "vtkSMPTools.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uvr
+{
+namespace
+{
+bool AllTetrahedra(vtkDataSet* data)
+{
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
+  if (grid)
+  {
+    return grid->IsHomogeneous() && grid->GetCellType(0) == VTK_TETRA;
+  }
+  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+  {
+    if (data->GetCellType(c) != VTK_TETRA)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Whether the attenuation is positive anywhere on [lo, hi]: at lo, at hi, or at a node in
+// between (tau is linear between nodes). nonZeroBefore[i] counts the nodes j < i with tau > 0.
+bool HasOpacity(const TransferFunction& tf, const std::vector<int>& nonZeroBefore, double lo, double hi)
+{
+  const std::ptrdiff_t k0 = tf.FindInterval(lo);
+  const std::ptrdiff_t k1 = tf.FindInterval(hi);
+  if (tf.EvaluateInInterval(k0, lo).Tau > 0.0 || tf.EvaluateInInterval(k1, hi).Tau > 0.0)
+  {
+    return true;
+  }
+  return nonZeroBefore[k1 + 1] - nonZeroBefore[k0 + 1] > 0;
+}
+
+// Per tet: visible (1) or not (0: a non-finite scalar, or zero attenuation over its scalar range).
+struct ClassifyTets
+{
+  const std::int64_t* Tets;
+  const double* Scalars;
+  bool CellScalars;
+  const TransferFunction* TF;
+  const std::vector<int>* NonZeroBefore;
+  unsigned char* Visible;
+  void operator()(vtkIdType begin, vtkIdType end)
+  {
+    for (vtkIdType t = begin; t < end; ++t)
+    {
+      double lo, hi;
+      bool finite;
+      if (this->CellScalars)
+      {
+        lo = hi = this->Scalars[t];
+        finite = std::isfinite(lo);
+      }
+      else
+      {
+        const std::int64_t* ids = this->Tets + 4 * t;
+        lo = hi = this->Scalars[ids[0]];
+        finite = std::isfinite(lo);
+        for (int k = 1; k < 4; ++k)
+        {
+          const double s = this->Scalars[ids[k]];
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+          finite = finite && std::isfinite(s);
+        }
+      }
+      // NaN and +-Inf (divergence, masked cells) make the tet transparent on every backend.
+      this->Visible[t] = finite && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
+    }
+  }
+};
+}
+
+VTKVolumeInput::VTKVolumeInput() = default;
+VTKVolumeInput::~VTKVolumeInput() = default;
+
+bool VTKVolumeInput::UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra)
+{
+  this->Error.clear();
+  this->Warnings.clear();
+  this->SplitReport.clear();
+  vtkDataSet* tetrahedra = input;
+  if (splitNonTetrahedra && input->GetNumberOfCells() > 0 && !AllTetrahedra(input))
+  {
+    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
+    if (this->SplitSource != input || this->SplitTime != input->GetMTime())
+    {
+      vtkNew<vtkCrackFreeTetrahedralize> split;
+      split->SetInputData(input);
+      split->Update();
+      this->Split = split->GetOutput();
+      this->SplitSource = input;
+      this->SplitTime = input->GetMTime();
+      this->SplitReport = split->GetReport();
+    }
+    tetrahedra = this->Split;
+  }
+  if (!this->Mesh.Update(tetrahedra))
+  {
+    this->Tetrahedra = nullptr;
+    this->Error = this->Mesh.Error();
+    return false;
+  }
+  this->Tetrahedra = tetrahedra;
+  if (this->Mesh.WasRebuilt())
+  {
+    ++this->MeshVersion;
+    this->ScalarArray = nullptr; // the scalars are the new mesh's to convert
+    this->Warnings = this->Mesh.Warnings();
+  }
+  return true;
+}
+
+bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int component)
+{
+  this->Error.clear();
+  if (this->ScalarArray == scalars && this->ScalarTime == scalars->GetMTime() &&
+    this->ScalarComponent == component && this->CellScalars == cellScalars)
+  {
+    return true;
+  }
+  const TetMeshView mesh = this->Mesh.View();
+  const vtkIdType n = cellScalars ? static_cast<vtkIdType>(mesh.NumberOfTets) : static_cast<vtkIdType>(mesh.NumberOfPoints);
+  if (scalars->GetNumberOfTuples() < n)
+  {
+    this->Error = "The scalar array has " + std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
+      std::to_string(n) + (cellScalars ? " cells." : " points.");
+    return false;
+  }
+  ConvertScalars(scalars, n, component, this->Scalars);
+  this->ScalarArray = scalars;
+  this->ScalarTime = scalars->GetMTime();
+  this->ScalarComponent = component;
+  this->CellScalars = cellScalars;
+  ++this->ScalarsVersion;
+  this->FiniteTets = 0;
+  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
+  {
+    const std::int64_t* ids = mesh.Tets + 4 * t;
+    this->FiniteTets += cellScalars ? std::isfinite(this->Scalars[t])
+                                    : std::isfinite(this->Scalars[ids[0]]) && std::isfinite(this->Scalars[ids[1]]) &&
+        std::isfinite(this->Scalars[ids[2]]) && std::isfinite(this->Scalars[ids[3]]);
+  }
+  return true;
+}
+
+const std::vector<unsigned char>& VTKVolumeInput::GetVisibility(const TransferFunction& tf)
+{
+  // Only the attenuation decides whether a tet contributes (emission is colour x attenuation).
+  std::vector<double> key;
+  key.reserve(2 * tf.GetNumberOfNodes());
+  for (std::size_t i = 0; i < tf.GetNumberOfNodes(); ++i)
+  {
+    key.push_back(tf.GetNodeScalar(i));
+    key.push_back(tf.GetNodeValue(i).Tau);
+  }
+  const TetMeshView mesh = this->Mesh.View();
+  if (this->VisibilityScalars == this->ScalarsVersion && key == this->VisibilityKey &&
+    this->Visibility.size() == static_cast<std::size_t>(mesh.NumberOfTets))
+  {
+    return this->Visibility;
+  }
+  std::vector<int> nonZeroBefore(tf.GetNumberOfNodes() + 1, 0);
+  for (std::size_t i = 0; i < tf.GetNumberOfNodes(); ++i)
+  {
+    nonZeroBefore[i + 1] = nonZeroBefore[i] + (tf.GetNodeValue(i).Tau > 0.0 ? 1 : 0);
+  }
+  this->Visibility.resize(static_cast<std::size_t>(mesh.NumberOfTets));
+  ClassifyTets classify{ mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore,
+    this->Visibility.data() };
+  vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384, classify);
+  this->VisibilityKey = key;
+  this->VisibilityScalars = this->ScalarsVersion;
+  return this->Visibility;
+}
+}

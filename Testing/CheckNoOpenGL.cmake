@@ -1,0 +1,11 @@
+# Fails when LIBRARY (or a library it loads) needs OpenGL: ldd lists every library it would load.
+execute_process(COMMAND ldd "${LIBRARY}" OUTPUT_VARIABLE libraries RESULT_VARIABLE result)
+if (NOT result EQUAL 0)
+  message(FATAL_ERROR "ldd ${LIBRARY} failed")
+endif ()
+foreach (pattern IN ITEMS "libvtkRenderingOpenGL2" "libGL\\." "libGLX" "libEGL" "libOpenGL" "libGLEW")
+  if (libraries MATCHES "${pattern}")
+    message(FATAL_ERROR "${LIBRARY} loads OpenGL (${pattern}):\n${libraries}")
+  endif ()
+endforeach ()
+message(STATUS "${LIBRARY} loads no OpenGL library")
