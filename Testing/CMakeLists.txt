@@ -101,6 +101,15 @@ uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
 uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestThreading DISPLAY)
 
+# The command-line tools: the package entry point lists them, and a launcher runs one.
+add_test(NAME python.ToolsEntryPoint COMMAND "${UVR_PYTHON_EXECUTABLE}" -m uvr --help)
+set_tests_properties(python.ToolsEntryPoint PROPERTIES ENVIRONMENT "${uvr_python_env}"
+  PASS_REGULAR_EXPRESSION "render.*bench.*sort-bench.*split-bench.*cellwalk-scaling")
+add_test(NAME python.ToolsLauncher COMMAND "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/uvr-split-bench"
+  --wavelet 4 --repeat 1)
+set_tests_properties(python.ToolsLauncher PROPERTIES
+  PASS_REGULAR_EXPRESSION "wavelet 4\\^3 hexahedra +64 +384 .*\\(clean\\)" LABELS "python")
+
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")
 set_tests_properties(python.ImportUVR PROPERTIES ENVIRONMENT "${uvr_python_env}")

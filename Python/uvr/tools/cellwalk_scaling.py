@@ -3,7 +3,7 @@
 For wavelets of N^3 cells split into tets (N = 26, 56, 96: about 0.1M, 1M, 5M tets) and windows of
 256, 512 and 1024 pixels, prints the median frame time over 3 views, the rays cast, the tets walked
 (ray-cell crossings) and the time per crossing. Time per crossing staying flat means the cost grows
-no faster than rays x cells crossed. Run: PYTHONPATH=build/python /usr/bin/python3 Apps/uvr_cellwalk_scaling.py
+no faster than rays x cells crossed. Run: build/bin/uvr-cellwalk-scaling (or python3 -m uvr cellwalk-scaling)
 """
 import argparse
 import statistics
@@ -12,7 +12,7 @@ import time
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description="cell-walk ray caster scaling")
+    parser = argparse.ArgumentParser(prog="uvr-cellwalk-scaling", description="cell-walk ray caster scaling")
     parser.add_argument("--sizes", nargs="+", type=int, default=[26, 56, 96])
     parser.add_argument("--windows", nargs="+", type=int, default=[256, 512, 1024])
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)

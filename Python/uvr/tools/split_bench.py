@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Tetrahedralization benchmark: UVR's vtkCrackFreeTetrahedralize beside VTK's vtkDataSetTriangleFilter.
 
 Inputs: vtkRTAnalyticSource of extent 0..60 as 216,000 unstructured hexahedra
@@ -6,12 +5,14 @@ Inputs: vtkRTAnalyticSource of extent 0..60 as 216,000 unstructured hexahedra
 (uvr.data.read). Prints one table row per input: cells in, tets out, seconds for each
 filter (best of --repeat runs), and the speed ratio. Threads follow vtkSMPTools' backend:
 set VTK_SMP_BACKEND_IN_USE=STDThread (and VTK_SMP_MAX_THREADS) before starting.
-usage: uvr_split_bench.py [--data DIR] [--repeat N] [--wavelet N]
+Run: build/bin/uvr-split-bench [--data DIR] [--repeat N] [--wavelet N]
 """
 import argparse
 import os
 import sys
 import time
+
+from uvr.tools import default_data_dir
 
 import uvr
 from uvr import data as uvr_data
@@ -55,9 +56,9 @@ def row(name, grid, repeat):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    here = os.path.dirname(os.path.abspath(__file__))
-    parser.add_argument("--data", default=os.environ.get("UVR_TEST_DATA", os.path.join(here, "..", "Testing", "Data")))
+    parser = argparse.ArgumentParser(prog="uvr-split-bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--data", default=default_data_dir(),
+                        help="folder of UVR's datasets (default: $UVR_DATA, which the launchers set to the source tree's Testing/Data)")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--wavelet", type=int, default=60)
     args = parser.parse_args(argv)

@@ -1,7 +1,7 @@
 """Visibility sort benchmark: UVR's MPVO sort (vtkMPVOVisibilitySort) in each of its modes
 against VTK's vtkCellCenterDepthSort on tetrahedralised wavelets, in one run.
 
-    PYTHONPATH=build/python /usr/bin/python3 Apps/uvr_sort_bench.py [--sizes 27,60,100]
+    build/bin/uvr-sort-bench [--sizes 27 60 100]
 
 Per size N (scene.wavelet(N): 5 N^3 tets; the defaults give 98k, 1.08M and 5M tets) it
 prints the face adjacency's build time (once per mesh) and memory per tet, then one row per
@@ -141,18 +141,20 @@ def seam_row(n):
     return row
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sizes", default="27,60,100", help="wavelet sizes N, comma separated (5 N^3 tets)")
-    parser.add_argument("--modes", default="MPVO,MPVONC,MPVONC_DEFER_BOUNDARY,IMAGE_SPACE_EXACT",
-                        help="MPVO sort modes, comma separated (%s)" % ", ".join(sorted(MODES)))
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="uvr-sort-bench", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--sizes", nargs="+", default=["27", "60", "100"],
+                        help="wavelet sizes N (5 N^3 tets)")
+    parser.add_argument("--modes", nargs="+", default=["MPVO", "MPVONC", "MPVONC_DEFER_BOUNDARY", "IMAGE_SPACE_EXACT"],
+                        help="MPVO sort modes (%s)" % ", ".join(sorted(MODES)))
     parser.add_argument("--samples", default="512x512", help="IMAGE_SPACE_EXACT sample grid, WxH")
     parser.add_argument("--backend", default="STDThread", help="vtkSMPTools backend (Sequential, STDThread, ...)")
     parser.add_argument("--threads", type=int, default=0, help="vtkSMPTools threads (0: all cores)")
     parser.add_argument("--repeats", type=int, default=3,
                         help="passes over the views for the MPVO sorts (their median over all frames)")
-    args = parser.parse_args()
-    modes = [m for m in args.modes.split(",") if m]
+    args = parser.parse_args(argv)
+    # Lists as the other tools take them (--sizes 27 60), or comma separated as before.
+    modes = [m for item in args.modes for m in item.split(",") if m]
     for mode in modes:
         if mode not in MODES:
             print("unknown mode %s" % mode, file=sys.stderr)
@@ -171,7 +173,7 @@ def main():
           % ("N", "tets", "grid s", "adj. ms", "B/tet", "sort", "frame ms", "(sort ms)", "1st ms",
              "face viol.", "breaks"))
     sys.stdout.flush()
-    for size in (int(s) for s in args.sizes.split(",") if s):
+    for size in (int(s) for item in args.sizes for s in item.split(",") if s):
         r = bench(size, modes, samples, max(1, args.repeats))
         for i, row in enumerate(r["rows"]):
             lead = ("%5d %9d %8.2f %9.1f %7.1f" % (r["n"], r["tets"], r["make"], 1e3 * r["build"], r["memory"])
@@ -183,7 +185,7 @@ def main():
     print()
     print("%5s %9s %11s %14s %13s %12s %12s" % ("N", "tets", "dup. points", "adj. ms merged", "adj. ms seam",
                                                  "seam faces", "face viol."))
-    for size in (int(s) for s in args.sizes.split(",") if s):
+    for size in (int(s) for item in args.sizes for s in item.split(",") if s):
         r = seam_row(size)
         print("%5d %9d %11d %14.1f %13.1f %12d %12d" % (r["n"], r["tets"], r["duplicated"], 1e3 * r["merged"],
                                                        1e3 * r["seam"], r["seam_faces"], r["seam_violations"]))

@@ -25,6 +25,8 @@ import statistics
 import sys
 import time
 
+from uvr.tools import default_data_dir
+
 
 def parse(argv):
     parser = argparse.ArgumentParser(prog="uvr-bench", description=__doc__.split("\n\n")[0])
@@ -43,8 +45,8 @@ def parse(argv):
     parser.add_argument("--reference-size", type=int, default=128)
     parser.add_argument("--no-psnr", action="store_true", help="skip the fidelity columns")
     parser.add_argument("--opacity", default="two-point", choices=("uniform", "two-point", "five-point"))
-    parser.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
-                                                       "Testing", "Data"))
+    parser.add_argument("--data", default=default_data_dir(),
+                        help="folder of UVR's datasets (default: $UVR_DATA, which the launchers set to the source tree's Testing/Data)")
     return parser.parse_args(argv)
 
 
