@@ -1,7 +1,8 @@
 #include "vtkCrackFreeTetrahedralize.h"
 
-#include "uvrSMPScope.h"
 #include "uvrCellSplit.h"
+#include "uvrCoincidentFaces.h"
+#include "uvrSMPScope.h"
 #include "uvrDataSetCells.h"
 #include "uvrExactPredicates.h"
 #include "uvrPolyhedronTetrahedralizer.h"
@@ -563,34 +564,8 @@ vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells, const std::vecto
       return std::any_of(ids.begin(), ids.end(), [&](std::int64_t id) { return duplicated[id] != 0; });
     },
     boundary);
-  std::vector<std::vector<std::int64_t>> keys;
-  for (std::int64_t f = 0; f < boundary.NumberOfFaces(); ++f)
-  {
-    std::vector<std::int64_t> key;
-    for (std::int64_t k = boundary.FaceOffsets[f]; k < boundary.FaceOffsets[f + 1]; ++k)
-    {
-      key.push_back(duplicateMap[boundary.FaceIds[k]]);
-    }
-    std::sort(key.begin(), key.end());
-    key.erase(std::unique(key.begin(), key.end()), key.end());
-    keys.push_back(std::move(key));
-  }
-  std::sort(keys.begin(), keys.end());
-  vtkIdType coincident = 0;
-  for (std::size_t i = 0; i < keys.size();)
-  {
-    std::size_t j = i + 1;
-    while (j < keys.size() && keys[j] == keys[i])
-    {
-      ++j;
-    }
-    if (j - i > 1)
-    {
-      coincident += static_cast<vtkIdType>(j - i);
-    }
-    i = j;
-  }
-  return coincident;
+  return uvr::CountCoincidentFaces(boundary.FaceIds.data(), boundary.FaceOffsets.data(), boundary.NumberOfFaces(),
+    duplicateMap.data(), true);
 }
 }
 

@@ -1,5 +1,6 @@
 #include "vtkTetMeshVerifier.h"
 
+#include "uvrCoincidentFaces.h"
 #include "uvrDataSetCells.h"
 #include "uvrTetMeshVerifier.h"
 
@@ -157,29 +158,19 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
   // A seam: two boundary triangles with other ids but the same three points.
   if (duplicates > 0 && !map)
   {
-    auto once = OnceUsedTriangles(tets);
-    for (auto& key : once)
+    // Triangles with an id out of range (invalid tets) lie on no other: they are left out.
+    std::vector<std::int64_t> ids, offsets(1, 0);
+    for (const auto& triangle : OnceUsedTriangles(tets))
     {
-      for (auto& id : key)
+      if (std::all_of(triangle.begin(), triangle.end(),
+            [numberOfPoints](std::int64_t id) { return id >= 0 && id < numberOfPoints; }))
       {
-        id = (id >= 0 && id < numberOfPoints) ? coincidence[id] : id;
+        ids.insert(ids.end(), triangle.begin(), triangle.end());
+        offsets.push_back(static_cast<std::int64_t>(ids.size()));
       }
-      std::sort(key.begin(), key.end());
     }
-    std::sort(once.begin(), once.end());
-    for (std::size_t i = 0; i < once.size();)
-    {
-      std::size_t j = i + 1;
-      while (j < once.size() && once[j] == once[i])
-      {
-        ++j;
-      }
-      if (j - i > 1)
-      {
-        this->CoincidentBoundaryTriangles += static_cast<vtkIdType>(j - i);
-      }
-      i = j;
-    }
+    this->CoincidentBoundaryTriangles = uvr::CountCoincidentFaces(ids.data(), offsets.data(),
+      static_cast<std::int64_t>(offsets.size()) - 1, coincidence.data(), false);
   }
 
   this->NumberOfTets = report.NumberOfTets;

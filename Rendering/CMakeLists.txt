@@ -13,6 +13,7 @@ set(adapters
   uvrVTKScalars
   uvrVTKTetMesh
   uvrVTKTransferFunction
+  uvrVTKVisibilityOrder
   uvrVTKVolumeInput)
 set(adapter_sources ${adapters})
 list(TRANSFORM adapter_sources APPEND ".cxx")

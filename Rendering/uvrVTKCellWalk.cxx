@@ -122,13 +122,8 @@ bool VTKCellWalk::SetCamera(vtkCamera* source, int width, int height, bool& appr
   return this->Caster.SetCamera(camera, width, height);
 }
 
-void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
+void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel)
 {
-  if (!depths)
-  {
-    this->Caster.SetPixelFarLimits(nullptr);
-    return;
-  }
   const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
   this->FarLimits.resize(static_cast<std::size_t>(width) * height);
   for (int j = 0; j < height; ++j)
@@ -136,12 +131,23 @@ void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
     for (int i = 0; i < width; ++i)
     {
       const std::size_t p = static_cast<std::size_t>(j) * width + i;
-      const float depth = depths[p];
-      this->FarLimits[p] = std::isfinite(depth) ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depth))
-                                                : std::numeric_limits<float>::infinity();
+      this->FarLimits[p] = limitOfPixel(i, j, p);
     }
   }
   this->Caster.SetPixelFarLimits(this->FarLimits.data());
+}
+
+void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
+{
+  if (!depths)
+  {
+    this->Caster.SetPixelFarLimits(nullptr);
+    return;
+  }
+  this->SetFarLimits([&](int i, int j, std::size_t p) {
+    return std::isfinite(depths[p]) ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depths[p]))
+                                    : std::numeric_limits<float>::infinity();
+  });
 }
 
 void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
@@ -153,19 +159,11 @@ void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
   }
   // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
   // these distances start at the near plane, which lies at DistanceOfViewDepth(near) on the ray.
-  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
-  this->FarLimits.resize(static_cast<std::size_t>(width) * height);
-  for (int j = 0; j < height; ++j)
-  {
-    for (int i = 0; i < width; ++i)
-    {
-      const vtkIdType p = static_cast<vtkIdType>(j) * width + i;
-      const double distance = distances->GetComponent(p, 0);
-      // NaN and +inf stay what they are: no limit.
-      this->FarLimits[p] = static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) + distance);
-    }
-  }
-  this->Caster.SetPixelFarLimits(this->FarLimits.data());
+  // NaN and +inf stay what they are: no limit.
+  this->SetFarLimits([&](int i, int j, std::size_t p) {
+    return static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) +
+      distances->GetComponent(static_cast<vtkIdType>(p), 0));
+  });
 }
 
 RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const

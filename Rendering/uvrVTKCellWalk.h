@@ -57,6 +57,9 @@ public:
   RayCastStats Render(float* image, const RangeRunner& runner = nullptr) const;
 
 private:
+  /// FarLimits[p] = limitOfPixel(i, j, p) for every pixel, handed to the kernel.
+  void SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel);
+
   CellWalkRayCaster Caster;
   std::uint64_t MeshVersion = 0; ///< of the input the kernel holds; 0: none
   std::uint64_t ScalarsVersion = 0;

@@ -3,15 +3,11 @@
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
-#include "vtkCamera.h"
 #include "vtkCellTypes.h"
 #include "vtkDataSet.h"
 #include "vtkIdList.h"
-#include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
-#include "vtkSMPThreadLocal.h"
-#include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
@@ -59,24 +55,6 @@ std::string NotATetrahedron(vtkIdType cell, int type)
   return message.str();
 }
 
-// The cell states from the view over tet ranges, counting the faces seen edge-on per thread.
-struct CellStateTests
-{
-  const FaceAdjacency* Adjacency;
-  const double* ViewPoint;
-  bool Parallel;
-  std::uint8_t* FaceOrder;
-  MPVOSort::CellState* States;
-  vtkSMPThreadLocal<vtkIdType> EdgeOn;
-
-  void Initialize() { this->EdgeOn.Local() = 0; }
-  void operator()(vtkIdType begin, vtkIdType end)
-  {
-    this->EdgeOn.Local() += MPVOSort::ComputeCellStatesForView(
-      *this->Adjacency, this->ViewPoint, this->Parallel, begin, end, this->FaceOrder, this->States);
-  }
-  void Reduce() {}
-};
 }
 
 void VTKTetMesh::Clear()
@@ -197,105 +175,5 @@ std::string VTKTetMesh::Warnings() const
             "with MergePoints on).";
   }
   return text.str();
-}
-
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order)
-{
-  const FaceAdjacency& adjacency = mesh.Adjacency();
-  const TetMeshView tets = mesh.View();
-  if (adjacency.GetNumberOfTets() != tets.NumberOfTets)
-  {
-    throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
-  }
-  MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
-  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency), states, {} };
-  // Large grains: a tet's face tests are a few flops, so small meshes stay on one thread.
-  vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, tests);
-  vtkIdType edgeOn = 0;
-  for (vtkIdType count : tests.EdgeOn)
-  {
-    edgeOn += count;
-  }
-  std::vector<CellRelation>& relations = sort.ExtraRelations();
-  relations.clear();
-  if (sort.GetMode() == MPVOSort::ImageSpaceExact)
-  {
-    BoundaryFaceRaster& raster = sort.Raster();
-    raster.Prepare(tets, adjacency, view);
-    vtkSMPThreadLocal<BoundaryFaceRaster::Scratch> scratch;
-    vtkSMPThreadLocal<std::vector<CellRelation>> found;
-    const BoundaryFaceRaster& shared = raster;
-    // Bands of 8 rows: enough of them to balance two to a few dozen threads.
-    vtkSMPTools::For(0, view.Height, 8, [&](vtkIdType begin, vtkIdType end) {
-      shared.Rasterize(static_cast<int>(begin), static_cast<int>(end), scratch.Local(), found.Local());
-    });
-    for (const std::vector<CellRelation>& part : found)
-    {
-      relations.insert(relations.end(), part.begin(), part.end());
-    }
-    BoundaryFaceRaster::SortUnique(relations); // the same set whatever the split
-  }
-  if (sort.SortsFromBothEnds(static_cast<std::int64_t>(relations.size())))
-  {
-    // Per round one thread from the back, one from the front (one after the other if there
-    // is one thread: the same order).
-    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order, [&] {
-      vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
-        for (vtkIdType which = begin; which < end; ++which)
-        {
-          sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
-        }
-      });
-    });
-    return edgeOn;
-  }
-  sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),
-    view.ViewPoint, view.Parallel, order);
-  return edgeOn;
-}
-
-bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width, int height,
-  SampleView& view, std::string& error)
-{
-  // The matrix is read here, not through a cached inverse, so one edited in place is honoured.
-  const double* model = *modelToWorld->Element;
-  if (vtkMatrix4x4::Determinant(model) == 0.0)
-  {
-    error = "The model transform is singular.";
-    return false;
-  }
-  double inverse[16];
-  vtkMatrix4x4::Invert(model, inverse);
-  view.Parallel = camera->GetParallelProjection() != 0;
-  if (view.Parallel)
-  {
-    // A direction: the linear part only.
-    const double* d = camera->GetDirectionOfProjection();
-    for (int i = 0; i < 3; ++i)
-    {
-      view.ViewPoint[i] = inverse[4 * i] * d[0] + inverse[4 * i + 1] * d[1] + inverse[4 * i + 2] * d[2];
-    }
-  }
-  else
-  {
-    double eye[4] = { 0.0, 0.0, 0.0, 1.0 };
-    camera->GetPosition(eye);
-    double m[4];
-    vtkMatrix4x4::MultiplyPoint(inverse, eye, m);
-    if (m[3] == 0.0)
-    {
-      error = "The model transform sends the eye to infinity.";
-      return false;
-    }
-    for (int i = 0; i < 3; ++i)
-    {
-      view.ViewPoint[i] = m[i] / m[3];
-    }
-  }
-  view.Width = width;
-  view.Height = height;
-  vtkMatrix4x4::Multiply4x4(
-    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element, model, view.ModelToNDC);
-  return true;
 }
 }

@@ -1,13 +1,12 @@
 // uvrVTKTetMesh: a vtkDataSet of tetrahedra in the kernels' layout (uvr::TetMeshView) with its
-// face adjacency, rebuilt only when the data set, its points or its cells change; and one frame's
-// MPVO order over it, the face tests spread over vtkSMPTools. Private to UVR::Rendering: the
-// mapper, the visibility sort and the cell-walk ray caster share it.
+// face adjacency, rebuilt only when the data set, its points or its cells change. Private to
+// UVR's modules: uvr::VTKVolumeInput and vtkMPVOVisibilitySort hold one.
 #ifndef uvrVTKTetMesh_h
 #define uvrVTKTetMesh_h
 
+#include "uvrRenderingModule.h"
+
 #include "uvrFaceAdjacency.h"
-#include "uvrMPVOSort.h"
-#include "uvrSampleView.h"
 #include "uvrTetMesh.h"
 
 #include "vtkType.h"
@@ -16,13 +15,11 @@
 #include <string>
 #include <vector>
 
-class vtkCamera;
 class vtkDataSet;
-class vtkMatrix4x4;
 
 namespace uvr
 {
-class VTKTetMesh
+class UVRRENDERING_EXPORT VTKTetMesh
 {
 public:
   /// Copies the mesh and builds its adjacency unless they are current. False when the data set
@@ -61,20 +58,6 @@ private:
   FaceAdjacency Faces;
   std::string Message;
 };
-
-/// One frame's order, back to front, for every mode: the face tests and the per-tet states over
-/// vtkSMPTools, for ImageSpaceExact also the boundary faces ray-tested at view's pixel grid by bands
-/// of rows; then, without extra relations, the sort from both ends in rounds over vtkSMPTools (two
-/// tasks a round), else the kernel's serial sort. Returns the number of faces seen edge-on; throws
-/// what OrderCellStates throws.
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order);
-
-/// The camera's view of a mesh placed by modelToWorld, in model coordinates: the eye (perspective)
-/// or the direction of projection (parallel) in view.ViewPoint and view.Parallel, and model to NDC
-/// for a width x height grid with the camera's projection at `aspect` in view.ModelToNDC. False,
-/// with `error` set, for a singular matrix or one that sends the eye to infinity.
-bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width, int height,
-  SampleView& view, std::string& error);
 }
 
 #endif

@@ -2,6 +2,7 @@
 
 #include "uvrSMPScope.h"
 #include "uvrVTKTetMesh.h"
+#include "uvrVTKVisibilityOrder.h"
 #include "uvrVisibilityOrderCheck.h"
 
 #include "vtkCamera.h"

@@ -1,4 +1,4 @@
-"""The standard scene of UVR's tests and benchmark (see DESIGN.md, section 1).
+"""The standard scene of UVR's tests and benchmark, the same in every test, tool and figure.
 
 Colour ramp (0.23,0.30,0.75) -> (0.87,0.87,0.87) -> (0.71,0.02,0.15) over the
 scalar range, or uniform red; opacity "uniform", "two-point" (0 to 0.3) or

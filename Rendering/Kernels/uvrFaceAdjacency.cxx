@@ -1,4 +1,6 @@
 #include "uvrFaceAdjacency.h"
+
+#include "uvrCoincidentFaces.h"
 #include "uvrVector3.h"
 
 #include <algorithm>
@@ -101,26 +103,45 @@ void FaceAdjacency::Build(const TetMeshView& mesh)
   this->NumberOfJoinedSeamFaces = 0;
   this->BuildTopology(mesh);
   const std::int64_t seamFaces = this->NumberOfDuplicateBoundaryFaces;
-  if (seamFaces == 0)
-    return;
-  const std::vector<std::int64_t> seamCandidates = this->BoundaryFaces;
-  this->JoinSeams(mesh);
-  this->BuildTopology(this->Topology(mesh));
-  for (std::int64_t tf : seamCandidates)
-    if (this->NeighborIds[tf] >= 0)
-      ++this->NumberOfJoinedSeamFaces;
-  this->NumberOfDuplicateBoundaryFaces = seamFaces;
+  if (seamFaces > 0)
+  {
+    const std::vector<std::int64_t> seamCandidates = this->BoundaryFaces;
+    this->JoinSeams(mesh);
+    this->BuildTopology(this->Topology(mesh));
+    for (std::int64_t tf : seamCandidates)
+      if (this->NeighborIds[tf] >= 0)
+        ++this->NumberOfJoinedSeamFaces;
+    this->NumberOfDuplicateBoundaryFaces = seamFaces;
+  }
+  std::vector<std::int64_t>().swap(this->SeamPointMap); // Joined holds what is kept of it
 }
 
 void FaceAdjacency::JoinSeams(const TetMeshView& mesh)
 {
   // Only boundary points can lie on a seam; renumbering them all (not only those of coincident
   // faces) changes nothing elsewhere, since points that meet without a shared face share no face.
+  if (this->SeamPointMap.empty())
+    return;
+  this->Joined.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
+  for (std::int64_t& id : this->Joined)
+    if (id >= 0 && id < mesh.NumberOfPoints)
+      id = this->SeamPointMap[id];
+}
+
+void FaceAdjacency::MapCoincidentBoundaryPoints(const TetMeshView& mesh)
+{
+  this->SeamPointMap.clear();
   std::vector<std::int64_t> points;
   points.reserve(3 * this->BoundaryFaces.size());
   for (std::int64_t tf : this->BoundaryFaces)
     for (int i = 0; i < 3; ++i)
-      points.push_back(mesh.Tets[4 * (tf / 4) + kTetFaceVertices[tf % 4][i]]);
+    {
+      const std::int64_t p = mesh.Tets[4 * (tf / 4) + kTetFaceVertices[tf % 4][i]];
+      const double* x = mesh.Points + 3 * p;
+      // A point with a NaN or infinite coordinate coincides with none (and cannot be sorted).
+      if (std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]))
+        points.push_back(p);
+    }
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
   auto coordinate = [&mesh](std::int64_t p, int k) {
@@ -138,24 +159,21 @@ void FaceAdjacency::JoinSeams(const TetMeshView& mesh)
       coordinate(a, 2) == coordinate(b, 2);
   };
   std::sort(points.begin(), points.end(), less);
-  std::vector<std::int64_t> smallest(static_cast<std::size_t>(mesh.NumberOfPoints), -1);
-  bool any = false;
   for (std::size_t run = 0; run < points.size();)
   {
     std::size_t runEnd = run + 1;
     while (runEnd < points.size() && same(points[run], points[runEnd]))
       ++runEnd;
+    if (runEnd - run > 1 && this->SeamPointMap.empty())
+    {
+      this->SeamPointMap.resize(static_cast<std::size_t>(mesh.NumberOfPoints));
+      for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
+        this->SeamPointMap[p] = p;
+    }
     for (std::size_t i = run + 1; i < runEnd; ++i)
-      smallest[points[i]] = points[run]; // ids increase within a run
-    any = any || runEnd - run > 1;
+      this->SeamPointMap[points[i]] = points[run]; // ids increase within a run
     run = runEnd;
   }
-  if (!any)
-    return;
-  this->Joined.assign(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets);
-  for (std::int64_t& id : this->Joined)
-    if (id >= 0 && id < mesh.NumberOfPoints && smallest[id] >= 0)
-      id = smallest[id];
 }
 
 void FaceAdjacency::BuildTopology(const TetMeshView& mesh)
@@ -389,60 +407,17 @@ void FaceAdjacency::AddInteriorFace(
 
 void FaceAdjacency::CountDuplicateBoundaryFaces(const TetMeshView& mesh)
 {
-  using Key = std::array<double, 9>;
-  std::vector<Key> keys;
-  std::vector<std::int64_t> idKeys; // sorted ids, to skip the uses of one non-manifold face
-  const std::int64_t nt = mesh.NumberOfTets;
-  for (std::int64_t t = 0; t < nt; ++t)
+  this->MapCoincidentBoundaryPoints(mesh);
+  if (this->SeamPointMap.empty())
+    return;
+  std::vector<std::int64_t> ids(3 * this->BoundaryFaces.size()), offsets(this->BoundaryFaces.size() + 1);
+  for (std::size_t f = 0; f < this->BoundaryFaces.size(); ++f)
   {
-    if (this->Status[t] > TetFlat)
-      continue;
-    for (int f = 0; f < 4; ++f)
-    {
-      if (this->NeighborIds[4 * t + f] >= 0)
-        continue;
-      std::array<std::array<double, 3>, 3> pts;
-      for (int i = 0; i < 3; ++i)
-      {
-        const double* p = mesh.Points + 3 * mesh.Tets[4 * t + kTetFaceVertices[f][i]];
-        pts[i] = { p[0], p[1], p[2] };
-      }
-      std::sort(pts.begin(), pts.end());
-      Key key;
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k)
-          key[3 * i + k] = pts[i][k] == 0.0 ? 0.0 : pts[i][k]; // -0 and +0 are one coordinate
-      keys.push_back(key);
-      std::int64_t ids[3];
-      FaceIds(mesh.Tets + 4 * t, f, ids);
-      idKeys.insert(idKeys.end(), ids, ids + 3);
-    }
+    const std::int64_t tf = this->BoundaryFaces[f];
+    FaceIds(mesh.Tets + 4 * (tf / 4), static_cast<int>(tf % 4), ids.data() + 3 * f);
+    offsets[f + 1] = static_cast<std::int64_t>(3 * (f + 1));
   }
-  std::vector<std::int64_t> order(keys.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = static_cast<std::int64_t>(i);
-  std::sort(order.begin(), order.end(), [&](std::int64_t x, std::int64_t y) {
-    return keys[x] != keys[y] ? keys[x] < keys[y] : x < y;
-  });
-  auto sameIds = [&](std::int64_t x, std::int64_t y) {
-    return std::equal(idKeys.begin() + 3 * x, idKeys.begin() + 3 * x + 3, idKeys.begin() + 3 * y);
-  };
-  for (std::size_t run = 0; run < order.size();)
-  {
-    std::size_t runEnd = run + 1;
-    while (runEnd < order.size() && keys[order[runEnd]] == keys[order[run]])
-      ++runEnd;
-    // A face counts when some other face of its run has different ids (non-manifold uses of
-    // one triangle coincide trivially and are counted elsewhere).
-    for (std::size_t i = run; i < runEnd && runEnd - run > 1; ++i)
-    {
-      bool other = false;
-      for (std::size_t j = run; j < runEnd && !other; ++j)
-        other = j != i && !sameIds(order[i], order[j]);
-      if (other)
-        ++this->NumberOfDuplicateBoundaryFaces;
-    }
-    run = runEnd;
-  }
+  this->NumberOfDuplicateBoundaryFaces = CountCoincidentFaces(ids.data(), offsets.data(),
+    static_cast<std::int64_t>(this->BoundaryFaces.size()), this->SeamPointMap.data(), false);
 }
 }

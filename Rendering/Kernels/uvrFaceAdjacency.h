@@ -125,6 +125,9 @@ private:
   void AddInteriorFace(const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB);
   void NumberFacesByTet();
   void CountDuplicateBoundaryFaces(const TetMeshView& mesh);
+  /// SeamPointMap from the boundary faces: each boundary point of equal coordinates to the
+  /// smallest id among them, every other point to itself; empty when no two coincide.
+  void MapCoincidentBoundaryPoints(const TetMeshView& mesh);
 
   std::int64_t NumberOfTets = 0;
   std::vector<std::int64_t> NeighborIds;
@@ -141,6 +144,7 @@ private:
   std::int64_t NumberOfNonManifoldFaces = 0;
   std::int64_t NumberOfDegenerateTets = 0;
   std::int64_t NumberOfDuplicateBoundaryFaces = 0;
+  std::vector<std::int64_t> SeamPointMap;
   std::int64_t NumberOfFoldedFaces = 0;
   double MaxPointNorm = 0.0;
   double Center[3] = { 0.0, 0.0, 0.0 };

@@ -7,7 +7,7 @@
 #include "uvrTetGS.h"
 #include "uvrTetVS.h"
 #include "uvrTransferFunction.h"
-#include "uvrVTKTetMesh.h"
+#include "uvrVTKVisibilityOrder.h"
 #include "uvrVTKVolumeInput.h"
 
 #include "vtkCamera.h"

@@ -12,7 +12,7 @@ Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py
 - SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
   standard scene (two-point opacity), 256 x 256: "MPVO Volume" against "Volume" with
   SelectMapper "Bunyk ray cast", PSNR over the pixels either covers >= 35 dB. (Bunyk is not
-  exact either: DESIGN.md measures it at 34 dB against the marched reference on SPX.)
+  exact either: 34 dB against the marched reference on SPX, measured when the project began.)
 - The MPVO picture of SPX against Testing/Data/Baseline/ParaViewMPVOVolumeSPX.png with
   vtkTesting (threshold 0.05). UVR_UPDATE_BASELINES=1 writes a new one into the output folder.
 - Each MPVO picture against UVR's marched reference (vtkMarchedVolumeReference, exact) of the

@@ -1,6 +1,6 @@
 """Helpers of UVR's ParaView tests and timing script (pvpython / pvbatch only).
 
-The standard scene of uvr.scene (DESIGN.md, section 1) in a ParaView render view: colour ramp
+The standard scene of uvr.scene in a ParaView render view: colour ramp
 (0.23,0.30,0.75) -> (0.87,0.87,0.87) -> (0.71,0.02,0.15) in RGB space, not discretized; two-point
 opacity 0 -> 0.3 over the scalar range; ScalarOpacityUnitDistance = bounding-box diagonal / 50;
 white background; the camera of uvr.scene.standard_camera (ResetCamera, Azimuth 30, Elevation 20).
