@@ -2,13 +2,15 @@
 // neighbours under every (or many random) global id permutations, checked with the verifier.
 #include "uvrCellSplit.h"
 #include "uvrExactPredicates.h"
+#include "uvrTestMesh.h"
+#include "uvrTestTetrahedralization.h"
 #include "uvrTetMeshVerifier.h"
+#include "uvrUnitTest.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <iostream>
 #include <map>
 #include <numeric>
 #include <random>
@@ -20,23 +22,8 @@ namespace
 {
 using Ids = std::vector<std::int64_t>;
 using uvr::LinearCellType;
-
-int failures = 0;
-
-bool Check(bool ok, const std::string& what)
-{
-  if (!ok)
-  {
-    std::cerr << "FAILED: " << what << "\n";
-    ++failures;
-  }
-  return ok;
-}
-
-bool Near(double a, double b, double rel)
-{
-  return std::fabs(a - b) <= rel * std::max(1.0, std::fabs(b));
-}
+using uvrtest::Check;
+using uvrtest::Near;
 
 struct Cell
 {
@@ -44,12 +31,10 @@ struct Cell
   Ids Nodes; // global ids
 };
 
-// A mesh under construction: points by global id, cells, split result.
-struct Mesh
+// A mesh under construction: points by global id (OwnedMesh::Points), cells, split result (Tets).
+struct Mesh : uvrtest::OwnedMesh
 {
-  std::vector<double> Points;
   std::vector<Cell> Cells;
-  Ids Tets;
   std::vector<uvr::SteinerPoint> Steiner;
   int SteinerAdded = 0, Inverted = 0, Zero = 0, SelfIntersecting = 0;
 
@@ -71,32 +56,9 @@ struct Mesh
   }
 
   // Steiner ids -1-k become new points appended after the global ones.
-  void ResolveSteiner()
-  {
-    const std::int64_t base = NumberOfPoints();
-    for (const auto& s : Steiner)
-    {
-      Points.insert(Points.end(), s.Position, s.Position + 3);
-    }
-    for (auto& id : Tets)
-    {
-      if (id < 0)
-      {
-        id = base + (-1 - id);
-      }
-    }
-    Steiner.clear();
-  }
+  void ResolveSteiner() { uvrtest::ResolveSteiner(Points, Tets, Steiner); }
 
-  uvr::TetMeshReport Verify(const Ids& boundary) const
-  {
-    uvr::TetMeshView view;
-    view.Points = Points.data();
-    view.NumberOfPoints = NumberOfPoints();
-    view.Tets = Tets.data();
-    view.NumberOfTets = static_cast<std::int64_t>(Tets.size() / 4);
-    return uvr::TetMeshVerifier::Verify(view, boundary.data(), static_cast<std::int64_t>(boundary.size() / 3));
-  }
+  uvr::TetMeshReport Verify(const Ids& boundary) const { return uvrtest::Verify(Points, Tets, &boundary); }
 };
 
 // Polygon faces (global ids) of all cells; those occurring once are the boundary, fanned by the rule.
@@ -776,10 +738,5 @@ int main()
     TestRandomHexMesh(seed);
     TestRandomWedgeMesh(seed);
   }
-  if (failures)
-  {
-    std::cerr << failures << " check(s) failed\n";
-    return 1;
-  }
-  return 0;
+  return uvrtest::Finish("TestCellSplit");
 }

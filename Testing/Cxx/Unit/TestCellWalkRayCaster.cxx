@@ -4,8 +4,10 @@
 #include "uvrCellWalkRayCaster.h"
 #include "uvrFaceAdjacency.h"
 #include "uvrRayIntegration.h"
+#include "uvrTestMesh.h"
 #include "uvrTetMesh.h"
 #include "uvrTransferFunction.h"
+#include "uvrUnitTest.h"
 
 #include <algorithm>
 #include <array>
@@ -21,37 +23,13 @@
 
 namespace
 {
-int failures = 0;
+using uvrtest::Check;
 
-bool Check(bool ok, const char* what, double got = 0.0, double want = 0.0)
+// A tet mesh with point scalars and the neighbours the ray caster walks.
+struct Mesh : uvrtest::OwnedMesh
 {
-  if (!ok)
-  {
-    ++failures;
-    if (failures < 40)
-    {
-      std::fprintf(stderr, "FAILED: %s (got %.12g, want %.12g)\n", what, got, want);
-    }
-  }
-  return ok;
-}
-
-struct Mesh
-{
-  std::vector<double> Points;
-  std::vector<std::int64_t> Tets;
   std::vector<double> Scalars;
   std::vector<std::int64_t> Neighbors;
-
-  uvr::TetMeshView View() const
-  {
-    uvr::TetMeshView v;
-    v.Points = this->Points.data();
-    v.NumberOfPoints = static_cast<std::int64_t>(this->Points.size() / 3);
-    v.Tets = this->Tets.data();
-    v.NumberOfTets = static_cast<std::int64_t>(this->Tets.size() / 4);
-    return v;
-  }
 
   // The test's own face matching (sorted ids), independent of uvrFaceAdjacency.
   void BuildNeighbors()
@@ -980,11 +958,5 @@ int main()
   TestTetVisibility();
   TestSeams();
   Bench();
-  if (failures)
-  {
-    std::fprintf(stderr, "TestCellWalkRayCaster: %d check(s) failed\n", failures);
-    return 1;
-  }
-  std::printf("TestCellWalkRayCaster: all checks passed\n");
-  return 0;
+  return uvrtest::Finish("TestCellWalkRayCaster");
 }

@@ -2,6 +2,7 @@
 // UVR_BENCH=1 also prints the build time for a 1.05M-tet block.
 #include "uvrFaceAdjacency.h"
 #include "uvrTestTetMeshes.h"
+#include "uvrUnitTest.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,41 +12,8 @@
 
 namespace
 {
-int Failures = 0;
-
-void Check(bool ok, const char* what, int line)
-{
-  if (!ok)
-  {
-    std::fprintf(stderr, "FAILED (line %d): %s\n", line, what);
-    ++Failures;
-  }
-}
-#define CHECK(cond) Check((cond), #cond, __LINE__)
-
 using uvrtest::OwnedMesh;
-
-// Two tets on the triangle (0,1,2): tet 0 adds point 3 above, tet 1 point 4 below.
-OwnedMesh TwoTets(bool flipOrientation)
-{
-  OwnedMesh m;
-  m.AddPoint(0, 0, 0);
-  m.AddPoint(1, 0, 0);
-  m.AddPoint(0, 1, 0);
-  m.AddPoint(0.2, 0.2, 1);
-  m.AddPoint(0.3, 0.3, -1);
-  if (flipOrientation)
-  {
-    m.AddTet(3, 0, 2, 1);
-    m.AddTet(2, 1, 0, 4);
-  }
-  else
-  {
-    m.AddTet(3, 0, 1, 2);
-    m.AddTet(1, 2, 0, 4);
-  }
-  return m;
-}
+using uvrtest::TwoTets;
 
 // For every interior face: the opposite vertex of A lies on the negative side of the plane,
 // that of B on the positive side, and the face's points lie on the plane.
@@ -121,25 +89,25 @@ void TestTwoTets(bool flip)
   const OwnedMesh m = TwoTets(flip);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfTets() == 2);
-  CHECK(adj.GetNumberOfInteriorFaces() == 1);
-  CHECK(adj.GetNumberOfBoundaryFaces() == 6);
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 0);
-  CHECK(adj.GetNumberOfDegenerateTets() == 0);
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
-  CHECK(!adj.HasDuplicatePoints());
-  CHECK(adj.GetNumberOfFoldedFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfTets() == 2);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 6);
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfDegenerateTets() == 0);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
+  UVR_CHECK(!adj.HasDuplicatePoints());
+  UVR_CHECK(adj.GetNumberOfFoldedFaces() == 0);
   // tet 0's shared face is opposite its local vertex 0 (point 3); tet 1's opposite local 3.
-  CHECK(adj.Neighbor(0, 0) == 1);
-  CHECK(adj.Neighbor(1, 3) == 0);
-  CHECK(adj.Neighbor(0, 1) == -1 && adj.Neighbor(0, 2) == -1 && adj.Neighbor(0, 3) == -1);
-  CHECK(adj.Neighbor(1, 0) == -1 && adj.Neighbor(1, 1) == -1 && adj.Neighbor(1, 2) == -1);
-  CHECK(NeighborsConsistent(m, adj));
-  CHECK(PlanesOriented(m, adj));
+  UVR_CHECK(adj.Neighbor(0, 0) == 1);
+  UVR_CHECK(adj.Neighbor(1, 3) == 0);
+  UVR_CHECK(adj.Neighbor(0, 1) == -1 && adj.Neighbor(0, 2) == -1 && adj.Neighbor(0, 3) == -1);
+  UVR_CHECK(adj.Neighbor(1, 0) == -1 && adj.Neighbor(1, 1) == -1 && adj.Neighbor(1, 2) == -1);
+  UVR_CHECK(NeighborsConsistent(m, adj));
+  UVR_CHECK(PlanesOriented(m, adj));
   // The plane is z = 0, normal from A (tet 0, above) into B (tet 1, below).
   const uvr::FacePlane& p = adj.InteriorFacePlanes()[0];
-  CHECK(adj.InteriorFaceCells()[0] == 0 && adj.InteriorFaceCells()[1] == 1);
-  CHECK(p.Normal[0] == 0 && p.Normal[1] == 0 && p.Normal[2] == -1 && p.Offset == 0);
+  UVR_CHECK(adj.InteriorFaceCells()[0] == 0 && adj.InteriorFaceCells()[1] == 1);
+  UVR_CHECK(p.Normal[0] == 0 && p.Normal[1] == 0 && p.Normal[2] == -1 && p.Offset == 0);
 }
 
 void TestKuhnBlock(int orientation)
@@ -148,31 +116,31 @@ void TestKuhnBlock(int orientation)
   const double origin[3] = { -1, 2, 0.5 };
   const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 0.5, orientation);
   for (std::size_t t = 0; t < m.Tets.size() / 4; ++t)
-    CHECK(uvrtest::SignedVolume6(m.Points.data(), m.Tets.data() + 4 * t) * orientation > 0);
+    UVR_CHECK(uvrtest::SignedVolume6(m.Points.data(), m.Tets.data() + 4 * t) * orientation > 0);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   // 27 cubes * 6 internal triangles + 54 shared squares * 2; 6 sides * 9 squares * 2 outside.
-  CHECK(adj.GetNumberOfTets() == 162);
-  CHECK(adj.GetNumberOfInteriorFaces() == 270);
-  CHECK(adj.GetNumberOfBoundaryFaces() == 108);
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 0);
-  CHECK(adj.GetNumberOfDegenerateTets() == 0);
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
-  CHECK(adj.GetNumberOfFoldedFaces() == 0);
-  CHECK(NeighborsConsistent(m, adj));
-  CHECK(PlanesOriented(m, adj));
-  CHECK(adj.GetBoundsRadius() > 1.299 && adj.GetBoundsRadius() < 1.3);
-  CHECK(adj.GetBoundsCenter()[0] == -0.25 && adj.GetBoundsCenter()[1] == 2.75);
+  UVR_CHECK(adj.GetNumberOfTets() == 162);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 270);
+  UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 108);
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfDegenerateTets() == 0);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfFoldedFaces() == 0);
+  UVR_CHECK(NeighborsConsistent(m, adj));
+  UVR_CHECK(PlanesOriented(m, adj));
+  UVR_CHECK(adj.GetBoundsRadius() > 1.299 && adj.GetBoundsRadius() < 1.3);
+  UVR_CHECK(adj.GetBoundsCenter()[0] == -0.25 && adj.GetBoundsCenter()[1] == 2.75);
   // Unit-size triangles with coordinates ~3: the normal's error factor is small.
   for (std::uint8_t k : adj.InteriorFaceErrorExponents())
-    CHECK(k <= 6);
+    UVR_CHECK(k <= 6);
 
   // Building twice gives the same result (no state kept from the first build).
   uvr::FaceAdjacency again;
   again.Build(m.View());
   again.Build(m.View());
-  CHECK(again.Neighbors() == adj.Neighbors());
-  CHECK(again.GetNumberOfBoundaryFaces() == 108);
+  UVR_CHECK(again.Neighbors() == adj.Neighbors());
+  UVR_CHECK(again.GetNumberOfBoundaryFaces() == 108);
 }
 
 // Two tets glued along a triangle geometrically, with the triangle's points duplicated.
@@ -192,33 +160,33 @@ void TestDuplicatePoints()
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   // The seam is joined: one interior face between the two tets, as if points 4..6 were 0..2.
-  CHECK(adj.GetNumberOfInteriorFaces() == 1);
-  CHECK(adj.GetNumberOfBoundaryFaces() == 6);
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
-  CHECK(adj.HasDuplicatePoints());
-  CHECK(adj.GetNumberOfJoinedSeamFaces() == 2);
-  CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 0);
-  CHECK(adj.Neighbor(0, 0) == 1 && adj.Neighbor(1, 3) == 0);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 6);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
+  UVR_CHECK(adj.HasDuplicatePoints());
+  UVR_CHECK(adj.GetNumberOfJoinedSeamFaces() == 2);
+  UVR_CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 0);
+  UVR_CHECK(adj.Neighbor(0, 0) == 1 && adj.Neighbor(1, 3) == 0);
   // The topology renumbers the copies; the mesh's own ids are untouched.
   const uvr::TetMeshView joined = adj.Topology(m.View());
-  CHECK(joined.Tets != m.View().Tets);
-  CHECK(joined.Tets[4] == 1 && joined.Tets[5] == 2 && joined.Tets[6] == 0 && joined.Tets[7] == 7);
-  CHECK(m.Tets[4] == 5 && m.Tets[5] == 6 && m.Tets[6] == 4);
-  CHECK(adj.InteriorFacePlanes()[0].Normal[2] < -0.99); // from tet 0 (above) into tet 1 (below)
+  UVR_CHECK(joined.Tets != m.View().Tets);
+  UVR_CHECK(joined.Tets[4] == 1 && joined.Tets[5] == 2 && joined.Tets[6] == 0 && joined.Tets[7] == 7);
+  UVR_CHECK(m.Tets[4] == 5 && m.Tets[5] == 6 && m.Tets[6] == 4);
+  UVR_CHECK(adj.InteriorFacePlanes()[0].Normal[2] < -0.99); // from tet 0 (above) into tet 1 (below)
 
   // -0.0 and 0.0 are the same coordinate.
   m.Points[3 * 4 + 2] = -0.0;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
-  CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 2);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 1);
   // Moving one copy apart removes the duplicate, and the join.
   m.Points[3 * 4 + 0] = 1e-9;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
-  CHECK(adj.GetNumberOfInteriorFaces() == 0);
-  CHECK(adj.JoinedTets().empty());
-  CHECK(adj.Topology(m.View()).Tets == m.View().Tets);
-  CHECK(adj.Neighbor(0, 0) == -1 && adj.Neighbor(1, 3) == -1);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 0);
+  UVR_CHECK(adj.JoinedTets().empty());
+  UVR_CHECK(adj.Topology(m.View()).Tets == m.View().Tets);
+  UVR_CHECK(adj.Neighbor(0, 0) == -1 && adj.Neighbor(1, 3) == -1);
 }
 
 // Three tets on one geometric triangle, each with its own copies of its points: joined, the
@@ -237,11 +205,11 @@ void TestSeamOfThree()
   }
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 3);
-  CHECK(adj.GetNumberOfJoinedSeamFaces() == 0);
-  CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 3);
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
-  CHECK(adj.GetNumberOfInteriorFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 3);
+  UVR_CHECK(adj.GetNumberOfJoinedSeamFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfUnjoinedDuplicateFaces() == 3);
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 0);
 }
 
 // Three tets on the triangle (0,1,2): non-manifold, every use a boundary face.
@@ -259,13 +227,13 @@ void TestNonManifold()
   m.AddTet(0, 1, 2, 5);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
-  CHECK(adj.GetNumberOfInteriorFaces() == 0);
-  CHECK(adj.GetNumberOfBoundaryFaces() == 12);
-  CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0); // the three uses share ids: not duplicates
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 12);
+  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0); // the three uses share ids: not duplicates
   for (int t = 0; t < 3; ++t)
     for (int f = 0; f < 4; ++f)
-      CHECK(adj.Neighbor(t, f) == -1);
+      UVR_CHECK(adj.Neighbor(t, f) == -1);
 }
 
 // A tet with a repeated id, one with an out-of-range id, one of zero volume, one with a NaN:
@@ -283,37 +251,37 @@ void TestDegenerate()
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   const auto& st = adj.TetStatuses();
-  CHECK(st[0] == uvr::FaceAdjacency::TetValid);
-  CHECK(st[2] == uvr::FaceAdjacency::TetRepeatedIds);
-  CHECK(st[3] == uvr::FaceAdjacency::TetInvalid);
-  CHECK(st[4] == uvr::FaceAdjacency::TetValid);
-  CHECK(st[5] == uvr::FaceAdjacency::TetFlat);
-  CHECK(st[6] == uvr::FaceAdjacency::TetInvalid);
-  CHECK(adj.GetNumberOfDegenerateTets() == 4);
+  UVR_CHECK(st[0] == uvr::FaceAdjacency::TetValid);
+  UVR_CHECK(st[2] == uvr::FaceAdjacency::TetRepeatedIds);
+  UVR_CHECK(st[3] == uvr::FaceAdjacency::TetInvalid);
+  UVR_CHECK(st[4] == uvr::FaceAdjacency::TetValid);
+  UVR_CHECK(st[5] == uvr::FaceAdjacency::TetFlat);
+  UVR_CHECK(st[6] == uvr::FaceAdjacency::TetInvalid);
+  UVR_CHECK(adj.GetNumberOfDegenerateTets() == 4);
   for (int f = 0; f < 4; ++f)
   {
-    CHECK(adj.Neighbor(2, f) == -1);
-    CHECK(adj.Neighbor(3, f) == -1);
-    CHECK(adj.Neighbor(6, f) == -1);
+    UVR_CHECK(adj.Neighbor(2, f) == -1);
+    UVR_CHECK(adj.Neighbor(3, f) == -1);
+    UVR_CHECK(adj.Neighbor(6, f) == -1);
   }
   // (0,1,2) is now used by tets 0, 1 and 5: non-manifold. Tet 4 meets 1 on (1,2,4) and the
   // flat tet 5 on (1,2,5).
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
   bool fourMeetsOne = false, fourMeetsFive = false;
   for (int f = 0; f < 4; ++f)
   {
     fourMeetsOne = fourMeetsOne || adj.Neighbor(4, f) == 1;
     fourMeetsFive = fourMeetsFive || adj.Neighbor(4, f) == 5;
   }
-  CHECK(fourMeetsOne);
-  CHECK(fourMeetsFive);
-  CHECK(NeighborsConsistent(m, adj));
+  UVR_CHECK(fourMeetsOne);
+  UVR_CHECK(fourMeetsFive);
+  UVR_CHECK(NeighborsConsistent(m, adj));
   // The face between the valid tet 4 and the flat tet 5 is oriented by tet 4: unit normal.
   for (std::size_t i = 0; i < adj.InteriorFacePlanes().size(); ++i)
   {
     const uvr::FacePlane& p = adj.InteriorFacePlanes()[i];
     const double len = std::sqrt(p.Normal[0] * p.Normal[0] + p.Normal[1] * p.Normal[1] + p.Normal[2] * p.Normal[2]);
-    CHECK(std::fabs(len - 1) < 1e-12);
+    UVR_CHECK(std::fabs(len - 1) < 1e-12);
   }
 
   // Two flat tets sharing a face: no decidable side, zero normal.
@@ -326,15 +294,15 @@ void TestDegenerate()
   flat.AddTet(0, 1, 2, 3);
   flat.AddTet(0, 1, 2, 4);
   adj.Build(flat.View());
-  CHECK(adj.GetNumberOfDegenerateTets() == 2);
-  CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfDegenerateTets() == 2);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 1);
   const uvr::FacePlane& z = adj.InteriorFacePlanes()[0];
-  CHECK(z.Normal[0] == 0 && z.Normal[1] == 0 && z.Normal[2] == 0);
+  UVR_CHECK(z.Normal[0] == 0 && z.Normal[1] == 0 && z.Normal[2] == 0);
 
   // Empty mesh.
   OwnedMesh empty;
   adj.Build(empty.View());
-  CHECK(adj.GetNumberOfTets() == 0 && adj.GetNumberOfInteriorFaces() == 0);
+  UVR_CHECK(adj.GetNumberOfTets() == 0 && adj.GetNumberOfInteriorFaces() == 0);
 }
 
 // A tet folded back over its neighbour (both on the same side of the shared face).
@@ -344,8 +312,8 @@ void TestFolded()
   m.Points[3 * 4 + 2] = 0.5; // point 4 moves above the shared triangle
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfInteriorFaces() == 1);
-  CHECK(adj.GetNumberOfFoldedFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfFoldedFaces() == 1);
 }
 
 void Bench()
@@ -361,7 +329,7 @@ void Bench()
     static_cast<long long>(adj.GetNumberOfTets()), std::chrono::duration<double>(t1 - t0).count(),
     static_cast<long long>(adj.GetNumberOfInteriorFaces()),
     static_cast<long long>(adj.GetNumberOfBoundaryFaces()));
-  CHECK(adj.GetNumberOfBoundaryFaces() == 6 * 56 * 56 * 2);
+  UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 6 * 56 * 56 * 2);
 }
 }
 
@@ -379,11 +347,5 @@ int main()
   const char* bench = std::getenv("UVR_BENCH");
   if (bench && bench[0] == '1')
     Bench();
-  if (Failures)
-  {
-    std::fprintf(stderr, "TestFaceAdjacency: %d check(s) failed\n", Failures);
-    return 1;
-  }
-  std::printf("TestFaceAdjacency: all checks passed\n");
-  return 0;
+  return uvrtest::Finish("TestFaceAdjacency");
 }

@@ -5,6 +5,7 @@
 #include "uvrMPVOSort.h"
 #include "uvrSampleView.h"
 #include "uvrTestTetMeshes.h"
+#include "uvrUnitTest.h"
 #include "uvrVisibilityOrderCheck.h"
 
 #include <chrono>
@@ -16,36 +17,12 @@
 
 namespace
 {
-int Failures = 0;
-
-void Check(bool ok, const char* what, int line)
-{
-  if (!ok)
-  {
-    std::fprintf(stderr, "FAILED (line %d): %s\n", line, what);
-    ++Failures;
-  }
-}
-#define CHECK(cond) Check((cond), #cond, __LINE__)
-
 using uvrtest::OwnedMesh;
+using uvrtest::TwoTets;
 
 const uvr::MPVOSort::Mode kModes[] = { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC,
   uvr::MPVOSort::MPVONCDeferBoundary };
 const char* const kModeNames[] = { "MPVO", "MPVONC", "MPVONCDeferBoundary" };
-
-OwnedMesh TwoTets()
-{
-  OwnedMesh m;
-  m.AddPoint(0, 0, 0);
-  m.AddPoint(1, 0, 0);
-  m.AddPoint(0, 1, 0);
-  m.AddPoint(0.2, 0.2, 1);  // tet 0 above z = 0
-  m.AddPoint(0.3, 0.3, -1); // tet 1 below
-  m.AddTet(3, 0, 1, 2);
-  m.AddTet(1, 2, 0, 4);
-  return m;
-}
 
 void TestTwoTets()
 {
@@ -59,33 +36,33 @@ void TestTwoTets()
     std::vector<std::int64_t> order;
     const double above[3] = { 0.1, 0.2, 5 }, below[3] = { 0.4, -0.3, -5 };
     sort.Sort(m.View(), adj, above, false, order);
-    CHECK(order == (std::vector<std::int64_t>{ 1, 0 })); // eye above: tet 1 is farther
-    CHECK(sort.GetNumberOfOrderedFaces() == 1 && sort.GetNumberOfCycleBreaks() == 0);
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 1, 0 })); // eye above: tet 1 is farther
+    UVR_CHECK(sort.GetNumberOfOrderedFaces() == 1 && sort.GetNumberOfCycleBreaks() == 0);
     sort.Sort(m.View(), adj, below, false, order);
-    CHECK(order == (std::vector<std::int64_t>{ 0, 1 }));
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 0, 1 }));
     // Parallel: looking down (direction -z) the eye is above.
     const double down[3] = { 0.3, 0, -2 }, up[3] = { 0, 0.1, 1 };
     sort.Sort(m.View(), adj, down, true, order);
-    CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
     sort.Sort(m.View(), adj, up, true, order);
-    CHECK(order == (std::vector<std::int64_t>{ 0, 1 }));
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 0, 1 }));
     // Eye in the plane of the shared face, or looking along it: edge-on, no relation.
     const double inPlane[3] = { 3, 4, 0 }, along[3] = { 1, 1, 0 };
     sort.Sort(m.View(), adj, inPlane, false, order);
-    CHECK(sort.GetNumberOfOrderedFaces() == 0 && sort.GetNumberOfEdgeOnFaces() == 1);
-    CHECK(uvrtest::IsPermutation(order, 2));
+    UVR_CHECK(sort.GetNumberOfOrderedFaces() == 0 && sort.GetNumberOfEdgeOnFaces() == 1);
+    UVR_CHECK(uvrtest::IsPermutation(order, 2));
     sort.Sort(m.View(), adj, along, true, order);
-    CHECK(sort.GetNumberOfOrderedFaces() == 0);
+    UVR_CHECK(sort.GetNumberOfOrderedFaces() == 0);
     // ...but just off the plane by more than the tolerance it decides again.
     const double nearPlane[3] = { 3, 4, 1e-9 };
     sort.Sort(m.View(), adj, nearPlane, false, order);
-    CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
   }
   // The violation counter sees a wrong order.
   const double above[3] = { 0.1, 0.2, 5 };
-  CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 0, 1 }) == 1);
-  CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 1, 0 }) == 0);
-  CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 1 }) == 1);
+  UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 0, 1 }) == 1);
+  UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 1, 0 }) == 0);
+  UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, above, false, { 1 }) == 1);
 }
 
 struct BlockCase
@@ -106,18 +83,19 @@ std::int64_t CheckView(const OwnedMesh& m, const uvr::FaceAdjacency& adj, uvr::M
   const std::int64_t nt = static_cast<std::int64_t>(m.Tets.size() / 4);
   std::int64_t pairs = 0;
   const bool perm = uvrtest::IsPermutation(order, nt);
-  CHECK(perm);
+  UVR_CHECK(perm);
   if (!perm)
     return 0;
   const std::int64_t violations = uvr::CountOrderViolations(m.View(), adj, c.V, c.Parallel, order);
   const std::int64_t rayFailures =
     uvrtest::RayOrderCheck(m, order, c.V, c.Parallel, lo, hi, rays, rng, pairs);
-  if (expectExact && (violations != 0 || rayFailures != 0 || sort.GetNumberOfCycleBreaks() != 0))
+  if (expectExact)
   {
-    std::fprintf(stderr, "FAILED view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks\n",
+    char what[200];
+    std::snprintf(what, sizeof(what), "view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks",
       c.Name, c.V[0], c.V[1], c.V[2], static_cast<long long>(violations),
       static_cast<long long>(rayFailures), static_cast<long long>(sort.GetNumberOfCycleBreaks()));
-    ++Failures;
+    uvrtest::Check(violations == 0 && rayFailures == 0 && sort.GetNumberOfCycleBreaks() == 0, what);
   }
   if (!expectExact)
     std::printf("  (informative) %s: %lld face violations, %lld of %lld ray pairs wrong\n", c.Name,
@@ -133,7 +111,7 @@ void TestKuhnBlock(int orientation, double shift)
   const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, orientation);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfInteriorFaces() == 270);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 270);
   const double lo[3] = { origin[0], origin[1], origin[2] };
   const double hi[3] = { origin[0] + 3, origin[1] + 3, origin[2] + 3 };
   const double mid[3] = { origin[0] + 1.5, origin[1] + 1.5, origin[2] + 1.5 };
@@ -161,7 +139,7 @@ void TestKuhnBlock(int orientation, double shift)
     for (const BlockCase& c : cases)
       pairs += CheckView(m, adj, sort, c, lo, hi, 40, true, rng);
   }
-  CHECK(pairs > 10000); // the ray check saw plenty of consecutive tets
+  UVR_CHECK(pairs > 10000); // the ray check saw plenty of consecutive tets
 }
 
 // Two blocks, one behind the other along x with a gap, seen from -x: the far block must come
@@ -180,11 +158,11 @@ void TestTwoBlocks()
     { "two blocks, parallel", { 1, 0.05, -0.03 }, true },
     { "two blocks, reversed", { 12, 1.1, 0.9 }, false } };
   uvr::MPVOSort sort; // MPVONC by default
-  CHECK(sort.GetMode() == uvr::MPVOSort::MPVONC);
+  UVR_CHECK(sort.GetMode() == uvr::MPVOSort::MPVONC);
   std::int64_t pairs = 0;
   for (const BlockCase& c : views)
     pairs += CheckView(m, adj, sort, c, lo, hi, 60, true, rng);
-  CHECK(pairs > 100);
+  UVR_CHECK(pairs > 100);
   sort.SetMode(uvr::MPVOSort::MPVONCDeferBoundary);
   for (const BlockCase& c : views)
     CheckView(m, adj, sort, c, lo, hi, 60, true, rng);
@@ -204,7 +182,7 @@ void TestUShape()
     [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfTets() == 6 * 11);
+  UVR_CHECK(adj.GetNumberOfTets() == 6 * 11);
   const double lo[3] = { 0, 0, 1 }, hi[3] = { 5, 1, 4 };
   std::mt19937 rng(99);
   const BlockCase views[] = { { "U, perspective", { -6, 0.45, 2.6 }, false },
@@ -216,7 +194,7 @@ void TestUShape()
     std::int64_t pairs = 0;
     for (const BlockCase& c : views)
       pairs += CheckView(m, adj, sort, c, lo, hi, 60, mode == uvr::MPVOSort::MPVONCDeferBoundary, rng);
-    CHECK(pairs > 100);
+    UVR_CHECK(pairs > 100);
   }
 }
 
@@ -229,21 +207,21 @@ void TestDuplicateTetCycle()
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   // tets 0 and 2 share 3 faces with each other; (0,1,2) is used 3 times (non-manifold).
-  CHECK(adj.GetNumberOfInteriorFaces() == 3);
-  CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 3);
+  UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
   uvr::MPVOSort sort;
   std::vector<std::int64_t> order;
   // Seen from (5, 5, 0.5) the slanted face is front-facing, the faces x = 0 and y = 0 are not.
   const double eye[3] = { 5, 5, 0.5 };
   sort.Sort(m.View(), adj, eye, false, order);
-  CHECK(uvrtest::IsPermutation(order, 3));
-  CHECK(sort.GetNumberOfCycleBreaks() == 1);
-  CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) >= 1); // no order exists
+  UVR_CHECK(uvrtest::IsPermutation(order, 3));
+  UVR_CHECK(sort.GetNumberOfCycleBreaks() == 1);
+  UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) >= 1); // no order exists
   // From straight above every face is front-facing: no cycle.
   const double above[3] = { 0.3, 0.3, 4 };
   sort.Sort(m.View(), adj, above, false, order);
-  CHECK(uvrtest::IsPermutation(order, 3));
-  CHECK(sort.GetNumberOfCycleBreaks() == 0);
+  UVR_CHECK(uvrtest::IsPermutation(order, 3));
+  UVR_CHECK(sort.GetNumberOfCycleBreaks() == 0);
 }
 
 // Three tets around the edge (0,1): build the real adjacency, then impose the cyclic
@@ -260,7 +238,7 @@ void TestSyntheticCycle()
   m.AddTet(0, 1, 4, 2);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfInteriorFaces() == 3);
+  UVR_CHECK(adj.GetNumberOfInteriorFaces() == 3);
   if (adj.GetNumberOfInteriorFaces() != 3)
     return;
   // Face i joins cells (a, b); want tet k before tet (k+1)%3.
@@ -277,18 +255,18 @@ void TestSyntheticCycle()
     sort.SetMode(mode);
     std::vector<std::int64_t> order;
     sort.OrderCells(m.View(), adj, faceOrder.data(), eye, false, order);
-    CHECK(uvrtest::IsPermutation(order, 3));
-    CHECK(sort.GetNumberOfCycleBreaks() == 1);
+    UVR_CHECK(uvrtest::IsPermutation(order, 3));
+    UVR_CHECK(sort.GetNumberOfCycleBreaks() == 1);
     // The break takes the cell with the farthest centroid (tet 1, on the side away from the
     // eye), then the cycle unrolls from it: 1, 2, 0.
-    CHECK(order == (std::vector<std::int64_t>{ 1, 2, 0 }));
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 1, 2, 0 }));
   }
   // Without the cycle the same fan needs no break.
   uvr::MPVOSort sort;
   std::vector<std::int64_t> order;
   sort.Sort(m.View(), adj, eye, false, order);
-  CHECK(sort.GetNumberOfCycleBreaks() == 0);
-  CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) == 0);
+  UVR_CHECK(sort.GetNumberOfCycleBreaks() == 0);
+  UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, eye, false, order) == 0);
 }
 
 // Callers with threads split ComputeFaceOrder over face ranges, ComputeCellStatesForView over tet
@@ -319,7 +297,7 @@ void TestRangesSameOrder()
       const int ncuts = static_cast<int>(sizeof(cuts) / sizeof(cuts[0]));
       for (int i = ncuts - 2; i >= 0; --i)
         uvr::MPVOSort::ComputeFaceOrder(adj, v, parallel != 0, cuts[i], cuts[i + 1], ranges.data());
-      CHECK(one == ranges);
+      UVR_CHECK(one == ranges);
       split.OrderCells(m.View(), adj, ranges.data(), v, parallel != 0, b);
       // The cell states from the view over the same ranges: a range decides again the faces
       // whose cell A lies in another, so the states and the edge-on count must not change.
@@ -334,20 +312,20 @@ void TestRangesSameOrder()
       for (int i = ncuts - 2; i >= 0; --i)
         splitEdgeOn += uvr::MPVOSort::ComputeCellStatesForView(
           adj, v, parallel != 0, tetCuts[i], tetCuts[i + 1], splitStates.FaceOrderScratch(adj), y);
-      CHECK(edgeOn == splitEdgeOn && edgeOn == whole.GetNumberOfEdgeOnFaces());
+      UVR_CHECK(edgeOn == splitEdgeOn && edgeOn == whole.GetNumberOfEdgeOnFaces());
       bool sameStates = true;
       for (std::int64_t t = 0; t < nt; ++t)
         sameStates = sameStates && x[t].Info == y[t].Info && x[t].Waits == y[t].Waits &&
           x[t].InDegree.load() == y[t].InDegree.load() && x[t].OutDegree.load() == y[t].OutDegree.load();
-      CHECK(sameStates);
+      UVR_CHECK(sameStates);
       uvr::MPVOSort::ComputeCellStates(adj, one.data(), 0, nt, y);
       for (std::int64_t t = 0; t < nt; ++t)
         sameStates = sameStates && x[t].Info == y[t].Info && x[t].Waits == y[t].Waits;
-      CHECK(sameStates);
-      CHECK(a == b);
-      CHECK(uvrtest::IsPermutation(b, adj.GetNumberOfTets()));
-      CHECK(uvr::CountOrderViolations(m.View(), adj, v, parallel != 0, b) == 0);
-      CHECK(split.GetNumberOfCycleBreaks() == whole.GetNumberOfCycleBreaks());
+      UVR_CHECK(sameStates);
+      UVR_CHECK(a == b);
+      UVR_CHECK(uvrtest::IsPermutation(b, adj.GetNumberOfTets()));
+      UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, v, parallel != 0, b) == 0);
+      UVR_CHECK(split.GetNumberOfCycleBreaks() == whole.GetNumberOfCycleBreaks());
     }
   }
 }
@@ -375,7 +353,7 @@ void TestBothEnds()
       {
         uvr::MPVOSort sort;
         sort.SetMode(mode);
-        CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
+        UVR_CHECK(sort.SortsFromBothEnds(0) && !sort.SortsFromBothEnds(1));
         uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
         uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
         std::vector<std::int64_t>& order = orders[interleave];
@@ -387,19 +365,19 @@ void TestBothEnds()
           sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
           sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
         }
-        CHECK(sort.GetNumberOfRounds() > 2);
-        CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 && sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
+        UVR_CHECK(sort.GetNumberOfRounds() > 2);
+        UVR_CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 && sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
         sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
-        CHECK(uvrtest::IsPermutation(order, nt));
-        CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
-        CHECK(sort.GetNumberOfCycleBreaks() == 0);
+        UVR_CHECK(uvrtest::IsPermutation(order, nt));
+        UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
+        UVR_CHECK(sort.GetNumberOfCycleBreaks() == 0);
       }
-      CHECK(orders[0] == orders[1] && orders[0] == orders[2]);
+      UVR_CHECK(orders[0] == orders[1] && orders[0] == orders[2]);
       uvr::MPVOSort whole;
       whole.SetMode(mode);
       std::vector<std::int64_t> again;
       whole.OrderCells(m.View(), adj, faceOrder.data(), views[v], parallel, again);
-      CHECK(orders[0] == again);
+      UVR_CHECK(orders[0] == again);
     }
 }
 
@@ -415,7 +393,7 @@ void TestDegenerate()
   m.AddTet(4, 4, 4, 4);
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
-  CHECK(adj.GetNumberOfDegenerateTets() == 4);
+  UVR_CHECK(adj.GetNumberOfDegenerateTets() == 4);
   const std::int64_t nt = static_cast<std::int64_t>(m.Tets.size() / 4);
   for (uvr::MPVOSort::Mode mode : kModes)
   {
@@ -424,13 +402,13 @@ void TestDegenerate()
     std::vector<std::int64_t> order;
     const double eye[3] = { -3, 0.4, 0.3 }, dir[3] = { 1, 1, 1 };
     sort.Sort(m.View(), adj, eye, false, order);
-    CHECK(uvrtest::IsPermutation(order, nt));
+    UVR_CHECK(uvrtest::IsPermutation(order, nt));
     sort.Sort(m.View(), adj, dir, true, order);
-    CHECK(uvrtest::IsPermutation(order, nt));
+    UVR_CHECK(uvrtest::IsPermutation(order, nt));
     // Eye on a vertex of the mesh: every face through it is edge-on.
     const double onVertex[3] = { 1, 1, 1 };
     sort.Sort(m.View(), adj, onVertex, false, order);
-    CHECK(uvrtest::IsPermutation(order, nt));
+    UVR_CHECK(uvrtest::IsPermutation(order, nt));
   }
   // A mismatched adjacency is refused, not read out of bounds.
   uvr::FaceAdjacency other;
@@ -447,7 +425,7 @@ void TestDegenerate()
   {
     threw = true;
   }
-  CHECK(threw);
+  UVR_CHECK(threw);
   // An empty mesh gives an empty order.
   OwnedMesh empty;
   uvr::FaceAdjacency none;
@@ -456,7 +434,7 @@ void TestDegenerate()
   std::vector<std::int64_t> order{ 7 };
   const double eye[3] = { 0, 0, 5 };
   sort.Sort(empty.View(), none, eye, false, order);
-  CHECK(order.empty());
+  UVR_CHECK(order.empty());
 }
 
 void Bench()
@@ -575,9 +553,9 @@ void TestExactTwoSeparateTets()
       sort.SetMode(mode);
       std::vector<std::int64_t> order;
       sort.Sort(m.View(), adj, view, order);
-      CHECK(order == (std::vector<std::int64_t>{ 0, 1 })); // wrong, as worked out above
+      UVR_CHECK(order == (std::vector<std::int64_t>{ 0, 1 })); // wrong, as worked out above
       const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
-      CHECK(r.Pairs >= 4 && r.Violations == r.Pairs); // every ray through both sees it
+      UVR_CHECK(r.Pairs >= 4 && r.Violations == r.Pairs); // every ray through both sees it
       if (r.Pairs < 4 || r.Violations != r.Pairs)
         std::fprintf(stderr, "  two tets: %lld pairs, %lld violations\n", static_cast<long long>(r.Pairs),
           static_cast<long long>(r.Violations));
@@ -586,23 +564,23 @@ void TestExactTwoSeparateTets()
     exact.SetMode(uvr::MPVOSort::ImageSpaceExact);
     std::vector<std::int64_t> order;
     exact.Sort(m.View(), adj, view, order);
-    CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
-    CHECK(exact.GetNumberOfExtraRelations() == 1 && exact.GetNumberOfCycleBreaks() == 0);
+    UVR_CHECK(order == (std::vector<std::int64_t>{ 1, 0 }));
+    UVR_CHECK(exact.GetNumberOfExtraRelations() == 1 && exact.GetNumberOfCycleBreaks() == 0);
     const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
-    CHECK(r.Pairs >= 4 && r.Violations == 0);
+    UVR_CHECK(r.Pairs >= 4 && r.Violations == 0);
     // The kernel's relation: tet 1 before tet 0, once however many pixels saw it.
     uvr::BoundaryFaceRaster raster;
     std::vector<uvr::CellRelation> relations;
     raster.ComputeRelations(m.View(), adj, view, relations);
-    CHECK(raster.GetNumberOfBoundaryFaces() == 8);
-    CHECK(relations.size() == 1 && relations[0].First == 1 && relations[0].Later == 0);
+    UVR_CHECK(raster.GetNumberOfBoundaryFaces() == 8);
+    UVR_CHECK(relations.size() == 1 && relations[0].First == 1 && relations[0].Later == 0);
     // Rows in any split give the same relations.
     std::vector<uvr::CellRelation> split;
     uvr::BoundaryFaceRaster::Scratch scratch;
     for (int y = view.Height; y > 0; y -= 3)
       raster.Rasterize(std::max(0, y - 3), y, scratch, split);
     uvr::BoundaryFaceRaster::SortUnique(split);
-    CHECK(split == relations);
+    UVR_CHECK(split == relations);
   }
   // The view-point-only Sort refuses the exact mode instead of silently not being exact.
   uvr::MPVOSort exact;
@@ -618,7 +596,7 @@ void TestExactTwoSeparateTets()
   {
     threw = true;
   }
-  CHECK(threw);
+  UVR_CHECK(threw);
 }
 
 // The pixel rays by hand: pixel centres, perspective rays from the eye, parallel whole lines.
@@ -630,21 +608,21 @@ void TestPixelRays()
   const uvr::PixelRays rays(persp);
   uvr::Ray ray;
   rays.At(2.0, 1.0, ray); // the centre of the grid: straight at the target
-  CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::fabs(ray.Origin[2] - 10) < 1e-12 && ray.TMin == 0);
+  UVR_CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::fabs(ray.Origin[2] - 10) < 1e-12 && ray.TMin == 0);
   // Pixel (3, 1)'s centre is at NDC (0.75, 0.5): x = 0.75 * 0.5 * 2 (aspect), y = 0.5 * 0.5
   // per unit depth.
   rays.At(3.5, 1.5, ray);
-  CHECK(std::fabs(-ray.Direction[0] / ray.Direction[2] - 0.75) < 1e-12);
-  CHECK(std::fabs(-ray.Direction[1] / ray.Direction[2] - 0.25) < 1e-12);
+  UVR_CHECK(std::fabs(-ray.Direction[0] / ray.Direction[2] - 0.75) < 1e-12);
+  UVR_CHECK(std::fabs(-ray.Direction[1] / ray.Direction[2] - 0.25) < 1e-12);
   double x, y;
   const double p[3] = { 7.5, 2.5, 0 }; // depth 10
-  CHECK(rays.Project(p, x, y) && std::fabs(x - 3.5) < 1e-12 && std::fabs(y - 1.5) < 1e-12);
+  UVR_CHECK(rays.Project(p, x, y) && std::fabs(x - 3.5) < 1e-12 && std::fabs(y - 1.5) < 1e-12);
   const double behind[3] = { 0, 0, 11 };
-  CHECK(!rays.Project(behind, x, y));
+  UVR_CHECK(!rays.Project(behind, x, y));
   const uvr::SampleView par = LookAt(eye, target, up, 3.0, true, 4, 4);
   uvr::PixelRays(par).At(0.5, 0.5, ray); // NDC (-0.75, -0.75) of a 6 x 6 view
-  CHECK(std::fabs(ray.Origin[0] + 2.25) < 1e-12 && std::fabs(ray.Origin[1] + 2.25) < 1e-12);
-  CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::isinf(ray.TMin) && ray.TMin < 0);
+  UVR_CHECK(std::fabs(ray.Origin[0] + 2.25) < 1e-12 && std::fabs(ray.Origin[1] + 2.25) < 1e-12);
+  UVR_CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::isinf(ray.TMin) && ray.TMin < 0);
 }
 
 // The ray check on the 3x3x3 block: MPVO orders pass, the reverse of each fails at every pair,
@@ -669,12 +647,12 @@ void TestRayCheckBlock()
         sort.SetMode(mode);
         std::vector<std::int64_t> order;
         sort.Sort(m.View(), adj, view, order);
-        CHECK(sort.GetNumberOfExtraRelations() == 0); // convex: never leaves and re-enters
+        UVR_CHECK(sort.GetNumberOfExtraRelations() == 0); // convex: never leaves and re-enters
         const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
-        CHECK(r.Rays == 300 && r.Pairs > 300 && r.Violations == 0);
+        UVR_CHECK(r.Rays == 300 && r.Pairs > 300 && r.Violations == 0);
         std::vector<std::int64_t> reversed(order.rbegin(), order.rend());
         const uvr::RayOrderCheckResult w = uvr::CheckRayOrder(m.View(), rays, reversed);
-        CHECK(w.Pairs == r.Pairs && w.Violations == w.Pairs);
+        UVR_CHECK(w.Pairs == r.Pairs && w.Violations == w.Pairs);
       }
     }
   // One ray along x through the middle of a row of cubes (y = 1.3, z = 0.6; off every
@@ -686,14 +664,14 @@ void TestRayCheckBlock()
   for (std::size_t i = 0; i < identity.size(); ++i)
     identity[i] = static_cast<std::int64_t>(i);
   const uvr::RayOrderCheckResult one = uvr::CheckRayOrder(m.View(), { ray }, identity);
-  CHECK(one.Hits == 9 && one.Pairs == 8);
+  UVR_CHECK(one.Hits == 9 && one.Pairs == 8);
   // The ray is in cubes (i, 1, 0), ids 6 (3 + i) + perm: in each, the tets of the orders
   // z > y > x, z > x > y, x > z > y, perms 5, 4, 1, so the hits are 23 22 19 29 28 25 35 34 31.
   // In the identity order ids falling along the ray are right, the 2 rises between cubes wrong.
-  CHECK(one.Violations == 2);
+  UVR_CHECK(one.Violations == 2);
   std::vector<std::int64_t> missing(identity);
   missing.erase(missing.begin() + 23); // a cell missing from the order spoils its pair too
-  CHECK(uvr::CheckRayOrder(m.View(), { ray }, missing).Violations == 3);
+  UVR_CHECK(uvr::CheckRayOrder(m.View(), { ray }, missing).Violations == 3);
 }
 
 // The U and the two blocks: the exact mode is exact at its sample rays in every view, where
@@ -730,13 +708,13 @@ void TestExactNonConvex()
         sort.SetMode(mode);
         std::vector<std::int64_t> order;
         sort.Sort(c.Mesh->View(), adj, view, order);
-        CHECK(uvrtest::IsPermutation(order, adj.GetNumberOfTets()));
-        CHECK(uvr::CountOrderViolations(c.Mesh->View(), adj, view.ViewPoint, view.Parallel, order) == 0);
+        UVR_CHECK(uvrtest::IsPermutation(order, adj.GetNumberOfTets()));
+        UVR_CHECK(uvr::CountOrderViolations(c.Mesh->View(), adj, view.ViewPoint, view.Parallel, order) == 0);
         const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(c.Mesh->View(), rays, order);
-        CHECK(r.Pairs > 100);
+        UVR_CHECK(r.Pairs > 100);
         if (mode == uvr::MPVOSort::ImageSpaceExact)
         {
-          CHECK(r.Violations == 0 && sort.GetNumberOfCycleBreaks() == 0);
+          UVR_CHECK(r.Violations == 0 && sort.GetNumberOfCycleBreaks() == 0);
           relations += sort.GetNumberOfExtraRelations();
         }
         else
@@ -746,8 +724,8 @@ void TestExactNonConvex()
   }
   std::printf("  (informative) U and two blocks, 12 views: MPVO %lld ray pairs wrong, exact 0; "
               "%lld boundary relations\n", static_cast<long long>(wrongMPVO), static_cast<long long>(relations));
-  CHECK(wrongMPVO > 0); // the cases do need the boundary relations
-  CHECK(relations > 0);
+  UVR_CHECK(wrongMPVO > 0); // the cases do need the boundary relations
+  UVR_CHECK(relations > 0);
 }
 
 int main()
@@ -770,11 +748,5 @@ int main()
   const char* bench = std::getenv("UVR_BENCH");
   if (bench && bench[0] == '1')
     Bench();
-  if (Failures)
-  {
-    std::fprintf(stderr, "TestMPVOSort: %d check(s) failed\n", Failures);
-    return 1;
-  }
-  std::printf("TestMPVOSort: all checks passed\n");
-  return 0;
+  return uvrtest::Finish("TestMPVOSort");
 }

@@ -4,13 +4,14 @@
 #include "uvrPolyhedronTetrahedralizer.h"
 
 #include "uvrExactPredicates.h"
+#include "uvrTestTetrahedralization.h"
 #include "uvrTetMeshVerifier.h"
+#include "uvrUnitTest.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <iostream>
 #include <map>
 #include <numeric>
 #include <random>
@@ -22,46 +23,10 @@ namespace
 {
 using Ids = std::vector<std::int64_t>;
 using uvr::LinearCellType;
-int failures = 0;
-
-void Check(bool ok, const std::string& what)
-{
-  if (!ok)
-  {
-    std::cerr << "FAILED: " << what << "\n";
-    ++failures;
-  }
-}
-
-bool Near(double a, double b, double rel)
-{
-  return std::fabs(a - b) <= rel * std::max(1.0, std::fabs(b));
-}
-
-// Steiner ids -1-k become points appended after the given ones.
-void Resolve(std::vector<double>& points, Ids& tets, std::vector<uvr::SteinerPoint>& steiner)
-{
-  const std::int64_t base = static_cast<std::int64_t>(points.size() / 3);
-  for (const auto& s : steiner)
-  {
-    points.insert(points.end(), s.Position, s.Position + 3);
-  }
-  for (auto& id : tets)
-  {
-    id = id < 0 ? base + (-1 - id) : id;
-  }
-  steiner.clear();
-}
-
-uvr::TetMeshReport Verify(const std::vector<double>& points, const Ids& tets, const Ids& boundary)
-{
-  uvr::TetMeshView view;
-  view.Points = points.data();
-  view.NumberOfPoints = static_cast<std::int64_t>(points.size() / 3);
-  view.Tets = tets.data();
-  view.NumberOfTets = static_cast<std::int64_t>(tets.size() / 4);
-  return uvr::TetMeshVerifier::Verify(view, boundary.data(), static_cast<std::int64_t>(boundary.size() / 3));
-}
+using uvrtest::Check;
+using uvrtest::Near;
+using uvrtest::ResolveSteiner;
+using uvrtest::Verify;
 
 struct Polyhedron
 {
@@ -88,8 +53,8 @@ void CheckPolyhedron(const Polyhedron& p, double volume, const std::string& what
   Check(r.TetsAppended == static_cast<int>(tets.size() / 4) && r.SteinerPointsAdded == static_cast<int>(steiner.size()),
     what + ": report counts match the output");
   std::vector<double> points = p.Points;
-  Resolve(points, tets, steiner);
-  const uvr::TetMeshReport v = Verify(points, tets, boundary);
+  ResolveSteiner(points, tets, steiner);
+  const uvr::TetMeshReport v = Verify(points, tets, &boundary);
   Check(v.IsClean(), what + ": verifier clean against the face triangulation: " + v.Summary());
   Check(Near(v.TotalVolume, volume, 1e-12), what + ": volume " + std::to_string(v.TotalVolume));
   if (steinerOut)
@@ -377,14 +342,14 @@ void TestFallbackHexes()
         Check(count.size() * 3 == outer.size() + 6, what + ": shared face triangulated alike by both paths");
         std::vector<double> pts = points;
         Ids both = tets;
-        Resolve(pts, both, steiner);
-        const uvr::TetMeshReport v = Verify(pts, both, outer);
+        ResolveSteiner(pts, both, steiner);
+        const uvr::TetMeshReport v = Verify(pts, both, &outer);
         Check(v.IsClean(), what + " glued to a table-split neighbour: " + v.Summary());
       }
       continue;
     }
-    Resolve(points, tets, steiner);
-    const uvr::TetMeshReport v = Verify(points, tets, boundary);
+    ResolveSteiner(points, tets, steiner);
+    const uvr::TetMeshReport v = Verify(points, tets, &boundary);
     Check(v.IsClean(), what + ": boundary is the rule's triangulation: " + v.Summary());
     Check(Near(v.TotalVolume, volume, 1e-12), what + ": volume " + std::to_string(v.TotalVolume) + " vs " + std::to_string(volume));
   }
@@ -400,10 +365,5 @@ int main()
   TestSchoenhardt();
   TestFailures();
   TestFallbackHexes();
-  if (failures)
-  {
-    std::cerr << failures << " check(s) failed\n";
-    return 1;
-  }
-  return 0;
+  return uvrtest::Finish("TestPolyhedronTetrahedralizer");
 }

@@ -2,6 +2,7 @@
 // exact segment integration against brute-force marching, and the algebra of compositing.
 #include "uvrRayIntegration.h"
 #include "uvrTransferFunction.h"
+#include "uvrUnitTest.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,21 +11,8 @@
 
 namespace
 {
-int failures = 0;
-
-void Check(bool ok, const char* what, double got = 0.0, double want = 0.0)
-{
-  if (!ok)
-  {
-    ++failures;
-    std::fprintf(stderr, "FAILED: %s (got %.17g, want %.17g)\n", what, got, want);
-  }
-}
-
-void CheckNear(double got, double want, double tol, const char* what)
-{
-  Check(std::abs(got - want) <= tol, what, got, want);
-}
+using uvrtest::Check;
+using uvrtest::CheckNear;
 
 // Adaptive 5-point Gauss-Legendre in long double: a reference independent of the kernel's closed forms.
 long double GL5(const std::function<long double(long double)>& f, long double lo, long double hi)
@@ -354,11 +342,5 @@ int main()
   TestAlgebra();
   TestPsiTable();
   Timing();
-  if (failures)
-  {
-    std::fprintf(stderr, "TestRayIntegration: %d check(s) failed\n", failures);
-    return 1;
-  }
-  std::printf("TestRayIntegration: all checks passed\n");
-  return 0;
+  return uvrtest::Finish("TestRayIntegration");
 }

@@ -3,6 +3,7 @@
 // vertex against the analytic chord (parallel and perspective), and, on random tets, that the
 // triangles cover the projected tet exactly once with the right entry and exit everywhere.
 #include "uvrTetProjection.h"
+#include "uvrUnitTest.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,21 +12,8 @@
 
 namespace
 {
-int failures = 0;
-
-void Check(bool ok, const char* what, double got = 0.0, double want = 0.0)
-{
-  if (!ok)
-  {
-    ++failures;
-    std::fprintf(stderr, "FAILED: %s (got %.17g, want %.17g)\n", what, got, want);
-  }
-}
-
-void CheckNear(double got, double want, double tol, const char* what)
-{
-  Check(std::abs(got - want) <= tol, what, got, want);
-}
+using uvrtest::Check;
+using uvrtest::CheckNear;
 
 // Parallel projection along +z: screen (x, y), depth z, w 1; scalar s = x + 2y + 3z.
 void Parallel(const double p[4][3], uvr::ProjectedTetVertex v[4])
@@ -366,11 +354,5 @@ int main()
   TestDegenerate();
   TestPerspectiveChord();
   TestRandomCoverage();
-  if (failures)
-  {
-    std::fprintf(stderr, "TestTetProjection: %d check(s) failed\n", failures);
-    return 1;
-  }
-  std::printf("TestTetProjection: all checks passed\n");
-  return 0;
+  return uvrtest::Finish("TestTetProjection");
 }
