@@ -1,5 +1,7 @@
 # Unit tests of the plain C++ kernels: standalone programs, no VTK; each links its layer only (the
 # rendering kernels' tests without TetGen and CGAL).
+set(uvr_common_unit_tests
+  TestCoincidentFaces)
 set(uvr_filter_unit_tests
   TestCellSplit
   TestPolyhedronTetrahedralizer
@@ -10,9 +12,11 @@ set(uvr_rendering_unit_tests
   TestMPVOSort
   TestRayIntegration
   TestTetProjection)
-foreach (test IN LISTS uvr_filter_unit_tests uvr_rendering_unit_tests)
+foreach (test IN LISTS uvr_common_unit_tests uvr_filter_unit_tests uvr_rendering_unit_tests)
   add_executable(${test} Cxx/Unit/${test}.cxx)
-  if (test IN_LIST uvr_filter_unit_tests)
+  if (test IN_LIST uvr_common_unit_tests)
+    target_link_libraries(${test} PRIVATE uvrCommonKernels)
+  elseif (test IN_LIST uvr_filter_unit_tests)
     target_link_libraries(${test} PRIVATE uvrFilterKernels)
   else ()
     target_link_libraries(${test} PRIVATE uvrRenderingKernels)
