@@ -74,11 +74,11 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     // Per round one thread from the back, one from the front (one after the other if there
     // is one thread: the same order).
-    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order, [&] {
+    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order, [&](auto&& releaseEnd) {
       vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
         for (vtkIdType which = begin; which < end; ++which)
         {
-          sort.ReleaseFromEnd(adjacency, states, which == 0 ? MPVOSort::Back : MPVOSort::Front);
+          releaseEnd(which == 0 ? MPVOSort::Back : MPVOSort::Front);
         }
       });
     });

@@ -328,9 +328,9 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adj
     this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->OrderFromBothEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront, [&] {
-    this->ReleaseFromEnd(adjacency, cells, Back);
-    this->ReleaseFromEnd(adjacency, cells, Front);
+  this->OrderFromBothEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront, [](auto&& releaseEnd) {
+    releaseEnd(Back);
+    releaseEnd(Front);
   });
 }
 

@@ -151,35 +151,25 @@ public:
   /// has placed. The ends run in rounds of a bounded number of cells each; an end skips
   /// only cells the other placed in an earlier round, which makes the order the same whether
   /// the two run on two threads or one after the other, in either order: the same every time.
-  /// Steps: PrepareEnds; then, while NextRound(), ReleaseFromEnd(Back) and
-  /// ReleaseFromEnd(Front) (concurrently, or one after the other); then JoinEnds.
-  /// OrderFromBothEnds runs them, with runRound() running the two ends of a round.
+  /// OrderFromBothEnds runs the sort over states from ComputeCellStates (consumed) into
+  /// orderBackToFront. runRound(releaseEnd) runs one round: it calls releaseEnd(Back) and
+  /// releaseEnd(Front) once each, on two threads or one after the other in either order (the
+  /// order comes out the same). If the ends leave cells (a cycle), the states are reset and the
+  /// serial sort with its cycle breaks gives the order.
   enum End
   {
     Back,
     Front
   };
   bool SortsFromBothEnds(std::int64_t extraCount) const { return extraCount == 0; }
-  /// Sizes the order to the mesh (the back end writes its cells straight into it) and keeps
-  /// the view for the seeding; the mesh and the order must stay until JoinEnds.
-  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::vector<std::int64_t>& orderBackToFront);
-  /// Starts the next round: false once neither end has cells left to place.
-  bool NextRound();
-  /// One round of one end over states from ComputeCellStates. The two ends of a round may run
-  /// on two threads.
-  void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
-  /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
-  /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
-  void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
   template <typename RunRound>
   void OrderFromBothEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
     const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront, RunRound&& runRound)
   {
     this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
+    auto releaseEnd = [this, &adjacency, cells](End end) { this->ReleaseFromEnd(adjacency, cells, end); };
     while (this->NextRound())
-      runRound();
+      runRound(releaseEnd);
     this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
   }
   /// Of the last JoinEnds: the cells each end placed (a cell both placed counts twice), and the rounds.
@@ -202,6 +192,20 @@ public:
   std::int64_t GetNumberOfExtraRelations() const { return this->NumberOfExtraRelations; }
 
 private:
+  // The steps of OrderFromBothEnds.
+  /// Sizes the order to the mesh (the back end writes its cells straight into it) and keeps
+  /// the view for the seeding; the mesh and the order must stay until JoinEnds.
+  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  /// Starts the next round: false once neither end has cells left to place.
+  bool NextRound();
+  /// One round of one end over states from ComputeCellStates. The two ends of a round may run
+  /// on two threads.
+  void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
+  /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
+  /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
+  void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
   void CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency);
   /// One round of one end, queueing (and so ordering) its cells in `queue`.
   template <bool FromBack, typename Id>

@@ -357,17 +357,16 @@ void TestBothEnds()
         uvr::MPVOSort::CellState* cells = sort.CellStates(nt);
         uvr::MPVOSort::ComputeCellStates(adj, faceOrder.data(), 0, nt, cells);
         std::vector<std::int64_t>& order = orders[interleave];
-        sort.PrepareEnds(m.View(), adj, views[v], parallel, order);
         // back first, front first, or alternating by round
-        for (int round = 0; sort.NextRound(); ++round)
-        {
+        int round = 0;
+        sort.OrderFromBothEnds(m.View(), adj, cells, views[v], parallel, order, [&](auto&& releaseEnd) {
           const bool frontFirst = interleave == 1 || (interleave == 2 && round % 2);
-          sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
-          sort.ReleaseFromEnd(adj, cells, frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
-        }
+          releaseEnd(frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
+          releaseEnd(frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
+          ++round;
+        });
         UVR_CHECK(sort.GetNumberOfRounds() > 2);
         UVR_CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 && sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
-        sort.JoinEnds(m.View(), adj, cells, views[v], parallel, order);
         UVR_CHECK(uvrtest::IsPermutation(order, nt));
         UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
         UVR_CHECK(sort.GetNumberOfCycleBreaks() == 0);
