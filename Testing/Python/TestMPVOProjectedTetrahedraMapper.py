@@ -57,7 +57,7 @@ for label, grid, name, association in cases:
 for mapper, value in worst.items():
     T.figure("worst case, %s: PSNR (dB)" % mapper, value)
 T.check(worst["mpvo"] >= BAR, "UVR MPVO PT reaches %.0f dB on every case (worst %.1f dB)" % (BAR, worst["mpvo"]))
-T.check(beats_pt, "UVR MPVO PT beats VTK PT on every case")
+T.vtk_defect(beats_pt, "UVR MPVO PT beats VTK PT on every case", "VTK PT is less exact than UVR on every case")
 
 
 # 2. Robustness.

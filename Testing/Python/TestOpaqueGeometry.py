@@ -185,8 +185,8 @@ for label, make in (("VTK PT", lambda: scene.make_vtk_mapper("pt")),
     if label != "VTK PT":
         T.check(mapper.GetLastFrameUsedOpaqueDepth(), "%s: found the opaque geometry in the depth buffer" % label)
         T.check(value >= BAR, "%s: %.1f dB >= %.0f against the reference stopped at the sphere" % (label, value, BAR))
-        T.check(value > results["VTK PT"] + 5.0, "%s beats VTK PT (depth test per tet) by 5 dB (%.1f, %.1f dB)"
-                % (label, value, results["VTK PT"]))
+        T.vtk_defect(value > results["VTK PT"] + 5.0, "%s beats VTK PT (depth test per tet) by 5 dB (%.1f, %.1f dB)"
+                     % (label, value, results["VTK PT"]), "VTK PT cuts tets at opaque surfaces per tet, not per ray")
         without = scene.psnr(plain_reference, image)
         T.figure("%s against the reference without the sphere: PSNR (dB)" % label, without)
         T.check(value - without > 15.0, "%s: the sphere matters (%.1f dB with it, %.1f dB without)"

@@ -48,8 +48,8 @@ T.check(results[("uniform", "pt")][0] >= 45, "uniform opacity: VTK PT agrees wit
         % results[("uniform", "pt")][0])
 for mapper in ("raycast", "zsweep"):
     psnr, mean = results[("five-point", mapper)]
-    T.check(psnr < 20 and mean < -30, "five-point opacity: VTK %s too opaque (%.1f dB < 20, mean error %.1f/255 < -30)"
-            % (mapper, psnr, mean))
+    T.vtk_defect(psnr < 20 and mean < -30, "five-point opacity: VTK %s too opaque (%.1f dB < 20, mean error %.1f/255 < -30)"
+                 % (mapper, psnr, mean), "VTK's %s renders interior opacity nodes too opaque" % mapper)
 T.check(results[("five-point", "pt")][0] > 30, "five-point opacity: VTK PT %.1f dB > 30"
         % results[("five-point", "pt")][0])
 
@@ -75,7 +75,8 @@ T.figure("axis view: VTK ray caster pixels off by > 10/255", bad)
 T.figure("axis view: VTK ray caster PSNR (dB)", scene.psnr(reference, image))
 T.check(abs(min(depths) - 3.0) < 1e-3 and abs(max(depths) - 3.0) < 1e-3,
         "axis view: reference optical depth 3.0 on every covered pixel")
-T.check(bad > 100, "axis view: VTK ray caster loses opacity on %d pixels (> 100)" % bad)
+T.vtk_defect(bad > 100, "axis view: VTK ray caster loses opacity on %d pixels (> 100)" % bad,
+             "VTK's ray caster loses rays through vertices and edges")
 
 # Real data, for the record.
 for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
@@ -88,5 +89,6 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
             psnr = scene.psnr(reference, image)
             T.figure("%s %s, %s: PSNR (dB)" % (label, opacity, mapper), psnr)
             if opacity == "five-point":
-                T.check(psnr < 45, "%s five-point: VTK %s below UVR's 45 dB bar (%.1f dB)" % (label, mapper, psnr))
+                T.vtk_defect(psnr < 45, "%s five-point: VTK %s below UVR's 45 dB bar (%.1f dB)" % (label, mapper, psnr),
+                             "no VTK mapper reaches 45 dB with five-point opacity")
 T.finish()

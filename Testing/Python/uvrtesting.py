@@ -44,6 +44,13 @@ def check(condition, message):
         failures.append(message)
 
 
+def vtk_defect(still_there, message, claim):
+    """A check that a defect of VTK's own mappers, which the README states, still holds. When it
+    fails, VTK has improved (a newer VTK): the message says which claim to update."""
+    check(still_there, message if still_there else
+          "VTK changed: %s no longer holds (%s); update the README's claim and this check" % (claim, message))
+
+
 def check_baseline(name, png, output, threshold=0.05):
     """Compare a PNG with Testing/Data/Baseline/<name> by VTK's own vtkTesting image difference.
 
