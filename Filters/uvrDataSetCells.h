@@ -1,15 +1,18 @@
 // uvrDataSetCells: private helpers shared by vtkCrackFreeTetrahedralize and vtkTetMeshVerifier
 // (header only, not installed). They read any vtkDataSet's 3D cells as global point ids, give the
-// polygon faces of those cells by the same rules the splitter uses, and find exactly coincident points.
+// polygon faces of those cells by the same rules the splitter uses, and find exactly coincident
+// points.
 //
 // Cell rules, in one place so that the filter and the verifier can never disagree:
 //  - linear cells (VTK_TETRA ... VTK_HEXAGONAL_PRISM): uvr::CellSplitter's faces;
 //  - VTK_POLYHEDRON: the faces of its face stream (only from a vtkUnstructuredGrid);
-//  - VTK_QUADRATIC_TETRA and 10-node VTK_LAGRANGE_TETRAHEDRON: split through all 10 nodes, each face
+//  - VTK_QUADRATIC_TETRA and 10-node VTK_LAGRANGE_TETRAHEDRON: split through all 10 nodes, each
+//  face
 //    becomes 4 triangles (corner triangles and the middle one);
 //  - every other higher-order 3D cell: its corner nodes only, as the linear cell of the same shape
 //    (curved faces are flattened; such a cell conforms with neighbours of the same kind only);
-//  - structured grids: cell (i,j,k) is the hexahedron of points (i,j,k) .. (i+1,j+1,k+1) in VTK order.
+//  - structured grids: cell (i,j,k) is the hexahedron of points (i,j,k) .. (i+1,j+1,k+1) in VTK
+//  order.
 #ifndef uvrDataSetCells_h
 #define uvrDataSetCells_h
 
@@ -22,8 +25,8 @@
 #include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdList.h"
-#include "vtkNew.h"
 #include "vtkImageData.h"
+#include "vtkNew.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkRectilinearGrid.h"
@@ -45,11 +48,11 @@ namespace vtkinternal
 /// What a cell of the input becomes.
 enum class CellKind
 {
-  Linear,          // CellSplitter type in LinearType, ids = its nodes
-  QuadraticTetra,  // 10 nodes
-  Polyhedron,      // faces from the face stream
-  LowerDimension,  // 0D, 1D, 2D: dropped
-  Unsupported      // a 3D cell that none of the rules handles (e.g. VTK_CONVEX_POINT_SET)
+  Linear,         // CellSplitter type in LinearType, ids = its nodes
+  QuadraticTetra, // 10 nodes
+  Polyhedron,     // faces from the face stream
+  LowerDimension, // 0D, 1D, 2D: dropped
+  Unsupported     // a 3D cell that none of the rules handles (e.g. VTK_CONVEX_POINT_SET)
 };
 
 struct CellKindInfo
@@ -62,7 +65,8 @@ inline CellKindInfo ClassifyCell(int type, vtkIdType npts)
 {
   CellKindInfo info;
   // A linear cell, or the corners of a higher-order one, when the cell has that many nodes.
-  const auto corners = [&](LinearCellType t) {
+  const auto corners = [&](LinearCellType t)
+  {
     info.Kind = npts < NumberOfCellNodes(t) ? CellKind::Unsupported : CellKind::Linear;
     info.LinearType = t;
   };
@@ -116,22 +120,26 @@ inline CellKindInfo ClassifyCell(int type, vtkIdType npts)
     default:
       break;
   }
-  info.Kind = vtkCellTypes::GetDimension(static_cast<unsigned char>(type)) < 3 ? CellKind::LowerDimension
-                                                                               : CellKind::Unsupported;
+  info.Kind = vtkCellTypes::GetDimension(static_cast<unsigned char>(type)) < 3
+    ? CellKind::LowerDimension
+    : CellKind::Unsupported;
   return info;
 }
 
 /// Local node of the midpoint of edge (a, b) of a quadratic tet (corners 0..3).
 inline int QuadraticTetMid(int a, int b)
 {
-  static const int mid[4][4] = { { -1, 4, 6, 7 }, { 4, -1, 5, 8 }, { 6, 5, -1, 9 }, { 7, 8, 9, -1 } };
+  static const int mid[4][4] = {
+    { -1, 4, 6, 7 }, { 4, -1, 5, 8 }, { 6, 5, -1, 9 }, { 7, 8, 9, -1 }
+  };
   return mid[a][b];
 }
 
 /// The 16 boundary triangles of a quadratic tet, local nodes, outward for a positive cell.
 inline const std::array<std::array<int, 3>, 16>& QuadraticTetTriangles()
 {
-  static const std::array<std::array<int, 3>, 16> triangles = [] {
+  static const std::array<std::array<int, 3>, 16> triangles = []
+  {
     static const int faces[4][3] = { { 0, 1, 3 }, { 1, 2, 3 }, { 2, 0, 3 }, { 0, 2, 1 } };
     std::array<std::array<int, 3>, 16> t{};
     int n = 0;
@@ -187,7 +195,8 @@ public:
     }
     else if (!this->Grid && this->NumberOfCells > 0)
     {
-      // The first GetCellPoints builds the data set's lazy cell structures: here, before threads read them.
+      // The first GetCellPoints builds the data set's lazy cell structures: here, before threads
+      // read them.
       vtkNew<vtkIdList> ids;
       input->GetCellPoints(0, ids);
     }
@@ -202,7 +211,8 @@ public:
   {
     const std::int64_t nx = this->Dims[0] - 1, ny = this->Dims[1] - 1;
     const std::int64_t i = cellId % nx, j = (cellId / nx) % ny, k = cellId / (nx * ny);
-    const std::int64_t px = this->Dims[0], pxy = static_cast<std::int64_t>(this->Dims[0]) * this->Dims[1];
+    const std::int64_t px = this->Dims[0],
+                       pxy = static_cast<std::int64_t>(this->Dims[0]) * this->Dims[1];
     const std::int64_t base = i + px * j + pxy * k;
     ids[0] = base;
     ids[1] = base + 1;
@@ -221,11 +231,16 @@ public:
 
   /// The cell's type and all its point ids (mapped through `map` when given). For a polyhedron,
   /// also its faces (mapped): faceIds and faceOffsets (numberOfFaces+1 entries).
-  int GetCell(vtkIdType cellId, vtkIdList* scratch, const std::int64_t* map, std::vector<std::int64_t>& ids,
-    std::vector<std::int64_t>* faceIds = nullptr, std::vector<std::int64_t>* faceOffsets = nullptr) const
+  int GetCell(vtkIdType cellId,
+    vtkIdList* scratch,
+    const std::int64_t* map,
+    std::vector<std::int64_t>& ids,
+    std::vector<std::int64_t>* faceIds = nullptr,
+    std::vector<std::int64_t>* faceOffsets = nullptr) const
   {
     ids.clear();
-    const auto mapped = [map](vtkIdType id) { return map ? map[id] : static_cast<std::int64_t>(id); };
+    const auto mapped = [map](vtkIdType id)
+    { return map ? map[id] : static_cast<std::int64_t>(id); };
     if (this->Structured)
     {
       if (!this->Structured3D)
@@ -296,9 +311,13 @@ private:
 /// The polygon faces of one 3D cell by the rules above (global ids), appended; `fromPolyhedron`
 /// gets one flag per face (polyhedron faces with 5+ nodes are triangulated by
 /// PolyhedronTetrahedralizer::TriangulateFace, all others by the smallest-id fan).
-inline bool AppendCellFaces(const CellKindInfo& info, const std::vector<std::int64_t>& ids,
-  const std::vector<std::int64_t>& polyFaceIds, const std::vector<std::int64_t>& polyFaceOffsets,
-  std::vector<std::int64_t>& faceIds, std::vector<std::int64_t>& faceOffsets, std::vector<char>& fromPolyhedron)
+inline bool AppendCellFaces(const CellKindInfo& info,
+  const std::vector<std::int64_t>& ids,
+  const std::vector<std::int64_t>& polyFaceIds,
+  const std::vector<std::int64_t>& polyFaceOffsets,
+  std::vector<std::int64_t>& faceIds,
+  std::vector<std::int64_t>& faceOffsets,
+  std::vector<char>& fromPolyhedron)
 {
   if (faceOffsets.empty())
   {
@@ -336,7 +355,8 @@ inline bool AppendCellFaces(const CellKindInfo& info, const std::vector<std::int
     case CellKind::Polyhedron:
       for (std::size_t f = 0; f + 1 < polyFaceOffsets.size(); ++f)
       {
-        faceIds.insert(faceIds.end(), polyFaceIds.begin() + polyFaceOffsets[f],
+        faceIds.insert(faceIds.end(),
+          polyFaceIds.begin() + polyFaceOffsets[f],
           polyFaceIds.begin() + polyFaceOffsets[f + 1]);
         faceOffsets.push_back(static_cast<std::int64_t>(faceIds.size()));
         fromPolyhedron.push_back(1);
@@ -347,9 +367,13 @@ inline bool AppendCellFaces(const CellKindInfo& info, const std::vector<std::int
   }
 }
 
-/// Triangulates one polygon face by the filter's rule (orientation kept), appending 3 ids per triangle.
-inline void TriangulateFaceByRule(
-  const std::int64_t* face, int n, bool fromPolyhedron, const double* points, std::vector<std::int64_t>& triangles)
+/// Triangulates one polygon face by the filter's rule (orientation kept), appending 3 ids per
+/// triangle.
+inline void TriangulateFaceByRule(const std::int64_t* face,
+  int n,
+  bool fromPolyhedron,
+  const double* points,
+  std::vector<std::int64_t>& triangles)
 {
   if (fromPolyhedron && n > 4)
   {
@@ -379,12 +403,15 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
     }
     storage.resize(3 * static_cast<std::size_t>(n));
     vtkDataArray* data = points->GetData();
-    vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType i = begin; i < end; ++i)
+    vtkSMPTools::For(0,
+      n,
+      [&](vtkIdType begin, vtkIdType end)
       {
-        data->GetTuple(i, storage.data() + 3 * i);
-      }
-    });
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          data->GetTuple(i, storage.data() + 3 * i);
+        }
+      });
     return storage.data();
   }
   storage.resize(3 * static_cast<std::size_t>(n));
@@ -393,12 +420,15 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
     double x[3];
     input->GetPoint(0, x); // the first call from one thread, as vtkDataSet::GetPoint asks
   }
-  vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType i = begin; i < end; ++i)
+  vtkSMPTools::For(0,
+    n,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      input->GetPoint(i, storage.data() + 3 * i);
-    }
-  });
+      for (vtkIdType i = begin; i < end; ++i)
+      {
+        input->GetPoint(i, storage.data() + 3 * i);
+      }
+    });
   return storage.data();
 }
 
@@ -406,31 +436,37 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
 /// number of points that are not their own representative (0: no duplicates, map left empty).
 /// Points are bucketed by a hash of their coordinate bits and sorted as integers, which is much
 /// cheaper than sorting by coordinates; equal coordinates are then compared within a bucket.
-inline vtkIdType ExactCoincidenceMap(const double* points, vtkIdType n, std::vector<std::int64_t>& map)
+inline vtkIdType ExactCoincidenceMap(const double* points,
+  vtkIdType n,
+  std::vector<std::int64_t>& map)
 {
   map.clear();
   std::vector<std::pair<std::uint64_t, std::int64_t>> keys(static_cast<std::size_t>(n));
-  vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType i = begin; i < end; ++i)
+  vtkSMPTools::For(0,
+    n,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      std::uint64_t h = 0x9E3779B97F4A7C15ull;
-      for (int k = 0; k < 3; ++k)
+      for (vtkIdType i = begin; i < end; ++i)
       {
-        double x = points[3 * i + k];
-        x = x == 0.0 ? 0.0 : x; // -0 and +0 are the same point
-        std::uint64_t bits;
-        std::memcpy(&bits, &x, sizeof(bits));
-        h ^= bits + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-        h *= 0xff51afd7ed558ccdull;
-        h ^= h >> 33;
+        std::uint64_t h = 0x9E3779B97F4A7C15ull;
+        for (int k = 0; k < 3; ++k)
+        {
+          double x = points[3 * i + k];
+          x = x == 0.0 ? 0.0 : x; // -0 and +0 are the same point
+          std::uint64_t bits;
+          std::memcpy(&bits, &x, sizeof(bits));
+          h ^= bits + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+          h *= 0xff51afd7ed558ccdull;
+          h ^= h >> 33;
+        }
+        keys[i] = { h, i };
       }
-      keys[i] = { h, i };
-    }
-  });
+    });
   vtkSMPTools::Sort(keys.begin(), keys.end());
   vtkIdType duplicates = 0;
   std::vector<std::int64_t> result;
-  const auto same = [points](std::int64_t a, std::int64_t b) {
+  const auto same = [points](std::int64_t a, std::int64_t b)
+  {
     const double* p = points + 3 * a;
     const double* q = points + 3 * b;
     return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
@@ -470,8 +506,9 @@ inline vtkIdType ExactCoincidenceMap(const double* points, vtkIdType n, std::vec
 /// them belong to one cell, i.e. the collapsed edges and faces of degenerate cells (the singular
 /// lines of structured grids). Seams, whose copies never meet in a cell, stay apart. Empty when
 /// nothing collapses; returns the number of points mapped onto another.
-inline vtkIdType CollapseMap(
-  const CellSource& cells, const std::vector<std::int64_t>& coincidence, std::vector<std::int64_t>& map)
+inline vtkIdType CollapseMap(const CellSource& cells,
+  const std::vector<std::int64_t>& coincidence,
+  std::vector<std::int64_t>& map)
 {
   map.clear();
   if (coincidence.empty())
@@ -539,8 +576,11 @@ struct BoundaryFaces
   std::int64_t NumberOfFaces() const { return static_cast<std::int64_t>(FaceOffsets.size()) - 1; }
 };
 
-template <typename Keep>
-void CollectBoundaryFaces(const CellSource& cells, const std::int64_t* map, Keep keep, BoundaryFaces& out)
+template<typename Keep>
+void CollectBoundaryFaces(const CellSource& cells,
+  const std::int64_t* map,
+  Keep keep,
+  BoundaryFaces& out)
 {
   std::vector<std::int64_t> faceIds, faceOffsets{ 0 }, ids, polyIds, polyOffsets;
   std::vector<char> fromPoly;
@@ -560,7 +600,8 @@ void CollectBoundaryFaces(const CellSource& cells, const std::int64_t* map, Keep
     AppendCellFaces(info, ids, polyIds, polyOffsets, faceIds, faceOffsets, fromPoly);
   }
   const std::size_t nf = faceOffsets.size() - 1;
-  // Key: the face's distinct ids, sorted; a collapsed quad (a,a,b,c) matches its neighbour's triangle.
+  // Key: the face's distinct ids, sorted; a collapsed quad (a,a,b,c) matches its neighbour's
+  // triangle.
   std::vector<std::vector<std::int64_t>> keys(nf);
   for (std::size_t f = 0; f < nf; ++f)
   {
@@ -571,9 +612,9 @@ void CollectBoundaryFaces(const CellSource& cells, const std::int64_t* map, Keep
   }
   std::vector<std::size_t> order(nf);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-  });
+  std::sort(order.begin(),
+    order.end(),
+    [&](std::size_t a, std::size_t b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
   for (std::size_t i = 0; i < nf;)
   {
     std::size_t j = i + 1;
@@ -584,7 +625,8 @@ void CollectBoundaryFaces(const CellSource& cells, const std::int64_t* map, Keep
     if (j - i == 1 && keys[order[i]].size() >= 3)
     {
       const std::size_t f = order[i];
-      out.FaceIds.insert(out.FaceIds.end(), faceIds.begin() + faceOffsets[f], faceIds.begin() + faceOffsets[f + 1]);
+      out.FaceIds.insert(
+        out.FaceIds.end(), faceIds.begin() + faceOffsets[f], faceIds.begin() + faceOffsets[f + 1]);
       out.FaceOffsets.push_back(static_cast<std::int64_t>(out.FaceIds.size()));
       out.FromPolyhedron.push_back(fromPoly[f]);
     }

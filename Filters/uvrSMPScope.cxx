@@ -13,6 +13,7 @@ std::string ChooseSMPBackend()
     return std::string();
   }
   const char* current = vtkSMPTools::GetBackend();
-  return current && std::strcmp(current, "Sequential") == 0 ? std::string("STDThread") : std::string();
+  return current && std::strcmp(current, "Sequential") == 0 ? std::string("STDThread")
+                                                            : std::string();
 }
 }

@@ -24,12 +24,13 @@ UVRFILTERS_EXPORT std::string ChooseSMPBackend();
 
 /// Runs work() on the backend ChooseSMPBackend() names, the host's configuration restored after
 /// (also when work throws). Returns the number of threads vtkSMPTools reported inside.
-template <typename Work>
+template<typename Work>
 int RunOnAllCores(Work&& work)
 {
   int threads = 1;
   const std::string backend = ChooseSMPBackend();
-  auto run = [&]() {
+  auto run = [&]()
+  {
     threads = vtkSMPTools::GetEstimatedNumberOfThreads();
     work();
   };

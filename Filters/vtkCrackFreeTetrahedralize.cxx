@@ -2,10 +2,10 @@
 
 #include "uvrCellSplit.h"
 #include "uvrCoincidentFaces.h"
-#include "uvrSMPScope.h"
 #include "uvrDataSetCells.h"
 #include "uvrExactPredicates.h"
 #include "uvrPolyhedronTetrahedralizer.h"
+#include "uvrSMPScope.h"
 #include "vtkTetMeshVerifier.h"
 
 #include "vtkArrayListTemplate.h"
@@ -81,8 +81,12 @@ void Note(std::vector<vtkIdType>& list, vtkIdType cellId)
 
 // The 6 tets of the cube around its diagonal 0-6, in uvr::CellSplitter's order for the cone from
 // node 0 (faces z+, x+, y+), so the structured fast path equals the general path exactly.
-constexpr int kKuhnTets[6][4] = { { 0, 4, 5, 6 }, { 0, 4, 6, 7 }, { 0, 1, 2, 6 }, { 0, 1, 6, 5 },
-  { 0, 3, 7, 6 }, { 0, 3, 6, 2 } };
+constexpr int kKuhnTets[6][4] = { { 0, 4, 5, 6 },
+  { 0, 4, 6, 7 },
+  { 0, 1, 2, 6 },
+  { 0, 1, 6, 5 },
+  { 0, 3, 7, 6 },
+  { 0, 3, 6, 2 } };
 
 // Quadratic tet: 4 corner tets, then the octahedron of the 6 edge nodes cut along one of its three
 // diagonals. Orders are made positive on the straight reference tet once.
@@ -106,7 +110,8 @@ struct QuadraticTetTables
         }
       }
     }
-    const auto positive = [&](std::array<int, 4> t) {
+    const auto positive = [&](std::array<int, 4> t)
+    {
       if (uvr::Orient3D(ref[t[0]], ref[t[1]], ref[t[2]], ref[t[3]]) < 0)
       {
         std::swap(t[2], t[3]);
@@ -146,8 +151,12 @@ const QuadraticTetTables& QuadraticTables()
 class SplitWorker
 {
 public:
-  SplitWorker(const CellSource& cells, const double* points, const std::int64_t* map, bool tetgen,
-    std::vector<Block>& blocks, vtkIdType numberOfCells)
+  SplitWorker(const CellSource& cells,
+    const double* points,
+    const std::int64_t* map,
+    bool tetgen,
+    std::vector<Block>& blocks,
+    vtkIdType numberOfCells)
     : Cells(cells)
     , Points(points)
     , Map(map)
@@ -197,15 +206,16 @@ private:
       std::int64_t hex[8];
       this->Cells.StructuredHex(c, hex);
       // A cube touched by merging loses the lexicographic order the fast path relies on.
-      const bool unmapped =
-        !this->Map || std::all_of(hex, hex + 8, [this](std::int64_t id) { return this->Map[id] == id; });
+      const bool unmapped = !this->Map ||
+        std::all_of(hex, hex + 8, [this](std::int64_t id) { return this->Map[id] == id; });
       if (unmapped && this->KuhnSplit(hex, block))
       {
         return;
       }
     }
     const int type = this->Cells.GetCell(c, s.IdList, this->Map, s.Ids, &s.FaceIds, &s.FaceOffsets);
-    const CellKindInfo info = uvr::vtkinternal::ClassifyCell(type, static_cast<vtkIdType>(s.Ids.size()));
+    const CellKindInfo info =
+      uvr::vtkinternal::ClassifyCell(type, static_cast<vtkIdType>(s.Ids.size()));
     switch (info.Kind)
     {
       case CellKind::LowerDimension:
@@ -236,7 +246,8 @@ private:
     for (int t = 0; t < 6; ++t)
     {
       const int* k = kKuhnTets[t];
-      signs[t] = uvr::Orient3D(this->P(hex[k[0]]), this->P(hex[k[1]]), this->P(hex[k[2]]), this->P(hex[k[3]]));
+      signs[t] = uvr::Orient3D(
+        this->P(hex[k[0]]), this->P(hex[k[1]]), this->P(hex[k[2]]), this->P(hex[k[3]]));
       positive += signs[t] > 0;
       negative += signs[t] < 0;
     }
@@ -282,7 +293,11 @@ private:
     block.Steiner.insert(block.Steiner.end(), s.SavedSteiner.begin(), s.SavedSteiner.end());
   }
 
-  void SplitLinear(vtkIdType c, uvr::LinearCellType type, const std::int64_t* ids, Block& block, Scratch& s)
+  void SplitLinear(vtkIdType c,
+    uvr::LinearCellType type,
+    const std::int64_t* ids,
+    Block& block,
+    Scratch& s)
   {
     const std::size_t nt = block.Tets.size(), ns = block.Steiner.size();
     const uvr::CellSplitReport report =
@@ -323,14 +338,17 @@ private:
     const QuadraticTetTables& q = QuadraticTables();
     // The rule: diagonals in the order of their smallest global id (then their other id).
     std::array<int, 3> order = { 0, 1, 2 };
-    const auto key = [&](int d) {
+    const auto key = [&](int d)
+    {
       const std::int64_t a = ids[q.Diagonals[d][0]], b = ids[q.Diagonals[d][1]];
       return std::make_pair(std::min(a, b), std::max(a, b));
     };
     std::sort(order.begin(), order.end(), [&](int x, int y) { return key(x) < key(y); });
 
-    const auto sign = [&](const std::array<int, 4>& t) {
-      return uvr::Orient3D(this->P(ids[t[0]]), this->P(ids[t[1]]), this->P(ids[t[2]]), this->P(ids[t[3]]));
+    const auto sign = [&](const std::array<int, 4>& t)
+    {
+      return uvr::Orient3D(
+        this->P(ids[t[0]]), this->P(ids[t[1]]), this->P(ids[t[2]]), this->P(ids[t[3]]));
     };
     int cornerSigns[4];
     for (int v = 0; v < 4; ++v)
@@ -374,8 +392,8 @@ private:
         s.FaceIds.insert(s.FaceIds.end(), { ids[t[0]], ids[t[1]], ids[t[2]] });
         s.FaceOffsets.push_back(static_cast<std::int64_t>(s.FaceIds.size()));
       }
-      const uvr::PolyhedronReport fallback =
-        this->TetGenSplitter.Tetrahedralize(s.FaceIds.data(), s.FaceOffsets.data(), 16, this->Points, block.Tets, block.Steiner);
+      const uvr::PolyhedronReport fallback = this->TetGenSplitter.Tetrahedralize(
+        s.FaceIds.data(), s.FaceOffsets.data(), 16, this->Points, block.Tets, block.Steiner);
       if (fallback.Ok)
       {
         block.Count.Inverted += fallback.InvertedFixed;
@@ -402,12 +420,14 @@ private:
       }
       if (sg < 0)
       {
-        block.Tets.insert(block.Tets.end(), { ids[local[0]], ids[local[2]], ids[local[1]], ids[local[3]] });
+        block.Tets.insert(
+          block.Tets.end(), { ids[local[0]], ids[local[2]], ids[local[1]], ids[local[3]] });
         ++block.Count.Inverted;
       }
       else
       {
-        block.Tets.insert(block.Tets.end(), { ids[local[0]], ids[local[1]], ids[local[2]], ids[local[3]] });
+        block.Tets.insert(
+          block.Tets.end(), { ids[local[0]], ids[local[1]], ids[local[2]], ids[local[3]] });
       }
     }
   }
@@ -425,7 +445,10 @@ private:
     for (std::int64_t f = 0; f < numberOfFaces; ++f)
     {
       uvr::vtkinternal::TriangulateFaceByRule(s.FaceIds.data() + s.FaceOffsets[f],
-        static_cast<int>(s.FaceOffsets[f + 1] - s.FaceOffsets[f]), true, this->Points, s.Triangles);
+        static_cast<int>(s.FaceOffsets[f + 1] - s.FaceOffsets[f]),
+        true,
+        this->Points,
+        s.Triangles);
     }
     std::vector<std::int64_t> nodes(s.Triangles);
     std::sort(nodes.begin(), nodes.end());
@@ -444,14 +467,19 @@ private:
           local[3 * t + k] = static_cast<int>(
             std::lower_bound(nodes.begin(), nodes.end(), s.Triangles[3 * t + k]) - nodes.begin());
         }
-        distinct = distinct && local[3 * t] != local[3 * t + 1] && local[3 * t + 1] != local[3 * t + 2] &&
-          local[3 * t] != local[3 * t + 2];
+        distinct = distinct && local[3 * t] != local[3 * t + 1] &&
+          local[3 * t + 1] != local[3 * t + 2] && local[3 * t] != local[3 * t + 2];
       }
       const std::size_t nt = block.Tets.size(), ns = block.Steiner.size();
       if (distinct)
       {
         const uvr::CellSplitReport report = this->Splitter.SplitTriangulatedCell(nodes.data(),
-          static_cast<int>(nodes.size()), local.data(), numberOfTriangles, this->Points, block.Tets, block.Steiner);
+          static_cast<int>(nodes.size()),
+          local.data(),
+          numberOfTriangles,
+          this->Points,
+          block.Tets,
+          block.Steiner);
         if (report.Ok && !report.SelfIntersecting)
         {
           block.Count.Inverted += report.InvertedFixed;
@@ -467,8 +495,12 @@ private:
     {
       ++block.Count.Fallback;
       Note(block.FallbackCells, c);
-      const uvr::PolyhedronReport report = this->TetGenSplitter.Tetrahedralize(
-        s.FaceIds.data(), s.FaceOffsets.data(), numberOfFaces, this->Points, block.Tets, block.Steiner);
+      const uvr::PolyhedronReport report = this->TetGenSplitter.Tetrahedralize(s.FaceIds.data(),
+        s.FaceOffsets.data(),
+        numberOfFaces,
+        this->Points,
+        block.Tets,
+        block.Steiner);
       if (report.Ok)
       {
         block.Count.Inverted += report.InvertedFixed;
@@ -544,7 +576,8 @@ std::string ListCells(const std::vector<vtkIdType>& ids, vtkIdType total)
 
 // Boundary faces (polygons used once by id) of the cells touching a duplicated point, whose
 // coordinates equal those of another boundary face: the two sides of an unmerged seam.
-vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells, const std::vector<std::int64_t>& duplicateMap,
+vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells,
+  const std::vector<std::int64_t>& duplicateMap,
   const std::vector<std::int64_t>& collapse)
 {
   std::vector<char> duplicated(duplicateMap.size(), 0);
@@ -559,13 +592,20 @@ vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells, const std::vecto
   // Only a face holding a duplicated point can lie on a face with other ids, and any face sharing
   // its ids holds that point too, so the restricted boundary is exact for those faces.
   uvr::vtkinternal::BoundaryFaces boundary;
-  uvr::vtkinternal::CollectBoundaryFaces(cells, collapse.empty() ? nullptr : collapse.data(),
-    [&](vtkIdType, const std::vector<std::int64_t>& ids) {
-      return std::any_of(ids.begin(), ids.end(), [&](std::int64_t id) { return duplicated[id] != 0; });
+  uvr::vtkinternal::CollectBoundaryFaces(
+    cells,
+    collapse.empty() ? nullptr : collapse.data(),
+    [&](vtkIdType, const std::vector<std::int64_t>& ids)
+    {
+      return std::any_of(
+        ids.begin(), ids.end(), [&](std::int64_t id) { return duplicated[id] != 0; });
     },
     boundary);
-  return uvr::CountCoincidentFaces(boundary.FaceIds.data(), boundary.FaceOffsets.data(), boundary.NumberOfFaces(),
-    duplicateMap.data(), true);
+  return uvr::CountCoincidentFaces(boundary.FaceIds.data(),
+    boundary.FaceOffsets.data(),
+    boundary.NumberOfFaces(),
+    duplicateMap.data(),
+    true);
 }
 }
 
@@ -580,11 +620,12 @@ int vtkCrackFreeTetrahedralize::FillInputPortInformation(int, vtkInformation* in
 std::string vtkCrackFreeTetrahedralize::GetReport()
 {
   std::ostringstream os;
-  os << this->NumberOfInputCells << " cells -> " << this->NumberOfOutputTets << " tets; inverted fixed "
-     << this->NumberOfInvertedTetsFixed << ", mirrored cells " << this->NumberOfMirroredCells
-     << ", zero-volume dropped " << this->NumberOfZeroVolumeTetsDropped << ", Steiner points "
-     << this->NumberOfSteinerPoints << ", fallback cells " << this->NumberOfFallbackCells
-     << ", failed cells " << this->NumberOfFailedCells << ", dropped lower-dimensional cells "
+  os << this->NumberOfInputCells << " cells -> " << this->NumberOfOutputTets
+     << " tets; inverted fixed " << this->NumberOfInvertedTetsFixed << ", mirrored cells "
+     << this->NumberOfMirroredCells << ", zero-volume dropped "
+     << this->NumberOfZeroVolumeTetsDropped << ", Steiner points " << this->NumberOfSteinerPoints
+     << ", fallback cells " << this->NumberOfFallbackCells << ", failed cells "
+     << this->NumberOfFailedCells << ", dropped lower-dimensional cells "
      << this->NumberOfDroppedCells << ", merged points " << this->NumberOfMergedPoints
      << ", duplicate points " << this->NumberOfDuplicatePoints << ", collapsed points "
      << this->NumberOfCollapsedPoints << ", coincident boundary faces "
@@ -599,8 +640,9 @@ std::string vtkCrackFreeTetrahedralize::Verify(vtkUnstructuredGrid* tets, vtkDat
   return verifier->GetSummary();
 }
 
-int vtkCrackFreeTetrahedralize::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkCrackFreeTetrahedralize::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   // Every core by default (uvrSMPScope.h), the host's SMP configuration restored after.
   int result = 0;
@@ -608,14 +650,17 @@ int vtkCrackFreeTetrahedralize::RequestData(
   return result;
 }
 
-int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
   this->NumberOfInputCells = this->NumberOfOutputTets = this->NumberOfInvertedTetsFixed = 0;
-  this->NumberOfMirroredCells = this->NumberOfZeroVolumeTetsDropped = this->NumberOfSteinerPoints = 0;
+  this->NumberOfMirroredCells = this->NumberOfZeroVolumeTetsDropped = this->NumberOfSteinerPoints =
+    0;
   this->NumberOfFallbackCells = this->NumberOfFailedCells = this->NumberOfDroppedCells = 0;
-  this->NumberOfMergedPoints = this->NumberOfDuplicatePoints = this->NumberOfCoincidentBoundaryFaces = 0;
+  this->NumberOfMergedPoints = this->NumberOfDuplicatePoints =
+    this->NumberOfCoincidentBoundaryFaces = 0;
   this->NumberOfCollapsedPoints = 0;
   if (!input || !output)
   {
@@ -643,8 +688,9 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
   // The exact map is not needed when a tolerance merges the points.
   std::vector<std::int64_t> coincidence, map;
   const bool mergeWithTolerance = this->MergePoints && this->MergeTolerance > 0.0;
-  const vtkIdType duplicates =
-    mergeWithTolerance ? 0 : uvr::vtkinternal::ExactCoincidenceMap(points, numberOfPoints, coincidence);
+  const vtkIdType duplicates = mergeWithTolerance
+    ? 0
+    : uvr::vtkinternal::ExactCoincidenceMap(points, numberOfPoints, coincidence);
   if (this->MergePoints)
   {
     if (mergeWithTolerance)
@@ -679,7 +725,12 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
 
   const vtkIdType numberOfBlocks = (numberOfCells + kBlockSize - 1) / kBlockSize;
   std::vector<Block> blocks(static_cast<std::size_t>(numberOfBlocks));
-  SplitWorker worker(cells, points, map.empty() ? nullptr : map.data(), this->UseTetGenFallback, blocks, numberOfCells);
+  SplitWorker worker(cells,
+    points,
+    map.empty() ? nullptr : map.data(),
+    this->UseTetGenFallback,
+    blocks,
+    numberOfCells);
   // A few serial rounds of threaded blocks: progress and abort are handled between rounds, from
   // this thread only.
   const vtkIdType rounds = std::min<vtkIdType>(numberOfBlocks, 20);
@@ -741,7 +792,8 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
       for (std::size_t k = 0; k < blocks[b].Steiner.size(); ++k)
       {
         const double* x = blocks[b].Steiner[k].Position;
-        std::copy(x, x + 3, out + 3 * (numberOfPoints + steinerOffset[b] + static_cast<vtkIdType>(k)));
+        std::copy(
+          x, x + 3, out + 3 * (numberOfPoints + steinerOffset[b] + static_cast<vtkIdType>(k)));
       }
     }
     output->SetPoints(outPoints);
@@ -758,26 +810,29 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
   vtkIdType* offs = offsets->GetPointer(0);
   vtkIdType* orig = originalIds->GetPointer(0);
   unsigned char* typ = types->GetPointer(0);
-  vtkSMPTools::For(0, static_cast<vtkIdType>(blocks.size()), [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType b = begin; b < end; ++b)
+  vtkSMPTools::For(0,
+    static_cast<vtkIdType>(blocks.size()),
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const Block& block = blocks[b];
-      const vtkIdType first = tetOffset[b];
-      const vtkIdType steinerBase = numberOfPoints + steinerOffset[b];
-      for (std::size_t i = 0; i < block.Tets.size(); ++i)
+      for (vtkIdType b = begin; b < end; ++b)
       {
-        const std::int64_t id = block.Tets[i];
-        conn[4 * first + static_cast<vtkIdType>(i)] = id >= 0 ? id : steinerBase + (-1 - id);
+        const Block& block = blocks[b];
+        const vtkIdType first = tetOffset[b];
+        const vtkIdType steinerBase = numberOfPoints + steinerOffset[b];
+        for (std::size_t i = 0; i < block.Tets.size(); ++i)
+        {
+          const std::int64_t id = block.Tets[i];
+          conn[4 * first + static_cast<vtkIdType>(i)] = id >= 0 ? id : steinerBase + (-1 - id);
+        }
+        const vtkIdType n = static_cast<vtkIdType>(block.CellOfTet.size());
+        for (vtkIdType t = 0; t < n; ++t)
+        {
+          offs[first + t] = 4 * (first + t);
+          orig[first + t] = block.CellOfTet[t];
+          typ[first + t] = VTK_TETRA;
+        }
       }
-      const vtkIdType n = static_cast<vtkIdType>(block.CellOfTet.size());
-      for (vtkIdType t = 0; t < n; ++t)
-      {
-        offs[first + t] = 4 * (first + t);
-        orig[first + t] = block.CellOfTet[t];
-        typ[first + t] = VTK_TETRA;
-      }
-    }
-  });
+    });
   offs[numberOfTets] = 4 * numberOfTets;
   vtkNew<vtkCellArray> cellArray;
   cellArray->SetData(offsets, connectivity);
@@ -791,12 +846,15 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
   {
     ArrayList cellArrays;
     cellArrays.AddArrays(numberOfTets, inCD, outCD, 0.0, false);
-    vtkSMPTools::For(0, numberOfTets, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType t = begin; t < end; ++t)
+    vtkSMPTools::For(0,
+      numberOfTets,
+      [&](vtkIdType begin, vtkIdType end)
       {
-        cellArrays.Copy(orig[t], t);
-      }
-    });
+        for (vtkIdType t = begin; t < end; ++t)
+        {
+          cellArrays.Copy(orig[t], t);
+        }
+      });
   }
   outCD->AddArray(originalIds);
 
@@ -812,12 +870,15 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
     outPD->CopyAllocate(inPD, numberOfPoints + numberOfSteiner);
     ArrayList pointArrays;
     pointArrays.AddArrays(numberOfPoints + numberOfSteiner, inPD, outPD, 0.0, false);
-    vtkSMPTools::For(0, numberOfPoints, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType i = begin; i < end; ++i)
+    vtkSMPTools::For(0,
+      numberOfPoints,
+      [&](vtkIdType begin, vtkIdType end)
       {
-        pointArrays.Copy(i, i);
-      }
-    });
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          pointArrays.Copy(i, i);
+        }
+      });
     std::vector<vtkIdType> ids;
     for (std::size_t b = 0; b < blocks.size(); ++b)
     {
@@ -825,7 +886,9 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
       {
         const uvr::SteinerPoint& sp = blocks[b].Steiner[k];
         ids.assign(sp.PointIds.begin(), sp.PointIds.end());
-        pointArrays.Interpolate(static_cast<int>(ids.size()), ids.data(), sp.Weights.data(),
+        pointArrays.Interpolate(static_cast<int>(ids.size()),
+          ids.data(),
+          sp.Weights.data(),
           numberOfPoints + steinerOffset[b] + static_cast<vtkIdType>(k));
       }
     }
@@ -834,19 +897,24 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector, vtkInf
 
   if (this->NumberOfFailedCells > 0)
   {
-    vtkWarningMacro(<< this->NumberOfFailedCells
-                    << " cell(s) have no valid split into tetrahedra (self-intersecting or unsupported; cells "
-                    << ListCells(failed, this->NumberOfFailedCells)
-                    << "); their least overlapping split was kept.");
+    vtkWarningMacro(
+      << this->NumberOfFailedCells
+      << " cell(s) have no valid split into tetrahedra (self-intersecting or unsupported; cells "
+      << ListCells(failed, this->NumberOfFailedCells)
+      << "); their least overlapping split was kept.");
   }
   if (this->NumberOfCoincidentBoundaryFaces > 0)
   {
     vtkWarningMacro(<< this->NumberOfCoincidentBoundaryFaces
-                    << " boundary faces lie on other boundary faces through " << this->NumberOfDuplicatePoints
-                    << " duplicated points: an unmerged seam, a crack for whatever matches faces by point id (VTK's own "
-                       "mappers, most filters; UVR's renderers join it by coordinates). Turn MergePoints on to close it.");
+                    << " boundary faces lie on other boundary faces through "
+                    << this->NumberOfDuplicatePoints
+                    << " duplicated points: an unmerged seam, a crack for whatever matches faces "
+                       "by point id (VTK's own "
+                       "mappers, most filters; UVR's renderers join it by coordinates). Turn "
+                       "MergePoints on to close it.");
   }
-  vtkDebugMacro(<< this->GetReport() << "; fallback cells " << ListCells(fallback, this->NumberOfFallbackCells));
+  vtkDebugMacro(<< this->GetReport() << "; fallback cells "
+                << ListCells(fallback, this->NumberOfFallbackCells));
   return 1;
 }
 
@@ -869,5 +937,6 @@ void vtkCrackFreeTetrahedralize::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfMergedPoints: " << this->NumberOfMergedPoints << "\n";
   os << indent << "NumberOfDuplicatePoints: " << this->NumberOfDuplicatePoints << "\n";
   os << indent << "NumberOfCollapsedPoints: " << this->NumberOfCollapsedPoints << "\n";
-  os << indent << "NumberOfCoincidentBoundaryFaces: " << this->NumberOfCoincidentBoundaryFaces << "\n";
+  os << indent << "NumberOfCoincidentBoundaryFaces: " << this->NumberOfCoincidentBoundaryFaces
+     << "\n";
 }

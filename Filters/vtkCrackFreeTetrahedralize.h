@@ -1,6 +1,7 @@
 /**
  * @class   vtkCrackFreeTetrahedralize
- * @brief   Splits every 3D cell of any vtkDataSet into positively oriented tetrahedra, conformingly.
+ * @brief   Splits every 3D cell of any vtkDataSet into positively oriented tetrahedra,
+ * conformingly.
  *
  * Two neighbours always split their shared face identically: every polygon face is triangulated
  * as a fan from its smallest global point id (Dompierre et al. 1999), and each cell's interior is
@@ -38,9 +39,9 @@
  * output as unused points, so point ids and point data are unchanged. Without it, exactly
  * coincident points are still identified where two of them belong to one cell (collapsed edges and
  * faces, e.g. the singular line of a structured grid): the collapsed cell then splits into tets
- * without zero-volume slivers, whose removal would leave two coincident faces unconnected. Without merging, the number
- * of boundary faces that coincide with another boundary face through duplicated points (cracks at
- * seams) is reported: NumberOfCoincidentBoundaryFaces.
+ * without zero-volume slivers, whose removal would leave two coincident faces unconnected. Without
+ * merging, the number of boundary faces that coincide with another boundary face through duplicated
+ * points (cracks at seams) is reported: NumberOfCoincidentBoundaryFaces.
  *
  * Verify() (and vtkTetMeshVerifier) checks a result with uvr::TetMeshVerifier.
  */

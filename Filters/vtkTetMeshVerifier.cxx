@@ -57,7 +57,8 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
 {
   this->NumberOfTets = this->NumberOfOtherCells = this->InvalidTets = this->InteriorTriangles = 0;
   this->BoundaryTriangles = this->NonManifoldTriangles = this->SameSideTriangles = 0;
-  this->OriginalBoundaryTriangles = this->Cracks = this->UncoveredBoundary = this->BoundaryMismatch = 0;
+  this->OriginalBoundaryTriangles = this->Cracks = this->UncoveredBoundary =
+    this->BoundaryMismatch = 0;
   this->InvertedTets = this->ZeroVolumeTets = this->CoincidentBoundaryTriangles = 0;
   this->TotalVolume = this->AbsoluteVolume = 0.0;
   this->BoundaryGiven = false;
@@ -71,7 +72,8 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
 
   std::vector<double> storage;
   const vtkIdType numberOfPoints = grid->GetNumberOfPoints();
-  const double* points = numberOfPoints > 0 ? uvr::vtkinternal::CoordinatesAsDoubles(grid, storage) : nullptr;
+  const double* points =
+    numberOfPoints > 0 ? uvr::vtkinternal::CoordinatesAsDoubles(grid, storage) : nullptr;
 
   std::vector<std::int64_t> tets;
   tets.reserve(4 * static_cast<std::size_t>(grid->GetNumberOfCells()));
@@ -111,7 +113,8 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
   {
     if (original->GetNumberOfPoints() > numberOfPoints)
     {
-      vtkErrorMacro("The original has more points than the tets: it cannot be the input of this split.");
+      vtkErrorMacro(
+        "The original has more points than the tets: it cannot be the input of this split.");
     }
     else
     {
@@ -125,14 +128,19 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
       }
       uvr::vtkinternal::BoundaryFaces faces;
       uvr::vtkinternal::CollectBoundaryFaces(
-        cells, map ? map : (collapse.empty() ? nullptr : collapse.data()), [](vtkIdType, const std::vector<std::int64_t>&) { return true; }, faces);
+        cells,
+        map ? map : (collapse.empty() ? nullptr : collapse.data()),
+        [](vtkIdType, const std::vector<std::int64_t>&) { return true; },
+        faces);
       std::vector<std::int64_t> triangles;
       for (std::int64_t f = 0; f < faces.NumberOfFaces(); ++f)
       {
         triangles.clear();
         uvr::vtkinternal::TriangulateFaceByRule(faces.FaceIds.data() + faces.FaceOffsets[f],
-          static_cast<int>(faces.FaceOffsets[f + 1] - faces.FaceOffsets[f]), faces.FromPolyhedron[f] != 0,
-          points, triangles);
+          static_cast<int>(faces.FaceOffsets[f + 1] - faces.FaceOffsets[f]),
+          faces.FromPolyhedron[f] != 0,
+          points,
+          triangles);
         for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
         {
           const std::int64_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
@@ -152,8 +160,9 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
   view.NumberOfPoints = numberOfPoints;
   view.Tets = tets.data();
   view.NumberOfTets = static_cast<std::int64_t>(tets.size() / 4);
-  const uvr::TetMeshReport report = uvr::TetMeshVerifier::Verify(
-    view, this->BoundaryGiven ? boundary.data() : nullptr, static_cast<std::int64_t>(boundary.size() / 3));
+  const uvr::TetMeshReport report = uvr::TetMeshVerifier::Verify(view,
+    this->BoundaryGiven ? boundary.data() : nullptr,
+    static_cast<std::int64_t>(boundary.size() / 3));
 
   // A seam: two boundary triangles with other ids but the same three points.
   if (duplicates > 0 && !map)
@@ -162,15 +171,19 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
     std::vector<std::int64_t> ids, offsets(1, 0);
     for (const auto& triangle : OnceUsedTriangles(tets))
     {
-      if (std::all_of(triangle.begin(), triangle.end(),
+      if (std::all_of(triangle.begin(),
+            triangle.end(),
             [numberOfPoints](std::int64_t id) { return id >= 0 && id < numberOfPoints; }))
       {
         ids.insert(ids.end(), triangle.begin(), triangle.end());
         offsets.push_back(static_cast<std::int64_t>(ids.size()));
       }
     }
-    this->CoincidentBoundaryTriangles = uvr::CountCoincidentFaces(ids.data(), offsets.data(),
-      static_cast<std::int64_t>(offsets.size()) - 1, coincidence.data(), false);
+    this->CoincidentBoundaryTriangles = uvr::CountCoincidentFaces(ids.data(),
+      offsets.data(),
+      static_cast<std::int64_t>(offsets.size()) - 1,
+      coincidence.data(),
+      false);
   }
 
   this->NumberOfTets = report.NumberOfTets;
@@ -186,16 +199,18 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
   this->ZeroVolumeTets = report.ZeroVolumeTets;
   this->TotalVolume = report.TotalVolume;
   this->AbsoluteVolume = report.AbsoluteVolume;
-  this->Clean = report.IsClean() && this->NumberOfOtherCells == 0 && this->CoincidentBoundaryTriangles == 0;
+  this->Clean =
+    report.IsClean() && this->NumberOfOtherCells == 0 && this->CoincidentBoundaryTriangles == 0;
 
   std::ostringstream os;
-  os << report.NumberOfTets << " tets, volume " << report.TotalVolume << ", " << report.BoundaryTriangles
-     << " boundary triangles";
+  os << report.NumberOfTets << " tets, volume " << report.TotalVolume << ", "
+     << report.BoundaryTriangles << " boundary triangles";
   if (this->BoundaryGiven)
   {
     os << " (original boundary " << this->OriginalBoundaryTriangles << ")";
   }
-  const auto item = [&](const char* name, vtkIdType value) {
+  const auto item = [&](const char* name, vtkIdType value)
+  {
     if (value != 0)
     {
       os << ", " << name << " " << value;

@@ -49,7 +49,8 @@ struct TransformToWorld
       double h[4];
       for (int r = 0; r < 4; ++r)
       {
-        h[r] = this->M[4 * r] * p[0] + this->M[4 * r + 1] * p[1] + this->M[4 * r + 2] * p[2] + this->M[4 * r + 3];
+        h[r] = this->M[4 * r] * p[0] + this->M[4 * r + 1] * p[1] + this->M[4 * r + 2] * p[2] +
+          this->M[4 * r + 3];
       }
       for (int r = 0; r < 3; ++r)
       {
@@ -90,7 +91,8 @@ void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWor
       vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfPoints), 16384, transform);
       mesh.Points = this->WorldPoints.data();
     }
-    this->Caster.SetMesh(mesh, tets.Adjacency().Neighbors(), input.GetPointScalarValues(), tets.JoinedTets());
+    this->Caster.SetMesh(
+      mesh, tets.Adjacency().Neighbors(), input.GetPointScalarValues(), tets.JoinedTets());
     std::vector<double>().swap(this->WorldPoints); // the kernel keeps its own packed copy
     std::copy(matrix, matrix + 16, this->Matrix);
     this->MeshVersion = input.GetMeshVersion();
@@ -116,8 +118,8 @@ bool VTKCellWalk::SetCamera(vtkCamera* source, int width, int height, bool& appr
   source->GetClippingRange(camera.ClippingRange);
   const double* center = source->GetWindowCenter();
   const double* shear = source->GetViewShear();
-  approximated = source->GetUseHorizontalViewAngle() || source->GetUseOffAxisProjection() || center[0] != 0.0 ||
-    center[1] != 0.0 || shear[0] != 0.0 || shear[1] != 0.0;
+  approximated = source->GetUseHorizontalViewAngle() || source->GetUseOffAxisProjection() ||
+    center[0] != 0.0 || center[1] != 0.0 || shear[0] != 0.0 || shear[1] != 0.0;
   this->NearPlane = camera.ClippingRange[0];
   return this->Caster.SetCamera(camera, width, height);
 }
@@ -144,10 +146,13 @@ void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
     this->Caster.SetPixelFarLimits(nullptr);
     return;
   }
-  this->SetFarLimits([&](int i, int j, std::size_t p) {
-    return std::isfinite(depths[p]) ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depths[p]))
-                                    : std::numeric_limits<float>::infinity();
-  });
+  this->SetFarLimits(
+    [&](int i, int j, std::size_t p)
+    {
+      return std::isfinite(depths[p])
+        ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depths[p]))
+        : std::numeric_limits<float>::infinity();
+    });
 }
 
 void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
@@ -160,10 +165,12 @@ void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
   // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
   // these distances start at the near plane, which lies at DistanceOfViewDepth(near) on the ray.
   // NaN and +inf stay what they are: no limit.
-  this->SetFarLimits([&](int i, int j, std::size_t p) {
-    return static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) +
-      distances->GetComponent(static_cast<vtkIdType>(p), 0));
-  });
+  this->SetFarLimits(
+    [&](int i, int j, std::size_t p)
+    {
+      return static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) +
+        distances->GetComponent(static_cast<vtkIdType>(p), 0));
+    });
 }
 
 RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const

@@ -50,7 +50,8 @@ public:
   ///@}
 
   /// Runs body(begin, end) over [0, count): a driver that reports progress between parts, say.
-  using RangeRunner = std::function<void(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)>;
+  using RangeRunner =
+    std::function<void(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)>;
 
   /// Renders the image (4 floats a pixel, see uvr::CellWalkRayCaster::RenderRows) in 16x16 tiles,
   /// over vtkSMPTools or through `runner`, and returns the summed counts.

@@ -50,8 +50,9 @@ std::string NotATetrahedron(vtkIdType cell, int type)
 {
   const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
   std::ostringstream message;
-  message << "Cell " << cell << " is a " << (name ? name : "cell of unknown type") << " (type " << type
-          << "), not a tetrahedron: split the mesh into tetrahedra first (vtkCrackFreeTetrahedralize).";
+  message
+    << "Cell " << cell << " is a " << (name ? name : "cell of unknown type") << " (type " << type
+    << "), not a tetrahedron: split the mesh into tetrahedra first (vtkCrackFreeTetrahedralize).";
   return message.str();
 }
 
@@ -67,8 +68,10 @@ void VTKTetMesh::Clear()
 
 TetMeshView VTKTetMesh::View() const
 {
-  return TetMeshView{ this->PointCoordinates.data(), static_cast<std::int64_t>(this->PointCoordinates.size() / 3),
-    this->Tets.data(), static_cast<std::int64_t>(this->Tets.size() / 4) };
+  return TetMeshView{ this->PointCoordinates.data(),
+    static_cast<std::int64_t>(this->PointCoordinates.size() / 3),
+    this->Tets.data(),
+    static_cast<std::int64_t>(this->Tets.size() / 4) };
 }
 
 bool VTKTetMesh::Update(vtkDataSet* data)
@@ -151,12 +154,12 @@ bool VTKTetMesh::Update(vtkDataSet* data)
 std::size_t VTKTetMesh::GetAdjacencyMemorySize() const
 {
   const FaceAdjacency& adj = this->Faces;
-  return adj.Neighbors().size() * sizeof(std::int64_t) + adj.Neighbors32().size() * sizeof(std::int32_t) +
+  return adj.Neighbors().size() * sizeof(std::int64_t) +
+    adj.Neighbors32().size() * sizeof(std::int32_t) +
     adj.TetFaceToInteriorFace().size() * sizeof(std::int32_t) +
     adj.InteriorFaceCells().size() * sizeof(std::int64_t) +
     adj.InteriorFacePlanes().size() * sizeof(FacePlane) + adj.InteriorFaceErrorExponents().size() +
-    adj.BoundaryTetFaces().size() * sizeof(std::int64_t) +
-    adj.TetStatuses().size();
+    adj.BoundaryTetFaces().size() * sizeof(std::int64_t) + adj.TetStatuses().size();
 }
 
 std::string VTKTetMesh::Warnings() const
@@ -171,7 +174,8 @@ std::string VTKTetMesh::Warnings() const
   {
     text << this->Faces.GetNumberOfUnjoinedDuplicateFaces()
          << " boundary faces coincide with more than one other (duplicate, unmerged points on a "
-            "non-manifold triangle): the mesh is cracked there. Merge its points (vtkCrackFreeTetrahedralize "
+            "non-manifold triangle): the mesh is cracked there. Merge its points "
+            "(vtkCrackFreeTetrahedralize "
             "with MergePoints on).";
   }
   return text.str();

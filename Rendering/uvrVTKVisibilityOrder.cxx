@@ -34,16 +34,22 @@ struct CellStateTests
 };
 }
 
-vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order)
+vtkIdType SortBackToFront(const VTKTetMesh& mesh,
+  MPVOSort& sort,
+  const SampleView& view,
+  std::vector<std::int64_t>& order)
 {
   const FaceAdjacency& adjacency = mesh.Adjacency();
   const TetMeshView tets = mesh.View();
   if (adjacency.GetNumberOfTets() != tets.NumberOfTets)
   {
-    throw std::invalid_argument("uvr::SortBackToFront: the face adjacency was built for another mesh");
+    throw std::invalid_argument(
+      "uvr::SortBackToFront: the face adjacency was built for another mesh");
   }
   MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
-  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency), states, {} };
+  CellStateTests tests{
+    &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency), states, {}
+  };
   // Large grains: a tet's face tests are a few flops, so small meshes stay on one thread.
   vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, tests);
   vtkIdType edgeOn = 0;
@@ -61,9 +67,14 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
     vtkSMPThreadLocal<std::vector<CellRelation>> found;
     const BoundaryFaceRaster& shared = raster;
     // Bands of 8 rows: enough of them to balance two to a few dozen threads.
-    vtkSMPTools::For(0, view.Height, 8, [&](vtkIdType begin, vtkIdType end) {
-      shared.Rasterize(static_cast<int>(begin), static_cast<int>(end), scratch.Local(), found.Local());
-    });
+    vtkSMPTools::For(0,
+      view.Height,
+      8,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        shared.Rasterize(
+          static_cast<int>(begin), static_cast<int>(end), scratch.Local(), found.Local());
+      });
     for (const std::vector<CellRelation>& part : found)
     {
       relations.insert(relations.end(), part.begin(), part.end());
@@ -74,23 +85,45 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh, MPVOSort& sort, const SampleVi
   {
     // Per round one thread from the back, one from the front (one after the other if there
     // is one thread: the same order).
-    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order, [&](auto&& releaseEnd) {
-      vtkSMPTools::For(0, 2, 1, [&](vtkIdType begin, vtkIdType end) {
-        for (vtkIdType which = begin; which < end; ++which)
-        {
-          releaseEnd(which == 0 ? MPVOSort::Back : MPVOSort::Front);
-        }
+    sort.OrderFromBothEnds(tets,
+      adjacency,
+      states,
+      view.ViewPoint,
+      view.Parallel,
+      order,
+      [&](auto&& releaseEnd)
+      {
+        vtkSMPTools::For(0,
+          2,
+          1,
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            for (vtkIdType which = begin; which < end; ++which)
+            {
+              releaseEnd(which == 0 ? MPVOSort::Back : MPVOSort::Front);
+            }
+          });
       });
-    });
     return edgeOn;
   }
-  sort.OrderCellStates(tets, adjacency, states, relations.data(), static_cast<std::int64_t>(relations.size()),
-    view.ViewPoint, view.Parallel, order);
+  sort.OrderCellStates(tets,
+    adjacency,
+    states,
+    relations.data(),
+    static_cast<std::int64_t>(relations.size()),
+    view.ViewPoint,
+    view.Parallel,
+    order);
   return edgeOn;
 }
 
-bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width, int height,
-  SampleView& view, std::string& error)
+bool ComputeSampleView(vtkCamera* camera,
+  vtkMatrix4x4* modelToWorld,
+  double aspect,
+  int width,
+  int height,
+  SampleView& view,
+  std::string& error)
 {
   // The matrix is read here, not through a cached inverse, so one edited in place is honoured.
   const double* model = *modelToWorld->Element;
@@ -108,7 +141,8 @@ bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double asp
     const double* d = camera->GetDirectionOfProjection();
     for (int i = 0; i < 3; ++i)
     {
-      view.ViewPoint[i] = inverse[4 * i] * d[0] + inverse[4 * i + 1] * d[1] + inverse[4 * i + 2] * d[2];
+      view.ViewPoint[i] =
+        inverse[4 * i] * d[0] + inverse[4 * i + 1] * d[1] + inverse[4 * i + 2] * d[2];
     }
   }
   else
@@ -130,7 +164,9 @@ bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double asp
   view.Width = width;
   view.Height = height;
   vtkMatrix4x4::Multiply4x4(
-    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element, model, view.ModelToNDC);
+    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element,
+    model,
+    view.ModelToNDC);
   return true;
 }
 }

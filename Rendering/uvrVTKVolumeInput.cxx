@@ -37,7 +37,10 @@ bool AllTetrahedra(vtkDataSet* data)
 
 // Whether the attenuation is positive anywhere on [lo, hi]: at lo, at hi, or at a node in
 // between (tau is linear between nodes). nonZeroBefore[i] counts the nodes j < i with tau > 0.
-bool HasOpacity(const TransferFunction& tf, const std::vector<int>& nonZeroBefore, double lo, double hi)
+bool HasOpacity(const TransferFunction& tf,
+  const std::vector<int>& nonZeroBefore,
+  double lo,
+  double hi)
 {
   const std::ptrdiff_t k0 = tf.FindInterval(lo);
   const std::ptrdiff_t k1 = tf.FindInterval(hi);
@@ -99,7 +102,8 @@ bool VTKVolumeInput::UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra)
   vtkDataSet* tetrahedra = input;
   if (splitNonTetrahedra && input->GetNumberOfCells() > 0 && !AllTetrahedra(input))
   {
-    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
+    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input
+    // changes.
     if (this->SplitSource != input || this->SplitTime != input->GetMTime())
     {
       vtkNew<vtkCrackFreeTetrahedralize> split;
@@ -137,11 +141,12 @@ bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int 
     return true;
   }
   const TetMeshView mesh = this->Mesh.View();
-  const vtkIdType n = cellScalars ? static_cast<vtkIdType>(mesh.NumberOfTets) : static_cast<vtkIdType>(mesh.NumberOfPoints);
+  const vtkIdType n = cellScalars ? static_cast<vtkIdType>(mesh.NumberOfTets)
+                                  : static_cast<vtkIdType>(mesh.NumberOfPoints);
   if (scalars->GetNumberOfTuples() < n)
   {
-    this->Error = "The scalar array has " + std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
-      std::to_string(n) + (cellScalars ? " cells." : " points.");
+    this->Error = "The scalar array has " + std::to_string(scalars->GetNumberOfTuples()) +
+      " tuples for " + std::to_string(n) + (cellScalars ? " cells." : " points.");
     return false;
   }
   ConvertScalars(scalars, n, component, this->Scalars);
@@ -154,8 +159,9 @@ bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int 
   for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
   {
     const std::int64_t* ids = mesh.Tets + 4 * t;
-    this->FiniteTets += cellScalars ? std::isfinite(this->Scalars[t])
-                                    : std::isfinite(this->Scalars[ids[0]]) && std::isfinite(this->Scalars[ids[1]]) &&
+    this->FiniteTets += cellScalars
+      ? std::isfinite(this->Scalars[t])
+      : std::isfinite(this->Scalars[ids[0]]) && std::isfinite(this->Scalars[ids[1]]) &&
         std::isfinite(this->Scalars[ids[2]]) && std::isfinite(this->Scalars[ids[3]]);
   }
   return true;
@@ -183,8 +189,9 @@ const std::vector<unsigned char>& VTKVolumeInput::GetVisibility(const TransferFu
     nonZeroBefore[i + 1] = nonZeroBefore[i] + (tf.GetNodeValue(i).Tau > 0.0 ? 1 : 0);
   }
   this->Visibility.resize(static_cast<std::size_t>(mesh.NumberOfTets));
-  ClassifyTets classify{ mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore,
-    this->Visibility.data() };
+  ClassifyTets classify{
+    mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore, this->Visibility.data()
+  };
   vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384, classify);
   this->VisibilityKey = key;
   this->VisibilityScalars = this->ScalarsVersion;

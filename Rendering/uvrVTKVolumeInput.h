@@ -45,8 +45,14 @@ public:
   bool GetCellScalars() const { return this->CellScalars; }
   /// Point scalars for the kernels (nullptr when the scalars are per cell), and cell scalars
   /// (nullptr when per point).
-  const double* GetPointScalarValues() const { return this->CellScalars ? nullptr : this->Scalars.data(); }
-  const double* GetCellScalarValues() const { return this->CellScalars ? this->Scalars.data() : nullptr; }
+  const double* GetPointScalarValues() const
+  {
+    return this->CellScalars ? nullptr : this->Scalars.data();
+  }
+  const double* GetCellScalarValues() const
+  {
+    return this->CellScalars ? this->Scalars.data() : nullptr;
+  }
   /// Tets whose scalars are all finite.
   vtkIdType GetNumberOfFiniteTets() const { return this->FiniteTets; }
 

@@ -31,7 +31,10 @@ vtkCellWalkRayCaster::vtkCellWalkRayCaster()
 
 vtkCellWalkRayCaster::~vtkCellWalkRayCaster() = default;
 
-bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha)
+bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars,
+  bool cellScalars,
+  float* rgb,
+  float* alpha)
 {
   Internals& impl = *this->Impl;
   if (!impl.Input.UpdateMesh(this->Input, false))
@@ -64,8 +67,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   impl.Walk.SetInput(impl.Input);
   uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
   caster.SetTransferFunction(tf);
-  caster.SetIntegrationMode(
-    this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);
+  caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
+                                                              : uvr::IntegrationMode::Exact);
   caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
   caster.SetTerminationAlpha(this->TerminationOpacity);
 
@@ -78,8 +81,9 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   }
   if (cameraApproximated)
   {
-    vtkWarningMacro("Horizontal view angles, off-axis projections, window centres and view shears are not "
-                    "supported; rendering with a plain vertical view angle.");
+    vtkWarningMacro(
+      "Horizontal view angles, off-axis projections, window centres and view shears are not "
+      "supported; rendering with a plain vertical view angle.");
   }
 
   vtkDataArray* opaque = nullptr;
@@ -90,7 +94,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
   impl.Walk.SetFarLimitsFromNearPlaneDistances(opaque);
   std::vector<float> image(4 * static_cast<std::size_t>(width) * height);
   const uvr::RayCastStats total = impl.Walk.Render(image.data(),
-    [this](vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body) { this->ForInBands(count, body); });
+    [this](vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
+    { this->ForInBands(count, body); });
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;
   this->NumberOfDeadEnds = total.DeadEnds;
@@ -108,7 +113,8 @@ bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars, bool cellScalars, 
 void vtkCellWalkRayCaster::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
+  os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged")
+     << "\n";
   os << indent << "TerminationOpacity: " << this->TerminationOpacity << "\n";
   os << indent << "NumberOfRays: " << this->NumberOfRays << "\n";
   os << indent << "NumberOfSteps: " << this->NumberOfSteps << "\n";

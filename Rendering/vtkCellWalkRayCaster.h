@@ -26,7 +26,6 @@
 
 #include <memory>
 
-
 class UVRRENDERING_EXPORT vtkCellWalkRayCaster : public vtkVolumeImageRenderer
 {
 public:
@@ -63,7 +62,6 @@ public:
 
   /// Seconds the last Render() spent building the face adjacency (0 when it was cached).
   vtkGetMacro(AdjacencyBuildTime, double);
-
 
 protected:
   vtkCellWalkRayCaster();

@@ -15,10 +15,10 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
-#include <memory>
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <vector>
 
 vtkStandardNewMacro(vtkMPVOVisibilitySort);
@@ -42,7 +42,6 @@ struct vtkMPVOVisibilitySort::Internals
   std::size_t Next = 0;
   bool Reversed = false;
   vtkNew<vtkIdTypeArray> Batch;
-
 };
 
 vtkMPVOVisibilitySort::vtkMPVOVisibilitySort()
@@ -116,9 +115,13 @@ bool vtkMPVOVisibilitySort::ComputeSampleView()
   }
   // The camera's projection for the sample grid's aspect.
   std::string error;
-  if (!uvr::ComputeSampleView(this->Camera, this->ModelTransform,
-        static_cast<double>(this->SampleResolution[0]) / this->SampleResolution[1], this->SampleResolution[0],
-        this->SampleResolution[1], in.View, error))
+  if (!uvr::ComputeSampleView(this->Camera,
+        this->ModelTransform,
+        static_cast<double>(this->SampleResolution[0]) / this->SampleResolution[1],
+        this->SampleResolution[0],
+        this->SampleResolution[1],
+        in.View,
+        error))
   {
     vtkErrorMacro(<< error);
     return false;
@@ -214,11 +217,14 @@ vtkIdType vtkMPVOVisibilitySort::CountOrderViolations()
     vtkErrorMacro("No valid order: call InitTraversal first.");
     return -1;
   }
-  return uvr::CountOrderViolations(in.Mesh.View(), in.Mesh.Adjacency(), in.View.ViewPoint, in.View.Parallel, in.Order);
+  return uvr::CountOrderViolations(
+    in.Mesh.View(), in.Mesh.Adjacency(), in.View.ViewPoint, in.View.Parallel, in.Order);
 }
 
-vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(
-  vtkUnstructuredGrid* grid, vtkIdTypeArray* order, const double eye[3], bool parallel)
+vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(vtkUnstructuredGrid* grid,
+  vtkIdTypeArray* order,
+  const double eye[3],
+  bool parallel)
 {
   if (!grid || !order || !eye)
   {
@@ -268,7 +274,8 @@ void vtkMPVOVisibilitySort::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SortMode: " << this->GetSortModeAsString() << "\n";
-  os << indent << "SampleResolution: " << this->SampleResolution[0] << " x " << this->SampleResolution[1] << "\n";
+  os << indent << "SampleResolution: " << this->SampleResolution[0] << " x "
+     << this->SampleResolution[1] << "\n";
   os << indent << "NumberOfExtraRelations: " << this->NumberOfExtraRelations << "\n";
   os << indent << "NumberOfCycleBreaks: " << this->NumberOfCycleBreaks << "\n";
   os << indent << "NumberOfEdgeOnFaces: " << this->NumberOfEdgeOnFaces << "\n";
@@ -276,6 +283,7 @@ void vtkMPVOVisibilitySort::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AdjacencyBuildTime (s): " << this->AdjacencyBuildTime << "\n";
   os << indent << "AdjacencyMemorySize (bytes): " << this->AdjacencyMemorySize << "\n";
   os << indent << "NumberOfNonManifoldFaces: " << this->NumberOfNonManifoldFaces << "\n";
-  os << indent << "NumberOfDuplicateBoundaryFaces: " << this->NumberOfDuplicateBoundaryFaces << "\n";
+  os << indent << "NumberOfDuplicateBoundaryFaces: " << this->NumberOfDuplicateBoundaryFaces
+     << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
 }

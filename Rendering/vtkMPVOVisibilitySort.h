@@ -56,8 +56,8 @@ public:
 
   enum SortModes
   {
-    MPVO = 0,                 ///< plain MPVO: relations across interior faces only
-    MPVONC = 1,               ///< boundary sources released farthest first (Williams' MPVONC)
+    MPVO = 0,                  ///< plain MPVO: relations across interior faces only
+    MPVONC = 1,                ///< boundary sources released farthest first (Williams' MPVONC)
     MPVONC_DEFER_BOUNDARY = 2, ///< every boundary cell that becomes ready, by depth (slower)
     IMAGE_SPACE_EXACT = 3      ///< MPVONC plus boundary relations at the sample rays (exact there)
   };
@@ -80,9 +80,13 @@ public:
   void SetSortModeToMPVONC() { this->SetSortMode(MPVONC); }
   void SetSortModeToMPVONCDeferBoundary() { this->SetSortMode(MPVONC_DEFER_BOUNDARY); }
   void SetSortModeToImageSpaceExact() { this->SetSortMode(IMAGE_SPACE_EXACT); }
-  const char* GetSortModeAsString() { return vtkMPVOVisibilitySort::GetSortModeName(this->SortMode); }
-  /// The name of a sort mode value (MPVO, MPVONC, MPVONC_DEFER_BOUNDARY, IMAGE_SPACE_EXACT), the one
-  /// spelling vtkMPVOProjectedTetrahedraMapper's PrintSelf uses too; "unknown" for another value.
+  const char* GetSortModeAsString()
+  {
+    return vtkMPVOVisibilitySort::GetSortModeName(this->SortMode);
+  }
+  /// The name of a sort mode value (MPVO, MPVONC, MPVONC_DEFER_BOUNDARY, IMAGE_SPACE_EXACT), the
+  /// one spelling vtkMPVOProjectedTetrahedraMapper's PrintSelf uses too; "unknown" for another
+  /// value.
   static const char* GetSortModeName(int mode);
   ///@}
 
@@ -154,8 +158,10 @@ public:
    * of projection. Faces with a cell missing from `order` count too. Builds the
    * adjacency on every call. -1 for bad input.
    */
-  static vtkIdType CountOrderViolationsOf(
-    vtkUnstructuredGrid* grid, vtkIdTypeArray* order, const double eye[3], bool parallel);
+  static vtkIdType CountOrderViolationsOf(vtkUnstructuredGrid* grid,
+    vtkIdTypeArray* order,
+    const double eye[3],
+    bool parallel);
 
   /**
    * Brute-force ray check of the last computed order, independent of the sort

@@ -24,15 +24,14 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 vtkStandardNewMacro(vtkMarchedVolumeReference);
 
 vtkMarchedVolumeReference::vtkMarchedVolumeReference() = default;
 vtkMarchedVolumeReference::~vtkMarchedVolumeReference() = default;
-
 
 namespace
 {
@@ -141,21 +140,24 @@ struct MarchRows
           // the boundary and the midpoint rule stays second order everywhere.
           std::vector<double>& breaks = breakpoints;
           breaks.assign(1, t0);
-          const double a[3] = { nearPoint[0] + t0 * direction[0], nearPoint[1] + t0 * direction[1],
+          const double a[3] = { nearPoint[0] + t0 * direction[0],
+            nearPoint[1] + t0 * direction[1],
             nearPoint[2] + t0 * direction[2] };
-          const double b[3] = { nearPoint[0] + t1 * direction[0], nearPoint[1] + t1 * direction[1],
+          const double b[3] = { nearPoint[0] + t1 * direction[0],
+            nearPoint[1] + t1 * direction[1],
             nearPoint[2] + t1 * direction[2] };
           vtkPoints* crossings = this->Crossings.Local();
           vtkIdList* faces = this->CrossedFaces.Local();
           crossings->Reset();
           faces->Reset();
-          this->SurfaceLocator->IntersectWithLine(a, b, 0.0, crossings, faces, this->SurfaceCells.Local());
+          this->SurfaceLocator->IntersectWithLine(
+            a, b, 0.0, crossings, faces, this->SurfaceCells.Local());
           for (vtkIdType k = 0; k < crossings->GetNumberOfPoints(); ++k)
           {
             double x[3];
             crossings->GetPoint(k, x);
-            const double t = (x[0] - nearPoint[0]) * direction[0] + (x[1] - nearPoint[1]) * direction[1] +
-              (x[2] - nearPoint[2]) * direction[2];
+            const double t = (x[0] - nearPoint[0]) * direction[0] +
+              (x[1] - nearPoint[1]) * direction[1] + (x[2] - nearPoint[2]) * direction[2];
             if (t > t0 && t < t1)
             {
               breaks.push_back(t);
@@ -176,7 +178,8 @@ struct MarchRows
             for (int s = 0; s < steps && transmittance > 1e-6; ++s)
             {
               const double t = begin + (s + 0.5) * h;
-              double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
+              double p[3] = { nearPoint[0] + t * direction[0],
+                nearPoint[1] + t * direction[1],
                 nearPoint[2] + t * direction[2] };
               double pcoords[3], closest[3], dist2;
               int subId;
@@ -234,7 +237,8 @@ struct MarchRows
         }
         for (int c = 0; c < 3; ++c)
         {
-          this->RGB[3 * pixel + c] = static_cast<float>(color[c] + transmittance * this->Background[c]);
+          this->RGB[3 * pixel + c] =
+            static_cast<float>(color[c] + transmittance * this->Background[c]);
         }
         this->Alpha[pixel] = static_cast<float>(1.0 - transmittance);
         this->Coverage[pixel] = covered ? 1.0f : 0.0f;
@@ -246,8 +250,10 @@ struct MarchRows
 };
 }
 
-bool vtkMarchedVolumeReference::RenderImage(
-  vtkDataArray* scalars, bool cellScalars, float* rgbOut, float* alphaOut)
+bool vtkMarchedVolumeReference::RenderImage(vtkDataArray* scalars,
+  bool cellScalars,
+  float* rgbOut,
+  float* alphaOut)
 {
   vtkNew<vtkStaticCellLocator> locator;
   locator->SetDataSet(this->Input);
@@ -288,7 +294,8 @@ bool vtkMarchedVolumeReference::RenderImage(
   march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
   this->Input->GetBounds(march.Bounds);
   const double diagonal = std::sqrt(std::pow(march.Bounds[1] - march.Bounds[0], 2) +
-    std::pow(march.Bounds[3] - march.Bounds[2], 2) + std::pow(march.Bounds[5] - march.Bounds[4], 2));
+    std::pow(march.Bounds[3] - march.Bounds[2], 2) +
+    std::pow(march.Bounds[5] - march.Bounds[4], 2));
   march.Step = diagonal / this->StepsPerDiagonal;
   std::copy(this->Background, this->Background + 3, march.Background);
   march.Width = width;

@@ -74,8 +74,8 @@ bool vtkVolumeImageRenderer::GetOpaqueDistanceValues(vtkDataArray*& values)
   const vtkIdType pixels = static_cast<vtkIdType>(this->Size[0]) * this->Size[1];
   if (!values || values->GetNumberOfTuples() != pixels || values->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("OpaqueDistance must hold one value per pixel (" << this->Size[0] << " x " << this->Size[1]
-                                                                    << ") in its point scalars.");
+    vtkErrorMacro("OpaqueDistance must hold one value per pixel ("
+      << this->Size[0] << " x " << this->Size[1] << ") in its point scalars.");
     values = nullptr;
     return false;
   }
@@ -145,14 +145,14 @@ bool vtkVolumeImageRenderer::RenderOnCores()
   }
   if (!scalars)
   {
-    vtkErrorMacro("No scalar array " << (this->ArrayName.empty() ? "(no active scalars)" : this->ArrayName)
-                                     << " on the input.");
+    vtkErrorMacro("No scalar array "
+      << (this->ArrayName.empty() ? "(no active scalars)" : this->ArrayName) << " on the input.");
     return false;
   }
   if (this->ArrayComponent >= scalars->GetNumberOfComponents())
   {
-    vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "") << "' has no component "
-                            << this->ArrayComponent << ".");
+    vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "")
+                            << "' has no component " << this->ArrayComponent << ".");
     return false;
   }
 
@@ -190,7 +190,8 @@ void vtkVolumeImageRenderer::ReportProgress(double fraction)
   this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
 }
 
-void vtkVolumeImageRenderer::ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
+void vtkVolumeImageRenderer::ForInBands(vtkIdType count,
+  const std::function<void(vtkIdType, vtkIdType)>& body)
 {
   // Events only from this thread, between bands: up to 20 of them, each at least 8 items a
   // thread, so that the threads stay balanced within a band.

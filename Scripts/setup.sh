@@ -6,8 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  # compilers and build tools
-  g++ cmake ninja-build
+  # compilers and build tools (clang-format: the style check of the C++ sources)
+  g++ cmake ninja-build clang-format
   # ParaView 5.11 and the VTK 9.2 inside it, with Python
   paraview paraview-dev python3-paraview python3-dev python3-numpy
   # what find_package(ParaView) needs beyond paraview-dev

@@ -43,6 +43,14 @@ foreach (probe IN ITEMS RenderingKernelIncludesVTK:uvrRenderingKernels:vtkObject
     PASS_REGULAR_EXPRESSION "${header}: No such file or directory" RUN_SERIAL ON LABELS "unit")
 endforeach ()
 
+# The C++ sources keep .clang-format's style (clang-format is installed by Scripts/setup.sh).
+find_program(UVR_CLANG_FORMAT_EXECUTABLE NAMES clang-format clang-format-14)
+if (UVR_CLANG_FORMAT_EXECUTABLE)
+  add_test(NAME build.Format COMMAND "${CMAKE_COMMAND}" "-DCLANG_FORMAT=${UVR_CLANG_FORMAT_EXECUTABLE}"
+    "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckFormat.cmake")
+  set_tests_properties(build.Format PROPERTIES LABELS "unit")
+endif ()
+
 # The VTK classes of UVR::Rendering without OpenGL or Python (also in the sanitizer build, which
 # is configured with UVR_ENABLE_OPENGL=OFF).
 add_executable(TestCPURenderers Cxx/VTK/TestCPURenderers.cxx)

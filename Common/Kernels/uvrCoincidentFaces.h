@@ -18,8 +18,11 @@ namespace uvr
 /// face of a group of mapped-equal faces counts once the group holds two different sets of own
 /// ids. With collapseRepeats a point that a face (mapped) holds twice counts once, as in a
 /// polygon of a collapsed cell.
-inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int64_t* offsets,
-  std::int64_t numberOfFaces, const std::int64_t* pointMap, bool collapseRepeats)
+inline std::int64_t CountCoincidentFaces(const std::int64_t* ids,
+  const std::int64_t* offsets,
+  std::int64_t numberOfFaces,
+  const std::int64_t* pointMap,
+  bool collapseRepeats)
 {
   // Per face its mapped points and its own points, each sorted, in two flat arrays.
   std::vector<std::int64_t> mapped, own;
@@ -44,15 +47,18 @@ inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int
     mappedStart.push_back(static_cast<std::int64_t>(mapped.size()));
     ownStart.push_back(static_cast<std::int64_t>(own.size()));
   }
-  auto range = [&](const std::vector<std::int64_t>& values, std::int64_t f) {
+  auto range = [&](const std::vector<std::int64_t>& values, std::int64_t f)
+  {
     const std::vector<std::int64_t>& start = &values == &mapped ? mappedStart : ownStart;
     return std::make_pair(values.begin() + start[f], values.begin() + start[f + 1]);
   };
-  auto less = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b) {
+  auto less = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b)
+  {
     const auto x = range(values, a), y = range(values, b);
     return std::lexicographical_compare(x.first, x.second, y.first, y.second);
   };
-  auto equal = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b) {
+  auto equal = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b)
+  {
     const auto x = range(values, a), y = range(values, b);
     return std::equal(x.first, x.second, y.first, y.second);
   };
@@ -61,13 +67,16 @@ inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int
   {
     order[f] = f;
   }
-  std::sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) {
-    if (!equal(mapped, a, b))
+  std::sort(order.begin(),
+    order.end(),
+    [&](std::int64_t a, std::int64_t b)
     {
-      return less(mapped, a, b);
-    }
-    return less(own, a, b);
-  });
+      if (!equal(mapped, a, b))
+      {
+        return less(mapped, a, b);
+      }
+      return less(own, a, b);
+    });
   std::int64_t coincident = 0;
   for (std::size_t run = 0; run < order.size();)
   {

@@ -16,11 +16,40 @@ constexpr int kSteinerLocal = kMaxNodes; // local index of the centroid in a can
 // Outward faces (right-hand rule) of positively oriented cells, in VTK node order, flattened
 // with a terminating -1 per face.
 constexpr int kTetraFaces[] = { 0, 1, 3, -1, 1, 2, 3, -1, 2, 0, 3, -1, 0, 2, 1, -1 };
-constexpr int kHexFaces[] = { 0, 3, 2, 1, -1, 4, 5, 6, 7, -1, 0, 1, 5, 4, -1, 1, 2, 6, 5, -1, 2, 3, 7,
-  6, -1, 3, 0, 4, 7, -1 };
-constexpr int kWedgeFaces[] = { 0, 1, 2, -1, 3, 5, 4, -1, 0, 3, 4, 1, -1, 1, 4, 5, 2, -1, 2, 5, 3, 0,
+constexpr int kHexFaces[] = { 0,
+  3,
+  2,
+  1,
+  -1,
+  4,
+  5,
+  6,
+  7,
+  -1,
+  0,
+  1,
+  5,
+  4,
+  -1,
+  1,
+  2,
+  6,
+  5,
+  -1,
+  2,
+  3,
+  7,
+  6,
+  -1,
+  3,
+  0,
+  4,
+  7,
   -1 };
-constexpr int kPyramidFaces[] = { 0, 3, 2, 1, -1, 0, 1, 4, -1, 1, 2, 4, -1, 2, 3, 4, -1, 3, 0, 4, -1 };
+constexpr int
+  kWedgeFaces[] = { 0, 1, 2, -1, 3, 5, 4, -1, 0, 3, 4, 1, -1, 1, 4, 5, 2, -1, 2, 5, 3, 0, -1 };
+constexpr int
+  kPyramidFaces[] = { 0, 3, 2, 1, -1, 0, 1, 4, -1, 1, 2, 4, -1, 2, 3, 4, -1, 3, 0, 4, -1 };
 // A voxel is a hexahedron numbered x-fastest: hexNode[k] = voxelNode[kHexFromVoxel[k]].
 constexpr int kHexFromVoxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
 
@@ -28,9 +57,15 @@ constexpr int kHexFromVoxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
 // {0,2,5,7} or {1,3,4,6}; orders checked positive on the unit cube.
 constexpr unsigned kHexClassA = (1u << 0) | (1u << 2) | (1u << 5) | (1u << 7);
 constexpr unsigned kHexClassB = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6);
-constexpr int kHexFiveA[5][4] = { { 0, 5, 2, 7 }, { 1, 2, 0, 5 }, { 3, 0, 2, 7 }, { 4, 7, 5, 0 },
+constexpr int kHexFiveA[5][4] = { { 0, 5, 2, 7 },
+  { 1, 2, 0, 5 },
+  { 3, 0, 2, 7 },
+  { 4, 7, 5, 0 },
   { 6, 5, 7, 2 } };
-constexpr int kHexFiveB[5][4] = { { 1, 3, 4, 6 }, { 0, 1, 3, 4 }, { 2, 3, 1, 6 }, { 5, 4, 6, 1 },
+constexpr int kHexFiveB[5][4] = { { 1, 3, 4, 6 },
+  { 0, 1, 3, 4 },
+  { 2, 3, 1, 6 },
+  { 5, 4, 6, 1 },
   { 7, 6, 4, 3 } };
 
 void AppendPrismFaces(int n, std::vector<int>& nodes, std::vector<int>& offsets)
@@ -73,7 +108,7 @@ void AppendTable(const int* table, int size, std::vector<int>& nodes, std::vecto
 
 // Fan from the smallest global id; on equal ids (collapsed faces) the first one wins, which still
 // yields the neighbour's triangle plus zero-area ones.
-template <typename Emit>
+template<typename Emit>
 void FanFromSmallest(const int* face, int n, const std::int64_t* ids, Emit emit)
 {
   int start = 0;
@@ -127,7 +162,8 @@ void Evaluate(Candidate& cand, const double (*local)[3])
       bool zeroAreaFace = false;
       for (int f = 0; f < 4 && !zeroAreaFace; ++f)
       {
-        zeroAreaFace = Collinear(local[t[(f + 1) % 4]], local[t[(f + 2) % 4]], local[t[(f + 3) % 4]]);
+        zeroAreaFace =
+          Collinear(local[t[(f + 1) % 4]], local[t[(f + 2) % 4]], local[t[(f + 3) % 4]]);
       }
       ++(zeroAreaFace ? cand.DegenerateZero : cand.FlatZero);
     }
@@ -162,7 +198,9 @@ int NumberOfCellNodes(LinearCellType type)
   return 0;
 }
 
-bool CellSplitter::GetFaces(LinearCellType type, std::vector<int>& faceNodes, std::vector<int>& faceOffsets)
+bool CellSplitter::GetFaces(LinearCellType type,
+  std::vector<int>& faceNodes,
+  std::vector<int>& faceOffsets)
 {
   faceNodes.clear();
   faceOffsets.clear();
@@ -185,7 +223,8 @@ bool CellSplitter::GetFaces(LinearCellType type, std::vector<int>& faceNodes, st
       AppendTable(kWedgeFaces, static_cast<int>(std::size(kWedgeFaces)), faceNodes, faceOffsets);
       return true;
     case LinearCellType::Pyramid:
-      AppendTable(kPyramidFaces, static_cast<int>(std::size(kPyramidFaces)), faceNodes, faceOffsets);
+      AppendTable(
+        kPyramidFaces, static_cast<int>(std::size(kPyramidFaces)), faceNodes, faceOffsets);
       return true;
     case LinearCellType::PentagonalPrism:
       AppendPrismFaces(5, faceNodes, faceOffsets);
@@ -197,8 +236,9 @@ bool CellSplitter::GetFaces(LinearCellType type, std::vector<int>& faceNodes, st
   return false;
 }
 
-void CellSplitter::AppendFanTriangulation(
-  const std::int64_t* polygon, int n, std::vector<std::int64_t>& triangles)
+void CellSplitter::AppendFanTriangulation(const std::int64_t* polygon,
+  int n,
+  std::vector<std::int64_t>& triangles)
 {
   std::array<int, 64> local;
   if (n < 3 || n > static_cast<int>(local.size()))
@@ -209,9 +249,12 @@ void CellSplitter::AppendFanTriangulation(
   {
     local[i] = i;
   }
-  FanFromSmallest(local.data(), n, polygon, [&](int a, int b, int c) {
-    triangles.insert(triangles.end(), { polygon[a], polygon[b], polygon[c] });
-  });
+  FanFromSmallest(local.data(),
+    n,
+    polygon,
+    [&](int a, int b, int c) {
+      triangles.insert(triangles.end(), { polygon[a], polygon[b], polygon[c] });
+    });
 }
 
 namespace
@@ -225,15 +268,18 @@ struct FaceLists
   {
     for (int t = 0; t < kNumberOfLinearTypes; ++t)
     {
-      CellSplitter::GetFaces(static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t),
-        this->Nodes[t], this->Offsets[t]);
+      CellSplitter::GetFaces(
+        static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t),
+        this->Nodes[t],
+        this->Offsets[t]);
     }
   }
 };
 }
 
-bool CellSplitter::FaceTable(
-  LinearCellType type, const std::vector<int>*& faceNodes, const std::vector<int>*& faceOffsets)
+bool CellSplitter::FaceTable(LinearCellType type,
+  const std::vector<int>*& faceNodes,
+  const std::vector<int>*& faceOffsets)
 {
   static const FaceLists lists;
   const int t = static_cast<int>(type) - static_cast<int>(LinearCellType::Tetra);
@@ -247,8 +293,9 @@ bool CellSplitter::FaceTable(
   return true;
 }
 
-bool CellSplitter::AppendBoundaryTriangles(
-  LinearCellType type, const std::int64_t* ids, std::vector<std::int64_t>& triangles)
+bool CellSplitter::AppendBoundaryTriangles(LinearCellType type,
+  const std::int64_t* ids,
+  std::vector<std::int64_t>& triangles)
 {
   const std::vector<int>* nodes;
   const std::vector<int>* offsets;
@@ -258,14 +305,21 @@ bool CellSplitter::AppendBoundaryTriangles(
   }
   for (std::size_t f = 0; f + 1 < offsets->size(); ++f)
   {
-    FanFromSmallest(nodes->data() + (*offsets)[f], (*offsets)[f + 1] - (*offsets)[f], ids,
-      [&](int a, int b, int c) { triangles.insert(triangles.end(), { ids[a], ids[b], ids[c] }); });
+    FanFromSmallest(nodes->data() + (*offsets)[f],
+      (*offsets)[f + 1] - (*offsets)[f],
+      ids,
+      [&](int a, int b, int c) {
+        triangles.insert(triangles.end(), { ids[a], ids[b], ids[c] });
+      });
   }
   return true;
 }
 
-CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids, const double* points,
-  std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
+CellSplitReport CellSplitter::Split(LinearCellType type,
+  const std::int64_t* ids,
+  const double* points,
+  std::vector<std::int64_t>& tets,
+  std::vector<SteinerPoint>& steiner) const
 {
   const int n = NumberOfCellNodes(type);
   if (!ids || !points || n == 0)
@@ -280,7 +334,8 @@ CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids
   {
     CellSplitReport report;
     std::array<std::int64_t, 4> t = { ids[0], ids[1], ids[2], ids[3] };
-    const int s = Orient3D(points + 3 * t[0], points + 3 * t[1], points + 3 * t[2], points + 3 * t[3]);
+    const int s =
+      Orient3D(points + 3 * t[0], points + 3 * t[1], points + 3 * t[2], points + 3 * t[3]);
     if (s == 0)
     {
       report.ZeroVolumeDropped = 1;
@@ -322,21 +377,35 @@ CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids
   int numberOfTriangles = 0;
   for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
   {
-    FanFromSmallest(nodes.data() + offsets[f], offsets[f + 1] - offsets[f], cellIds.data(),
-      [&](int a, int b, int c) {
+    FanFromSmallest(nodes.data() + offsets[f],
+      offsets[f + 1] - offsets[f],
+      cellIds.data(),
+      [&](int a, int b, int c)
+      {
         triangles[3 * numberOfTriangles] = a;
         triangles[3 * numberOfTriangles + 1] = b;
         triangles[3 * numberOfTriangles + 2] = c;
         ++numberOfTriangles;
       });
   }
-  return this->SplitTriangulatedCell(cellIds.data(), n, triangles.data(), numberOfTriangles, points,
-    tets, steiner, faceType == LinearCellType::Hexahedron);
+  return this->SplitTriangulatedCell(cellIds.data(),
+    n,
+    triangles.data(),
+    numberOfTriangles,
+    points,
+    tets,
+    steiner,
+    faceType == LinearCellType::Hexahedron);
 }
 
-CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids, int n,
-  const int* localTriangles, int numberOfTriangles, const double* points,
-  std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner, bool hexFiveTet) const
+CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids,
+  int n,
+  const int* localTriangles,
+  int numberOfTriangles,
+  const double* points,
+  std::vector<std::int64_t>& tets,
+  std::vector<SteinerPoint>& steiner,
+  bool hexFiveTet) const
 {
   CellSplitReport report;
   if (!ids || !localTriangles || !points || n < 4 || n > kMaxNodes || numberOfTriangles < 4 ||
@@ -375,7 +444,8 @@ CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids, int
   Candidate fallback;
   bool haveFallback = false;
   Candidate cand;
-  const auto consider = [&]() -> bool {
+  const auto consider = [&]() -> bool
+  {
     Evaluate(cand, local);
     if (cand.Valid())
     {
@@ -406,7 +476,8 @@ CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids, int
         const int a = tri(t, e), b = tri(t, (e + 1) % 3);
         // Hex edges join nodes differing by one step around a cap, or a node and the one above it.
         const bool sameCap = (a < 4) == (b < 4);
-        const bool isEdge = sameCap ? ((a - b + 4) % 4 == 1 || (b - a + 4) % 4 == 1) : (a % 4 == b % 4);
+        const bool isEdge =
+          sameCap ? ((a - b + 4) % 4 == 1 || (b - a + 4) % 4 == 1) : (a % 4 == b % 4);
         if (!isEdge && a < b)
         {
           diagonalNodes |= (1u << a) | (1u << b);

@@ -59,7 +59,9 @@ double SignedTetVolume(const double a[3], const double b[3], const double c[3], 
     6.0;
 }
 
-bool TriangleSurfaceSelfIntersects(const double* points, const std::int64_t* triangles, std::int64_t n)
+bool TriangleSurfaceSelfIntersects(const double* points,
+  const std::int64_t* triangles,
+  std::int64_t n)
 {
   const auto P = [&](std::int64_t t, int k) { return points + 3 * triangles[3 * t + k]; };
   std::vector<std::array<double, 6>> boxes(static_cast<std::size_t>(n));
@@ -114,14 +116,16 @@ bool TriangleSurfaceSelfIntersects(const double* points, const std::int64_t* tri
       else if (shared == 1)
       {
         const int i = sharedS[0], j = sharedT[0];
-        if (!MeetOnlyAt(P(s, i), P(s, (i + 1) % 3), P(s, (i + 2) % 3), P(t, (j + 1) % 3), P(t, (j + 2) % 3)))
+        if (!MeetOnlyAt(
+              P(s, i), P(s, (i + 1) % 3), P(s, (i + 2) % 3), P(t, (j + 1) % 3), P(t, (j + 2) % 3)))
         {
           return true;
         }
       }
       else if (shared == 2)
       {
-        // Two planes meet in the shared edge's line only, so only folding flat onto each other overlaps.
+        // Two planes meet in the shared edge's line only, so only folding flat onto each other
+        // overlaps.
         const int oppositeS = 3 - sharedS[0] - sharedS[1], oppositeT = 3 - sharedT[0] - sharedT[1];
         const Point e0 = ToPoint(P(s, sharedS[0])), e1 = ToPoint(P(s, sharedS[1]));
         const Point c = ToPoint(P(s, oppositeS)), d = ToPoint(P(t, oppositeT));

@@ -3,7 +3,8 @@
 #include "uvrExactPredicates.h"
 #include "uvrTetMeshVerifier.h"
 
-// Without TETLIBRARY the header's terminatetetgen() calls exit(); with it, it throws the error code.
+// Without TETLIBRARY the header's terminatetetgen() calls exit(); with it, it throws the error
+// code.
 #ifndef TETLIBRARY
 #define TETLIBRARY
 #endif
@@ -33,7 +34,8 @@ int OrientAbout(const double* a, const double* b, const double* c, const double 
 
 // Polygons with 5 or more nodes. `canonical` starts at the smallest id and runs towards its
 // smaller neighbour, so both cells sharing the face compute bit-identical normals and choices.
-void TriangulateCanonical(const std::vector<std::int64_t>& canonical, const double* points,
+void TriangulateCanonical(const std::vector<std::int64_t>& canonical,
+  const double* points,
   std::vector<std::array<std::int64_t, 3>>& out)
 {
   const int n = static_cast<int>(canonical.size());
@@ -76,7 +78,8 @@ void TriangulateCanonical(const std::vector<std::int64_t>& canonical, const doub
           {
             continue;
           }
-          empty = !(OrientAbout(P(a), P(b), P(q), normal) >= 0 && OrientAbout(P(b), P(c), P(q), normal) >= 0 &&
+          empty = !(OrientAbout(P(a), P(b), P(q), normal) >= 0 &&
+            OrientAbout(P(b), P(c), P(q), normal) >= 0 &&
             OrientAbout(P(c), P(a), P(q), normal) >= 0);
         }
         if (!empty)
@@ -117,8 +120,10 @@ void TriangulateCanonical(const std::vector<std::int64_t>& canonical, const doub
 }
 }
 
-void PolyhedronTetrahedralizer::TriangulateFace(
-  const std::int64_t* face, int n, const double* points, std::vector<std::int64_t>& triangles)
+void PolyhedronTetrahedralizer::TriangulateFace(const std::int64_t* face,
+  int n,
+  const double* points,
+  std::vector<std::int64_t>& triangles)
 {
   if (n < 3)
   {
@@ -148,8 +153,11 @@ void PolyhedronTetrahedralizer::TriangulateFace(
   }
 }
 
-PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType type, const std::int64_t* ids,
-  const double* points, std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
+PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType type,
+  const std::int64_t* ids,
+  const double* points,
+  std::vector<std::int64_t>& tets,
+  std::vector<SteinerPoint>& steiner) const
 {
   const std::vector<int>* nodes;
   const std::vector<int>* offsets;
@@ -165,13 +173,20 @@ PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType ty
     faceIds.push_back(ids[node]);
   }
   faceOffsets.assign(offsets->begin(), offsets->end());
-  return this->Tetrahedralize(faceIds.data(), faceOffsets.data(),
-    static_cast<std::int64_t>(faceOffsets.size()) - 1, points, tets, steiner);
+  return this->Tetrahedralize(faceIds.data(),
+    faceOffsets.data(),
+    static_cast<std::int64_t>(faceOffsets.size()) - 1,
+    points,
+    tets,
+    steiner);
 }
 
 PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* faceIds,
-  const std::int64_t* faceOffsets, std::int64_t numberOfFaces, const double* points,
-  std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
+  const std::int64_t* faceOffsets,
+  std::int64_t numberOfFaces,
+  const double* points,
+  std::vector<std::int64_t>& tets,
+  std::vector<SteinerPoint>& steiner) const
 {
   PolyhedronReport report;
   if (!faceIds || !faceOffsets || !points || numberOfFaces < 4)
@@ -189,9 +204,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
   std::vector<std::int64_t> unique(triangles);
   std::sort(unique.begin(), unique.end());
   unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-  const auto localOf = [&](std::int64_t id) {
-    return static_cast<int>(std::lower_bound(unique.begin(), unique.end(), id) - unique.begin());
-  };
+  const auto localOf = [&](std::int64_t id)
+  { return static_cast<int>(std::lower_bound(unique.begin(), unique.end(), id) - unique.begin()); };
   const int m = static_cast<int>(unique.size());
   const int numberOfTriangles = static_cast<int>(triangles.size() / 3);
 
@@ -217,7 +231,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
       }
       if (j - i != 2)
       {
-        report.Error = "surface is not closed and manifold (an edge used " + std::to_string(j - i) + " times)";
+        report.Error =
+          "surface is not closed and manifold (an edge used " + std::to_string(j - i) + " times)";
         return report;
       }
       i = j;
@@ -229,7 +244,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
     }
   }
 
-  // Local copies for the check: input points first, then TetGen's Steiner points, as TetGen numbers them.
+  // Local copies for the check: input points first, then TetGen's Steiner points, as TetGen numbers
+  // them.
   std::vector<double> localPoints;
   std::vector<std::int64_t> localTets;
   {
@@ -283,7 +299,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
       report.Error = "TetGen returned no tetrahedra";
       return report;
     }
-    localPoints.assign(out.pointlist, out.pointlist + 3 * static_cast<std::size_t>(out.numberofpoints));
+    localPoints.assign(
+      out.pointlist, out.pointlist + 3 * static_cast<std::size_t>(out.numberofpoints));
     for (int t = 0; t < out.numberoftetrahedra; ++t)
     {
       for (int k = 0; k < 4; ++k)
@@ -318,7 +335,9 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
         return report;
       }
     }
-    const double* p[4] = { &localPoints[3 * v[0]], &localPoints[3 * v[1]], &localPoints[3 * v[2]], &localPoints[3 * v[3]] };
+    const double* p[4] = {
+      &localPoints[3 * v[0]], &localPoints[3 * v[1]], &localPoints[3 * v[2]], &localPoints[3 * v[3]]
+    };
     if (Orient3D(p[0], p[1], p[2], p[3]) < 0)
     {
       std::swap(v[1], v[2]);
@@ -333,7 +352,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
   view.NumberOfPoints = numberOfLocalPoints;
   view.Tets = localTets.data();
   view.NumberOfTets = static_cast<std::int64_t>(localTets.size() / 4);
-  const TetMeshReport check = TetMeshVerifier::Verify(view, localTriangles.data(), numberOfTriangles);
+  const TetMeshReport check =
+    TetMeshVerifier::Verify(view, localTriangles.data(), numberOfTriangles);
   if (!check.IsClean())
   {
     report.Error = "TetGen output fails the check: " + check.Summary();

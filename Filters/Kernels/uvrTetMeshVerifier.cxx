@@ -68,7 +68,8 @@ std::string TetMeshReport::Summary() const
 {
   std::ostringstream os;
   os << NumberOfTets << " tets, volume " << TotalVolume;
-  const auto item = [&](const char* name, std::int64_t value) {
+  const auto item = [&](const char* name, std::int64_t value)
+  {
     if (value != 0)
     {
       os << ", " << name << " " << value;
@@ -85,8 +86,9 @@ std::string TetMeshReport::Summary() const
   return os.str();
 }
 
-TetMeshReport TetMeshVerifier::Verify(
-  const TetMeshView& mesh, const std::int64_t* boundaryTriangles, std::int64_t numberOfBoundaryTriangles)
+TetMeshReport TetMeshVerifier::Verify(const TetMeshView& mesh,
+  const std::int64_t* boundaryTriangles,
+  std::int64_t numberOfBoundaryTriangles)
 {
   TetMeshReport report;
   report.NumberOfTets = mesh.NumberOfTets;
@@ -110,8 +112,9 @@ TetMeshReport TetMeshVerifier::Verify(
       ++report.InvalidTets;
       continue;
     }
-    const double* p[4] = { mesh.Points + 3 * v[0], mesh.Points + 3 * v[1], mesh.Points + 3 * v[2],
-      mesh.Points + 3 * v[3] };
+    const double* p[4] = {
+      mesh.Points + 3 * v[0], mesh.Points + 3 * v[1], mesh.Points + 3 * v[2], mesh.Points + 3 * v[3]
+    };
     const int s = Orient3D(p[0], p[1], p[2], p[3]);
     report.InvertedTets += s < 0;
     report.ZeroVolumeTets += s == 0;

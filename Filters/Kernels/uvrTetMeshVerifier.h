@@ -18,20 +18,20 @@ namespace uvr
 struct TetMeshReport
 {
   std::int64_t NumberOfTets = 0;
-  std::int64_t InvalidTets = 0;          // an id out of range or repeated; skipped by all other checks
+  std::int64_t InvalidTets = 0; // an id out of range or repeated; skipped by all other checks
   std::int64_t DistinctTriangles = 0;
   std::int64_t InteriorTriangles = 0;    // used by exactly two tets
   std::int64_t BoundaryTriangles = 0;    // used by exactly one tet
   std::int64_t NonManifoldTriangles = 0; // used by more than two tets
   std::int64_t SameSideTriangles = 0;    // used twice, but both tets lie on the same side (overlap)
   bool BoundaryGiven = false;
-  std::int64_t Cracks = 0;               // used once, not on the given boundary (only if BoundaryGiven)
-  std::int64_t UncoveredBoundary = 0;    // given boundary triangles not used exactly once by the tets
-  std::int64_t BoundaryMismatch = 0;     // Cracks + UncoveredBoundary
-  std::int64_t InvertedTets = 0;         // det(p1-p0,p2-p0,p3-p0) < 0, exactly
-  std::int64_t ZeroVolumeTets = 0;       // exactly coplanar
-  double TotalVolume = 0;                // sum of signed volumes
-  double AbsoluteVolume = 0;             // sum of |volume|; exceeds |TotalVolume| when tets overlap by sign
+  std::int64_t Cracks = 0; // used once, not on the given boundary (only if BoundaryGiven)
+  std::int64_t UncoveredBoundary = 0; // given boundary triangles not used exactly once by the tets
+  std::int64_t BoundaryMismatch = 0;  // Cracks + UncoveredBoundary
+  std::int64_t InvertedTets = 0;      // det(p1-p0,p2-p0,p3-p0) < 0, exactly
+  std::int64_t ZeroVolumeTets = 0;    // exactly coplanar
+  double TotalVolume = 0;             // sum of signed volumes
+  double AbsoluteVolume = 0; // sum of |volume|; exceeds |TotalVolume| when tets overlap by sign
 
   /// Every check passed (boundary checks only if a boundary was given).
   bool IsClean() const;
@@ -44,7 +44,8 @@ class TetMeshVerifier
 public:
   /// `boundaryTriangles`: optional, 3 ids per triangle, orientation ignored. Without it, triangles
   /// used once are only counted (BoundaryTriangles), since nothing tells a crack from the boundary.
-  static TetMeshReport Verify(const TetMeshView& mesh, const std::int64_t* boundaryTriangles = nullptr,
+  static TetMeshReport Verify(const TetMeshView& mesh,
+    const std::int64_t* boundaryTriangles = nullptr,
     std::int64_t numberOfBoundaryTriangles = 0);
 };
 }

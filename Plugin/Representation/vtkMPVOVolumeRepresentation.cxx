@@ -1,11 +1,11 @@
 #include "vtkMPVOVolumeRepresentation.h"
 
 #include "vtkAbstractVolumeMapper.h"
-#include "vtkMPVOProjectedTetrahedraMapper.h"
-#include "vtkMPVOVisibilitySort.h"
 #include "vtkDataSet.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMPVOProjectedTetrahedraMapper.h"
+#include "vtkMPVOVisibilitySort.h"
 #include "vtkMath.h"
 #include "vtkObjectFactory.h"
 #include "vtkPassThrough.h"
@@ -30,12 +30,14 @@ vtkMPVOVolumeRepresentation::~vtkMPVOVolumeRepresentation() = default;
 //------------------------------------------------------------------------------
 bool vtkMPVOVolumeRepresentation::PassCellsThrough()
 {
-  return this->GetActiveVolumeMapper() == this->MPVOMapper.GetPointer() && !this->UseSeparateOpacityArray;
+  return this->GetActiveVolumeMapper() == this->MPVOMapper.GetPointer() &&
+    !this->UseSeparateOpacityArray;
 }
 
 //------------------------------------------------------------------------------
-int vtkMPVOVolumeRepresentation::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkMPVOVolumeRepresentation::RequestData(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   this->PassesCellsThrough = false;
   if (!this->PassCellsThrough() || inputVector[0]->GetNumberOfInformationObjects() != 1 ||

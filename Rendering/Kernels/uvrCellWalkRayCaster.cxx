@@ -113,7 +113,8 @@ struct CellWalkRayCaster::Entry
   int Sign; ///< the face's FaceHit orientation
 };
 
-/// A point projected onto the ray's orthogonal plane (the ray passes through X = Y = 0), with its depth.
+/// A point projected onto the ray's orthogonal plane (the ray passes through X = Y = 0), with its
+/// depth.
 struct CellWalkRayCaster::Vertex
 {
   std::int64_t Id;
@@ -126,9 +127,14 @@ struct CellWalkRayCaster::Vertex
 namespace
 {
 
-template <typename Vtx, typename Record>
-inline void ProjectRecord(const Record& p, std::int64_t id, const double* o, const double* d, const double* e1,
-  const double* e2, Vtx& v)
+template<typename Vtx, typename Record>
+inline void ProjectRecord(const Record& p,
+  std::int64_t id,
+  const double* o,
+  const double* d,
+  const double* e1,
+  const double* e2,
+  Vtx& v)
 {
   const double q[3] = { p.X[0] - o[0], p.X[1] - o[1], p.X[2] - o[2] };
   v.Id = id;
@@ -138,13 +144,15 @@ inline void ProjectRecord(const Record& p, std::int64_t id, const double* o, con
   v.S = p.S;
 }
 
-// Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity (Edelsbrunner
-// and Muecke 1990): each point is perturbed in the plane, lower ids more, the ray point not at all.
-template <typename Vtx>
+// Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity
+// (Edelsbrunner and Muecke 1990): each point is perturbed in the plane, lower ids more, the ray
+// point not at all.
+template<typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline)) // hot and small once the exact path is out of line
 #endif
-inline int SoSOrient(const Vtx& p, const Vtx& q)
+inline int
+SoSOrient(const Vtx& p, const Vtx& q)
 {
   const int s = ExactSignDet2(p.X, p.Y, q.X, q.Y);
   if (s != 0)
@@ -168,7 +176,7 @@ inline int SoSOrient(const Vtx& p, const Vtx& q)
 
 // Exactly antisymmetric as it stands (a product rounds alike either way round, and so does a
 // difference negated), so both cells of a face get the same value without ordering by id.
-template <typename Vtx>
+template<typename Vtx>
 double EdgeDet(const Vtx& a, const Vtx& b)
 {
   return a.X * b.Y - a.Y * b.X;
@@ -178,11 +186,12 @@ double EdgeDet(const Vtx& a, const Vtx& b)
 // Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
 // The filter is symmetric, so only the rare undecided case needs the order: no branch on the ids
 // before it.
-template <typename Vtx>
+template<typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
-inline int EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
+inline int
+EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
 {
   const int s = FilteredSignDet2(a.X, a.Y, b.X, b.Y, det);
   if (s != 0)
@@ -192,14 +201,14 @@ inline int EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
 
-template <typename Vtx>
+template<typename Vtx>
 inline int EdgeSign(const Vtx& a, const Vtx& b)
 {
   double det;
   return EdgeSignAndDet(a, b, det);
 }
 
-template <typename Vtx>
+template<typename Vtx>
 bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
 {
   if (a.Id == b.Id || b.Id == c.Id || c.Id == a.Id)
@@ -215,25 +224,35 @@ bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
   return true;
 }
 
-// Where the ray crosses face (a, b, c), known to be hit with orientation `sign`. A face seen exactly
-// edge-on contains a piece of the ray: an entry takes its near end, an exit its far end, so that the
-// walk's lengths telescope to the full chord.
-// detBC, detCA, detAB: EdgeDet of those edges, which a caller may already have.
-template <typename Vtx>
+// Where the ray crosses face (a, b, c), known to be hit with orientation `sign`. A face seen
+// exactly edge-on contains a piece of the ray: an entry takes its near end, an exit its far end, so
+// that the walk's lengths telescope to the full chord. detBC, detCA, detAB: EdgeDet of those edges,
+// which a caller may already have.
+template<typename Vtx>
 void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, double& t, double& s);
 
-template <typename Vtx>
+template<typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline)) // once per step; the rare edge-on case stays out of line
 #endif
-inline void FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, double detCA,
-  double detAB, int sign, bool farEnd, double& t, double& s)
+inline void
+FacePointFromDets(const Vtx& a,
+  const Vtx& b,
+  const Vtx& c,
+  double detBC,
+  double detCA,
+  double detAB,
+  int sign,
+  bool farEnd,
+  double& t,
+  double& s)
 {
   const double wa = std::max(0.0, sign * detBC);
   const double wb = std::max(0.0, sign * detCA);
   const double wc = std::max(0.0, sign * detAB);
   const double sum = wa + wb + wc;
-  const double size2 = std::max({ a.X * a.X + a.Y * a.Y, b.X * b.X + b.Y * b.Y, c.X * c.X + c.Y * c.Y });
+  const double size2 =
+    std::max({ a.X * a.X + a.Y * a.Y, b.X * b.X + b.Y * b.Y, c.X * c.X + c.Y * c.Y });
   if (sum > 1e-12 * size2)
   {
     const double inverse = 1.0 / sum;
@@ -250,8 +269,8 @@ __attribute__((noinline))
 #endif
 void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, double& t, double& s)
 {
-  // Edge-on: the projected points lie on a line through the ray; intersect the ray with the triangle
-  // inside its own plane, using the coordinate along that line.
+  // Edge-on: the projected points lie on a line through the ray; intersect the ray with the
+  // triangle inside its own plane, using the coordinate along that line.
   const Vtx* v[3] = { &a, &b, &c };
   int far = 0;
   for (int k = 1; k < 3; ++k)
@@ -271,7 +290,8 @@ void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, doub
   bool found = false;
   double bestT = 0.0;
   double bestS = 0.0;
-  auto consider = [&](double tt, double ss) {
+  auto consider = [&](double tt, double ss)
+  {
     if (!found || (farEnd ? tt > bestT : tt < bestT))
     {
       bestT = tt;
@@ -309,8 +329,14 @@ void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, doub
   s = bestS;
 }
 
-template <typename Vtx>
-void FacePoint(const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, double& t, double& s)
+template<typename Vtx>
+void FacePoint(const Vtx& a,
+  const Vtx& b,
+  const Vtx& c,
+  int sign,
+  bool farEnd,
+  double& t,
+  double& s)
 {
   FacePointFromDets(a, b, c, EdgeDet(b, c), EdgeDet(c, a), EdgeDet(a, b), sign, farEnd, t, s);
 }
@@ -320,7 +346,7 @@ constexpr int kSortedOthers[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0
 
 // The local face of `tet` opposite its one vertex that is not in `ids`, or -1 when the tet does
 // not hold all three (a seam whose sides keep their own points, a corrupt adjacency).
-template <typename Index>
+template<typename Index>
 int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 {
   int opposite = -1;
@@ -337,8 +363,10 @@ int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 }
 }
 
-void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors,
-  const double* pointScalars, const std::int64_t* joinedTets)
+void CellWalkRayCaster::SetMesh(const TetMeshView& mesh,
+  const std::vector<std::int64_t>& neighbors,
+  const double* pointScalars,
+  const std::int64_t* joinedTets)
 {
   this->BoundaryFaces.clear();
   this->Tets.clear();
@@ -348,8 +376,8 @@ void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::
   this->AdjacentTets.clear();
   constexpr std::int64_t kMaxPoints = std::numeric_limits<std::int32_t>::max();
   constexpr std::int64_t kMaxTets = std::int64_t(1) << 29; // 4 * tet + face fits an int32
-  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) || mesh.NumberOfTets >= kMaxTets ||
-    mesh.NumberOfPoints > kMaxPoints)
+  if (neighbors.size() != static_cast<std::size_t>(4 * mesh.NumberOfTets) ||
+    mesh.NumberOfTets >= kMaxTets || mesh.NumberOfPoints > kMaxPoints)
   {
     return;
   }
@@ -367,7 +395,8 @@ void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::
   }
   this->CoordinateScale = maxNorm;
   this->Tets.resize(static_cast<std::size_t>(mesh.NumberOfTets));
-  const bool joined = joinedTets && !std::equal(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets, joinedTets);
+  const bool joined =
+    joinedTets && !std::equal(mesh.Tets, mesh.Tets + 4 * mesh.NumberOfTets, joinedTets);
   if (joined)
   {
     // Kept: which corners join depends on the scalars, so new scalars repack the tets.
@@ -396,14 +425,17 @@ void CellWalkRayCaster::CopyPointScalars(const double* pointScalars)
   }
 }
 
-void CellWalkRayCaster::PackTets(const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors)
+void CellWalkRayCaster::PackTets(const std::int64_t* ownIds,
+  const std::int64_t* joinedIds,
+  const std::int64_t* neighbors)
 {
   const std::int64_t numberOfPoints = static_cast<std::int64_t>(this->PointRecords.size());
   const std::int64_t numberOfTets = static_cast<std::int64_t>(this->Tets.size());
   // A corner on a joined seam takes its joined id only where its own scalar equals the joined
   // point's: where the field jumps across the seam both sides keep their own points (and so
   // their own values), the face stays boundary and the walk re-enters across it.
-  auto cornerId = [&](std::int64_t t, int k) {
+  auto cornerId = [&](std::int64_t t, int k)
+  {
     const std::int64_t own = ownIds[4 * t + k];
     if (!joinedIds)
     {
@@ -419,9 +451,9 @@ void CellWalkRayCaster::PackTets(const std::int64_t* ownIds, const std::int64_t*
     return a == b || (std::isnan(a) && std::isnan(b)) ? other : own;
   };
   this->BoundaryFaces.clear();
-  // Each tet's points in increasing id order (face f stays opposite vertex f, so its neighbours move
-  // with them): two tets then list the points of their shared face in the same order, and the walk
-  // carries that face's projections and edge signs over without searching or flipping.
+  // Each tet's points in increasing id order (face f stays opposite vertex f, so its neighbours
+  // move with them): two tets then list the points of their shared face in the same order, and the
+  // walk carries that face's projections and edge signs over without searching or flipping.
   std::vector<bool> valid(static_cast<std::size_t>(numberOfTets));
   for (std::int64_t t = 0; t < numberOfTets; ++t)
   {
@@ -458,7 +490,8 @@ void CellWalkRayCaster::PackTets(const std::int64_t* ownIds, const std::int64_t*
       {
         continue;
       }
-      const std::int64_t shared[3] = { record.Points[kSortedOthers[f][0]], record.Points[kSortedOthers[f][1]],
+      const std::int64_t shared[3] = { record.Points[kSortedOthers[f][0]],
+        record.Points[kSortedOthers[f][1]],
         record.Points[kSortedOthers[f][2]] };
       const int in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
       record.Neighbors[f] = in >= 0 ? 4 * nb + in : -1;
@@ -498,7 +531,8 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
   {
     return false;
   }
-  double d[3] = { camera.FocalPoint[0] - camera.Position[0], camera.FocalPoint[1] - camera.Position[1],
+  double d[3] = { camera.FocalPoint[0] - camera.Position[0],
+    camera.FocalPoint[1] - camera.Position[1],
     camera.FocalPoint[2] - camera.Position[2] };
   if (!Normalize(d))
   {
@@ -556,21 +590,25 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
   {
     const BoundaryFace& bf = this->BoundaryFaces[f];
     const std::int32_t* ids = this->Tets[static_cast<std::size_t>(bf.Tet)].Points;
-    double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
+    double lo[2] = { std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity() };
     double hi[2] = { -lo[0], -lo[1] };
     int depthSign = 0;
     bool straddles = false;
     bool finite = true;
     for (int k = 0; k < 3; ++k)
     {
-      const double* p = this->PointRecords[static_cast<std::size_t>(ids[kTetFaceVertices[bf.Face][k]])].X;
+      const double* p =
+        this->PointRecords[static_cast<std::size_t>(ids[kTetFaceVertices[bf.Face][k]])].X;
       const double q[3] = { p[0] - this->Eye[0], p[1] - this->Eye[1], p[2] - this->Eye[2] };
       double x = Dot(q, r);
       double y = Dot(q, u);
       if (!this->Parallel)
       {
         const double depth = Dot(q, d);
-        const int sgn = depth > 1e-12 * std::sqrt(Dot(q, q)) ? 1 : (depth < -1e-12 * std::sqrt(Dot(q, q)) ? -1 : 0);
+        const int sgn = depth > 1e-12 * std::sqrt(Dot(q, q))
+          ? 1
+          : (depth < -1e-12 * std::sqrt(Dot(q, q)) ? -1 : 0);
         if (sgn == 0 || (depthSign != 0 && sgn != depthSign))
         {
           straddles = true;
@@ -613,7 +651,8 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
     sideSum += 0.5 * (rr[1] - rr[0] + rr[3] - rr[2] + 2);
     ++sideCount;
   }
-  // Bins about as large as a typical face footprint: fewer duplicates, still few candidates per ray.
+  // Bins about as large as a typical face footprint: fewer duplicates, still few candidates per
+  // ray.
   const double meanSide = sideCount ? sideSum / sideCount : 1.0;
   this->BinSize = std::max(1, std::min(16, static_cast<int>(meanSide)));
   this->BinsX = (width + this->BinSize - 1) / this->BinSize;
@@ -734,7 +773,8 @@ double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
 
 inline void CellWalkRayCaster::ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const
 {
-  ProjectRecord(this->PointRecords[static_cast<std::size_t>(id)], id, ray.O, ray.D, ray.E1, ray.E2, v);
+  ProjectRecord(
+    this->PointRecords[static_cast<std::size_t>(id)], id, ray.O, ray.D, ray.E1, ray.E2, v);
 }
 
 void CellWalkRayCaster::ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const
@@ -756,10 +796,13 @@ void CellWalkRayCaster::ProjectFace(const Ray& ray, std::int64_t tet, int face, 
   }
 }
 
-bool CellWalkRayCaster::ClassifyEntry(const Ray& ray, std::int64_t tet, int face, double tFace) const
+bool CellWalkRayCaster::ClassifyEntry(const Ray& ray,
+  std::int64_t tet,
+  int face,
+  double tFace) const
 {
-  // A boundary crossing enters the mesh when the walk into its tet moves forward along the ray. Only
-  // where that walk does not advance (flat tets, edge-on faces) is anything else needed.
+  // A boundary crossing enters the mesh when the walk into its tet moves forward along the ray.
+  // Only where that walk does not advance (flat tets, edge-on faces) is anything else needed.
   std::int64_t cur = tet;
   int in = face;
   Vertex v[4];
@@ -840,7 +883,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
     return acc;
   }
   entries.clear();
-  auto test = [&](std::int64_t f) {
+  auto test = [&](std::int64_t f)
+  {
     const BoundaryFace& bf = this->BoundaryFaces[static_cast<std::size_t>(f)];
     Vertex v[3];
     this->ProjectFace(ray, bf.Tet, bf.Face, v);
@@ -865,7 +909,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   {
     test(f);
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
+  std::sort(
+    entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
 
   const std::int64_t maxSteps = static_cast<std::int64_t>(this->Tets.size()) + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
@@ -883,11 +928,13 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   Segment batch[kBatch];
   int pending = 0;
   bool terminated = false;
-  auto flush = [&]() {
+  auto flush = [&]()
+  {
     for (int k = 0; k < pending && !terminated; ++k)
     {
-      CompositeFrontToBack(
-        acc, IntegrateSegment(this->TF, batch[k].SFront, batch[k].SBack, batch[k].Length, this->Mode, interval));
+      CompositeFrontToBack(acc,
+        IntegrateSegment(
+          this->TF, batch[k].SFront, batch[k].SBack, batch[k].Length, this->Mode, interval));
       if (acc.A >= this->TerminationAlpha)
       {
         ++stats.EarlyTerminations;
@@ -960,7 +1007,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       const int drop1 = (q[0] > 0) & (q[2] < 0);
       // A tet with a repeated point is never walked into: SetMesh links no face to it (its three
       // distinct points leave no opposite point) and ClassifyEntry finds that no boundary crossing
-      // of it enters the mesh. Should one still be reached, it is a dead end like a tet without exit.
+      // of it enters the mesh. Should one still be reached, it is a dead end like a tet without
+      // exit.
       const bool distinct = d.Id != f[0].Id && d.Id != f[1].Id && d.Id != f[2].Id;
       if (!distinct || !(drop0 | drop1 | drop2))
       {
@@ -976,8 +1024,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       const double exitDet[3] = { face.Det[k1], dd[k2], -dd[k1] };
       // The exit face's local index is the dropped point's: its rank in the tet's sorted ids.
       const std::int64_t dropped = f[drop].Id;
-      const int out = (tet.Points[0] < dropped) + (tet.Points[1] < dropped) + (tet.Points[2] < dropped) +
-        (tet.Points[3] < dropped);
+      const int out = (tet.Points[0] < dropped) + (tet.Points[1] < dropped) +
+        (tet.Points[2] < dropped) + (tet.Points[3] < dropped);
       const Vertex kept1 = f[k1];
       const Vertex kept2 = f[k2];
       f[0] = kept1;
@@ -986,8 +1034,10 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       ++stats.Steps;
       double t1;
       double s1;
-      // The exit face keeps the entry face's orientation (its edge F[0]->F[1] is one of the entry face's).
-      FacePointFromDets(f[0], f[1], f[2], exitDet[1], exitDet[2], exitDet[0], face.Sign, true, t1, s1);
+      // The exit face keeps the entry face's orientation (its edge F[0]->F[1] is one of the entry
+      // face's).
+      FacePointFromDets(
+        f[0], f[1], f[2], exitDet[1], exitDet[2], exitDet[0], face.Sign, true, t1, s1);
       std::copy(exitDet, exitDet + 3, face.Det);
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
@@ -1057,12 +1107,20 @@ RGBA CellWalkRayCaster::CastPixel(int i, int j, RayCastStats* stats) const
   return out;
 }
 
-RayCastStats CellWalkRayCaster::RenderRows(int rowBegin, int rowEnd, float* image, float* volume) const
+RayCastStats CellWalkRayCaster::RenderRows(int rowBegin,
+  int rowEnd,
+  float* image,
+  float* volume) const
 {
   return this->RenderTile(0, this->Width, rowBegin, rowEnd, image, volume);
 }
 
-RayCastStats CellWalkRayCaster::RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume) const
+RayCastStats CellWalkRayCaster::RenderTile(int x0,
+  int x1,
+  int y0,
+  int y1,
+  float* image,
+  float* volume) const
 {
   RayCastStats stats;
   std::vector<Entry> entries;
@@ -1097,7 +1155,8 @@ RayCastStats CellWalkRayCaster::RenderTile(int x0, int x1, int y0, int y1, float
 
 RayCastStats CellWalkRayCaster::Render(std::vector<float>& image, std::vector<float>* volume) const
 {
-  const std::size_t n = 4 * static_cast<std::size_t>(std::max(this->Width, 0)) * std::max(this->Height, 0);
+  const std::size_t n =
+    4 * static_cast<std::size_t>(std::max(this->Width, 0)) * std::max(this->Height, 0);
   image.assign(n, 0.0f);
   if (volume)
   {

@@ -1,19 +1,20 @@
-// uvrCellWalkRayCaster: ray casting of a tetrahedral mesh by walking from cell to cell along each ray
-// (Garrity 1990), with exact segment integration (uvrRayIntegration).
+// uvrCellWalkRayCaster: ray casting of a tetrahedral mesh by walking from cell to cell along each
+// ray (Garrity 1990), with exact segment integration (uvrRayIntegration).
 //
-// Per frame, the boundary faces are binned into a screen-space grid of their projected bounding boxes.
-// Each pixel's ray (as a full line, also behind the eye) is tested against the faces in its bin; every
-// boundary crossing that enters the mesh starts a walk, in order of distance, so rays that leave and
-// re-enter a non-convex mesh are exact. Only the part of the line between the near and far clipping
-// planes is integrated, which is also how an eye inside the mesh (or a near plane cutting it) is
-// handled: the walk starts where the line enters the mesh behind the eye; no point location is needed.
+// Per frame, the boundary faces are binned into a screen-space grid of their projected bounding
+// boxes. Each pixel's ray (as a full line, also behind the eye) is tested against the faces in its
+// bin; every boundary crossing that enters the mesh starts a walk, in order of distance, so rays
+// that leave and re-enter a non-convex mesh are exact. Only the part of the line between the near
+// and far clipping planes is integrated, which is also how an eye inside the mesh (or a near plane
+// cutting it) is handled: the walk starts where the line enters the mesh behind the eye; no point
+// location is needed.
 //
-// Robustness: for one ray all point coordinates are projected once onto the plane orthogonal to it; a
-// face is crossed when the ray's point lies inside its projected triangle, decided by the signs of
-// the three edge orientations (the Pluecker sidedness of ray and edge). A zero sign is resolved by
-// simulation of simplicity on the point ids, so a ray exactly through a vertex or an edge crosses
-// exactly one of the faces around it, from both cells alike: the walk neither stops nor skips cells.
-// Tet orientation does not matter (all-negative meshes such as SPX render the same).
+// Robustness: for one ray all point coordinates are projected once onto the plane orthogonal to it;
+// a face is crossed when the ray's point lies inside its projected triangle, decided by the signs
+// of the three edge orientations (the Pluecker sidedness of ray and edge). A zero sign is resolved
+// by simulation of simplicity on the point ids, so a ray exactly through a vertex or an edge
+// crosses exactly one of the faces around it, from both cells alike: the walk neither stops nor
+// skips cells. Tet orientation does not matter (all-negative meshes such as SPX render the same).
 // A step: the walk carries the face it entered by (its projected points and edge determinants),
 // projects the tet's fourth point and takes the three edge signs from it to the face's points;
 // those pick the exit among the three faces through it (at most one qualifies), without branches.
@@ -23,12 +24,11 @@
 // Memory: SetMesh packs each tet's point ids (sorted, so two tets list a shared face alike) and its
 // neighbours (with the neighbour's local face) into one 32-byte record and each point's coordinates
 // and scalar into another, so a step of the walk touches two cache lines at most, not four arrays,
-// and searches nothing; RenderTile renders square tiles, whose neighbouring rays walk the same cells
-// while they are still in cache.
-// Limits: zero-volume tets pass with zero length; a walk is cut after NumberOfTets + 16 steps
-// (counted in RayCastStats::GuardHits); at most 2^31 - 1 points and 2^29 - 1 tets (SetMesh leaves
-// the mesh empty beyond); the cell scalars (SetCellScalars) are not copied and must outlive the caster's use of
-// them.
+// and searches nothing; RenderTile renders square tiles, whose neighbouring rays walk the same
+// cells while they are still in cache. Limits: zero-volume tets pass with zero length; a walk is
+// cut after NumberOfTets + 16 steps (counted in RayCastStats::GuardHits); at most 2^31 - 1 points
+// and 2^29 - 1 tets (SetMesh leaves the mesh empty beyond); the cell scalars (SetCellScalars) are
+// not copied and must outlive the caster's use of them.
 #ifndef uvrCellWalkRayCaster_h
 #define uvrCellWalkRayCaster_h
 
@@ -58,10 +58,10 @@ struct Camera
 struct RayCastStats
 {
   std::int64_t Rays = 0;
-  std::int64_t Steps = 0;        ///< tets walked through
-  std::int64_t Entries = 0;      ///< walks started at a boundary face
-  std::int64_t GuardHits = 0;    ///< walks cut by the step limit
-  std::int64_t DeadEnds = 0;     ///< tets with no exit face found (must stay 0 on valid meshes)
+  std::int64_t Steps = 0;     ///< tets walked through
+  std::int64_t Entries = 0;   ///< walks started at a boundary face
+  std::int64_t GuardHits = 0; ///< walks cut by the step limit
+  std::int64_t DeadEnds = 0;  ///< tets with no exit face found (must stay 0 on valid meshes)
   std::int64_t EarlyTerminations = 0;
 
   void Add(const RayCastStats& o)
@@ -78,17 +78,19 @@ struct RayCastStats
 class CellWalkRayCaster
 {
 public:
-  /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per point.
-  /// joinedTets (optional): the tets with their seams joined (uvr::FaceAdjacency::JoinedTets(), for
-  /// which `neighbors` was built); a corner takes its joined id where its scalar equals the joined
-  /// point's, so a continuous field crosses the seam as if merged and a jump across it is kept.
-  /// Packs the mesh, its neighbours and the scalars (O(points + tets)) and collects the boundary faces;
-  /// none of the arrays is read after this call.
-  void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors, const double* pointScalars,
+  /// neighbors: 4 per tet, -1 on the boundary (uvr::FaceAdjacency::Neighbors()); scalars: one per
+  /// point. joinedTets (optional): the tets with their seams joined
+  /// (uvr::FaceAdjacency::JoinedTets(), for which `neighbors` was built); a corner takes its joined
+  /// id where its scalar equals the joined point's, so a continuous field crosses the seam as if
+  /// merged and a jump across it is kept. Packs the mesh, its neighbours and the scalars (O(points
+  /// + tets)) and collects the boundary faces; none of the arrays is read after this call.
+  void SetMesh(const TetMeshView& mesh,
+    const std::vector<std::int64_t>& neighbors,
+    const double* pointScalars,
     const std::int64_t* joinedTets = nullptr);
-  /// New point scalars (one per point, nullptr for none) for the mesh of the last SetMesh: O(points),
-  /// the rest of the packed mesh stays (O(tets) when seams were joined: the joins follow the scalars).
-  /// Copied.
+  /// New point scalars (one per point, nullptr for none) for the mesh of the last SetMesh:
+  /// O(points), the rest of the packed mesh stays (O(tets) when seams were joined: the joins follow
+  /// the scalars). Copied.
   void SetPointScalars(const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
   void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
@@ -102,34 +104,36 @@ public:
   /// A ray stops once its opacity reaches this (default 0.995).
   void SetTerminationAlpha(double a) { this->TerminationAlpha = a; }
 
-  /// Optional per-pixel far limits: Width * Height values (row 0 at the bottom, of the size given to
-  /// SetCamera), each the distance along that pixel's ray, in the ray's own parameter (from the eye in
-  /// perspective, from the eye's view plane in parallel projection; see DistanceOfViewDepth), at which
-  /// an opaque surface stops it. Values beyond the far clipping plane, +inf and NaN do not limit; values
-  /// at or before the near plane leave the pixel empty. nullptr (the default): no limits. Not copied:
-  /// the array must stay alive while rendering.
+  /// Optional per-pixel far limits: Width * Height values (row 0 at the bottom, of the size given
+  /// to SetCamera), each the distance along that pixel's ray, in the ray's own parameter (from the
+  /// eye in perspective, from the eye's view plane in parallel projection; see
+  /// DistanceOfViewDepth), at which an opaque surface stops it. Values beyond the far clipping
+  /// plane, +inf and NaN do not limit; values at or before the near plane leave the pixel empty.
+  /// nullptr (the default): no limits. Not copied: the array must stay alive while rendering.
   void SetPixelFarLimits(const float* distancesOrNull) { this->FarLimits = distancesOrNull; }
   const float* GetPixelFarLimits() const { return this->FarLimits; }
 
-  /// The ray parameter of pixel (i, j) at view depth `depth` (distance from the eye's plane along the
-  /// view direction): the conversion of a depth buffer into far limits. Needs SetCamera.
+  /// The ray parameter of pixel (i, j) at view depth `depth` (distance from the eye's plane along
+  /// the view direction): the conversion of a depth buffer into far limits. Needs SetCamera.
   double DistanceOfViewDepth(int i, int j, double depth) const;
 
-  /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for a
-  /// degenerate camera or image size.
+  /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for
+  /// a degenerate camera or image size.
   bool SetCamera(const Camera& camera, int width, int height);
   int GetWidth() const { return this->Width; }
   int GetHeight() const { return this->Height; }
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
 
-  /// Renders rows [rowBegin, rowEnd) (row 0 at the bottom). image: 4 floats per pixel, Width * Height
-  /// pixels, RGB = volume composited over the background, A = volume opacity. volume (may be null):
-  /// the premultiplied volume RGBA before the background. Writes only those rows and changes no
-  /// member: threads may render disjoint row ranges concurrently.
+  /// Renders rows [rowBegin, rowEnd) (row 0 at the bottom). image: 4 floats per pixel, Width *
+  /// Height pixels, RGB = volume composited over the background, A = volume opacity. volume (may be
+  /// null): the premultiplied volume RGBA before the background. Writes only those rows and changes
+  /// no member: threads may render disjoint row ranges concurrently.
   RayCastStats RenderRows(int rowBegin, int rowEnd, float* image, float* volume = nullptr) const;
-  /// Renders the pixels i in [x0, x1), j in [y0, y1) into image (and volume), laid out as for RenderRows.
-  /// Writes only those pixels and changes no member: threads may render disjoint tiles concurrently.
-  RayCastStats RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume = nullptr) const;
+  /// Renders the pixels i in [x0, x1), j in [y0, y1) into image (and volume), laid out as for
+  /// RenderRows. Writes only those pixels and changes no member: threads may render disjoint tiles
+  /// concurrently.
+  RayCastStats RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume = nullptr)
+    const;
   /// Serial driver: resizes the buffers and renders every row.
   RayCastStats Render(std::vector<float>& image, std::vector<float>* volume = nullptr) const;
   /// One pixel's premultiplied volume RGBA.
@@ -158,10 +162,13 @@ private:
   void CopyPointScalars(const double* pointScalars);
   /// Packs the tets from their own ids, their joined ids (nullptr: none) and their neighbours, with
   /// the joins the current point scalars allow, and collects the boundary faces.
-  void PackTets(const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors);
+  void PackTets(const std::int64_t* ownIds,
+    const std::int64_t* joinedIds,
+    const std::int64_t* neighbors);
 
-  /// One tet of the walk, half a cache line: its point ids in increasing order (local face f opposite
-  /// point f), and across each face 4 * neighbour + the neighbour's local face there (-1: boundary).
+  /// One tet of the walk, half a cache line: its point ids in increasing order (local face f
+  /// opposite point f), and across each face 4 * neighbour + the neighbour's local face there (-1:
+  /// boundary).
   struct alignas(32) PackedTet
   {
     std::int32_t Points[4];
@@ -176,7 +183,8 @@ private:
 
   std::vector<PackedTet> Tets;
   std::vector<PackedPoint> PointRecords;
-  double CoordinateScale = 0.0; ///< max |x| + |y| + |z| over the points: the scale of rounding errors
+  double CoordinateScale =
+    0.0; ///< max |x| + |y| + |z| over the points: the scale of rounding errors
   // Only for a mesh with joined seams: its own and joined ids and its neighbours (4 per tet each).
   std::vector<std::int64_t> OwnIds;
   std::vector<std::int64_t> JoinedIds;
@@ -198,15 +206,15 @@ private:
   double Dir[3] = { 0, 0, -1 };
   double Right[3] = { 1, 0, 0 };
   double Up[3] = { 0, 1, 0 };
-  double HalfWidth = 1.0;  ///< perspective: tan(angle/2) * aspect; parallel: scale * aspect
+  double HalfWidth = 1.0; ///< perspective: tan(angle/2) * aspect; parallel: scale * aspect
   double HalfHeight = 1.0;
   double Near = 0.0;
   double Far = 0.0;
   int BinSize = 8;
   int BinsX = 0;
   int BinsY = 0;
-  std::vector<std::int64_t> BinStart; ///< CSR over bins into BinFaces
-  std::vector<std::int64_t> BinFaces; ///< indices into BoundaryFaces
+  std::vector<std::int64_t> BinStart;      ///< CSR over bins into BinFaces
+  std::vector<std::int64_t> BinFaces;      ///< indices into BoundaryFaces
   std::vector<std::int64_t> EveryBinFaces; ///< faces cut by the eye plane: tested by every ray
 };
 }

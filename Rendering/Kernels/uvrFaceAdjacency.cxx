@@ -64,7 +64,6 @@ struct WideRecord
   }
 };
 
-
 std::uint8_t ClassifyTet(const TetMeshView& mesh, const std::int64_t* ids)
 {
   for (int i = 0; i < 4; ++i)
@@ -144,17 +143,20 @@ void FaceAdjacency::MapCoincidentBoundaryPoints(const TetMeshView& mesh)
     }
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
-  auto coordinate = [&mesh](std::int64_t p, int k) {
+  auto coordinate = [&mesh](std::int64_t p, int k)
+  {
     const double x = mesh.Points[3 * p + k];
     return x == 0.0 ? 0.0 : x; // -0 and +0 are one coordinate
   };
-  auto less = [&](std::int64_t a, std::int64_t b) {
+  auto less = [&](std::int64_t a, std::int64_t b)
+  {
     for (int k = 0; k < 3; ++k)
       if (coordinate(a, k) != coordinate(b, k))
         return coordinate(a, k) < coordinate(b, k);
     return a < b;
   };
-  auto same = [&](std::int64_t a, std::int64_t b) {
+  auto same = [&](std::int64_t a, std::int64_t b)
+  {
     return coordinate(a, 0) == coordinate(b, 0) && coordinate(a, 1) == coordinate(b, 1) &&
       coordinate(a, 2) == coordinate(b, 2);
   };
@@ -288,8 +290,9 @@ void FaceAdjacency::NumberFacesByTet()
   this->ErrorExponents.swap(exponents);
 }
 
-template <typename Record>
-void FaceAdjacency::MatchFaces(const TetMeshView& mesh, const std::vector<std::int64_t>& bucketStart)
+template<typename Record>
+void FaceAdjacency::MatchFaces(const TetMeshView& mesh,
+  const std::vector<std::int64_t>& bucketStart)
 {
   const std::int64_t nt = mesh.NumberOfTets;
   std::vector<Record> records(bucketStart.back());
@@ -341,8 +344,10 @@ void FaceAdjacency::MatchFaces(const TetMeshView& mesh, const std::vector<std::i
   }
 }
 
-void FaceAdjacency::AddInteriorFace(
-  const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB)
+void FaceAdjacency::AddInteriorFace(const TetMeshView& mesh,
+  const std::int64_t ids[3],
+  std::int64_t tfA,
+  std::int64_t tfB)
 {
   const std::int64_t tetA = tfA / 4, tetB = tfB / 4;
   const int faceA = static_cast<int>(tfA % 4), faceB = static_cast<int>(tfB % 4);
@@ -410,14 +415,18 @@ void FaceAdjacency::CountDuplicateBoundaryFaces(const TetMeshView& mesh)
   this->MapCoincidentBoundaryPoints(mesh);
   if (this->SeamPointMap.empty())
     return;
-  std::vector<std::int64_t> ids(3 * this->BoundaryFaces.size()), offsets(this->BoundaryFaces.size() + 1);
+  std::vector<std::int64_t> ids(3 * this->BoundaryFaces.size()),
+    offsets(this->BoundaryFaces.size() + 1);
   for (std::size_t f = 0; f < this->BoundaryFaces.size(); ++f)
   {
     const std::int64_t tf = this->BoundaryFaces[f];
     FaceIds(mesh.Tets + 4 * (tf / 4), static_cast<int>(tf % 4), ids.data() + 3 * f);
     offsets[f + 1] = static_cast<std::int64_t>(3 * (f + 1));
   }
-  this->NumberOfDuplicateBoundaryFaces = CountCoincidentFaces(ids.data(), offsets.data(),
-    static_cast<std::int64_t>(this->BoundaryFaces.size()), this->SeamPointMap.data(), false);
+  this->NumberOfDuplicateBoundaryFaces = CountCoincidentFaces(ids.data(),
+    offsets.data(),
+    static_cast<std::int64_t>(this->BoundaryFaces.size()),
+    this->SeamPointMap.data(),
+    false);
 }
 }

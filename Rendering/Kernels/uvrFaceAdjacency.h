@@ -6,14 +6,16 @@
 // Limits and conventions:
 // - A triangle used by more than two tets is non-manifold: it is counted, and every use of it is
 //   treated as a boundary face (Neighbor() == -1).
-// - Tets with a repeated or out-of-range point id, or a non-finite coordinate, take no part in the adjacency (all four
+// - Tets with a repeated or out-of-range point id, or a non-finite coordinate, take no part in the
+// adjacency (all four
 //   neighbours are -1). Tets of (numerically) zero volume with distinct ids do take part.
 // - Seams: boundary faces whose three point coordinates coincide exactly with those of another
 //   boundary face (duplicate, unmerged points: the seam of an O-grid, blocks glued without merging)
 //   are joined as if their points were merged. When there are any, boundary points with equal
 //   coordinates get one id (the smallest), the tets are renumbered with it (JoinedTets) and the
-//   adjacency is built again on those: a seam face used twice becomes interior, for the sort and the
-//   walk alike. The mesh's own ids stay untouched; a walk over the mesh must use Topology(mesh).
+//   adjacency is built again on those: a seam face used twice becomes interior, for the sort and
+//   the walk alike. The mesh's own ids stay untouched; a walk over the mesh must use
+//   Topology(mesh).
 // - Tets of either orientation are accepted; nothing depends on the winding of a face.
 #ifndef uvrFaceAdjacency_h
 #define uvrFaceAdjacency_h
@@ -40,9 +42,9 @@ public:
   enum TetStatus : std::uint8_t
   {
     TetValid = 0,
-    TetFlat = 1,         ///< distinct ids, volume numerically zero; still connected
-    TetRepeatedIds = 2,  ///< a point id used twice; not connected
-    TetInvalid = 3       ///< an id outside [0, NumberOfPoints) or a non-finite coordinate; not connected
+    TetFlat = 1,        ///< distinct ids, volume numerically zero; still connected
+    TetRepeatedIds = 2, ///< a point id used twice; not connected
+    TetInvalid = 3 ///< an id outside [0, NumberOfPoints) or a non-finite coordinate; not connected
   };
 
   /// Rebuilds everything from the mesh. The view's arrays must stay alive only during the call.
@@ -54,16 +56,21 @@ public:
   TetMeshView Topology(const TetMeshView& mesh) const
   {
     TetMeshView joined = mesh;
-    if (!this->Joined.empty() && static_cast<std::int64_t>(this->Joined.size()) == 4 * mesh.NumberOfTets)
+    if (!this->Joined.empty() &&
+      static_cast<std::int64_t>(this->Joined.size()) == 4 * mesh.NumberOfTets)
       joined.Tets = this->Joined.data();
     return joined;
   }
-  /// 4 ids per tet with coincident boundary points renumbered to one; empty when no seam was joined.
+  /// 4 ids per tet with coincident boundary points renumbered to one; empty when no seam was
+  /// joined.
   const std::vector<std::int64_t>& JoinedTets() const { return this->Joined; }
 
   /// The tet across local face `face` (opposite local vertex `face`, vertices
   /// kTetFaceVertices[face]) of `tet`, or -1 for a boundary face.
-  std::int64_t Neighbor(std::int64_t tet, int face) const { return this->NeighborIds[4 * tet + face]; }
+  std::int64_t Neighbor(std::int64_t tet, int face) const
+  {
+    return this->NeighborIds[4 * tet + face];
+  }
   /// 4 entries per tet, as Neighbor().
   const std::vector<std::int64_t>& Neighbors() const { return this->NeighborIds; }
 
@@ -80,7 +87,10 @@ public:
   const std::vector<FacePlane>& InteriorFacePlanes() const { return this->Planes; }
   /// Per interior face, k such that 2^k bounds the relative error of its normal's direction
   /// (about max|point| * (|e1| + |e2|) / |e1 x e2|); see uvrMPVOSort.h for its use.
-  const std::vector<std::uint8_t>& InteriorFaceErrorExponents() const { return this->ErrorExponents; }
+  const std::vector<std::uint8_t>& InteriorFaceErrorExponents() const
+  {
+    return this->ErrorExponents;
+  }
   /// 4 * tet + face for every boundary face of a connected tet (non-manifold uses included), in
   /// increasing order: what the image-space exact sort rasterizes each frame, without a scan
   /// of all the tets.
@@ -89,16 +99,23 @@ public:
   const std::vector<std::uint8_t>& TetStatuses() const { return this->Status; }
 
   std::int64_t GetNumberOfTets() const { return this->NumberOfTets; }
-  std::int64_t GetNumberOfInteriorFaces() const { return static_cast<std::int64_t>(this->Planes.size()); }
+  std::int64_t GetNumberOfInteriorFaces() const
+  {
+    return static_cast<std::int64_t>(this->Planes.size());
+  }
   /// Tet faces with no neighbour, non-manifold uses included, faces of unconnected tets excluded.
   std::int64_t GetNumberOfBoundaryFaces() const { return this->NumberOfBoundaryFaces; }
   /// Distinct triangles used by more than two tets.
   std::int64_t GetNumberOfNonManifoldFaces() const { return this->NumberOfNonManifoldFaces; }
   /// Tets with status other than TetValid.
   std::int64_t GetNumberOfDegenerateTets() const { return this->NumberOfDegenerateTets; }
-  /// Boundary faces of the mesh as given (not non-manifold uses) whose point coordinates equal those
-  /// of at least one other boundary face: two tets glued geometrically but not by ids count 2.
-  std::int64_t GetNumberOfDuplicateBoundaryFaces() const { return this->NumberOfDuplicateBoundaryFaces; }
+  /// Boundary faces of the mesh as given (not non-manifold uses) whose point coordinates equal
+  /// those of at least one other boundary face: two tets glued geometrically but not by ids
+  /// count 2.
+  std::int64_t GetNumberOfDuplicateBoundaryFaces() const
+  {
+    return this->NumberOfDuplicateBoundaryFaces;
+  }
   bool HasDuplicatePoints() const { return this->NumberOfDuplicateBoundaryFaces > 0; }
   /// Of those, the faces the join made interior (two per joined triangle).
   std::int64_t GetNumberOfJoinedSeamFaces() const { return this->NumberOfJoinedSeamFaces; }
@@ -107,7 +124,8 @@ public:
   {
     return this->NumberOfDuplicateBoundaryFaces - this->NumberOfJoinedSeamFaces;
   }
-  /// Interior faces whose two cells lie on the same side of the face (a folded or overlapping mesh).
+  /// Interior faces whose two cells lie on the same side of the face (a folded or overlapping
+  /// mesh).
   std::int64_t GetNumberOfFoldedFaces() const { return this->NumberOfFoldedFaces; }
 
   /// Scale of the mesh, for the tolerances of the sort: max |p| over the points, and a sphere
@@ -118,11 +136,15 @@ public:
 
 private:
   void BuildTopology(const TetMeshView& mesh);
-  /// Fills Joined: the tets with the boundary points of equal coordinates renumbered to the smallest id.
+  /// Fills Joined: the tets with the boundary points of equal coordinates renumbered to the
+  /// smallest id.
   void JoinSeams(const TetMeshView& mesh);
-  template <typename Record>
+  template<typename Record>
   void MatchFaces(const TetMeshView& mesh, const std::vector<std::int64_t>& sortedFaceIds);
-  void AddInteriorFace(const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB);
+  void AddInteriorFace(const TetMeshView& mesh,
+    const std::int64_t ids[3],
+    std::int64_t tfA,
+    std::int64_t tfB);
   void NumberFacesByTet();
   void CountDuplicateBoundaryFaces(const TetMeshView& mesh);
   /// SeamPointMap from the boundary faces: each boundary point of equal coordinates to the

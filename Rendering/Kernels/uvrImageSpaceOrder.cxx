@@ -10,10 +10,13 @@ namespace uvr
 BoundaryFaceRaster::BoundaryFaceRaster() = default;
 BoundaryFaceRaster::~BoundaryFaceRaster() = default;
 
-void BoundaryFaceRaster::Prepare(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view)
+void BoundaryFaceRaster::Prepare(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const SampleView& view)
 {
   if (adjacency.GetNumberOfTets() != mesh.NumberOfTets)
-    throw std::invalid_argument("uvr::BoundaryFaceRaster: the face adjacency was built for another mesh");
+    throw std::invalid_argument(
+      "uvr::BoundaryFaceRaster: the face adjacency was built for another mesh");
   this->Rays = std::make_unique<PixelRays>(view); // throws before anything changes
   this->Faces.clear();
   const std::uint8_t* status = adjacency.TetStatuses().data();
@@ -81,8 +84,10 @@ void BoundaryFaceRaster::Prepare(const TetMeshView& mesh, const FaceAdjacency& a
   }
 }
 
-void BoundaryFaceRaster::Rasterize(
-  int rowBegin, int rowEnd, Scratch& scratch, std::vector<CellRelation>& out) const
+void BoundaryFaceRaster::Rasterize(int rowBegin,
+  int rowEnd,
+  Scratch& scratch,
+  std::vector<CellRelation>& out) const
 {
   if (!this->Rays || rowEnd <= rowBegin)
     return;
@@ -124,7 +129,8 @@ void BoundaryFaceRaster::Rasterize(
         const double t = Dot(face.E2, qv) * inv;
         if (t < ray.TMin)
           continue;
-        crossings.push_back({ t, (y - rowBegin) * w + x, face.Cell, Dot(face.Outward, ray.Direction) > 0.0 });
+        crossings.push_back(
+          { t, (y - rowBegin) * w + x, face.Cell, Dot(face.Outward, ray.Direction) > 0.0 });
       }
   }
   // Counting sort by pixel, then each pixel's few crossings by distance.
@@ -150,9 +156,10 @@ void BoundaryFaceRaster::Rasterize(
     {
       // At equal distance exits first: a cell touching another across a face (glued by
       // coordinates only) is entered where the first is left, and is behind it.
-      std::sort(sorted.begin() + begin, sorted.begin() + end, [](const Crossing& a, const Crossing& b) {
-        return a.T != b.T ? a.T < b.T : (a.Exit != b.Exit ? a.Exit : a.Cell < b.Cell);
-      });
+      std::sort(sorted.begin() + begin,
+        sorted.begin() + end,
+        [](const Crossing& a, const Crossing& b)
+        { return a.T != b.T ? a.T < b.T : (a.Exit != b.Exit ? a.Exit : a.Cell < b.Cell); });
       // Every exit since the last entry is related to the next entry.
       std::int32_t pendingBegin = begin, pendingEnd = begin;
       for (std::int32_t k = begin; k < end; ++k)
@@ -179,8 +186,10 @@ void BoundaryFaceRaster::SortUnique(std::vector<CellRelation>& relations)
   relations.erase(std::unique(relations.begin(), relations.end()), relations.end());
 }
 
-void BoundaryFaceRaster::ComputeRelations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const SampleView& view, std::vector<CellRelation>& relations)
+void BoundaryFaceRaster::ComputeRelations(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const SampleView& view,
+  std::vector<CellRelation>& relations)
 {
   this->Prepare(mesh, adjacency, view);
   relations.clear();

@@ -5,14 +5,14 @@
 // back in through a boundary face of cell B farther on, nothing relates A and B. Here every
 // boundary face is tested against the rays of the sample grid whose pixels its projection may
 // cover (the pixel centres in the box of its projected vertices, then an exact ray-triangle
-// test in model coordinates, so the ray check and the relations agree on every crossing); per pixel the crossings are sorted by distance along the ray, and every
-// exit of the mesh followed by the next entry adds "B before A" (back to front). With the
-// MPVO face relations this orders every pair of consecutive cells along every sample ray, so
-// a topological sort of the union is exact for every ray through a pixel centre (as long as
-// the relations are acyclic); between the rays it is MPVO's guess.
-// Limits: faces of flat or invalid tets (uvrFaceAdjacency.h) are not rasterized; a ray that
-// only grazes an edge shared by two boundary faces may count both (both relations are right
-// along that ray).
+// test in model coordinates, so the ray check and the relations agree on every crossing); per pixel
+// the crossings are sorted by distance along the ray, and every exit of the mesh followed by the
+// next entry adds "B before A" (back to front). With the MPVO face relations this orders every pair
+// of consecutive cells along every sample ray, so a topological sort of the union is exact for
+// every ray through a pixel centre (as long as the relations are acyclic); between the rays it is
+// MPVO's guess. Limits: faces of flat or invalid tets (uvrFaceAdjacency.h) are not rasterized; a
+// ray that only grazes an edge shared by two boundary faces may count both (both relations are
+// right along that ray).
 #ifndef uvrImageSpaceOrder_h
 #define uvrImageSpaceOrder_h
 
@@ -35,7 +35,10 @@ struct CellRelation
   {
     return this->First != o.First ? this->First < o.First : this->Later < o.Later;
   }
-  bool operator==(const CellRelation& o) const { return this->First == o.First && this->Later == o.Later; }
+  bool operator==(const CellRelation& o) const
+  {
+    return this->First == o.First && this->Later == o.Later;
+  }
 };
 
 class BoundaryFaceRaster
@@ -65,11 +68,16 @@ public:
   /// Sorts and removes repeats: the result does not depend on how rows were split.
   static void SortUnique(std::vector<CellRelation>& relations);
   /// Prepare, every row, SortUnique: the serial whole.
-  void ComputeRelations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-    const SampleView& view, std::vector<CellRelation>& relations);
+  void ComputeRelations(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    const SampleView& view,
+    std::vector<CellRelation>& relations);
 
   int GetHeight() const { return this->Rays ? this->Rays->View().Height : 0; }
-  std::int64_t GetNumberOfBoundaryFaces() const { return static_cast<std::int64_t>(this->Faces.size()); }
+  std::int64_t GetNumberOfBoundaryFaces() const
+  {
+    return static_cast<std::int64_t>(this->Faces.size());
+  }
 
   BoundaryFaceRaster();
   BoundaryFaceRaster(const BoundaryFaceRaster&) = delete;

@@ -30,7 +30,9 @@ struct DepthMeasure
   }
 };
 
-double CellDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency, const DepthMeasure& depth,
+double CellDepth(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const DepthMeasure& depth,
   std::int64_t t)
 {
   if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
@@ -47,12 +49,16 @@ double CellDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency, const 
 
 // The farthest boundary face (the nearest, seen from the front): a cell seen across empty
 // space sits behind the gap by the depth of the face that borders the gap, not by its centroid.
-double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const DepthMeasure& depth, std::int64_t t, bool farthest = true)
+double BoundaryDepth(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const DepthMeasure& depth,
+  std::int64_t t,
+  bool farthest = true)
 {
   if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
     return std::numeric_limits<double>::infinity();
-  double best = farthest ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  double best =
+    farthest ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   for (int f = 0; f < 4; ++f)
   {
     if (adjacency.Neighbor(t, f) >= 0)
@@ -81,11 +87,16 @@ inline void Prefetch(const void* p)
 // The sort is bound by scattered reads. Two-stage prefetch along a FIFO queue of cells: the
 // neighbour ids of a cell far ahead, then the states of the neighbours of a cell nearer ahead,
 // whose ids have arrived by then.
-template <typename Id>
+template<typename Id>
 #if defined(__GNUC__) || defined(__clang__)
-__attribute__((always_inline)) // once per cell placed; left to the compiler, it halved the ends' speed
+__attribute__((
+  always_inline)) // once per cell placed; left to the compiler, it halved the ends' speed
 #endif
-inline void PrefetchAhead(const Id* queue, std::int64_t head, std::int64_t tail, const std::int32_t* neighbors,
+inline void
+PrefetchAhead(const Id* queue,
+  std::int64_t head,
+  std::int64_t tail,
+  const std::int32_t* neighbors,
   const MPVOSort::CellState* cells)
 {
   if (head + 4 * kLookAhead < tail)
@@ -116,7 +127,8 @@ void SetCount(std::atomic<std::int8_t>& c, int value)
 
 int BitCount4(unsigned bits)
 {
-  return static_cast<int>((bits & 1u) + ((bits >> 1) & 1u) + ((bits >> 2) & 1u) + ((bits >> 3) & 1u));
+  return static_cast<int>(
+    (bits & 1u) + ((bits >> 1) & 1u) + ((bits >> 2) & 1u) + ((bits >> 3) & 1u));
 }
 
 // One relation fewer to wait on: true when that was the last.
@@ -198,9 +210,12 @@ void SetCellState(MPVOSort::CellState& cell, unsigned first, unsigned waits, boo
 // from its cell A (onB 0) or B (onB 1). A tet's face r = 2 * face + side: the tet goes first
 // across it when the face's FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it
 // when it is 2 - side.
-template <typename Decide>
-void FillCellStates(
-  const FaceAdjacency& adjacency, std::int64_t begin, std::int64_t end, MPVOSort::CellState* cells, Decide&& decide)
+template<typename Decide>
+void FillCellStates(const FaceAdjacency& adjacency,
+  std::int64_t begin,
+  std::int64_t end,
+  MPVOSort::CellState* cells,
+  Decide&& decide)
 {
   const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
   for (std::int64_t t = begin; t < end; ++t)
@@ -225,8 +240,12 @@ void FillCellStates(
 }
 }
 
-void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
-  bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder)
+void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency,
+  const double viewPoint[3],
+  bool parallel,
+  std::int64_t begin,
+  std::int64_t end,
+  std::uint8_t* faceOrder)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
   for (std::int64_t i = begin; i < end; ++i)
@@ -234,8 +253,12 @@ void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double vie
 }
 
 std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end,
-  std::uint8_t* faceOrder, CellState* cells)
+  const double viewPoint[3],
+  bool parallel,
+  std::int64_t begin,
+  std::int64_t end,
+  std::uint8_t* faceOrder,
+  CellState* cells)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
   // Interior faces are numbered in order of their cell A, the one with the smaller id: a
@@ -243,31 +266,46 @@ std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
   // is if the face's number is at least that of the range's first face met from A.
   std::int64_t firstFromA = std::numeric_limits<std::int64_t>::max();
   std::int64_t edgeOn = 0;
-  FillCellStates(adjacency, begin, end, cells, [&](std::int32_t face, unsigned onB) -> unsigned {
-    if (onB)
-      return face >= firstFromA ? faceOrder[face] : side(face);
-    const std::uint8_t order = faceOrder[face] = side(face);
-    firstFromA = std::min<std::int64_t>(firstFromA, face);
-    edgeOn += order == NoOrder;
-    return order;
-  });
+  FillCellStates(adjacency,
+    begin,
+    end,
+    cells,
+    [&](std::int32_t face, unsigned onB) -> unsigned
+    {
+      if (onB)
+        return face >= firstFromA ? faceOrder[face] : side(face);
+      const std::uint8_t order = faceOrder[face] = side(face);
+      firstFromA = std::min<std::int64_t>(firstFromA, face);
+      edgeOn += order == NoOrder;
+      return order;
+    });
   return edgeOn;
 }
 
-void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::Sort(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const double viewPoint[3],
+  bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   if (this->SortMode == ImageSpaceExact)
     throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, viewPoint, parallel, 0, mesh.NumberOfTets,
-                     this->FaceOrderScratch(adjacency), cells),
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency,
+                     viewPoint,
+                     parallel,
+                     0,
+                     mesh.NumberOfTets,
+                     this->FaceOrderScratch(adjacency),
+                     cells),
     adjacency);
   this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
+void MPVOSort::Sort(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const SampleView& view,
   std::vector<std::int64_t>& orderBackToFront)
 {
   if (this->SortMode != ImageSpaceExact)
@@ -278,17 +316,34 @@ void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, con
   CheckAdjacency(mesh, adjacency);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, view.ViewPoint, view.Parallel, 0,
-                     mesh.NumberOfTets, this->FaceOrderScratch(adjacency), cells),
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency,
+                     view.ViewPoint,
+                     view.Parallel,
+                     0,
+                     mesh.NumberOfTets,
+                     this->FaceOrderScratch(adjacency),
+                     cells),
     adjacency);
-  this->OrderCellStates(mesh, adjacency, cells, this->Relations.data(),
-    static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel, orderBackToFront);
+  this->OrderCellStates(mesh,
+    adjacency,
+    cells,
+    this->Relations.data(),
+    static_cast<std::int64_t>(this->Relations.size()),
+    view.ViewPoint,
+    view.Parallel,
+    orderBackToFront);
 }
 
-void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
-  std::int64_t begin, std::int64_t end, CellState* cells)
+void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency,
+  const std::uint8_t* faceOrder,
+  std::int64_t begin,
+  std::int64_t end,
+  CellState* cells)
 {
-  FillCellStates(adjacency, begin, end, cells,
+  FillCellStates(adjacency,
+    begin,
+    end,
+    cells,
     [faceOrder](std::int32_t face, unsigned) -> unsigned { return faceOrder[face] & 3u; });
 }
 
@@ -308,8 +363,11 @@ MPVOSort::CellState* MPVOSort::CellStates(std::int64_t count)
   return this->Cells.get();
 }
 
-void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+void MPVOSort::OrderCells(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const std::uint8_t* faceOrder,
+  const double viewPoint[3],
+  bool parallel,
   std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
@@ -318,20 +376,33 @@ void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacenc
   this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
-  bool parallel, std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::OrderCellStates(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  CellState* cells,
+  const CellRelation* extra,
+  std::int64_t extraCount,
+  const double viewPoint[3],
+  bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   if (!this->SortsFromBothEnds(extraCount))
   {
-    this->OrderFromBack(mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
+    this->OrderFromBack(
+      mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->OrderFromBothEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront, [](auto&& releaseEnd) {
-    releaseEnd(Back);
-    releaseEnd(Front);
-  });
+  this->OrderFromBothEnds(mesh,
+    adjacency,
+    cells,
+    viewPoint,
+    parallel,
+    orderBackToFront,
+    [](auto&& releaseEnd)
+    {
+      releaseEnd(Back);
+      releaseEnd(Front);
+    });
 }
 
 void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
@@ -340,8 +411,11 @@ void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
   this->NumberOfOrderedFaces = adjacency.GetNumberOfInteriorFaces() - edgeOn;
 }
 
-void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::PrepareEnds(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const double viewPoint[3],
+  bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   orderBackToFront.resize(mesh.NumberOfTets);
@@ -381,7 +455,8 @@ bool MPVOSort::NextRound()
   // Each end may place up to a quarter of the cells neither has placed yet: few rounds while
   // the ends are far apart, small ones where they meet, for in its round an end may also
   // place cells the other placed in the same round (as many as the round's size at most).
-  const std::int64_t left = this->EndMesh.NumberOfTets - this->Ends[Back].Tail - this->Ends[Front].Tail;
+  const std::int64_t left =
+    this->EndMesh.NumberOfTets - this->Ends[Back].Tail - this->Ends[Front].Tail;
   this->RoundSize = std::max(kSmallestRound, left / 4);
   return true;
 }
@@ -394,7 +469,7 @@ void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, 
     this->ReleaseCells<false>(adjacency, cells, this->FrontQueue.data());
 }
 
-template <bool FromBack, typename Id>
+template<bool FromBack, typename Id>
 void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue)
 {
   const std::int64_t nt = adjacency.GetNumberOfTets();
@@ -408,24 +483,26 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
   // when it places the cell. It skips a cell the other end placed in an earlier round; one
   // placed in this round (or being placed: the read may see either value) it takes as well,
   // and JoinEnds keeps the back's. So no decision depends on timing.
-  auto own = [cells](std::int64_t t) -> std::atomic<std::int8_t>& {
-    return FromBack ? cells[t].InDegree : cells[t].OutDegree;
-  };
-  auto placedBefore = [cells, stamp](std::int64_t t) {
+  auto own = [cells](std::int64_t t) -> std::atomic<std::int8_t>&
+  { return FromBack ? cells[t].InDegree : cells[t].OutDegree; };
+  auto placedBefore = [cells, stamp](std::int64_t t)
+  {
     const std::int8_t c = Count(FromBack ? cells[t].OutDegree : cells[t].InDegree);
     return c < 0 && c > stamp;
   };
   const bool byDepth = this->SortMode != MPVO;
   const bool deferBoundary = this->SortMode == MPVONCDeferBoundary;
-  const DepthMeasure depth = { { this->EndViewPoint[0], this->EndViewPoint[1], this->EndViewPoint[2] },
-    this->EndParallel };
+  const DepthMeasure depth = {
+    { this->EndViewPoint[0], this->EndViewPoint[1], this->EndViewPoint[2] }, this->EndParallel
+  };
   std::vector<std::pair<double, std::int64_t>>& heap = state.Heap;
   // Head and tail in locals: the queue's stores could alias the members, and the loop is
   // bound by every cycle it waits.
   std::int64_t head = state.Head, tail = state.Tail;
   // MPVONC's boundary cells wait in a heap, farthest first from the back, nearest first from
   // the front (keyed by minus the depth), placed only when no other cell is ready.
-  auto makeReady = [&](std::int64_t t, bool toHeap) {
+  auto makeReady = [&](std::int64_t t, bool toHeap)
+  {
     if (toHeap && (cells[t].Info & kBoundaryBit))
     {
       const double d = BoundaryDepth(this->EndMesh, adjacency, depth, t, FromBack);
@@ -484,12 +561,17 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
   state.Tail = tail;
 }
 
-void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::JoinEnds(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  CellState* cells,
+  const double viewPoint[3],
+  bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nt = mesh.NumberOfTets;
-  if (orderBackToFront.data() != this->BackOrder || static_cast<std::int64_t>(orderBackToFront.size()) != nt)
+  if (orderBackToFront.data() != this->BackOrder ||
+    static_cast<std::int64_t>(orderBackToFront.size()) != nt)
     throw std::invalid_argument("uvr::MPVOSort: JoinEnds needs the order given to PrepareEnds");
   std::int64_t* out = this->BackOrder;
   const std::int32_t* front = this->FrontQueue.data();
@@ -504,13 +586,19 @@ void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
     return;
   // A cycle stopped both ends: sort again from the back alone, with its cycle breaks.
   for (std::int64_t t = 0; t < nt; ++t)
-    SetCellState(cells[t], cells[t].Info & 15u, cells[t].Waits, (cells[t].Info & kBoundaryBit) != 0);
+    SetCellState(
+      cells[t], cells[t].Info & 15u, cells[t].Waits, (cells[t].Info & kBoundaryBit) != 0);
   this->OrderFromBack(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
-  bool parallel, std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::OrderFromBack(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  CellState* cells,
+  const CellRelation* extra,
+  std::int64_t extraCount,
+  const double viewPoint[3],
+  bool parallel,
+  std::vector<std::int64_t>& orderBackToFront)
 {
   const std::int64_t nt = mesh.NumberOfTets;
   const std::int32_t* neighbors = adjacency.Neighbors32().data();
@@ -532,7 +620,8 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
     {
       const CellRelation& r = extra[i];
       if (r.First < 0 || r.First >= nt || r.Later < 0 || r.Later >= nt)
-        throw std::invalid_argument("uvr::MPVOSort: an extra relation names a cell outside the mesh");
+        throw std::invalid_argument(
+          "uvr::MPVOSort: an extra relation names a cell outside the mesh");
       if (extraIn[r.Later]++ == 0)
         SetCount(cells[r.Later].InDegree, Count(cells[r.Later].InDegree) + 1);
       cells[r.First].Info |= kExtraBit;
@@ -547,7 +636,8 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
   std::int64_t head = 0, tail = 0;
   std::vector<std::pair<double, std::int64_t>>& heap = this->Heap;
   heap.clear();
-  auto makeReady = [&](std::int64_t t, bool byDepth) {
+  auto makeReady = [&](std::int64_t t, bool byDepth)
+  {
     if (byDepth && (cells[t].Info & kBoundaryBit))
     {
       heap.emplace_back(BoundaryDepth(mesh, adjacency, depth, t), t);
@@ -589,10 +679,10 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
         for (std::int64_t u = 0; u < nt; ++u)
           if (Count(cells[u].InDegree) > 0)
             this->Remaining.emplace_back(CellDepth(mesh, adjacency, depth, u), u);
-        std::sort(this->Remaining.begin(), this->Remaining.end(),
-          [](const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y) {
-            return HeapLess(y, x);
-          });
+        std::sort(this->Remaining.begin(),
+          this->Remaining.end(),
+          [](const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y)
+          { return HeapLess(y, x); });
         remainingBuilt = true;
       }
       while (Count(cells[this->Remaining[remainingCursor].second].InDegree) < 0)
@@ -617,7 +707,8 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
     {
       const CellRelation key = { static_cast<std::int32_t>(t), -1 };
       for (const CellRelation* r = std::lower_bound(extra, extra + extraCount, key);
-           r != extra + extraCount && r->First == t; ++r)
+           r != extra + extraCount && r->First == t;
+           ++r)
       {
         const std::int32_t u = r->Later;
         if (Count(cells[u].InDegree) > 0 && --extraIn[u] == 0 && LastWait(cells[u].InDegree))
@@ -627,8 +718,11 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjac
   }
 }
 
-std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront)
+std::int64_t CountOrderViolations(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const double viewPoint[3],
+  bool parallel,
+  const std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();

@@ -65,18 +65,18 @@ class MPVOSort
 public:
   enum Mode
   {
-    MPVO,               ///< plain Kahn order from the face relations
-    MPVONC,             ///< Williams' MPVONC: boundary sources released by depth, farthest first
+    MPVO,                ///< plain Kahn order from the face relations
+    MPVONC,              ///< Williams' MPVONC: boundary sources released by depth, farthest first
     MPVONCDeferBoundary, ///< also every boundary cell that becomes ready later (slower)
-    ImageSpaceExact      ///< MPVONC plus the boundary relations at a SampleView's rays (exact there)
+    ImageSpaceExact ///< MPVONC plus the boundary relations at a SampleView's rays (exact there)
   };
 
   /// Per interior face of a frame: which of its cells goes first.
   enum FaceOrder : std::uint8_t
   {
-    NoOrder = 0,   ///< seen edge-on, or a face whose side cannot be decided
-    AFirst = 1,    ///< draw cell A before cell B (B is nearer the eye)
-    BFirst = 2     ///< draw cell B before cell A
+    NoOrder = 0, ///< seen edge-on, or a face whose side cannot be decided
+    AFirst = 1,  ///< draw cell A before cell B (B is nearer the eye)
+    BFirst = 2   ///< draw cell B before cell A
   };
 
   void SetMode(Mode mode) { this->SortMode = mode; }
@@ -88,23 +88,35 @@ public:
   /// `adjacency` must have been built from this mesh (throws std::invalid_argument if its
   /// number of tets differs). Mode ImageSpaceExact needs a view: it throws
   /// std::invalid_argument here; use the overload with a SampleView.
-  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  void Sort(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    const double viewPoint[3],
+    bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
   /// The same, with the view point and projection taken from `view` (every mode; only
   /// ImageSpaceExact reads its matrix and size).
-  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
+  void Sort(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    const SampleView& view,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// The face relations alone: FaceOrder values for interior faces [begin, end) into
   /// faceOrder[begin..end); touches nothing else, so ranges may run concurrently. Sort itself
   /// decides each face where it fills the cell states (ComputeCellStatesForView), the same way.
-  static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
+  static void ComputeFaceOrder(const FaceAdjacency& adjacency,
+    const double viewPoint[3],
+    bool parallel,
+    std::int64_t begin,
+    std::int64_t end,
+    std::uint8_t* faceOrder);
   /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
   /// mode's seeding and the cycle breaks: ComputeCellStates over all tets, then
   /// OrderCellStates without extra relations.
-  void OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-    const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
+  void OrderCells(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    const std::uint8_t* faceOrder,
+    const double viewPoint[3],
+    bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// Per tet, what the sort needs of its faces, so the sort itself reads no face data. The
@@ -112,8 +124,9 @@ public:
   /// ends of ReleaseFromEnd, one thread each, read each other's: each end writes only its own.
   struct CellState
   {
-    std::atomic<std::int8_t> InDegree;  ///< relations still to wait on; negative once placed from the
-                                        ///< back (-1 - the round that placed it; -1 in the serial sort)
+    std::atomic<std::int8_t>
+      InDegree; ///< relations still to wait on; negative once placed from the
+                ///< back (-1 - the round that placed it; -1 in the serial sort)
     std::atomic<std::int8_t> OutDegree; ///< cells still to go before it (from the front); negative
                                         ///< once placed from the front (-1 - its round)
     std::uint8_t Info;  ///< bit f: goes first across face f; bit 4: has a boundary face;
@@ -122,33 +135,46 @@ public:
   };
   /// Fills cells[begin..end) from the face relations; touches nothing else, so tet ranges may
   /// run concurrently.
-  static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
-    std::int64_t begin, std::int64_t end, CellState* cells);
+  static void ComputeCellStates(const FaceAdjacency& adjacency,
+    const std::uint8_t* faceOrder,
+    std::int64_t begin,
+    std::int64_t end,
+    CellState* cells);
   /// The same from the view, deciding each face as ComputeFaceOrder does, once, at its cell
   /// A, and keeping the decision in faceOrder (FaceOrderScratch) for its cell B: one pass over
   /// the tets instead of one over the faces and another over the tets. Tet ranges may run
   /// concurrently (vtkMPVOVisibilitySort splits it over vtkSMPTools): a range writes the
   /// faces whose A it holds, and decides again those whose A lies in another. Returns the
   /// interior faces seen edge-on among those whose A lies in [begin, end).
-  static std::int64_t ComputeCellStatesForView(const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder, CellState* cells);
+  static std::int64_t ComputeCellStatesForView(const FaceAdjacency& adjacency,
+    const double viewPoint[3],
+    bool parallel,
+    std::int64_t begin,
+    std::int64_t end,
+    std::uint8_t* faceOrder,
+    CellState* cells);
   /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
   /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
   /// when count is 0). Serial: without extra relations it runs the two ends' rounds one after
   /// the other, which gives the same order as two threads.
-  void OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
+  void OrderCellStates(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    CellState* cells,
+    const CellRelation* extra,
+    std::int64_t extraCount,
+    const double viewPoint[3],
+    bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// Without extra relations (every mode but ImageSpaceExact) the sort runs from both ends
   /// at once: from the back, Kahn's sort over the "goes first" relations from the cells that
   /// wait on none; from the front, the same over the reversed relations from the cells that
   /// none waits on, with the mode's seeding mirrored (MPVONC: the boundary cell whose nearest
-  /// boundary face is nearest is placed first from the front, so drawn last). Every cell the back places has had all its
-  /// predecessors placed by the back, every one the front places all its successors placed by
-  /// the front; so the back's cells in their order, then the front's not also placed by the
-  /// back in reverse order, is a visibility order, and each end may skip the cells the other
-  /// has placed. The ends run in rounds of a bounded number of cells each; an end skips
+  /// boundary face is nearest is placed first from the front, so drawn last). Every cell the back
+  /// places has had all its predecessors placed by the back, every one the front places all its
+  /// successors placed by the front; so the back's cells in their order, then the front's not also
+  /// placed by the back in reverse order, is a visibility order, and each end may skip the cells
+  /// the other has placed. The ends run in rounds of a bounded number of cells each; an end skips
   /// only cells the other placed in an earlier round, which makes the order the same whether
   /// the two run on two threads or one after the other, in either order: the same every time.
   /// OrderFromBothEnds runs the sort over states from ComputeCellStates (consumed) into
@@ -162,17 +188,24 @@ public:
     Front
   };
   bool SortsFromBothEnds(std::int64_t extraCount) const { return extraCount == 0; }
-  template <typename RunRound>
-  void OrderFromBothEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront, RunRound&& runRound)
+  template<typename RunRound>
+  void OrderFromBothEnds(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    CellState* cells,
+    const double viewPoint[3],
+    bool parallel,
+    std::vector<std::int64_t>& orderBackToFront,
+    RunRound&& runRound)
   {
     this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
-    auto releaseEnd = [this, &adjacency, cells](End end) { this->ReleaseFromEnd(adjacency, cells, end); };
+    auto releaseEnd = [this, &adjacency, cells](End end)
+    { this->ReleaseFromEnd(adjacency, cells, end); };
     while (this->NextRound())
       runRound(releaseEnd);
     this->JoinEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront);
   }
-  /// Of the last JoinEnds: the cells each end placed (a cell both placed counts twice), and the rounds.
+  /// Of the last JoinEnds: the cells each end placed (a cell both placed counts twice), and the
+  /// rounds.
   std::int64_t GetEndCount(End end) const { return this->Ends[end].Tail; }
   int GetNumberOfRounds() const { return this->Round + 1; }
 
@@ -185,7 +218,8 @@ public:
 
   /// Of the last Sort or OrderCells.
   std::int64_t GetNumberOfCycleBreaks() const { return this->NumberOfCycleBreaks; }
-  /// Of the last Sort (not OrderCells): interior faces that gave a relation, and those that did not.
+  /// Of the last Sort (not OrderCells): interior faces that gave a relation, and those that did
+  /// not.
   std::int64_t GetNumberOfOrderedFaces() const { return this->NumberOfOrderedFaces; }
   std::int64_t GetNumberOfEdgeOnFaces() const { return this->NumberOfEdgeOnFaces; }
   /// Of the last Sort or OrderCellStates: extra (boundary, image-space) relations used.
@@ -195,8 +229,11 @@ private:
   // The steps of OrderFromBothEnds.
   /// Sizes the order to the mesh (the back end writes its cells straight into it) and keeps
   /// the view for the seeding; the mesh and the order must stay until JoinEnds.
-  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
-    bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  void PrepareEnds(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    const double viewPoint[3],
+    bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
   /// Starts the next round: false once neither end has cells left to place.
   bool NextRound();
   /// One round of one end over states from ComputeCellStates. The two ends of a round may run
@@ -204,15 +241,25 @@ private:
   void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
   /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
   /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
-  void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
+  void JoinEnds(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    CellState* cells,
+    const double viewPoint[3],
+    bool parallel,
+    std::vector<std::int64_t>& orderBackToFront);
   void CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency);
   /// One round of one end, queueing (and so ordering) its cells in `queue`.
-  template <bool FromBack, typename Id>
+  template<bool FromBack, typename Id>
   void ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue);
-  /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle breaks.
-  void OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
-    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
+  /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle
+  /// breaks.
+  void OrderFromBack(const TetMeshView& mesh,
+    const FaceAdjacency& adjacency,
+    CellState* cells,
+    const CellRelation* extra,
+    std::int64_t extraCount,
+    const double viewPoint[3],
+    bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   Mode SortMode = MPVONC;
@@ -250,8 +297,11 @@ private:
 
 /// Interior faces whose relation (as ComputeFaceOrder decides it) `order` violates, plus
 /// interior faces with a cell missing from `order`. 0 for a correct MPVO order.
-std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
-  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront);
+std::int64_t CountOrderViolations(const TetMeshView& mesh,
+  const FaceAdjacency& adjacency,
+  const double viewPoint[3],
+  bool parallel,
+  const std::vector<std::int64_t>& orderBackToFront);
 }
 
 #endif

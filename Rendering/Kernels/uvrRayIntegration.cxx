@@ -17,7 +17,7 @@ constexpr double kDawsonStep = 0.25;
 constexpr int kDawsonCenters = 27; // 0, 0.25, ..., 6.5
 constexpr double kDawsonAsymptotic = kDawsonStep * (kDawsonCenters - 0.5);
 
-template <typename T>
+template<typename T>
 T DawsonTaylor(T x0, T f0, T h, int terms)
 {
   T cPrev = f0;
@@ -39,7 +39,8 @@ T DawsonTaylor(T x0, T f0, T h, int terms)
 // centres are computed once, in long double, instead of being hard-coded.
 const std::array<double, kDawsonCenters>& DawsonCenters()
 {
-  static const std::array<double, kDawsonCenters> centers = [] {
+  static const std::array<double, kDawsonCenters> centers = []
+  {
     std::array<double, kDawsonCenters> c{};
     long double f = 0.0L;
     c[0] = 0.0;
@@ -78,7 +79,8 @@ double Moment(int j, double a)
     }
     return sum;
   }
-  // Upward recurrence M_j = (j M_{j-1} - e^-a) / a amplifies errors by j/a per step: harmless for a > 2, small j.
+  // Upward recurrence M_j = (j M_{j-1} - e^-a) / a amplifies errors by j/a per step: harmless for a
+  // > 2, small j.
   const double ea = std::exp(-a);
   double m = -std::expm1(-a) / a;
   for (int i = 1; i <= j; ++i)
@@ -144,8 +146,8 @@ namespace
 {
 constexpr double kThinDepth = 0.3;
 constexpr int kThinTerms = 8;
-// Depth a + b from which rounding-level changes to Psi (and to exp(-depth)) stay below 1e-12 relative
-// in the colour weights 1 - Psi and Psi - exp(-depth).
+// Depth a + b from which rounding-level changes to Psi (and to exp(-depth)) stay below 1e-12
+// relative in the colour weights 1 - Psi and Psi - exp(-depth).
 constexpr double kHornerDepth = 2e-4;
 
 // c[n][j] = (-1)^n C(n,j) / (n! (n + j + 1)): the integral over [0,1] of (-(a u + k u^2))^n / n!
@@ -179,7 +181,7 @@ const ThinSeries& ThinSeriesCoefficients()
 namespace
 {
 // The thin series truncated after `terms` powers: sum over j of k^j Q_j(a), both by Horner.
-template <int Terms>
+template<int Terms>
 inline double ThinPsiHorner(const ThinSeries& series, double a, double k)
 {
   double sum = 0.0;
@@ -266,7 +268,8 @@ double PsiWithZeta(double a, double b, const double* knownZeta)
   if (std::abs(k) < 1e-4)
   {
     // exp(-k u^2) expanded: the closed forms below divide by sqrt|k|. Truncation error < k^4 / 216.
-    return Moment(0, a) - k * Moment(2, a) + 0.5 * k * k * Moment(4, a) - (k * k * k / 6.0) * Moment(6, a);
+    return Moment(0, a) - k * Moment(2, a) + 0.5 * k * k * Moment(4, a) -
+      (k * k * k / 6.0) * Moment(6, a);
   }
   // Both closed forms come from completing the square in a u + k u^2; the exp(-(a+b)/2) factor
   // (the segment's transparency) may underflow harmlessly for thick segments.
@@ -286,7 +289,10 @@ double Psi(double a, double b)
   return PsiWithZeta(a, b, nullptr);
 }
 
-RGBA IntegrateLinearPiece(const TFValue& front, const TFValue& back, double length, double* depthOut)
+RGBA IntegrateLinearPiece(const TFValue& front,
+  const TFValue& back,
+  double length,
+  double* depthOut)
 {
   RGBA out;
   if (!(length > 0.0))
@@ -318,8 +324,12 @@ RGBA IntegrateLinearPiece(const TFValue& front, const TFValue& back, double leng
   return out;
 }
 
-RGBA IntegrateSegment(
-  const TransferFunction& tf, double sFront, double sBack, double length, IntegrationMode mode, double& depth)
+RGBA IntegrateSegment(const TransferFunction& tf,
+  double sFront,
+  double sBack,
+  double length,
+  IntegrationMode mode,
+  double& depth)
 {
   depth = 0.0;
   RGBA out;
@@ -402,8 +412,12 @@ RGBA IntegrateSegment(
   return out;
 }
 
-RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
-  IntegrationMode mode, IntervalHint& hint)
+RGBA IntegrateSegment(const TransferFunction& tf,
+  double sFront,
+  double sBack,
+  double length,
+  IntegrationMode mode,
+  IntervalHint& hint)
 {
   const std::vector<double>& x = tf.GetNodeScalars();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
@@ -419,7 +433,8 @@ RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, d
       const bool inside = lo < hi ? x[k] <= lo && hi <= x[k + 1] : x[k] <= lo && lo < x[k + 1];
       if (inside)
       {
-        return IntegrateLinearPiece(tf.EvaluateInInterval(k, sFront), tf.EvaluateInInterval(k, sBack), length);
+        return IntegrateLinearPiece(
+          tf.EvaluateInInterval(k, sFront), tf.EvaluateInInterval(k, sBack), length);
       }
     }
   }
@@ -431,7 +446,11 @@ RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, d
   return IntegrateSegment(tf, sFront, sBack, length, mode, depth);
 }
 
-RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length, IntegrationMode mode)
+RGBA IntegrateSegment(const TransferFunction& tf,
+  double sFront,
+  double sBack,
+  double length,
+  IntegrationMode mode)
 {
   double depth = 0.0;
   return IntegrateSegment(tf, sFront, sBack, length, mode, depth);
@@ -460,7 +479,8 @@ float PsiTable::TexelValue(int iFront, int iBack, int size)
 double PsiTable::Lookup(double gammaFront, double gammaBack) const
 {
   const int n = this->Size;
-  auto coord = [n](double g, int& i0, double& w) {
+  auto coord = [n](double g, int& i0, double& w)
+  {
     double u = g * n - 0.5;
     u = std::min(std::max(u, 0.0), static_cast<double>(n - 1));
     i0 = std::min(static_cast<int>(u), n - 2);

@@ -46,7 +46,8 @@ struct ProjectedTriangleVertex
   double BackDepth = 0.0;
   double FrontScalar = 0.0;
   double BackScalar = 0.0;
-  double FrontW = 1.0; ///< clip-space w of the front and back points (for perspective-correct interpolation)
+  double FrontW =
+    1.0; ///< clip-space w of the front and back points (for perspective-correct interpolation)
   double BackW = 1.0;
 };
 

@@ -1,10 +1,11 @@
 // uvrTransferFunction: a piecewise-linear colour and attenuation transfer function over a scalar.
 //
-// Nodes are kept sorted by scalar; each carries r, g, b in [0,1] and an attenuation tau >= 0 per unit
-// length (the VTK adapter sets tau = opacity / ScalarOpacityUnitDistance). Between two nodes every
-// component is linear in the scalar; outside [x_0, x_n-1] the end values hold (VTK's clamping default).
-// Two nodes may share a scalar (a step); a scalar exactly on a step evaluates to the later node.
-// Limits: no per-node midpoint/sharpness (VTK's extended node parameters); the adapter resamples those.
+// Nodes are kept sorted by scalar; each carries r, g, b in [0,1] and an attenuation tau >= 0 per
+// unit length (the VTK adapter sets tau = opacity / ScalarOpacityUnitDistance). Between two nodes
+// every component is linear in the scalar; outside [x_0, x_n-1] the end values hold (VTK's clamping
+// default). Two nodes may share a scalar (a step); a scalar exactly on a step evaluates to the
+// later node. Limits: no per-node midpoint/sharpness (VTK's extended node parameters); the adapter
+// resamples those.
 #ifndef uvrTransferFunction_h
 #define uvrTransferFunction_h
 

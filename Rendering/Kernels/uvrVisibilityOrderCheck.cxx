@@ -9,7 +9,11 @@
 
 namespace uvr
 {
-bool RayTetInterval(const TetMeshView& mesh, std::int64_t t, const Ray& ray, double& tIn, double& tOut)
+bool RayTetInterval(const TetMeshView& mesh,
+  std::int64_t t,
+  const Ray& ray,
+  double& tIn,
+  double& tOut)
 {
   const std::int64_t* tet = mesh.Tets + 4 * t;
   for (int i = 0; i < 4; ++i)
@@ -60,8 +64,10 @@ bool RayTetInterval(const TetMeshView& mesh, std::int64_t t, const Ray& ray, dou
   return tOut > tIn;
 }
 
-RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh, const std::vector<Ray>& rays,
-  const std::vector<std::int64_t>& orderBackToFront, double minimumLength)
+RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh,
+  const std::vector<Ray>& rays,
+  const std::vector<std::int64_t>& orderBackToFront,
+  double minimumLength)
 {
   RayOrderCheckResult result;
   result.Rays = static_cast<std::int64_t>(rays.size());
@@ -137,7 +143,8 @@ RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh, const std::vector<Ray
       const double ax = (lo[0] - ox[r]) * ix[r], bx = (hi[0] - ox[r]) * ix[r];
       const double ay = (lo[1] - oy[r]) * iy[r], by = (hi[1] - oy[r]) * iy[r];
       const double az = (lo[2] - oz[r]) * iz[r], bz = (hi[2] - oz[r]) * iz[r];
-      const double t0 = std::max(std::max(tmin[r], std::min(ax, bx)), std::max(std::min(ay, by), std::min(az, bz)));
+      const double t0 =
+        std::max(std::max(tmin[r], std::min(ax, bx)), std::max(std::min(ay, by), std::min(az, bz)));
       const double t1 = std::min(std::min(std::max(ax, bx), std::max(ay, by)), std::max(az, bz));
       // A box reject only: conservative by a relative margin.
       const bool m = t1 >= t0 - 1e-9 * (std::fabs(t0) + std::fabs(t1) + 1.0);

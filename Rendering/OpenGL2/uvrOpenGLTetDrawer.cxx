@@ -132,7 +132,8 @@ bool OpenGLTetDrawer::FitsTextureBuffers(const TetMeshView& mesh)
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &size);
     this->MaxTextureBufferSize = size;
   }
-  return mesh.NumberOfPoints <= this->MaxTextureBufferSize && mesh.NumberOfTets <= this->MaxTextureBufferSize;
+  return mesh.NumberOfPoints <= this->MaxTextureBufferSize &&
+    mesh.NumberOfTets <= this->MaxTextureBufferSize;
 }
 
 vtkIdType OpenGLTetDrawer::FilterDrawOrder(const std::vector<unsigned char>& visible)
@@ -155,8 +156,10 @@ vtkIdType OpenGLTetDrawer::FilterDrawOrder(const std::vector<unsigned char>& vis
   return total;
 }
 
-bool OpenGLTetDrawer::UploadMesh(
-  vtkWindow* window, const VTKVolumeInput& input, std::string& error, vtkIdType& bytesUploaded)
+bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
+  const VTKVolumeInput& input,
+  std::string& error,
+  vtkIdType& bytesUploaded)
 {
   const TetMeshView mesh = input.GetMesh().View();
   const bool cellScalars = input.GetCellScalars();
@@ -165,20 +168,27 @@ bool OpenGLTetDrawer::UploadMesh(
   const bool scalarsCurrent = this->GPUScalarsVersion == input.GetScalarsVersion();
   if (!this->FitsTextureBuffers(mesh))
   {
-    error = "The mesh (" + std::to_string(mesh.NumberOfPoints) + " points, " + std::to_string(mesh.NumberOfTets) +
-      " tets) exceeds this OpenGL's texture buffer size (" + std::to_string(this->MaxTextureBufferSize) +
-      "); use the CPU backend.";
+    error = "The mesh (" + std::to_string(mesh.NumberOfPoints) + " points, " +
+      std::to_string(mesh.NumberOfTets) + " tets) exceeds this OpenGL's texture buffer size (" +
+      std::to_string(this->MaxTextureBufferSize) + "); use the CPU backend.";
     return false;
   }
   auto upload = [window, &bytesUploaded](vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
-                  vtkSmartPointer<vtkTextureObject>& texture, const void* data, std::size_t bytes,
-                  unsigned int values, int components, int vtkType, unsigned int internalFormat) {
+                  vtkSmartPointer<vtkTextureObject>& texture,
+                  const void* data,
+                  std::size_t bytes,
+                  unsigned int values,
+                  int components,
+                  int vtkType,
+                  unsigned int internalFormat)
+  {
     if (!buffer)
     {
       buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
       buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
     }
-    if (!buffer->Upload(static_cast<const unsigned char*>(data), bytes, vtkOpenGLBufferObject::TextureBuffer))
+    if (!buffer->Upload(
+          static_cast<const unsigned char*>(data), bytes, vtkOpenGLBufferObject::TextureBuffer))
     {
       return false;
     }
@@ -195,7 +205,8 @@ bool OpenGLTetDrawer::UploadMesh(
   {
     if (!meshCurrent)
     {
-      // Floats relative to the bounding box's centre keep the precision of meshes far from the origin.
+      // Floats relative to the bounding box's centre keep the precision of meshes far from the
+      // origin.
       double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
       double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
       for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
@@ -220,8 +231,14 @@ bool OpenGLTetDrawer::UploadMesh(
       }
       texels[4 * p + 3] = cellScalars ? 0.0f : static_cast<float>(scalars[p]);
     }
-    if (!upload(this->PointBuffer, this->PointTexture, texels.data(), texels.size() * sizeof(float),
-          static_cast<unsigned int>(mesh.NumberOfPoints), 4, VTK_FLOAT, GL_RGBA32F))
+    if (!upload(this->PointBuffer,
+          this->PointTexture,
+          texels.data(),
+          texels.size() * sizeof(float),
+          static_cast<unsigned int>(mesh.NumberOfPoints),
+          4,
+          VTK_FLOAT,
+          GL_RGBA32F))
     {
       error = "Cannot upload the points.";
       return false;
@@ -230,10 +247,18 @@ bool OpenGLTetDrawer::UploadMesh(
   if (!meshCurrent)
   {
     std::vector<std::int32_t> ids(4 * static_cast<std::size_t>(mesh.NumberOfTets));
-    std::transform(mesh.Tets, mesh.Tets + ids.size(), ids.begin(),
+    std::transform(mesh.Tets,
+      mesh.Tets + ids.size(),
+      ids.begin(),
       [](std::int64_t id) { return static_cast<std::int32_t>(id); });
-    if (!upload(this->TetBuffer, this->TetTexture, ids.data(), ids.size() * sizeof(std::int32_t),
-          static_cast<unsigned int>(mesh.NumberOfTets), 4, VTK_INT, GL_RGBA32I))
+    if (!upload(this->TetBuffer,
+          this->TetTexture,
+          ids.data(),
+          ids.size() * sizeof(std::int32_t),
+          static_cast<unsigned int>(mesh.NumberOfTets),
+          4,
+          VTK_INT,
+          GL_RGBA32I))
     {
       error = "Cannot upload the tetrahedra.";
       return false;
@@ -245,11 +270,19 @@ bool OpenGLTetDrawer::UploadMesh(
     std::vector<float> values(cellScalars ? scalars.size() : 1, 0.0f);
     if (cellScalars)
     {
-      std::transform(
-        scalars.begin(), scalars.end(), values.begin(), [](double v) { return static_cast<float>(v); });
+      std::transform(scalars.begin(),
+        scalars.end(),
+        values.begin(),
+        [](double v) { return static_cast<float>(v); });
     }
-    if (!upload(this->CellScalarBuffer, this->CellScalarTexture, values.data(), values.size() * sizeof(float),
-          static_cast<unsigned int>(values.size()), 1, VTK_FLOAT, GL_R32F))
+    if (!upload(this->CellScalarBuffer,
+          this->CellScalarTexture,
+          values.data(),
+          values.size() * sizeof(float),
+          static_cast<unsigned int>(values.size()),
+          1,
+          VTK_FLOAT,
+          GL_R32F))
     {
       error = "Cannot upload the cell scalars.";
       return false;
@@ -266,14 +299,18 @@ bool OpenGLTetDrawer::BuildProgram(vtkWindow* window, bool withShirleyTuchman, b
   const std::string dec = "//VTK::System::Dec\n";
   const std::string method = withShirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
   std::string fs = uvrTetFS;
-  fs.replace(0, dec.size(),
+  fs.replace(0,
+    dec.size(),
     dec + method +
       (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
                    : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
   // The classification's exact orientation tests need doubles (core since OpenGL 4.0).
   std::string gs = uvrTetGS;
-  gs.replace(0, dec.size(),
-    dec + (withShirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method : std::string()));
+  gs.replace(0,
+    dec.size(),
+    dec +
+      (withShirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method
+                          : std::string()));
   this->Program = renWin->GetShaderCache()->ReadyShaderProgram(uvrTetVS, fs.c_str(), gs.c_str());
   this->ProgramUsesTexture = tfInTexture;
   this->ProgramShirleyTuchman = withShirleyTuchman;
@@ -285,8 +322,12 @@ bool OpenGLTetDrawer::BuildProgram(vtkWindow* window, bool withShirleyTuchman, b
   return this->Program && this->Program->GetCompiled();
 }
 
-vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput& input, const Settings& settings,
-  Stats& stats, std::string& error, std::string& warning)
+vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
+  VTKVolumeInput& input,
+  const Settings& settings,
+  Stats& stats,
+  std::string& error,
+  std::string& warning)
 {
   vtkOpenGLRenderWindow* renWin = frame.Window;
   const int width = frame.Width, height = frame.Height;
@@ -299,7 +340,8 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
   vtkMatrix4x4* modelToWorld = frame.ModelToWorld;
   // The sample grid of IMAGE_SPACE_EXACT is the frame's: the pixels drawn.
   SampleView view;
-  if (!ComputeSampleView(camera, modelToWorld, frame.Aspect, frame.Width, frame.Height, view, error))
+  if (!ComputeSampleView(
+        camera, modelToWorld, frame.Aspect, frame.Width, frame.Height, view, error))
   {
     return nullptr;
   }
@@ -344,12 +386,13 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
       this->Framebuffer->Resize(width, height);
     }
     const char* description = nullptr;
-    const bool complete =
-      this->Framebuffer->GetFrameBufferStatus(vtkOpenGLFramebufferObject::GetDrawMode(), description) != 0;
+    const bool complete = this->Framebuffer->GetFrameBufferStatus(
+                            vtkOpenGLFramebufferObject::GetDrawMode(), description) != 0;
     state->PopFramebufferBindings();
     if (!complete)
     {
-      error = std::string("Cannot create a floating-point framebuffer: ") + (description ? description : "unknown");
+      error = std::string("Cannot create a floating-point framebuffer: ") +
+        (description ? description : "unknown");
       this->Framebuffer = nullptr;
       return nullptr;
     }
@@ -364,8 +407,8 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     this->PsiTexture->SetInternalFormat(GL_R32F);
     this->PsiTexture->SetFormat(GL_RED);
     this->PsiTexture->SetDataType(GL_FLOAT);
-    this->PsiTexture->Create2DFromRaw(kPsiTableSize, kPsiTableSize, 1, VTK_FLOAT,
-      const_cast<float*>(table.GetTexels().data()));
+    this->PsiTexture->Create2DFromRaw(
+      kPsiTableSize, kPsiTableSize, 1, VTK_FLOAT, const_cast<float*>(table.GetTexels().data()));
     this->PsiTexture->SetMinificationFilter(vtkTextureObject::Linear);
     this->PsiTexture->SetMagnificationFilter(vtkTextureObject::Linear);
     this->PsiTexture->SetWrapS(vtkTextureObject::ClampToEdge);
@@ -408,9 +451,11 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     this->OrderTexture->SetContext(renWin);
     this->OrderTexture->SetInternalFormat(GL_R32I);
   }
-  if (!this->OrderBuffer->Upload(this->DrawOrder.data(), static_cast<std::size_t>(drawn),
+  if (!this->OrderBuffer->Upload(this->DrawOrder.data(),
+        static_cast<std::size_t>(drawn),
         vtkOpenGLBufferObject::TextureBuffer) ||
-    !this->OrderTexture->CreateTextureBuffer(static_cast<unsigned int>(drawn), 1, VTK_INT, this->OrderBuffer))
+    !this->OrderTexture->CreateTextureBuffer(
+      static_cast<unsigned int>(drawn), 1, VTK_INT, this->OrderBuffer))
   {
     error = "Cannot upload the visibility order.";
     return nullptr;
@@ -420,15 +465,18 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
   // 5. The tet program.
   const bool tfInTexture = nodes > kMaxUniformNodes;
   const bool shirleyTuchman = settings.ShirleyTuchman && !this->NoShaderDoubles;
-  if (!this->Program || this->ProgramUsesTexture != tfInTexture || this->ProgramShirleyTuchman != shirleyTuchman)
+  if (!this->Program || this->ProgramUsesTexture != tfInTexture ||
+    this->ProgramShirleyTuchman != shirleyTuchman)
   {
     // A context without doubles in shaders still draws, by back faces. The extension is asked
     // first, so that the usual case makes no failed compile; a compile that fails anyway
     // falls back the same way.
-    const bool built = shirleyTuchman && GLEW_ARB_gpu_shader_fp64 && this->BuildProgram(renWin, true, tfInTexture);
+    const bool built =
+      shirleyTuchman && GLEW_ARB_gpu_shader_fp64 && this->BuildProgram(renWin, true, tfInTexture);
     if (shirleyTuchman && !built)
     {
-      warning = "ProjectionMethod SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64 (doubles in shaders, OpenGL 4.0), "
+      warning = "ProjectionMethod SHIRLEY_TUCHMAN needs GL_ARB_gpu_shader_fp64 (doubles in "
+                "shaders, OpenGL 4.0), "
                 "which this context lacks; drawing with BACK_FACES instead.";
       this->NoShaderDoubles = true;
     }
@@ -470,7 +518,9 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
   program->SetUniformMatrix4x4("centredToClip", matrix);
   vtkNew<vtkMatrix4x4> inverseProjection;
   vtkMatrix4x4::Invert(projection, inverseProjection);
-  const char* columnNames[4] = { "inverseColumn0", "inverseColumn1", "inverseColumn2", "inverseColumn3" };
+  const char* columnNames[4] = {
+    "inverseColumn0", "inverseColumn1", "inverseColumn2", "inverseColumn3"
+  };
   for (int c = 0; c < 4; ++c)
   {
     float column[4];
@@ -492,8 +542,10 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
   }
   const double direction = std::sqrt(eye[0] * eye[0] + eye[1] * eye[1] + eye[2] * eye[2]);
   const double scale = std::abs(eye[3]) > 1e-12 * direction ? eye[3] : direction;
-  const float eyePoint[4] = { static_cast<float>(eye[0] / scale), static_cast<float>(eye[1] / scale),
-    static_cast<float>(eye[2] / scale), static_cast<float>(eye[3] / scale) };
+  const float eyePoint[4] = { static_cast<float>(eye[0] / scale),
+    static_cast<float>(eye[1] / scale),
+    static_cast<float>(eye[2] / scale),
+    static_cast<float>(eye[3] / scale) };
   program->SetUniform4f("eyePoint", eyePoint);
   program->SetUniformi("cellScalars", input.GetCellScalars() ? 1 : 0);
   program->SetUniformi("tfCount", nodes);
@@ -525,7 +577,8 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     this->OpaqueDepthTexture->SetInternalFormat(GL_R32F);
     this->OpaqueDepthTexture->SetFormat(GL_RED);
     this->OpaqueDepthTexture->SetDataType(GL_FLOAT);
-    this->OpaqueDepthTexture->Create2DFromRaw(width, height, 1, VTK_FLOAT, frame.OpaqueDepth.data());
+    this->OpaqueDepthTexture->Create2DFromRaw(
+      width, height, 1, VTK_FLOAT, frame.OpaqueDepth.data());
     ConfigureTexture(this->OpaqueDepthTexture);
     stats.UploadBytes += static_cast<vtkIdType>(frame.OpaqueDepth.size() * sizeof(float));
   }
@@ -548,11 +601,20 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
-    vtkTextureObject* textures[] = { this->PsiTexture, this->OrderTexture, this->TetTexture, this->PointTexture,
-      this->CellScalarTexture, opaque ? this->OpaqueDepthTexture.Get() : nullptr,
+    vtkTextureObject* textures[] = { this->PsiTexture,
+      this->OrderTexture,
+      this->TetTexture,
+      this->PointTexture,
+      this->CellScalarTexture,
+      opaque ? this->OpaqueDepthTexture.Get() : nullptr,
       tfInTexture ? this->TFTexture.Get() : nullptr };
-    const char* samplers[] = { "psiTexture", "orderTexture", "tetTexture", "pointTexture", "cellScalarTexture",
-      "opaqueDepth", "tfTexture" };
+    const char* samplers[] = { "psiTexture",
+      "orderTexture",
+      "tetTexture",
+      "pointTexture",
+      "cellScalarTexture",
+      "opaqueDepth",
+      "tfTexture" };
     for (int k = 0; k < 7; ++k)
     {
       if (textures[k])
@@ -593,16 +655,23 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
 
 void OpenGLTetDrawer::ReleaseGraphicsResources(vtkWindow* window)
 {
-  for (vtkTextureObject* texture : { this->PsiTexture.Get(), this->TFTexture.Get(), this->OpaqueDepthTexture.Get(),
-         this->PointTexture.Get(), this->TetTexture.Get(), this->CellScalarTexture.Get(), this->OrderTexture.Get() })
+  for (vtkTextureObject* texture : { this->PsiTexture.Get(),
+         this->TFTexture.Get(),
+         this->OpaqueDepthTexture.Get(),
+         this->PointTexture.Get(),
+         this->TetTexture.Get(),
+         this->CellScalarTexture.Get(),
+         this->OrderTexture.Get() })
   {
     if (texture)
     {
       texture->ReleaseGraphicsResources(window);
     }
   }
-  for (vtkOpenGLBufferObject* buffer :
-    { this->PointBuffer.Get(), this->TetBuffer.Get(), this->CellScalarBuffer.Get(), this->OrderBuffer.Get() })
+  for (vtkOpenGLBufferObject* buffer : { this->PointBuffer.Get(),
+         this->TetBuffer.Get(),
+         this->CellScalarBuffer.Get(),
+         this->OrderBuffer.Get() })
   {
     if (buffer)
     {

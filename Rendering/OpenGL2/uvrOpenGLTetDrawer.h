@@ -59,8 +59,12 @@ public:
   /// Draws the frame's volume. Returns the premultiplied image to composite, or nullptr: with
   /// `error` empty when no tet is visible, else why. `warning` is set once a context when
   /// SHIRLEY_TUCHMAN falls back to back faces.
-  vtkTextureObject* Draw(OpenGLVolumeFrame& frame, VTKVolumeInput& input, const Settings& settings, Stats& stats,
-    std::string& error, std::string& warning);
+  vtkTextureObject* Draw(OpenGLVolumeFrame& frame,
+    VTKVolumeInput& input,
+    const Settings& settings,
+    Stats& stats,
+    std::string& error,
+    std::string& warning);
 
   void ReleaseGraphicsResources(vtkWindow* window);
 
@@ -68,7 +72,10 @@ private:
   OpenGLTetDrawer(const OpenGLTetDrawer&) = delete;
   void operator=(const OpenGLTetDrawer&) = delete;
 
-  bool UploadMesh(vtkWindow* window, const VTKVolumeInput& input, std::string& error, vtkIdType& bytesUploaded);
+  bool UploadMesh(vtkWindow* window,
+    const VTKVolumeInput& input,
+    std::string& error,
+    vtkIdType& bytesUploaded);
   /// The order's visible tets into DrawOrder; returns how many.
   vtkIdType FilterDrawOrder(const std::vector<unsigned char>& visible);
   bool BuildProgram(vtkWindow* window, bool shirleyTuchman, bool tfInTexture);
@@ -88,7 +95,8 @@ private:
   vtkShaderProgram* Program = nullptr;             ///< owned by the context's shader cache
   bool ProgramUsesTexture = false;
   bool ProgramShirleyTuchman = false;
-  bool NoShaderDoubles = false; ///< the context lacks doubles in shaders: SHIRLEY_TUCHMAN draws back faces
+  bool NoShaderDoubles =
+    false; ///< the context lacks doubles in shaders: SHIRLEY_TUCHMAN draws back faces
 
   // The mesh on the GPU, as buffer textures.
   vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer; ///< RGBA32F: xyz - Centre, point scalar

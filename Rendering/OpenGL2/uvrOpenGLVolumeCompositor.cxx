@@ -31,12 +31,14 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
   }
   frame.State->PushReadFramebufferBinding();
   frame.State->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
-  glReadPixels(frame.Viewport[0], frame.Viewport[1], width, height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  glReadPixels(
+    frame.Viewport[0], frame.Viewport[1], width, height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
   const bool ok = glGetError() == GL_NO_ERROR;
   frame.State->PopReadFramebufferBinding();
   if (!ok)
   {
-    error = "Cannot read the depth buffer (a multisampled framebuffer?): opaque geometry is ignored.";
+    error =
+      "Cannot read the depth buffer (a multisampled framebuffer?): opaque geometry is ignored.";
     return false;
   }
   // Window depth to view depth through the projection's rows 2 and 3 (depth range [0, 1]).
@@ -63,7 +65,8 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
   return true;
 }
 
-vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& frame, const float* rgba)
+vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& frame,
+  const float* rgba)
 {
   if (!this->CPUTexture)
   {
@@ -73,7 +76,8 @@ vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& f
   this->CPUTexture->SetInternalFormat(GL_RGBA32F);
   this->CPUTexture->SetFormat(GL_RGBA);
   this->CPUTexture->SetDataType(GL_FLOAT);
-  if (!this->CPUTexture->Create2DFromRaw(frame.Width, frame.Height, 4, VTK_FLOAT, const_cast<float*>(rgba)))
+  if (!this->CPUTexture->Create2DFromRaw(
+        frame.Width, frame.Height, 4, VTK_FLOAT, const_cast<float*>(rgba)))
   {
     return nullptr;
   }
@@ -82,14 +86,17 @@ vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& f
   return this->CPUTexture;
 }
 
-bool OpenGLVolumeCompositor::Composite(const OpenGLVolumeFrame& frame, vtkTextureObject* image, std::string& error)
+bool OpenGLVolumeCompositor::Composite(const OpenGLVolumeFrame& frame,
+  vtkTextureObject* image,
+  std::string& error)
 {
   vtkOpenGLRenderWindow* window = frame.Window;
   if (!this->Quad)
   {
     std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
     vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", "uniform sampler2D volumeImage;\n");
-    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl", "  gl_FragData[0] = texture(volumeImage, texCoord);\n");
+    vtkShaderProgram::Substitute(
+      fs, "//VTK::FSQ::Impl", "  gl_FragData[0] = texture(volumeImage, texCoord);\n");
     this->Quad = std::make_unique<vtkOpenGLQuadHelper>(window, nullptr, fs.c_str(), "");
   }
   else
@@ -108,7 +115,8 @@ bool OpenGLVolumeCompositor::Composite(const OpenGLVolumeFrame& frame, vtkTextur
   frame.State->vtkglDisable(GL_DEPTH_TEST);
   frame.State->vtkglDepthMask(GL_FALSE);
   frame.State->vtkglEnable(GL_BLEND);
-  frame.State->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  frame.State->vtkglBlendFuncSeparate(
+    GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   this->Quad->Render();
   image->Deactivate();
   return true;

@@ -37,7 +37,8 @@ vtkStandardNewMacro(vtkMPVOProjectedTetrahedraMapper);
 // SortMode's values are the kernel's modes.
 static_assert(int(vtkMPVOProjectedTetrahedraMapper::MPVO) == int(uvr::MPVOSort::MPVO) &&
     int(vtkMPVOProjectedTetrahedraMapper::MPVONC) == int(uvr::MPVOSort::MPVONC) &&
-    int(vtkMPVOProjectedTetrahedraMapper::MPVONC_DEFER_BOUNDARY) == int(uvr::MPVOSort::MPVONCDeferBoundary) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MPVONC_DEFER_BOUNDARY) ==
+      int(uvr::MPVOSort::MPVONCDeferBoundary) &&
     int(vtkMPVOProjectedTetrahedraMapper::IMAGE_SPACE_EXACT) == int(uvr::MPVOSort::ImageSpaceExact),
   "sort modes");
 
@@ -87,8 +88,9 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
   auto* grid = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
   if (!grid)
   {
-    vtkErrorMacro("The input is a " << (this->GetInput() ? this->GetInput()->GetClassName() : "null")
-                                    << ", not a vtkUnstructuredGrid of tetrahedra.");
+    vtkErrorMacro("The input is a "
+      << (this->GetInput() ? this->GetInput()->GetClassName() : "null")
+      << ", not a vtkUnstructuredGrid of tetrahedra.");
     return false;
   }
   // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
@@ -109,12 +111,18 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
   }
 
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
-    input.GetTetrahedra(), this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input.GetTetrahedra(),
+    this->ScalarMode,
+    this->ArrayAccessMode,
+    this->ArrayId,
+    this->ArrayName,
+    cellFlag);
   if (!scalars)
   {
     vtkErrorMacro("No scalars to render: the input has no scalars"
-      << (this->ArrayName ? std::string(" and no array named '") + this->ArrayName + "'" : std::string()) << ".");
+      << (this->ArrayName ? std::string(" and no array named '") + this->ArrayName + "'"
+                          : std::string())
+      << ".");
     return false;
   }
   if (cellFlag == 2)
@@ -142,9 +150,10 @@ namespace
 bool IsSoftwareRenderer(const std::string& name)
 {
   std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  return lower.find("llvmpipe") != std::string::npos || lower.find("softpipe") != std::string::npos ||
-    lower.find("swrast") != std::string::npos;
+  std::transform(
+    lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower.find("llvmpipe") != std::string::npos ||
+    lower.find("softpipe") != std::string::npos || lower.find("swrast") != std::string::npos;
 }
 }
 
@@ -179,7 +188,8 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
     {
       vtkWarningMacro("The mesh (" << mesh.NumberOfPoints << " points, " << mesh.NumberOfTets
                                    << " tets) exceeds this OpenGL's texture buffer size ("
-                                   << impl.Drawer.GetMaxTextureBufferSize() << "): rendering with the CPU backend.");
+                                   << impl.Drawer.GetMaxTextureBufferSize()
+                                   << "): rendering with the CPU backend.");
       impl.WarnedTextureBuffer = true;
     }
     return CPU;
@@ -206,7 +216,8 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     vtkErrorMacro("This mapper needs an OpenGL render window (vtkOpenGLRenderWindow).");
     return;
   }
-  if (!this->GetInput() || this->GetInput()->GetNumberOfCells() == 0 || this->GetInput()->GetNumberOfPoints() == 0)
+  if (!this->GetInput() || this->GetInput()->GetNumberOfCells() == 0 ||
+    this->GetInput()->GetNumberOfPoints() == 0)
   {
     return;
   }
@@ -276,7 +287,8 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     vtkOpenGLState::ScopedglClearColor clearSaver(frame.State);
     vtkOpenGLState::ScopedglDepthMask depthMaskSaver(frame.State);
     vtkTextureObject* image = backend == CPU ? this->RenderCPU(frame) : this->RenderOpenGL(frame);
-    frame.State->vtkglViewport(frame.Viewport[0], frame.Viewport[1], frame.Viewport[2], frame.Viewport[3]);
+    frame.State->vtkglViewport(
+      frame.Viewport[0], frame.Viewport[1], frame.Viewport[2], frame.Viewport[3]);
     if (image && !impl.Compositor.Composite(frame, image, message))
     {
       vtkErrorMacro(<< message);
@@ -327,8 +339,8 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   // The walk still crosses fully transparent tets but skips their integration.
   caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
   caster.SetTransferFunction(frame.TF);
-  caster.SetIntegrationMode(
-    this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged : uvr::IntegrationMode::Exact);
+  caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
+                                                              : uvr::IntegrationMode::Exact);
   caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
   caster.SetTerminationAlpha(0.999);
   bool approximated = false;
@@ -339,11 +351,13 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   }
   if (approximated && !impl.WarnedCamera)
   {
-    vtkWarningMacro("The CPU backend does not model horizontal view angles, off-axis projections, window "
-                    "centres or view shears; it renders with a plain vertical view angle.");
+    vtkWarningMacro(
+      "The CPU backend does not model horizontal view angles, off-axis projections, window "
+      "centres or view shears; it renders with a plain vertical view angle.");
     impl.WarnedCamera = true;
   }
-  impl.Walk.SetFarLimitsFromViewDepths(frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data());
+  impl.Walk.SetFarLimitsFromViewDepths(
+    frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data());
   impl.CPUImage.resize(4 * static_cast<std::size_t>(frame.Width) * frame.Height);
   impl.Walk.Render(impl.CPUImage.data());
   impl.Walk.SetFarLimitsFromViewDepths(nullptr);
@@ -359,7 +373,8 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
 void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged") << "\n";
+  os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged")
+     << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
   os << indent << "SortMode: " << vtkMPVOVisibilitySort::GetSortModeName(this->SortMode) << "\n";

@@ -26,7 +26,8 @@
  * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than
  * tetrahedra (hexahedra, wedges, pyramids, prisms, polyhedra, quadratic cells) are split
  * crack-free by vtkCrackFreeTetrahedralize first, once, and again only when the input changes.
- * A tet with a NaN or infinite scalar is not drawn (transparent). Cell scalars are constant per tet.
+ * A tet with a NaN or infinite scalar is not drawn (transparent). Cell scalars are constant per
+ * tet.
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
  * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,
@@ -70,7 +71,8 @@ struct OpenGLVolumeFrame;
 }
 #endif
 
-class UVRRENDERINGOPENGL2_EXPORT vtkMPVOProjectedTetrahedraMapper : public vtkUnstructuredGridVolumeMapper
+class UVRRENDERINGOPENGL2_EXPORT vtkMPVOProjectedTetrahedraMapper
+  : public vtkUnstructuredGridVolumeMapper
 {
 public:
   static vtkMPVOProjectedTetrahedraMapper* New();
@@ -101,10 +103,10 @@ public:
 
   enum SortModes
   {
-    MPVO = 0,               ///< plain MPVO (exact for convex meshes)
-    MPVONC = 1,             ///< MPVONC: boundary sources released by depth (default)
+    MPVO = 0,                  ///< plain MPVO (exact for convex meshes)
+    MPVONC = 1,                ///< MPVONC: boundary sources released by depth (default)
     MPVONC_DEFER_BOUNDARY = 2, ///< also boundary cells that become ready later (slower)
-    IMAGE_SPACE_EXACT = 3      ///< MPVONC plus the boundary relations at the frame's pixels: exact there
+    IMAGE_SPACE_EXACT = 3 ///< MPVONC plus the boundary relations at the frame's pixels: exact there
   };
 
   ///@{
@@ -134,7 +136,7 @@ public:
 
   enum ProjectionMethods
   {
-    BACK_FACES = 0,     ///< each tet's back faces; the fragment intersects the ray with its 4 planes
+    BACK_FACES = 0, ///< each tet's back faces; the fragment intersects the ray with its 4 planes
     SHIRLEY_TUCHMAN = 1 ///< Shirley-Tuchman classes, thick vertex, ends interpolated per fragment
   };
 

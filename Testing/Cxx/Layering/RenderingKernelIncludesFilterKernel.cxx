@@ -1,3 +1,3 @@
 // Must not compile: a rendering kernel sees no tetrahedralization kernel (test build.Layering*).
-#include "uvrFaceAdjacency.h"
 #include "uvrCellSplit.h"
+#include "uvrFaceAdjacency.h"

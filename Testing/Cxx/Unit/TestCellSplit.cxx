@@ -45,7 +45,8 @@ struct Mesh : uvrtest::OwnedMesh
     uvr::CellSplitter splitter;
     for (const Cell& c : Cells)
     {
-      const uvr::CellSplitReport r = splitter.Split(c.Type, c.Nodes.data(), Points.data(), Tets, Steiner);
+      const uvr::CellSplitReport r =
+        splitter.Split(c.Type, c.Nodes.data(), Points.data(), Tets, Steiner);
       Check(r.Ok, "Split returned Ok");
       SteinerAdded += r.SteinerPointsAdded;
       Inverted += r.InvertedFixed;
@@ -58,11 +59,14 @@ struct Mesh : uvrtest::OwnedMesh
   // Steiner ids -1-k become new points appended after the global ones.
   void ResolveSteiner() { uvrtest::ResolveSteiner(Points, Tets, Steiner); }
 
-  uvr::TetMeshReport Verify(const Ids& boundary) const { return uvrtest::Verify(Points, Tets, &boundary); }
+  uvr::TetMeshReport Verify(const Ids& boundary) const
+  {
+    return uvrtest::Verify(Points, Tets, &boundary);
+  }
 };
 
-// Polygon faces (global ids) of all cells; those occurring once are the boundary, fanned by the rule.
-// Only valid when neighbours share whole faces (same polygon).
+// Polygon faces (global ids) of all cells; those occurring once are the boundary, fanned by the
+// rule. Only valid when neighbours share whole faces (same polygon).
 Ids BoundaryFromUnsharedFaces(const std::vector<Cell>& cells)
 {
   std::map<Ids, std::pair<int, Ids>> faces;
@@ -89,20 +93,23 @@ Ids BoundaryFromUnsharedFaces(const std::vector<Cell>& cells)
   {
     if (kv.second.first == 1)
     {
-      uvr::CellSplitter::AppendFanTriangulation(kv.second.second.data(), static_cast<int>(kv.second.second.size()), tris);
+      uvr::CellSplitter::AppendFanTriangulation(
+        kv.second.second.data(), static_cast<int>(kv.second.second.size()), tris);
     }
   }
   return tris;
 }
 
-// Volume enclosed by an outward triangulated surface (divergence theorem), independent of the split.
+// Volume enclosed by an outward triangulated surface (divergence theorem), independent of the
+// split.
 double SurfaceVolume(const Ids& tris, const double* points)
 {
   const double o[3] = { 0, 0, 0 };
   double v = 0;
   for (std::size_t t = 0; t + 2 < tris.size(); t += 3)
   {
-    v += uvr::SignedTetVolume(o, points + 3 * tris[t], points + 3 * tris[t + 1], points + 3 * tris[t + 2]);
+    v += uvr::SignedTetVolume(
+      o, points + 3 * tris[t], points + 3 * tris[t + 1], points + 3 * tris[t + 2]);
   }
   return v;
 }
@@ -112,7 +119,10 @@ double TetVolume(const Ids& tets, const double* points, int* nonPositive)
   double v = 0;
   for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
   {
-    const double* p[4] = { points + 3 * tets[t], points + 3 * tets[t + 1], points + 3 * tets[t + 2], points + 3 * tets[t + 3] };
+    const double* p[4] = { points + 3 * tets[t],
+      points + 3 * tets[t + 1],
+      points + 3 * tets[t + 2],
+      points + 3 * tets[t + 3] };
     *nonPositive += uvr::Orient3D(p[0], p[1], p[2], p[3]) <= 0;
     v += uvr::SignedTetVolume(p[0], p[1], p[2], p[3]);
   }
@@ -133,22 +143,54 @@ struct Canonical
 std::vector<Canonical> CanonicalCells()
 {
   std::vector<Canonical> cells;
-  cells.push_back({ "tetra", LinearCellType::Tetra, { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, 1.0 / 6, 1 });
-  cells.push_back({ "hexahedron", LinearCellType::Hexahedron,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } }, 1.0, 6 });
-  cells.push_back({ "voxel", LinearCellType::Voxel,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 }, { 1, 1, 1 } }, 1.0, 6 });
+  cells.push_back({ "tetra",
+    LinearCellType::Tetra,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
+    1.0 / 6,
+    1 });
+  cells.push_back({ "hexahedron",
+    LinearCellType::Hexahedron,
+    { { 0, 0, 0 },
+      { 1, 0, 0 },
+      { 1, 1, 0 },
+      { 0, 1, 0 },
+      { 0, 0, 1 },
+      { 1, 0, 1 },
+      { 1, 1, 1 },
+      { 0, 1, 1 } },
+    1.0,
+    6 });
+  cells.push_back({ "voxel",
+    LinearCellType::Voxel,
+    { { 0, 0, 0 },
+      { 1, 0, 0 },
+      { 0, 1, 0 },
+      { 1, 1, 0 },
+      { 0, 0, 1 },
+      { 1, 0, 1 },
+      { 0, 1, 1 },
+      { 1, 1, 1 } },
+    1.0,
+    6 });
   // VTK wedge: (0,1,2) normal points away from (3,4,5).
-  cells.push_back({ "wedge", LinearCellType::Wedge,
-    { { 0, 0, 0 }, { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 1 }, { 1, 0, 1 } }, 0.5, 3 });
-  cells.push_back({ "pyramid", LinearCellType::Pyramid,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } }, 1.0 / 3, 2 });
+  cells.push_back({ "wedge",
+    LinearCellType::Wedge,
+    { { 0, 0, 0 }, { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 1 }, { 1, 0, 1 } },
+    0.5,
+    3 });
+  cells.push_back({ "pyramid",
+    LinearCellType::Pyramid,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } },
+    1.0 / 3,
+    2 });
   const double pi = std::acos(-1.0);
   for (int n : { 5, 6 })
   {
     Canonical c{ n == 5 ? "pentagonal prism" : "hexagonal prism",
-      n == 5 ? LinearCellType::PentagonalPrism : LinearCellType::HexagonalPrism, {},
-      0.5 * n * std::sin(2 * pi / n), 3 * (n - 2) };
+      n == 5 ? LinearCellType::PentagonalPrism : LinearCellType::HexagonalPrism,
+      {},
+      0.5 * n * std::sin(2 * pi / n),
+      3 * (n - 2) };
     for (int z = 0; z < 2; ++z)
     {
       for (int i = 0; i < n; ++i)
@@ -179,11 +221,13 @@ Mesh OneCell(const Canonical& c, const std::vector<int>& perm)
 
 void TestOrientationConvention()
 {
-  const double a[3] = { 0, 0, 0 }, b[3] = { 1, 0, 0 }, c[3] = { 0, 1, 0 }, d[3] = { 0, 0, 1 }, e[3] = { 1, 1, 0 };
+  const double a[3] = { 0, 0, 0 }, b[3] = { 1, 0, 0 }, c[3] = { 0, 1, 0 }, d[3] = { 0, 0, 1 },
+               e[3] = { 1, 1, 0 };
   Check(uvr::Orient3D(a, b, c, d) == 1, "Orient3D(unit tet) == +1");
   Check(uvr::Orient3D(a, c, b, d) == -1, "Orient3D(swapped unit tet) == -1");
   Check(uvr::Orient3D(a, b, c, e) == 0, "Orient3D(coplanar) == 0");
-  Check(uvr::Collinear(a, b, b) && !uvr::Collinear(a, b, c), "Collinear on coincident / proper points");
+  Check(
+    uvr::Collinear(a, b, b) && !uvr::Collinear(a, b, c), "Collinear on coincident / proper points");
 }
 
 void TestCanonicalCells()
@@ -211,7 +255,8 @@ void TestCanonicalCells()
       const std::string what = std::string(c.Name) + " trial " + std::to_string(trial);
       if (trial == 0 || !hex)
       {
-        Check(tets == c.Tets, what + ": tet count " + std::to_string(tets) + " == " + std::to_string(c.Tets));
+        Check(tets == c.Tets,
+          what + ": tet count " + std::to_string(tets) + " == " + std::to_string(c.Tets));
       }
       else
       {
@@ -220,7 +265,8 @@ void TestCanonicalCells()
       Check(m.SteinerAdded == 0 && m.Inverted == 0 && m.Zero == 0 && m.SelfIntersecting == 0,
         what + ": no Steiner point, no inverted, no zero, not self-intersecting");
       int bad = 0;
-      Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), c.Volume, 1e-12), what + ": volume exact");
+      Check(
+        Near(TetVolume(m.Tets, m.Points.data(), &bad), c.Volume, 1e-12), what + ": volume exact");
       Check(bad == 0, what + ": all tets positive");
       const uvr::TetMeshReport r = m.Verify(boundary);
       Check(r.IsClean(), what + ": verifier clean: " + r.Summary());
@@ -242,7 +288,8 @@ void TestHandCases()
       std::sort(s.begin(), s.end());
       got.insert(s);
     }
-    Check(got == std::set<Ids>{ { 0, 1, 2, 4 }, { 0, 2, 3, 4 } }, "pyramid identity ids -> {0,1,2,4},{0,2,3,4}");
+    Check(got == std::set<Ids>{ { 0, 1, 2, 4 }, { 0, 2, 3, 4 } },
+      "pyramid identity ids -> {0,1,2,4},{0,2,3,4}");
   }
   // Hex whose diagonals all join nodes {0,2,5,7}: global ids make 0, then 2, 5, 7 the smallest.
   {
@@ -265,7 +312,8 @@ void TestHandCases()
       wrong += m.Tets.size() != 12;
       ++count;
     } while (std::next_permutation(perm.begin(), perm.end()));
-    Check(count == 720 && steiner == 0 && wrong == 0, "every wedge id order: 3 tets, no Steiner point");
+    Check(
+      count == 720 && steiner == 0 && wrong == 0, "every wedge id order: 3 tets, no Steiner point");
   }
 }
 
@@ -276,15 +324,20 @@ void TestMirroredHex()
   // Top and bottom swapped: the node order is a mirror image.
   m.Cells[0].Nodes = { 4, 5, 6, 7, 0, 1, 2, 3 };
   Ids boundary;
-  uvr::CellSplitter::AppendBoundaryTriangles(LinearCellType::Hexahedron, m.Cells[0].Nodes.data(), boundary);
-  Check(Near(SurfaceVolume(boundary, m.Points.data()), -1.0, 1e-12), "mirrored hex has inward faces");
+  uvr::CellSplitter::AppendBoundaryTriangles(
+    LinearCellType::Hexahedron, m.Cells[0].Nodes.data(), boundary);
+  Check(
+    Near(SurfaceVolume(boundary, m.Points.data()), -1.0, 1e-12), "mirrored hex has inward faces");
   uvr::CellSplitter splitter;
-  const uvr::CellSplitReport r = splitter.Split(m.Cells[0].Type, m.Cells[0].Nodes.data(), m.Points.data(), m.Tets, m.Steiner);
-  Check(r.Mirrored && r.InvertedFixed == r.TetsAppended && r.TetsAppended >= 5 && !r.SelfIntersecting,
+  const uvr::CellSplitReport r =
+    splitter.Split(m.Cells[0].Type, m.Cells[0].Nodes.data(), m.Points.data(), m.Tets, m.Steiner);
+  Check(
+    r.Mirrored && r.InvertedFixed == r.TetsAppended && r.TetsAppended >= 5 && !r.SelfIntersecting,
     "mirrored hex: reported mirrored, every tet re-oriented");
   m.ResolveSteiner();
   int bad = 0;
-  Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), 1.0, 1e-12) && bad == 0, "mirrored hex: volume 1, all positive");
+  Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), 1.0, 1e-12) && bad == 0,
+    "mirrored hex: volume 1, all positive");
   const uvr::TetMeshReport v = m.Verify(boundary);
   Check(v.IsClean(), "mirrored hex: boundary is the rule's triangulation: " + v.Summary());
 }
@@ -300,23 +353,27 @@ void TestCollapsedHex()
     for (int trial = 0; trial < 100; ++trial)
     {
       Mesh m = OneCell(cells[1], perm);
-      std::copy(m.Points.begin() + 3 * perm[7], m.Points.begin() + 3 * perm[7] + 3, m.Points.begin() + 3 * perm[6]);
+      std::copy(m.Points.begin() + 3 * perm[7],
+        m.Points.begin() + 3 * perm[7] + 3,
+        m.Points.begin() + 3 * perm[6]);
       if (repeated)
       {
         m.Cells[0].Nodes[6] = perm[7];
       }
       Ids boundary;
-      uvr::CellSplitter::AppendBoundaryTriangles(LinearCellType::Hexahedron, m.Cells[0].Nodes.data(), boundary);
+      uvr::CellSplitter::AppendBoundaryTriangles(
+        LinearCellType::Hexahedron, m.Cells[0].Nodes.data(), boundary);
       const double expected = SurfaceVolume(boundary, m.Points.data());
       m.SplitAll();
-      const std::string what = std::string("collapsed hex (") + (repeated ? "repeated id" : "coincident point") +
-        ") trial " + std::to_string(trial);
+      const std::string what = std::string("collapsed hex (") +
+        (repeated ? "repeated id" : "coincident point") + ") trial " + std::to_string(trial);
       // Some id orders pick the concave diagonal of the warped face (1,2,6,5), which makes the
       // surface coplanar with whole vertex stars; a centre point is then the valid way out.
       Check(m.Zero > 0 && m.Inverted == 0 && m.SteinerAdded <= 1 && m.SelfIntersecting == 0,
         what + ": drops zero-volume tets only");
       int bad = 0;
-      Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), expected, 1e-12) && bad == 0 && expected > 0.5,
+      Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), expected, 1e-12) && bad == 0 &&
+          expected > 0.5,
         what + ": keeps the volume, all positive");
       std::shuffle(perm.begin(), perm.end(), rng);
     }
@@ -354,7 +411,9 @@ void TestSchoenhardtWedge()
     uvr::CellSplitter splitter;
     const uvr::CellSplitReport r = splitter.SplitTriangulatedCell(
       m.Cells[0].Nodes.data(), 6, tris, 8, m.Points.data(), m.Tets, m.Steiner);
-    const std::string what = twisted < 0 ? "Schoenhardt wedge" : (twisted > 0 ? "convex-twisted cyclic wedge" : "cyclic-diagonal wedge");
+    const std::string what = twisted < 0
+      ? "Schoenhardt wedge"
+      : (twisted > 0 ? "convex-twisted cyclic wedge" : "cyclic-diagonal wedge");
     const int steiner = twisted > 0 ? 0 : 1;
     Check(r.Ok && r.SteinerPointsAdded == steiner && r.TetsAppended == (steiner ? 8 : 4) &&
         static_cast<int>(m.Steiner.size()) == steiner && !r.SelfIntersecting,
@@ -371,14 +430,16 @@ void TestSchoenhardtWedge()
           centre[k] += s.Weights[i] * m.Points[3 * s.PointIds[i] + k];
         }
       }
-      Check(s.PointIds.size() == 6 && Near(sum, 1.0, 1e-15) && Near(centre[0], s.Position[0], 1e-15) &&
-          Near(centre[2], s.Position[2], 1e-15),
+      Check(s.PointIds.size() == 6 && Near(sum, 1.0, 1e-15) &&
+          Near(centre[0], s.Position[0], 1e-15) && Near(centre[2], s.Position[2], 1e-15),
         what + ": Steiner weights interpolate its position");
-      Check(std::count(m.Tets.begin(), m.Tets.end(), std::int64_t(-1)) == 8, what + ": every tet uses Steiner id -1");
+      Check(std::count(m.Tets.begin(), m.Tets.end(), std::int64_t(-1)) == 8,
+        what + ": every tet uses Steiner id -1");
     }
     m.ResolveSteiner();
     int bad = 0;
-    Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), expected, 1e-12) && bad == 0, what + ": volume exact, positive");
+    Check(Near(TetVolume(m.Tets, m.Points.data(), &bad), expected, 1e-12) && bad == 0,
+      what + ": volume exact, positive");
     const uvr::TetMeshReport v = m.Verify(boundary);
     Check(v.IsClean(), what + ": conforming to its boundary: " + v.Summary());
   }
@@ -387,8 +448,10 @@ void TestSchoenhardtWedge()
     Mesh m = OneCell(cells[3], { 0, 1, 2, 3, 4, 5 });
     const int tris[] = { 0, 1, 2, 3, 5, 4, 0, 3, 4, 0, 4, 1, 1, 4, 5, 1, 5, 2, 2, 5, 0, 0, 5, 3 };
     uvr::CellSplitter splitter;
-    const uvr::CellSplitReport r = splitter.SplitTriangulatedCell(m.Cells[0].Nodes.data(), 6, tris, 8, m.Points.data(), m.Tets, m.Steiner);
-    Check(r.SteinerPointsAdded == 0 && r.TetsAppended == 3, "non-cyclic wedge diagonals: 3 tets, no Steiner point");
+    const uvr::CellSplitReport r = splitter.SplitTriangulatedCell(
+      m.Cells[0].Nodes.data(), 6, tris, 8, m.Points.data(), m.Tets, m.Steiner);
+    Check(r.SteinerPointsAdded == 0 && r.TetsAppended == 3,
+      "non-cyclic wedge diagonals: 3 tets, no Steiner point");
   }
 }
 
@@ -404,34 +467,56 @@ struct Placed
 Placed LeftHex()
 {
   return { LinearCellType::Hexahedron,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } } };
+    { { 0, 0, 0 },
+      { 1, 0, 0 },
+      { 1, 1, 0 },
+      { 0, 1, 0 },
+      { 0, 0, 1 },
+      { 1, 0, 1 },
+      { 1, 1, 1 },
+      { 0, 1, 1 } } };
 }
 Placed LeftWedge()
 {
-  return { LinearCellType::Wedge, { { 1, 1, 0 }, { 0, 1, 0 }, { 1, 1, 1 }, { 1, 0, 0 }, { 0, 0, 0 }, { 1, 0, 1 } } };
+  return { LinearCellType::Wedge,
+    { { 1, 1, 0 }, { 0, 1, 0 }, { 1, 1, 1 }, { 1, 0, 0 }, { 0, 0, 0 }, { 1, 0, 1 } } };
 }
 Placed RightHex()
 {
   return { LinearCellType::Hexahedron,
-    { { 1, 0, 0 }, { 2, 0, 0 }, { 2, 1, 0 }, { 1, 1, 0 }, { 1, 0, 1 }, { 2, 0, 1 }, { 2, 1, 1 }, { 1, 1, 1 } } };
+    { { 1, 0, 0 },
+      { 2, 0, 0 },
+      { 2, 1, 0 },
+      { 1, 1, 0 },
+      { 1, 0, 1 },
+      { 2, 0, 1 },
+      { 2, 1, 1 },
+      { 1, 1, 1 } } };
 }
 Placed RightWedge()
 {
-  return { LinearCellType::Wedge, { { 1, 0, 0 }, { 2, 0, 0 }, { 1, 0, 1 }, { 1, 1, 0 }, { 2, 1, 0 }, { 1, 1, 1 } } };
+  return { LinearCellType::Wedge,
+    { { 1, 0, 0 }, { 2, 0, 0 }, { 1, 0, 1 }, { 1, 1, 0 }, { 2, 1, 0 }, { 1, 1, 1 } } };
 }
 Placed RightPyramid()
 {
-  return { LinearCellType::Pyramid, { { 1, 0, 0 }, { 1, 1, 0 }, { 1, 1, 1 }, { 1, 0, 1 }, { 1.5, 0.5, 0.5 } } };
+  return { LinearCellType::Pyramid,
+    { { 1, 0, 0 }, { 1, 1, 0 }, { 1, 1, 1 }, { 1, 0, 1 }, { 1.5, 0.5, 0.5 } } };
 }
 
 double PlacedVolume(const Placed& p)
 {
-  return p.Type == LinearCellType::Hexahedron ? 1.0 : (p.Type == LinearCellType::Wedge ? 0.5 : 1.0 / 6);
+  return p.Type == LinearCellType::Hexahedron ? 1.0
+                                              : (p.Type == LinearCellType::Wedge ? 0.5 : 1.0 / 6);
 }
 
-// `alternative`: the right cell fans its faces from the LARGEST id instead (a deliberately broken rule),
-// so the test proves it can see a crack.
-bool PairIsConforming(const Placed& a, const Placed& b, const std::vector<int>& perm, bool alternative, std::string* why)
+// `alternative`: the right cell fans its faces from the LARGEST id instead (a deliberately broken
+// rule), so the test proves it can see a crack.
+bool PairIsConforming(const Placed& a,
+  const Placed& b,
+  const std::vector<int>& perm,
+  bool alternative,
+  std::string* why)
 {
   std::map<std::array<double, 3>, int> unique;
   std::vector<Cell> cells;
@@ -453,7 +538,8 @@ bool PairIsConforming(const Placed& a, const Placed& b, const std::vector<int>& 
   }
   m.Cells = cells;
   uvr::CellSplitter splitter;
-  uvr::CellSplitReport r = splitter.Split(cells[0].Type, cells[0].Nodes.data(), m.Points.data(), m.Tets, m.Steiner);
+  uvr::CellSplitReport r =
+    splitter.Split(cells[0].Type, cells[0].Nodes.data(), m.Points.data(), m.Tets, m.Steiner);
   int inverted = r.InvertedFixed;
   if (!alternative)
   {
@@ -471,17 +557,24 @@ bool PairIsConforming(const Placed& a, const Placed& b, const std::vector<int>& 
     std::vector<int> local;
     for (auto id : tris)
     {
-      local.push_back(static_cast<int>(std::find(negated.begin(), negated.end(), id) - negated.begin()));
+      local.push_back(
+        static_cast<int>(std::find(negated.begin(), negated.end(), id) - negated.begin()));
     }
-    r = splitter.SplitTriangulatedCell(cells[1].Nodes.data(), static_cast<int>(cells[1].Nodes.size()), local.data(),
-      static_cast<int>(local.size() / 3), m.Points.data(), m.Tets, m.Steiner);
+    r = splitter.SplitTriangulatedCell(cells[1].Nodes.data(),
+      static_cast<int>(cells[1].Nodes.size()),
+      local.data(),
+      static_cast<int>(local.size() / 3),
+      m.Points.data(),
+      m.Tets,
+      m.Steiner);
   }
   inverted += r.InvertedFixed;
   m.ResolveSteiner();
   const uvr::TetMeshReport v = m.Verify(BoundaryFromUnsharedFaces(cells));
   const double volume = PlacedVolume(a) + PlacedVolume(b);
   *why = v.Summary();
-  return v.IsClean() && inverted == 0 && Near(v.TotalVolume, volume, 1e-12) && v.InteriorTriangles > 0;
+  return v.IsClean() && inverted == 0 && Near(v.TotalVolume, volume, 1e-12) &&
+    v.InteriorTriangles > 0;
 }
 
 void TestPairs()
@@ -492,8 +585,10 @@ void TestPairs()
     Placed A, B;
   };
   // Right cells all attach on x = 1; a wedge on the left is mirrored from the right one.
-  const std::vector<Pair> pairs = { { "hex-hex", LeftHex(), RightHex() }, { "hex-wedge", LeftHex(), RightWedge() },
-    { "hex-pyramid", LeftHex(), RightPyramid() }, { "wedge-pyramid", LeftWedge(), RightPyramid() },
+  const std::vector<Pair> pairs = { { "hex-hex", LeftHex(), RightHex() },
+    { "hex-wedge", LeftHex(), RightWedge() },
+    { "hex-pyramid", LeftHex(), RightPyramid() },
+    { "wedge-pyramid", LeftWedge(), RightPyramid() },
     { "wedge-wedge", LeftWedge(), RightWedge() } };
   std::mt19937 rng(11);
   for (const Pair& p : pairs)
@@ -521,8 +616,10 @@ void TestPairs()
         more = trials + 1 < 3000;
       }
     }
-    Check(bad == 0, std::string(p.Name) + ": conforming for all " + std::to_string(trials) +
-        (exhaustive ? " permutations" : " random permutations") + (bad ? ", first failure: " + firstWhy : ""));
+    Check(bad == 0,
+      std::string(p.Name) + ": conforming for all " + std::to_string(trials) +
+        (exhaustive ? " permutations" : " random permutations") +
+        (bad ? ", first failure: " + firstWhy : ""));
 
     // Negative control: with the broken rule on one side, some permutations must crack.
     long cracked = 0;
@@ -533,7 +630,8 @@ void TestPairs()
       cracked += !PairIsConforming(p.A, p.B, perm, true, &why);
       std::shuffle(perm.begin(), perm.end(), rng);
     }
-    Check(cracked > 0, std::string(p.Name) + ": the verifier sees cracks when one side uses another rule");
+    Check(cracked > 0,
+      std::string(p.Name) + ": the verifier sees cracks when one side uses another rule");
   }
 }
 
@@ -588,14 +686,19 @@ void TestRandomHexMesh(unsigned seed)
     for (int j = 0; j < N; ++j)
       for (int i = 0; i < N; ++i)
       {
-        const std::int64_t h[8] = { gid[index(i, j, k)], gid[index(i + 1, j, k)], gid[index(i + 1, j + 1, k)],
-          gid[index(i, j + 1, k)], gid[index(i, j, k + 1)], gid[index(i + 1, j, k + 1)],
-          gid[index(i + 1, j + 1, k + 1)], gid[index(i, j + 1, k + 1)] };
+        const std::int64_t h[8] = { gid[index(i, j, k)],
+          gid[index(i + 1, j, k)],
+          gid[index(i + 1, j + 1, k)],
+          gid[index(i, j + 1, k)],
+          gid[index(i, j, k + 1)],
+          gid[index(i + 1, j, k + 1)],
+          gid[index(i + 1, j + 1, k + 1)],
+          gid[index(i, j + 1, k + 1)] };
         const int choice = kind(rng);
-        const auto minOf = [](std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) {
-          return std::min(std::min(a, b), std::min(c, d));
-        };
-        const std::int64_t bottomMin = minOf(h[0], h[1], h[2], h[3]), topMin = minOf(h[4], h[5], h[6], h[7]);
+        const auto minOf = [](std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d)
+        { return std::min(std::min(a, b), std::min(c, d)); };
+        const std::int64_t bottomMin = minOf(h[0], h[1], h[2], h[3]),
+                           topMin = minOf(h[4], h[5], h[6], h[7]);
         const bool diag02 = bottomMin == h[0] || bottomMin == h[2];
         const bool diag46 = topMin == h[4] || topMin == h[6];
         if (choice == 1 && diag02 == diag46)
@@ -624,11 +727,16 @@ void TestRandomHexMesh(unsigned seed)
           m.Points.insert(m.Points.end(), c, c + 3);
           boundaryMask.push_back(0);
           // Pyramid base normal points to the apex, i.e. the reversed outward hex face.
-          const int faces[6][4] = { { 0, 1, 2, 3 }, { 4, 7, 6, 5 }, { 0, 4, 5, 1 }, { 1, 5, 6, 2 }, { 2, 6, 7, 3 },
+          const int faces[6][4] = { { 0, 1, 2, 3 },
+            { 4, 7, 6, 5 },
+            { 0, 4, 5, 1 },
+            { 1, 5, 6, 2 },
+            { 2, 6, 7, 3 },
             { 3, 7, 4, 0 } };
           for (const auto& f : faces)
           {
-            m.Cells.push_back({ LinearCellType::Pyramid, { h[f[0]], h[f[1]], h[f[2]], h[f[3]], centre } });
+            m.Cells.push_back(
+              { LinearCellType::Pyramid, { h[f[0]], h[f[1]], h[f[2]], h[f[3]], centre } });
           }
         }
         else
@@ -654,7 +762,8 @@ void TestRandomHexMesh(unsigned seed)
       }
       if (mask)
       {
-        uvr::CellSplitter::AppendFanTriangulation(face.data(), static_cast<int>(face.size()), boundary);
+        uvr::CellSplitter::AppendFanTriangulation(
+          face.data(), static_cast<int>(face.size()), boundary);
       }
     }
   }
@@ -664,7 +773,8 @@ void TestRandomHexMesh(unsigned seed)
   Check(wedgeHexes > 0 && pyramidHexes > 0, what + ": contains all three cell types");
   Check(v.IsClean() && v.BoundaryGiven, what + ": verifier clean: " + v.Summary());
   Check(Near(v.TotalVolume, N * N * N, 1e-10), what + ": volume " + std::to_string(v.TotalVolume));
-  Check(m.SelfIntersecting == 0 && m.Inverted == 0, what + ": no self-intersecting cell, no inverted tet");
+  Check(m.SelfIntersecting == 0 && m.Inverted == 0,
+    what + ": no self-intersecting cell, no inverted tet");
 }
 
 // Jittered wedge columns: each grid square cut into two triangles, extruded in z. The jitter is
@@ -690,7 +800,8 @@ void TestRandomWedgeMesh(unsigned seed)
         const int g[3] = { i, j, k };
         for (int d = 0; d < 3; ++d)
         {
-          m.Points[3 * gid[index(i, j, k)] + d] = g[d] + ((g[d] == 0 || g[d] == N) ? 0.0 : jitter(rng));
+          m.Points[3 * gid[index(i, j, k)] + d] =
+            g[d] + ((g[d] == 0 || g[d] == N) ? 0.0 : jitter(rng));
         }
       }
   std::bernoulli_distribution flip(0.5);
@@ -702,8 +813,10 @@ void TestRandomWedgeMesh(unsigned seed)
       {
         const auto id = [&](int di, int dj, int dk) { return gid[index(i + di, j + dj, k + dk)]; };
         // Bottom triangles clockwise seen from above, so their normal points away from the top.
-        const int tri[2][3][2] = { { { 0, 0 }, { 1, 1 }, { 1, 0 } }, { { 0, 0 }, { 0, 1 }, { 1, 1 } } };
-        const int triB[2][3][2] = { { { 1, 0 }, { 0, 1 }, { 1, 1 } }, { { 0, 0 }, { 0, 1 }, { 1, 0 } } };
+        const int tri[2][3][2] = { { { 0, 0 }, { 1, 1 }, { 1, 0 } },
+          { { 0, 0 }, { 0, 1 }, { 1, 1 } } };
+        const int triB[2][3][2] = { { { 1, 0 }, { 0, 1 }, { 1, 1 } },
+          { { 0, 0 }, { 0, 1 }, { 1, 0 } } };
         for (const auto& t : (other ? triB : tri))
         {
           Ids w;
@@ -720,7 +833,8 @@ void TestRandomWedgeMesh(unsigned seed)
   const std::string what = "random wedge mesh seed " + std::to_string(seed);
   Check(v.IsClean(), what + ": verifier clean: " + v.Summary());
   Check(Near(v.TotalVolume, N * N * N, 1e-10), what + ": volume " + std::to_string(v.TotalVolume));
-  Check(m.SelfIntersecting == 0 && m.Inverted == 0, what + ": no self-intersecting cell, no inverted tet");
+  Check(m.SelfIntersecting == 0 && m.Inverted == 0,
+    what + ": no self-intersecting cell, no inverted tet");
 }
 }
 

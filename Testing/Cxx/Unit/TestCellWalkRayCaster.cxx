@@ -1,6 +1,7 @@
-// Unit tests for uvrCellWalkRayCaster on Kuhn-split cube grids: analytic chord lengths for axis-aligned
-// and diagonal views (rays exactly through vertices and edges), non-convex meshes, a linear scalar
-// field, an eye inside the mesh, clipping planes, flat and inverted tets. UVR_BENCH=1 prints a timing.
+// Unit tests for uvrCellWalkRayCaster on Kuhn-split cube grids: analytic chord lengths for
+// axis-aligned and diagonal views (rays exactly through vertices and edges), non-convex meshes, a
+// linear scalar field, an eye inside the mesh, clipping planes, flat and inverted tets. UVR_BENCH=1
+// prints a timing.
 #include "uvrCellWalkRayCaster.h"
 #include "uvrFaceAdjacency.h"
 #include "uvrRayIntegration.h"
@@ -62,9 +63,15 @@ struct Mesh : uvrtest::OwnedMesh
 };
 
 // n[0] x n[1] x n[2] cubes of size h from origin o, each split into the 6 Kuhn tets around its main
-// diagonal (conforming across cubes). keep(i,j,k) may drop cubes; invert swaps two vertices of each tet.
-void AddGrid(Mesh& m, const int n[3], const double o[3], double h, const std::function<double(const double*)>& scalar,
-  const std::function<bool(int, int, int)>& keep = nullptr, bool invert = false)
+// diagonal (conforming across cubes). keep(i,j,k) may drop cubes; invert swaps two vertices of each
+// tet.
+void AddGrid(Mesh& m,
+  const int n[3],
+  const double o[3],
+  double h,
+  const std::function<double(const double*)>& scalar,
+  const std::function<bool(int, int, int)>& keep = nullptr,
+  bool invert = false)
 {
   const std::int64_t base = static_cast<std::int64_t>(m.Points.size() / 3);
   for (int k = 0; k <= n[2]; ++k)
@@ -79,8 +86,11 @@ void AddGrid(Mesh& m, const int n[3], const double o[3], double h, const std::fu
       }
     }
   }
-  auto id = [&](int i, int j, int k) { return base + i + (n[0] + 1) * (j + (n[1] + 1) * static_cast<std::int64_t>(k)); };
-  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 } };
+  auto id = [&](int i, int j, int k)
+  { return base + i + (n[0] + 1) * (j + (n[1] + 1) * static_cast<std::int64_t>(k)); };
+  const int perms[6][3] = {
+    { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
+  };
   for (int k = 0; k < n[2]; ++k)
   {
     for (int j = 0; j < n[1]; ++j)
@@ -128,7 +138,8 @@ TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
   {
     d[k] = c.FocalPoint[k] - c.Position[k];
   }
-  auto norm = [](double* v) {
+  auto norm = [](double* v)
+  {
     const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     for (int k = 0; k < 3; ++k)
     {
@@ -137,10 +148,13 @@ TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
     return n;
   };
   norm(d);
-  double r[3] = { d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1], d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2],
+  double r[3] = { d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1],
+    d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2],
     d[0] * c.ViewUp[1] - d[1] * c.ViewUp[0] };
   norm(r);
-  const double u[3] = { r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2], r[0] * d[1] - r[1] * d[0] };
+  const double u[3] = {
+    r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2], r[0] * d[1] - r[1] * d[0]
+  };
   const double x = 2.0 * (i + 0.5) / w - 1.0;
   const double y = 2.0 * (j + 0.5) / h - 1.0;
   const double aspect = double(w) / h;
@@ -228,9 +242,16 @@ bool CleanStats(const uvr::RayCastStats& s, const char* what)
 }
 
 // Every pixel against 1 - exp(-tau L) for the analytic chord through the box. Rays lying exactly in
-// the box's boundary planes (onBoundary) may count as inside or outside, but must be all or nothing.
-void CheckUniformBox(const Mesh& m, const uvr::Camera& cam, int w, int h, double tau, const double lo[3],
-  const double hi[3], const char* what)
+// the box's boundary planes (onBoundary) may count as inside or outside, but must be all or
+// nothing.
+void CheckUniformBox(const Mesh& m,
+  const uvr::Camera& cam,
+  int w,
+  int h,
+  double tau,
+  const double lo[3],
+  const double hi[3],
+  const char* what)
 {
   uvr::CellWalkRayCaster rc;
   rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
@@ -290,12 +311,20 @@ void TestAxisViews()
     {
       Mesh m;
       const int dims[3] = { n, n, n };
-      AddGrid(m, dims, lo, 1.0 / n, [](const double*) { return 0.5; }, nullptr, invert);
+      AddGrid(
+        m, dims, lo, 1.0 / n, [](const double*) { return 0.5; }, nullptr, invert);
       m.BuildNeighbors();
       // Pixel centres at -0.5 + i/4: on the cube faces, every grid line and every Kuhn diagonal.
       const double eye[3] = { 0.375, 0.375, 5.0 };
       const double focal[3] = { 0.375, 0.375, 0.0 };
-      CheckUniformBox(m, Parallel(eye, focal, up, 1.0), 8, 8, 1.3, lo, hi, "axis view -z: alpha = 1 - exp(-tau L)");
+      CheckUniformBox(m,
+        Parallel(eye, focal, up, 1.0),
+        8,
+        8,
+        1.3,
+        lo,
+        hi,
+        "axis view -z: alpha = 1 - exp(-tau L)");
       const double eye2[3] = { 0.375, 0.375, -5.0 };
       CheckUniformBox(m, Parallel(eye2, focal, up, 1.0), 8, 8, 0.7, lo, hi, "axis view +z");
       const double eye3[3] = { 6.0, 0.375, 0.375 };
@@ -321,13 +350,16 @@ void TestDiagonalView()
     const double eye[3] = { 4.0, 4.0, 4.0 };
     const double focal[3] = { 0.5, 0.5, 0.5 };
     const double up[3] = { 0, 0, 1 };
-    CheckUniformBox(m, Parallel(eye, focal, up, 1.0), 33, 33, 1.1, lo, hi, "diagonal view through vertices");
+    CheckUniformBox(
+      m, Parallel(eye, focal, up, 1.0), 33, 33, 1.1, lo, hi, "diagonal view through vertices");
     uvr::CellWalkRayCaster rc;
     rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
     rc.SetTransferFunction(Constant(1.1));
     rc.SetCamera(Parallel(eye, focal, up, 1.0), 33, 33);
     Check(std::abs(rc.CastPixel(16, 16).A - -std::expm1(-1.1 * std::sqrt(3.0))) < 1e-6,
-      "diagonal ray: chord sqrt(3)", rc.CastPixel(16, 16).A, -std::expm1(-1.1 * std::sqrt(3.0)));
+      "diagonal ray: chord sqrt(3)",
+      rc.CastPixel(16, 16).A,
+      -std::expm1(-1.1 * std::sqrt(3.0)));
     // A general perspective view.
     uvr::Camera c;
     const double e2[3] = { 2.3, -1.4, 1.9 };
@@ -385,7 +417,13 @@ void TestNonConvex()
   // A C-shaped single component: the ray at x in (1, 2) leaves it and re-enters.
   Mesh c;
   const int dims[3] = { 2, 1, 3 };
-  AddGrid(c, dims, lo, 1.0, [](const double*) { return 0.5; }, [](int i, int, int k) { return !(i == 1 && k == 1); });
+  AddGrid(
+    c,
+    dims,
+    lo,
+    1.0,
+    [](const double*) { return 0.5; },
+    [](int i, int, int k) { return !(i == 1 && k == 1); });
   c.BuildNeighbors();
   uvr::CellWalkRayCaster rc2;
   rc2.SetMesh(c.View(), c.Neighbors, c.Scalars.data());
@@ -469,7 +507,9 @@ void TestLinearField()
         {
           Check(std::abs(got.R - want.R) < 1e-6 && std::abs(got.G - want.G) < 1e-6 &&
               std::abs(got.B - want.B) < 1e-6 && std::abs(got.A - want.A) < 1e-6,
-            "linear field: walk = exact chord integral", got.A, want.A);
+            "linear field: walk = exact chord integral",
+            got.A,
+            want.A);
         }
         else
         {
@@ -567,15 +607,19 @@ void TestDegenerate()
       m.Tets.insert(m.Tets.end(), tet, tet + 4);
     }
   }
-  Check(m.Tets.size() / 4 == nt + 2, "two flat tets added", double(m.Tets.size() / 4), double(nt + 2));
+  Check(
+    m.Tets.size() / 4 == nt + 2, "two flat tets added", double(m.Tets.size() / 4), double(nt + 2));
   m.BuildNeighbors();
   const double up[3] = { 0, 1, 0 };
   const double eye[3] = { 0.375, 0.375, 5.0 };
   const double focal[3] = { 0.375, 0.375, 0.0 };
-  CheckUniformBox(m, Parallel(eye, focal, up, 1.0), 8, 8, 1.3, lo, hi, "flat tets on the entry face");
-  CheckUniformBox(m, Parallel(eye, focal, up, 1.0), 29, 31, 1.3, lo, hi, "flat tets, off-grid pixels");
+  CheckUniformBox(
+    m, Parallel(eye, focal, up, 1.0), 8, 8, 1.3, lo, hi, "flat tets on the entry face");
+  CheckUniformBox(
+    m, Parallel(eye, focal, up, 1.0), 29, 31, 1.3, lo, hi, "flat tets, off-grid pixels");
   const double eye2[3] = { 0.375, 0.375, -5.0 };
-  CheckUniformBox(m, Parallel(eye2, focal, up, 1.0), 29, 31, 1.3, lo, hi, "flat tets on the exit face");
+  CheckUniformBox(
+    m, Parallel(eye2, focal, up, 1.0), 29, 31, 1.3, lo, hi, "flat tets on the exit face");
   const double eye3[3] = { 2.0, 1.5, 3.0 };
   const double focal3[3] = { 0.5, 0.5, 0.5 };
   CheckUniformBox(m, Parallel(eye3, focal3, up, 1.0), 29, 31, 1.3, lo, hi, "flat tets, oblique");
@@ -603,11 +647,15 @@ void TestImageAndTermination()
   const double a = -std::expm1(-0.6);
   const std::size_t in = 4 * (4 * 8 + 4);  // x = y = 0.5
   const std::size_t out = 4 * (0 * 8 + 0); // x = y = -0.5
-  Check(std::abs(image[in + 0] - (0.9 * a + (1 - a) * 0.1)) < 1e-6, "over background: red", image[in], 0.9 * a + (1 - a) * 0.1);
+  Check(std::abs(image[in + 0] - (0.9 * a + (1 - a) * 0.1)) < 1e-6,
+    "over background: red",
+    image[in],
+    0.9 * a + (1 - a) * 0.1);
   Check(std::abs(image[in + 2] - (0.1 * a + (1 - a) * 1.0)) < 1e-6, "over background: blue");
   Check(std::abs(image[in + 3] - a) < 1e-6, "image alpha = volume alpha");
   Check(std::abs(volume[in + 1] - 0.5 * a) < 1e-6, "raw volume premultiplied green");
-  Check(image[out + 0] == 0.1f && image[out + 2] == 1.0f && image[out + 3] == 0.0f, "background where empty");
+  Check(image[out + 0] == 0.1f && image[out + 2] == 1.0f && image[out + 3] == 0.0f,
+    "background where empty");
   // Rows rendered separately (as threads would) give the same image.
   std::vector<float> rows(image.size(), -1.0f);
   rc.RenderRows(0, 3, rows.data());
@@ -617,18 +665,24 @@ void TestImageAndTermination()
   rc.SetTransferFunction(Constant(50.0));
   uvr::RayCastStats stats;
   const uvr::RGBA thick = rc.CastPixel(4, 4, &stats);
-  Check(thick.A >= 0.995 && thick.A <= 1.0, "thick: alpha reaches the termination threshold", thick.A, 0.995);
-  Check(stats.EarlyTerminations == 1, "thick: the ray terminated early", double(stats.EarlyTerminations), 1);
+  Check(thick.A >= 0.995 && thick.A <= 1.0,
+    "thick: alpha reaches the termination threshold",
+    thick.A,
+    0.995);
+  Check(stats.EarlyTerminations == 1,
+    "thick: the ray terminated early",
+    double(stats.EarlyTerminations),
+    1);
   // Degenerate cameras are refused.
   uvr::Camera bad = Parallel(eye, eye, up, 1.0);
   Check(!rc.SetCamera(bad, 8, 8), "eye == focal point is refused");
   Check(!rc.SetCamera(Parallel(eye, focal, up, 1.0), 0, 8), "zero width is refused");
 }
 
-// Per-pixel far limits (opaque geometry): a limit halfway along each pixel's chord through a uniform
-// cube halves its optical depth exactly, in parallel and perspective views; limits before the entry
-// empty the pixel, limits beyond the exit and NaN change nothing; DistanceOfViewDepth agrees with the
-// test's own rays. A NaN scalar makes its tets transparent.
+// Per-pixel far limits (opaque geometry): a limit halfway along each pixel's chord through a
+// uniform cube halves its optical depth exactly, in parallel and perspective views; limits before
+// the entry empty the pixel, limits beyond the exit and NaN change nothing; DistanceOfViewDepth
+// agrees with the test's own rays. A NaN scalar makes its tets transparent.
 void TestFarLimits()
 {
   const double lo[3] = { 0, 0, 0 };
@@ -679,7 +733,8 @@ void TestFarLimits()
         half[p] = static_cast<float>(hit ? 0.5 * (t0 + t1) : 1.0);
         before[p] = static_cast<float>(hit ? t0 - 0.01 : 1.0);
         beyond[p] = static_cast<float>(hit ? t1 + 0.01 : 1.0);
-        // The kernel's depth conversion against the test's ray: view depth = t * (D . view direction).
+        // The kernel's depth conversion against the test's ray: view depth = t * (D . view
+        // direction).
         double vd[3];
         double n = 0.0;
         for (int k = 0; k < 3; ++k)
@@ -690,8 +745,10 @@ void TestFarLimits()
         n = std::sqrt(n);
         const double cosine = (ray.D[0] * vd[0] + ray.D[1] * vd[1] + ray.D[2] * vd[2]) / n;
         const double t = 2.5;
-        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12, "DistanceOfViewDepth",
-          rc.DistanceOfViewDepth(i, j, t * cosine), t);
+        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12,
+          "DistanceOfViewDepth",
+          rc.DistanceOfViewDepth(i, j, t * cosine),
+          t);
       }
     }
     Check(covered > w * h / 8, "far limits: the view covers pixels", covered, w * h / 8);
@@ -701,14 +758,17 @@ void TestFarLimits()
     for (std::size_t p = 0; p < half.size(); ++p)
     {
       const double depth = -std::log1p(-static_cast<double>(image[4 * p + 3]));
-      Check(std::abs(depth - 0.5 * tau * chord[p]) < 1e-5, "a limit halfway halves the optical depth", depth,
+      Check(std::abs(depth - 0.5 * tau * chord[p]) < 1e-5,
+        "a limit halfway halves the optical depth",
+        depth,
         0.5 * tau * chord[p]);
     }
     const int pi = w / 2;
     const int pj = h / 2;
     const std::size_t pc = static_cast<std::size_t>(pj) * w + pi;
     Check(chord[pc] > 0.5, "far limits: the centre pixel crosses the cube", chord[pc], 0.5);
-    Check(std::abs(rc.CastPixel(pi, pj).A - image[4 * pc + 3]) < 1e-6, "CastPixel honours the far limits");
+    Check(std::abs(rc.CastPixel(pi, pj).A - image[4 * pc + 3]) < 1e-6,
+      "CastPixel honours the far limits");
     rc.SetPixelFarLimits(before.data());
     rc.Render(image);
     double most = 0.0;
@@ -724,11 +784,14 @@ void TestFarLimits()
       for (std::size_t p = 0; p < half.size(); ++p)
       {
         Check(std::abs(image[4 * p + 3] - -std::expm1(-tau * chord[p])) < 1e-6,
-          "limits beyond the exit (or NaN) change nothing", image[4 * p + 3], -std::expm1(-tau * chord[p]));
+          "limits beyond the exit (or NaN) change nothing",
+          image[4 * p + 3],
+          -std::expm1(-tau * chord[p]));
       }
     }
     rc.SetPixelFarLimits(nullptr);
-    Check(std::abs(rc.CastPixel(pi, pj).A - -std::expm1(-tau * chord[pc])) < 1e-6, "nullptr removes the limits");
+    Check(std::abs(rc.CastPixel(pi, pj).A - -std::expm1(-tau * chord[pc])) < 1e-6,
+      "nullptr removes the limits");
   }
   // A NaN scalar: the tets around the point are transparent, the others not.
   Mesh nan = m;
@@ -749,10 +812,10 @@ void TestFarLimits()
     finite = finite && std::isfinite(v);
   }
   Check(finite, "NaN scalar: the image stays finite");
-  // Pixel (5, 5) runs down x = y = 0.34375, local (u, u) = (0.03125, 0.03125) in the cube column (1, 1):
-  // all 6 tets of cube (1, 1, 1) use the NaN point (their corner 0); in cube (1, 1, 0) it is corner
-  // (0, 0, 1), used by the 2 tets whose Kuhn path starts along z, which the ray is in for local z > u.
-  // What stays: cube (1, 1, 2) and the first u of cube (1, 1, 0).
+  // Pixel (5, 5) runs down x = y = 0.34375, local (u, u) = (0.03125, 0.03125) in the cube column
+  // (1, 1): all 6 tets of cube (1, 1, 1) use the NaN point (their corner 0); in cube (1, 1, 0) it
+  // is corner (0, 0, 1), used by the 2 tets whose Kuhn path starts along z, which the ray is in for
+  // local z > u. What stays: cube (1, 1, 2) and the first u of cube (1, 1, 0).
   const double got = -std::log1p(-static_cast<double>(image[4 * (5 * 16 + 5) + 3]));
   const double want = tau * (1.0 + 0.03125) / 3.0;
   Check(std::abs(got - want) < 1e-6, "NaN scalar: its tets are transparent", got, want);
@@ -776,12 +839,16 @@ void TestSeams()
   const double eye[3] = { -5.0, 1.03, 0.97 };
   const double focal[3] = { 2.0, 1.03, 0.97 };
   const double up[3] = { 0, 0, 1 };
-  auto render = [&](const Mesh& m, const std::vector<std::int64_t>& neighbors, const std::int64_t* joined,
-                  std::vector<float>& image) {
+  auto render = [&](const Mesh& m,
+                  const std::vector<std::int64_t>& neighbors,
+                  const std::int64_t* joined,
+                  std::vector<float>& image)
+  {
     uvr::CellWalkRayCaster rc;
     rc.SetMesh(m.View(), neighbors, m.Scalars.data(), joined);
     rc.SetTransferFunction(tf);
-    rc.SetCamera(Parallel(eye, focal, up, 1.2), 17, 17); // odd: the middle rows run in the cube faces
+    rc.SetCamera(
+      Parallel(eye, focal, up, 1.2), 17, 17); // odd: the middle rows run in the cube faces
     return rc.Render(image);
   };
   Mesh merged;
@@ -797,27 +864,42 @@ void TestSeams()
     Mesh seam;
     AddGrid(seam, n, o0, 1.0, field);
     const std::size_t half = seam.Scalars.size();
-    AddGrid(seam, n, o1, 1.0, [&](const double* p) {
-      return jump == 0 ? field(p) : jump == 1 ? field(p) + 0.5 : std::numeric_limits<double>::quiet_NaN();
-    });
+    AddGrid(seam,
+      n,
+      o1,
+      1.0,
+      [&](const double* p)
+      {
+        return jump == 0 ? field(p)
+          : jump == 1    ? field(p) + 0.5
+                         : std::numeric_limits<double>::quiet_NaN();
+      });
     uvr::FaceAdjacency adjacency;
     adjacency.Build(seam.View());
-    Check(adjacency.GetNumberOfJoinedSeamFaces() == 16, "the seam's 8 triangles are joined",
-      static_cast<double>(adjacency.GetNumberOfJoinedSeamFaces()), 16.0);
+    Check(adjacency.GetNumberOfJoinedSeamFaces() == 16,
+      "the seam's 8 triangles are joined",
+      static_cast<double>(adjacency.GetNumberOfJoinedSeamFaces()),
+      16.0);
     std::vector<float> image, expected;
-    const uvr::RayCastStats stats = render(seam, adjacency.Neighbors(), adjacency.JoinedTets().data(), image);
+    const uvr::RayCastStats stats =
+      render(seam, adjacency.Neighbors(), adjacency.JoinedTets().data(), image);
     Check(stats.DeadEnds == 0, "seam: no dead ends", static_cast<double>(stats.DeadEnds), 0.0);
     if (jump == 0)
     {
       const uvr::RayCastStats whole = render(merged, merged.Neighbors, nullptr, expected);
-      Check(stats.Entries == whole.Entries, "continuous across the seam: one walk a ray, as merged",
-        static_cast<double>(stats.Entries), static_cast<double>(whole.Entries));
+      Check(stats.Entries == whole.Entries,
+        "continuous across the seam: one walk a ray, as merged",
+        static_cast<double>(stats.Entries),
+        static_cast<double>(whole.Entries));
     }
     else
     {
-      // The second block alone, with the values it has in the seam mesh, composited behind the first.
+      // The second block alone, with the values it has in the seam mesh, composited behind the
+      // first.
       Mesh back = second;
-      std::copy(seam.Scalars.begin() + static_cast<std::ptrdiff_t>(half), seam.Scalars.end(), back.Scalars.begin());
+      std::copy(seam.Scalars.begin() + static_cast<std::ptrdiff_t>(half),
+        seam.Scalars.end(),
+        back.Scalars.begin());
       std::vector<float> front, behind;
       render(first, first.Neighbors, nullptr, front);
       render(back, back.Neighbors, nullptr, behind);
@@ -837,7 +919,8 @@ void TestSeams()
       worst = std::max(worst, static_cast<double>(std::abs(image[v] - expected[v])));
     }
     const char* what[3] = { "continuous seam: the merged block's picture",
-      "a jump across the seam: each side's own values", "NaN on one side of the seam: that side transparent" };
+      "a jump across the seam: each side's own values",
+      "NaN on one side of the seam: that side transparent" };
     Check(worst < 2e-6, what[jump], worst, 0.0);
   }
 }
@@ -874,9 +957,13 @@ void Bench()
   const auto t1 = std::chrono::steady_clock::now();
   const uvr::RayCastStats s = rc.Render(image);
   const auto t2 = std::chrono::steady_clock::now();
-  std::printf("bench: %zu tets, %zu boundary faces, 64x64: SetCamera %.2f ms, Render %.2f ms, %lld steps\n",
-    m.Tets.size() / 4, rc.GetNumberOfBoundaryFaces(), std::chrono::duration<double, std::milli>(t1 - t0).count(),
-    std::chrono::duration<double, std::milli>(t2 - t1).count(), static_cast<long long>(s.Steps));
+  std::printf(
+    "bench: %zu tets, %zu boundary faces, 64x64: SetCamera %.2f ms, Render %.2f ms, %lld steps\n",
+    m.Tets.size() / 4,
+    rc.GetNumberOfBoundaryFaces(),
+    std::chrono::duration<double, std::milli>(t1 - t0).count(),
+    std::chrono::duration<double, std::milli>(t2 - t1).count(),
+    static_cast<long long>(s.Steps));
 }
 }
 

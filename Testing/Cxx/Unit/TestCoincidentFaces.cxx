@@ -7,7 +7,8 @@
 
 namespace
 {
-std::int64_t Count(const std::vector<std::vector<std::int64_t>>& faces, const std::vector<std::int64_t>& map,
+std::int64_t Count(const std::vector<std::vector<std::int64_t>>& faces,
+  const std::vector<std::int64_t>& map,
   bool collapseRepeats = false)
 {
   std::vector<std::int64_t> ids, offsets(1, 0);
@@ -16,8 +17,11 @@ std::int64_t Count(const std::vector<std::vector<std::int64_t>>& faces, const st
     ids.insert(ids.end(), face.begin(), face.end());
     offsets.push_back(static_cast<std::int64_t>(ids.size()));
   }
-  return uvr::CountCoincidentFaces(
-    ids.data(), offsets.data(), static_cast<std::int64_t>(faces.size()), map.data(), collapseRepeats);
+  return uvr::CountCoincidentFaces(ids.data(),
+    offsets.data(),
+    static_cast<std::int64_t>(faces.size()),
+    map.data(),
+    collapseRepeats);
 }
 
 std::vector<std::int64_t> Identity(int n)
@@ -48,13 +52,15 @@ int main()
   Check(Count({ { 0, 1, 2 }, { 3, 4, 5 }, { 8, 7, 6 } }, seam) == 3, "three faces at one place");
   // The same ids twice (a non-manifold face used twice) do not lie on another face with other ids.
   Check(Count({ { 0, 1, 2 }, { 2, 1, 0 } }, Identity(3)) == 0, "one face listed twice");
-  Check(Count({ { 0, 1, 2 }, { 2, 1, 0 }, { 3, 4, 5 } }, seam) == 3, "a face listed twice and its seam twin");
+  Check(Count({ { 0, 1, 2 }, { 2, 1, 0 }, { 3, 4, 5 } }, seam) == 3,
+    "a face listed twice and its seam twin");
   // A quadrilateral collapsed to a triangle (ids 1 twice) on a triangle: only with collapseRepeats.
   std::vector<std::int64_t> collapsed = Identity(7);
   collapsed[4] = 0;
   collapsed[5] = 1;
   collapsed[6] = 2;
-  Check(Count({ { 0, 1, 1, 2 }, { 4, 5, 6 } }, collapsed, true) == 2, "a collapsed quad on a triangle");
+  Check(
+    Count({ { 0, 1, 1, 2 }, { 4, 5, 6 } }, collapsed, true) == 2, "a collapsed quad on a triangle");
   Check(Count({ { 0, 1, 1, 2 }, { 4, 5, 6 } }, collapsed, false) == 0, "repeats kept: no match");
   // Quadrilaterals of two glued blocks.
   std::vector<std::int64_t> glued = Identity(8);
@@ -62,7 +68,8 @@ int main()
   {
     glued[i] = i - 4;
   }
-  Check(Count({ { 0, 1, 2, 3 }, { 7, 6, 5, 4 }, { 0, 1, 5, 4 } }, glued) == 2, "glued quadrilaterals");
+  Check(
+    Count({ { 0, 1, 2, 3 }, { 7, 6, 5, 4 }, { 0, 1, 5, 4 } }, glued) == 2, "glued quadrilaterals");
   Check(Count({}, Identity(1)) == 0, "no faces");
   return uvrtest::Finish("TestCoincidentFaces");
 }

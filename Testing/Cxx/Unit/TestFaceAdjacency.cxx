@@ -33,7 +33,8 @@ bool PlanesOriented(const OwnedMesh& m, const uvr::FaceAdjacency& adj)
           face = f;
       if (face < 0)
         return false;
-      auto dist = [&](std::int64_t id) {
+      auto dist = [&](std::int64_t id)
+      {
         const double* x = m.Points.data() + 3 * id;
         return p.Normal[0] * x[0] + p.Normal[1] * x[1] + p.Normal[2] * x[2] - p.Offset;
       };
@@ -54,7 +55,9 @@ bool NeighborsConsistent(const OwnedMesh& m, const uvr::FaceAdjacency& adj)
   const std::int64_t nt = static_cast<std::int64_t>(m.Tets.size() / 4);
   if (static_cast<std::int64_t>(adj.Neighbors().size()) != 4 * nt)
     return false;
-  if (!std::equal(adj.Neighbors().begin(), adj.Neighbors().end(), adj.Neighbors32().begin(),
+  if (!std::equal(adj.Neighbors().begin(),
+        adj.Neighbors().end(),
+        adj.Neighbors32().begin(),
         adj.Neighbors32().end()))
     return false;
   // Cell A < cell B, and faces numbered in the order of their cell A.
@@ -170,7 +173,8 @@ void TestDuplicatePoints()
   // The topology renumbers the copies; the mesh's own ids are untouched.
   const uvr::TetMeshView joined = adj.Topology(m.View());
   UVR_CHECK(joined.Tets != m.View().Tets);
-  UVR_CHECK(joined.Tets[4] == 1 && joined.Tets[5] == 2 && joined.Tets[6] == 0 && joined.Tets[7] == 7);
+  UVR_CHECK(
+    joined.Tets[4] == 1 && joined.Tets[5] == 2 && joined.Tets[6] == 0 && joined.Tets[7] == 7);
   UVR_CHECK(m.Tets[4] == 5 && m.Tets[5] == 6 && m.Tets[6] == 4);
   UVR_CHECK(adj.InteriorFacePlanes()[0].Normal[2] < -0.99); // from tet 0 (above) into tet 1 (below)
 
@@ -230,7 +234,8 @@ void TestNonManifold()
   UVR_CHECK(adj.GetNumberOfNonManifoldFaces() == 1);
   UVR_CHECK(adj.GetNumberOfInteriorFaces() == 0);
   UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 12);
-  UVR_CHECK(adj.GetNumberOfDuplicateBoundaryFaces() == 0); // the three uses share ids: not duplicates
+  UVR_CHECK(
+    adj.GetNumberOfDuplicateBoundaryFaces() == 0); // the three uses share ids: not duplicates
   for (int t = 0; t < 3; ++t)
     for (int f = 0; f < 4; ++f)
       UVR_CHECK(adj.Neighbor(t, f) == -1);
@@ -241,13 +246,13 @@ void TestNonManifold()
 void TestDegenerate()
 {
   OwnedMesh m = TwoTets(false);
-  m.AddPoint(1, 1, 0);                      // 5: coplanar with 1, 2 and 0
-  m.AddPoint(std::nan(""), 0, 0);           // 6
-  m.AddTet(0, 1, 1, 2);                     // 2: repeated id
-  m.AddTet(0, 1, 2, 99);                    // 3: out of range
-  m.AddTet(1, 2, 5, 4);                     // 4: valid, shares (1,2,4) with tet 1
-  m.AddTet(1, 5, 2, 0);                     // 5: flat; (0,1,2) is now used 3 times
-  m.AddTet(0, 3, 6, 1);                     // 6: NaN point
+  m.AddPoint(1, 1, 0);            // 5: coplanar with 1, 2 and 0
+  m.AddPoint(std::nan(""), 0, 0); // 6
+  m.AddTet(0, 1, 1, 2);           // 2: repeated id
+  m.AddTet(0, 1, 2, 99);          // 3: out of range
+  m.AddTet(1, 2, 5, 4);           // 4: valid, shares (1,2,4) with tet 1
+  m.AddTet(1, 5, 2, 0);           // 5: flat; (0,1,2) is now used 3 times
+  m.AddTet(0, 3, 6, 1);           // 6: NaN point
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   const auto& st = adj.TetStatuses();
@@ -280,7 +285,8 @@ void TestDegenerate()
   for (std::size_t i = 0; i < adj.InteriorFacePlanes().size(); ++i)
   {
     const uvr::FacePlane& p = adj.InteriorFacePlanes()[i];
-    const double len = std::sqrt(p.Normal[0] * p.Normal[0] + p.Normal[1] * p.Normal[1] + p.Normal[2] * p.Normal[2]);
+    const double len =
+      std::sqrt(p.Normal[0] * p.Normal[0] + p.Normal[1] * p.Normal[1] + p.Normal[2] * p.Normal[2]);
     UVR_CHECK(std::fabs(len - 1) < 1e-12);
   }
 
@@ -326,7 +332,8 @@ void Bench()
   adj.Build(m.View());
   const auto t1 = std::chrono::steady_clock::now();
   std::printf("FaceAdjacency::Build, %lld tets: %.3f s (%lld interior, %lld boundary faces)\n",
-    static_cast<long long>(adj.GetNumberOfTets()), std::chrono::duration<double>(t1 - t0).count(),
+    static_cast<long long>(adj.GetNumberOfTets()),
+    std::chrono::duration<double>(t1 - t0).count(),
     static_cast<long long>(adj.GetNumberOfInteriorFaces()),
     static_cast<long long>(adj.GetNumberOfBoundaryFaces()));
   UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 6 * 56 * 56 * 2);

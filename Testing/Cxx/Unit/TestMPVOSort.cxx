@@ -20,7 +20,8 @@ namespace
 using uvrtest::OwnedMesh;
 using uvrtest::TwoTets;
 
-const uvr::MPVOSort::Mode kModes[] = { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC,
+const uvr::MPVOSort::Mode kModes[] = { uvr::MPVOSort::MPVO,
+  uvr::MPVOSort::MPVONC,
   uvr::MPVOSort::MPVONCDeferBoundary };
 const char* const kModeNames[] = { "MPVO", "MPVONC", "MPVONCDeferBoundary" };
 
@@ -74,8 +75,14 @@ struct BlockCase
 
 // Checks one view of a mesh: a permutation, no face violations, no cycle breaks, and the
 // ray check. Returns the ray pairs seen.
-std::int64_t CheckView(const OwnedMesh& m, const uvr::FaceAdjacency& adj, uvr::MPVOSort& sort,
-  const BlockCase& c, const double lo[3], const double hi[3], int rays, bool expectExact,
+std::int64_t CheckView(const OwnedMesh& m,
+  const uvr::FaceAdjacency& adj,
+  uvr::MPVOSort& sort,
+  const BlockCase& c,
+  const double lo[3],
+  const double hi[3],
+  int rays,
+  bool expectExact,
   std::mt19937& rng)
 {
   std::vector<std::int64_t> order;
@@ -92,14 +99,23 @@ std::int64_t CheckView(const OwnedMesh& m, const uvr::FaceAdjacency& adj, uvr::M
   if (expectExact)
   {
     char what[200];
-    std::snprintf(what, sizeof(what), "view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks",
-      c.Name, c.V[0], c.V[1], c.V[2], static_cast<long long>(violations),
-      static_cast<long long>(rayFailures), static_cast<long long>(sort.GetNumberOfCycleBreaks()));
+    std::snprintf(what,
+      sizeof(what),
+      "view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks",
+      c.Name,
+      c.V[0],
+      c.V[1],
+      c.V[2],
+      static_cast<long long>(violations),
+      static_cast<long long>(rayFailures),
+      static_cast<long long>(sort.GetNumberOfCycleBreaks()));
     uvrtest::Check(violations == 0 && rayFailures == 0 && sort.GetNumberOfCycleBreaks() == 0, what);
   }
   if (!expectExact)
-    std::printf("  (informative) %s: %lld face violations, %lld of %lld ray pairs wrong\n", c.Name,
-      static_cast<long long>(violations), static_cast<long long>(rayFailures),
+    std::printf("  (informative) %s: %lld face violations, %lld of %lld ray pairs wrong\n",
+      c.Name,
+      static_cast<long long>(violations),
+      static_cast<long long>(rayFailures),
       static_cast<long long>(pairs));
   return pairs;
 }
@@ -124,8 +140,8 @@ void TestKuhnBlock(int orientation, double shift)
         {
           cases.push_back({ "parallel", { double(dx), double(dy), double(dz) }, true });
           // the same directions from perspective eyes 4 units out, looking at the centre
-          cases.push_back({ "perspective",
-            { mid[0] - 4.0 * dx, mid[1] - 4.0 * dy, mid[2] - 4.0 * dz }, false });
+          cases.push_back(
+            { "perspective", { mid[0] - 4.0 * dx, mid[1] - 4.0 * dy, mid[2] - 4.0 * dz }, false });
         }
   cases.push_back({ "oblique parallel", { 0.3, -0.7, 0.55 }, true });
   cases.push_back({ "eye inside", { mid[0] + 0.37, mid[1] - 0.21, mid[2] + 0.13 }, false });
@@ -178,7 +194,10 @@ void TestUShape()
 {
   const int n[3] = { 5, 1, 4 };
   const double origin[3] = { 0, 0, 0 };
-  const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1,
+  const OwnedMesh m = uvrtest::MakeKuhnBlock(n,
+    origin,
+    1.0,
+    1,
     [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
@@ -193,7 +212,8 @@ void TestUShape()
     sort.SetMode(mode);
     std::int64_t pairs = 0;
     for (const BlockCase& c : views)
-      pairs += CheckView(m, adj, sort, c, lo, hi, 60, mode == uvr::MPVOSort::MPVONCDeferBoundary, rng);
+      pairs +=
+        CheckView(m, adj, sort, c, lo, hi, 60, mode == uvr::MPVOSort::MPVONCDeferBoundary, rng);
     UVR_CHECK(pairs > 100);
   }
 }
@@ -316,7 +336,8 @@ void TestRangesSameOrder()
       bool sameStates = true;
       for (std::int64_t t = 0; t < nt; ++t)
         sameStates = sameStates && x[t].Info == y[t].Info && x[t].Waits == y[t].Waits &&
-          x[t].InDegree.load() == y[t].InDegree.load() && x[t].OutDegree.load() == y[t].OutDegree.load();
+          x[t].InDegree.load() == y[t].InDegree.load() &&
+          x[t].OutDegree.load() == y[t].OutDegree.load();
       UVR_CHECK(sameStates);
       uvr::MPVOSort::ComputeCellStates(adj, one.data(), 0, nt, y);
       for (std::int64_t t = 0; t < nt; ++t)
@@ -341,7 +362,9 @@ void TestBothEnds()
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   const std::int64_t nt = adj.GetNumberOfTets(), nf = adj.GetNumberOfInteriorFaces();
-  const double views[4][3] = { { -9, 53, 70 }, { 15.5, 10.5, 10 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 } };
+  const double views[4][3] = {
+    { -9, 53, 70 }, { 15.5, 10.5, 10 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 }
+  };
   std::vector<std::uint8_t> faceOrder(nf);
   for (uvr::MPVOSort::Mode mode : kModes)
     for (int v = 0; v < 4; ++v)
@@ -359,14 +382,22 @@ void TestBothEnds()
         std::vector<std::int64_t>& order = orders[interleave];
         // back first, front first, or alternating by round
         int round = 0;
-        sort.OrderFromBothEnds(m.View(), adj, cells, views[v], parallel, order, [&](auto&& releaseEnd) {
-          const bool frontFirst = interleave == 1 || (interleave == 2 && round % 2);
-          releaseEnd(frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
-          releaseEnd(frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
-          ++round;
-        });
+        sort.OrderFromBothEnds(m.View(),
+          adj,
+          cells,
+          views[v],
+          parallel,
+          order,
+          [&](auto&& releaseEnd)
+          {
+            const bool frontFirst = interleave == 1 || (interleave == 2 && round % 2);
+            releaseEnd(frontFirst ? uvr::MPVOSort::Front : uvr::MPVOSort::Back);
+            releaseEnd(frontFirst ? uvr::MPVOSort::Back : uvr::MPVOSort::Front);
+            ++round;
+          });
         UVR_CHECK(sort.GetNumberOfRounds() > 2);
-        UVR_CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 && sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
+        UVR_CHECK(sort.GetEndCount(uvr::MPVOSort::Back) > nt / 4 &&
+          sort.GetEndCount(uvr::MPVOSort::Front) > nt / 4);
         UVR_CHECK(uvrtest::IsPermutation(order, nt));
         UVR_CHECK(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order) == 0);
         UVR_CHECK(sort.GetNumberOfCycleBreaks() == 0);
@@ -445,15 +476,17 @@ void Bench()
   auto t0 = std::chrono::steady_clock::now();
   adj.Build(m.View());
   auto t1 = std::chrono::steady_clock::now();
-  std::printf("Build %lld tets: %.1f ms\n", static_cast<long long>(adj.GetNumberOfTets()),
+  std::printf("Build %lld tets: %.1f ms\n",
+    static_cast<long long>(adj.GetNumberOfTets()),
     1e3 * std::chrono::duration<double>(t1 - t0).count());
   for (uvr::MPVOSort::Mode mode : kModes)
   {
     uvr::MPVOSort sort;
     sort.SetMode(mode);
     std::vector<std::int64_t> order;
-    const double views[4][3] = { { -40, 100, 130 }, { 28.3, 27.9, 29.1 }, { 0.3, -0.5, 0.8 },
-      { 1, 0, 0 } };
+    const double views[4][3] = {
+      { -40, 100, 130 }, { 28.3, 27.9, 29.1 }, { 0.3, -0.5, 0.8 }, { 1, 0, 0 }
+    };
     for (int v = 0; v < 4; ++v)
     {
       const bool parallel = v >= 2;
@@ -466,9 +499,13 @@ void Bench()
         best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
       }
       std::printf("%s, view %d (%s): %.2f ms, %lld cycle breaks, %lld face violations\n",
-        kModeNames[mode], v, parallel ? "parallel" : "perspective", 1e3 * best,
+        kModeNames[mode],
+        v,
+        parallel ? "parallel" : "perspective",
+        1e3 * best,
         static_cast<long long>(sort.GetNumberOfCycleBreaks()),
-        static_cast<long long>(uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order)));
+        static_cast<long long>(
+          uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order)));
     }
   }
 }
@@ -476,15 +513,22 @@ void Bench()
 
 // A look-at view: perspective with half-angle tan `t`, or parallel with half-height `t`, on
 // a w x h grid (square pixels: the x extent scales with w / h).
-uvr::SampleView LookAt(const double eye[3], const double target[3], const double up[3], double t,
-  bool parallel, int w, int h)
+uvr::SampleView LookAt(const double eye[3],
+  const double target[3],
+  const double up[3],
+  double t,
+  bool parallel,
+  int w,
+  int h)
 {
-  auto normalize = [](double v[3]) {
+  auto normalize = [](double v[3])
+  {
     const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     for (int k = 0; k < 3; ++k)
       v[k] /= l;
   };
-  auto dot = [](const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto dot = [](const double a[3], const double b[3])
+  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
   double f[3], r[3], u[3];
   for (int k = 0; k < 3; ++k)
     f[k] = target[k] - eye[k];
@@ -544,7 +588,8 @@ void TestExactTwoSeparateTets()
   for (int parallel = 0; parallel < 2; ++parallel)
   {
     // 16 x 16 pixels over a 4-unit wide view (parallel) or a 0.15 half-angle (perspective).
-    const uvr::SampleView view = LookAt(eyes[parallel], target, up, parallel ? 2.0 : 0.15, parallel != 0, 16, 16);
+    const uvr::SampleView view =
+      LookAt(eyes[parallel], target, up, parallel ? 2.0 : 0.15, parallel != 0, 16, 16);
     const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 16, 16);
     for (uvr::MPVOSort::Mode mode : kModes)
     {
@@ -556,7 +601,9 @@ void TestExactTwoSeparateTets()
       const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
       UVR_CHECK(r.Pairs >= 4 && r.Violations == r.Pairs); // every ray through both sees it
       if (r.Pairs < 4 || r.Violations != r.Pairs)
-        std::fprintf(stderr, "  two tets: %lld pairs, %lld violations\n", static_cast<long long>(r.Pairs),
+        std::fprintf(stderr,
+          "  two tets: %lld pairs, %lld violations\n",
+          static_cast<long long>(r.Pairs),
           static_cast<long long>(r.Violations));
     }
     uvr::MPVOSort exact;
@@ -607,7 +654,8 @@ void TestPixelRays()
   const uvr::PixelRays rays(persp);
   uvr::Ray ray;
   rays.At(2.0, 1.0, ray); // the centre of the grid: straight at the target
-  UVR_CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::fabs(ray.Origin[2] - 10) < 1e-12 && ray.TMin == 0);
+  UVR_CHECK(std::fabs(ray.Direction[2] + 1) < 1e-12 && std::fabs(ray.Origin[2] - 10) < 1e-12 &&
+    ray.TMin == 0);
   // Pixel (3, 1)'s centre is at NDC (0.75, 0.5): x = 0.75 * 0.5 * 2 (aspect), y = 0.5 * 0.5
   // per unit depth.
   rays.At(3.5, 1.5, ray);
@@ -638,9 +686,11 @@ void TestRayCheckBlock()
   for (int parallel = 0; parallel < 2; ++parallel)
     for (const auto& eye : eyes)
     {
-      const uvr::SampleView view = LookAt(eye, target, up, parallel ? 2.6 : 0.3, parallel != 0, 40, 30);
+      const uvr::SampleView view =
+        LookAt(eye, target, up, parallel ? 2.6 : 0.3, parallel != 0, 40, 30);
       const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 20, 15);
-      for (uvr::MPVOSort::Mode mode : { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC, uvr::MPVOSort::ImageSpaceExact })
+      for (uvr::MPVOSort::Mode mode :
+        { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC, uvr::MPVOSort::ImageSpaceExact })
       {
         uvr::MPVOSort sort;
         sort.SetMode(mode);
@@ -679,7 +729,10 @@ void TestExactNonConvex()
 {
   const int nu[3] = { 5, 1, 4 }, nb[3] = { 2, 2, 2 };
   const double o0[3] = { 0, 0, 0 }, o2[3] = { 3.5, 0, 0 };
-  const OwnedMesh u = uvrtest::MakeKuhnBlock(nu, o0, 1.0, 1,
+  const OwnedMesh u = uvrtest::MakeKuhnBlock(nu,
+    o0,
+    1.0,
+    1,
     [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
   OwnedMesh blocks = uvrtest::MakeKuhnBlock(nb, o2, 1.0, 1);
   blocks.Append(uvrtest::MakeKuhnBlock(nb, o0, 1.0, 1));
@@ -688,9 +741,12 @@ void TestExactNonConvex()
     const OwnedMesh* Mesh;
     double Eye[3], Target[3];
   };
-  const Case cases[] = { { &u, { -6, 0.45, 2.6 }, { 2.5, 0.5, 2.5 } }, { &u, { -5, 4, 4.5 }, { 2.5, 0.5, 2 } },
-    { &u, { 9, -3, 3.1 }, { 2.5, 0.5, 2.5 } }, { &blocks, { -6, 1.1, 0.9 }, { 2.75, 1, 1 } },
-    { &blocks, { 12, 1.1, 0.9 }, { 2.75, 1, 1 } }, { &blocks, { -4, -3, 5 }, { 2.75, 1, 1 } } };
+  const Case cases[] = { { &u, { -6, 0.45, 2.6 }, { 2.5, 0.5, 2.5 } },
+    { &u, { -5, 4, 4.5 }, { 2.5, 0.5, 2 } },
+    { &u, { 9, -3, 3.1 }, { 2.5, 0.5, 2.5 } },
+    { &blocks, { -6, 1.1, 0.9 }, { 2.75, 1, 1 } },
+    { &blocks, { 12, 1.1, 0.9 }, { 2.75, 1, 1 } },
+    { &blocks, { -4, -3, 5 }, { 2.75, 1, 1 } } };
   const double up[3] = { 0, 0, 1 };
   std::int64_t wrongMPVO = 0, relations = 0;
   for (const Case& c : cases)
@@ -699,7 +755,8 @@ void TestExactNonConvex()
     adj.Build(c.Mesh->View());
     for (int parallel = 0; parallel < 2; ++parallel)
     {
-      const uvr::SampleView view = LookAt(c.Eye, c.Target, up, parallel ? 3.5 : 0.45, parallel != 0, 64, 48);
+      const uvr::SampleView view =
+        LookAt(c.Eye, c.Target, up, parallel ? 3.5 : 0.45, parallel != 0, 64, 48);
       const std::vector<uvr::Ray> rays = uvr::SampleRays(view, 64, 48); // every sample ray
       for (uvr::MPVOSort::Mode mode : { uvr::MPVOSort::MPVO, uvr::MPVOSort::ImageSpaceExact })
       {
@@ -708,7 +765,8 @@ void TestExactNonConvex()
         std::vector<std::int64_t> order;
         sort.Sort(c.Mesh->View(), adj, view, order);
         UVR_CHECK(uvrtest::IsPermutation(order, adj.GetNumberOfTets()));
-        UVR_CHECK(uvr::CountOrderViolations(c.Mesh->View(), adj, view.ViewPoint, view.Parallel, order) == 0);
+        UVR_CHECK(uvr::CountOrderViolations(
+                    c.Mesh->View(), adj, view.ViewPoint, view.Parallel, order) == 0);
         const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(c.Mesh->View(), rays, order);
         UVR_CHECK(r.Pairs > 100);
         if (mode == uvr::MPVOSort::ImageSpaceExact)
@@ -722,7 +780,9 @@ void TestExactNonConvex()
     }
   }
   std::printf("  (informative) U and two blocks, 12 views: MPVO %lld ray pairs wrong, exact 0; "
-              "%lld boundary relations\n", static_cast<long long>(wrongMPVO), static_cast<long long>(relations));
+              "%lld boundary relations\n",
+    static_cast<long long>(wrongMPVO),
+    static_cast<long long>(relations));
   UVR_CHECK(wrongMPVO > 0); // the cases do need the boundary relations
   UVR_CHECK(relations > 0);
 }

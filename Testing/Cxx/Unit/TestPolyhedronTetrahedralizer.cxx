@@ -1,6 +1,6 @@
-// Unit test of uvr::PolyhedronTetrahedralizer (TetGen): cube and non-convex L-shaped prism from polygon
-// faces, the Schoenhardt polyhedron, consistent face triangulation, failure reporting, and the
-// fallback for linear cells the table split rejects, inside a glued mesh.
+// Unit test of uvr::PolyhedronTetrahedralizer (TetGen): cube and non-convex L-shaped prism from
+// polygon faces, the Schoenhardt polyhedron, consistent face triangulation, failure reporting, and
+// the fallback for linear cells the table split rejects, inside a glued mesh.
 #include "uvrPolyhedronTetrahedralizer.h"
 
 #include "uvrExactPredicates.h"
@@ -35,22 +35,31 @@ struct Polyhedron
 };
 
 // Runs the tetrahedralizer and checks the result against the rule's triangulation of the faces.
-void CheckPolyhedron(const Polyhedron& p, double volume, const std::string& what, int* steinerOut = nullptr)
+void CheckPolyhedron(const Polyhedron& p,
+  double volume,
+  const std::string& what,
+  int* steinerOut = nullptr)
 {
   Ids ids, offsets = { 0 }, boundary;
   for (const Ids& f : p.Faces)
   {
     ids.insert(ids.end(), f.begin(), f.end());
     offsets.push_back(static_cast<std::int64_t>(ids.size()));
-    uvr::PolyhedronTetrahedralizer::TriangulateFace(f.data(), static_cast<int>(f.size()), p.Points.data(), boundary);
+    uvr::PolyhedronTetrahedralizer::TriangulateFace(
+      f.data(), static_cast<int>(f.size()), p.Points.data(), boundary);
   }
   Ids tets;
   std::vector<uvr::SteinerPoint> steiner;
   uvr::PolyhedronTetrahedralizer tetrahedralizer;
-  const uvr::PolyhedronReport r = tetrahedralizer.Tetrahedralize(
-    ids.data(), offsets.data(), static_cast<std::int64_t>(p.Faces.size()), p.Points.data(), tets, steiner);
+  const uvr::PolyhedronReport r = tetrahedralizer.Tetrahedralize(ids.data(),
+    offsets.data(),
+    static_cast<std::int64_t>(p.Faces.size()),
+    p.Points.data(),
+    tets,
+    steiner);
   Check(r.Ok, what + ": Ok (" + r.Error + ")");
-  Check(r.TetsAppended == static_cast<int>(tets.size() / 4) && r.SteinerPointsAdded == static_cast<int>(steiner.size()),
+  Check(r.TetsAppended == static_cast<int>(tets.size() / 4) &&
+      r.SteinerPointsAdded == static_cast<int>(steiner.size()),
     what + ": report counts match the output");
   std::vector<double> points = p.Points;
   ResolveSteiner(points, tets, steiner);
@@ -66,13 +75,22 @@ void CheckPolyhedron(const Polyhedron& p, double volume, const std::string& what
 Polyhedron Cube(const std::vector<int>& perm, bool flipSome)
 {
   Polyhedron p;
-  const double c[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  const double c[8][3] = { { 0, 0, 0 },
+    { 1, 0, 0 },
+    { 1, 1, 0 },
+    { 0, 1, 0 },
+    { 0, 0, 1 },
+    { 1, 0, 1 },
+    { 1, 1, 1 },
+    { 0, 1, 1 } };
   p.Points.assign(24, 0.0);
   for (int i = 0; i < 8; ++i)
   {
     std::copy(c[i], c[i] + 3, p.Points.begin() + 3 * perm[i]);
   }
-  const int faces[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 }, { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+  const int faces[6][4] = {
+    { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 }, { 2, 3, 7, 6 }, { 3, 0, 4, 7 }
+  };
   for (int f = 0; f < 6; ++f)
   {
     Ids face;
@@ -128,7 +146,8 @@ void TestCube()
   for (int trial = 0; trial < 20; ++trial)
   {
     int steinerPoints = -1;
-    CheckPolyhedron(Cube(perm, trial % 2 == 1), 1.0, "cube trial " + std::to_string(trial), &steinerPoints);
+    CheckPolyhedron(
+      Cube(perm, trial % 2 == 1), 1.0, "cube trial " + std::to_string(trial), &steinerPoints);
     Check(steinerPoints == 0, "cube: TetGen needs no Steiner point");
     std::shuffle(perm.begin(), perm.end(), rng);
   }
@@ -165,7 +184,8 @@ void TestLPrism()
       Ids tris, reversedTris;
       uvr::PolyhedronTetrahedralizer::TriangulateFace(face.data(), 6, p.Points.data(), tris);
       Ids reversed(face.rbegin(), face.rend());
-      uvr::PolyhedronTetrahedralizer::TriangulateFace(reversed.data(), 6, p.Points.data(), reversedTris);
+      uvr::PolyhedronTetrahedralizer::TriangulateFace(
+        reversed.data(), 6, p.Points.data(), reversedTris);
       double area = 0;
       int wrongWinding = 0;
       const double sign = cap == 0 ? -1.0 : 1.0; // the bottom face winds clockwise seen from above
@@ -178,9 +198,11 @@ void TestLPrism()
         area += sign * z;
         wrongWinding += sign * z <= 0;
       }
-      Check(tris.size() == 12 && wrongWinding == 0 && Near(area, 3.0, 1e-14), "L cap: 4 triangles, same winding, area 3");
+      Check(tris.size() == 12 && wrongWinding == 0 && Near(area, 3.0, 1e-14),
+        "L cap: 4 triangles, same winding, area 3");
       Check(Keys(tris) == Keys(reversedTris), "L cap: same triangles from both sides");
-      // The fan from the smallest id is invalid unless that vertex sees the whole L: then ears are used.
+      // The fan from the smallest id is invalid unless that vertex sees the whole L: then ears are
+      // used.
       const std::int64_t smallest = *std::min_element(face.begin(), face.end());
       earCases += std::count(tris.begin(), tris.end(), smallest) < 4;
     }
@@ -203,8 +225,16 @@ void TestSchoenhardt()
     q[0] = c + cs * x - sn * y;
     q[1] = c + sn * x + cs * y;
   }
-  p.Faces = { { 0, 1, 2 }, { 3, 5, 4 }, { 0, 3, 4 }, { 0, 4, 1 }, { 1, 4, 5 }, { 1, 5, 2 }, { 2, 5, 3 }, { 2, 3, 0 } };
-  // Height 1 and congruent caps of area 1/2, twisted: the volume is fixed by the triangulated surface.
+  p.Faces = { { 0, 1, 2 },
+    { 3, 5, 4 },
+    { 0, 3, 4 },
+    { 0, 4, 1 },
+    { 1, 4, 5 },
+    { 1, 5, 2 },
+    { 2, 5, 3 },
+    { 2, 3, 0 } };
+  // Height 1 and congruent caps of area 1/2, twisted: the volume is fixed by the triangulated
+  // surface.
   Ids tris;
   for (const Ids& f : p.Faces)
   {
@@ -214,7 +244,8 @@ void TestSchoenhardt()
   double volume = 0;
   for (std::size_t t = 0; t < tris.size(); t += 3)
   {
-    volume += uvr::SignedTetVolume(o, &p.Points[3 * tris[t]], &p.Points[3 * tris[t + 1]], &p.Points[3 * tris[t + 2]]);
+    volume += uvr::SignedTetVolume(
+      o, &p.Points[3 * tris[t]], &p.Points[3 * tris[t + 1]], &p.Points[3 * tris[t + 2]]);
   }
   int steinerPoints = 0;
   CheckPolyhedron(p, volume, "Schoenhardt polyhedron", &steinerPoints);
@@ -224,15 +255,20 @@ void TestSchoenhardt()
 void TestFailures()
 {
   uvr::PolyhedronTetrahedralizer tetrahedralizer;
-  const auto run = [&](const Polyhedron& p, Ids& tets, std::vector<uvr::SteinerPoint>& steiner) {
+  const auto run = [&](const Polyhedron& p, Ids& tets, std::vector<uvr::SteinerPoint>& steiner)
+  {
     Ids ids, offsets = { 0 };
     for (const Ids& f : p.Faces)
     {
       ids.insert(ids.end(), f.begin(), f.end());
       offsets.push_back(static_cast<std::int64_t>(ids.size()));
     }
-    return tetrahedralizer.Tetrahedralize(
-      ids.data(), offsets.data(), static_cast<std::int64_t>(p.Faces.size()), p.Points.data(), tets, steiner);
+    return tetrahedralizer.Tetrahedralize(ids.data(),
+      offsets.data(),
+      static_cast<std::int64_t>(p.Faces.size()),
+      p.Points.data(),
+      tets,
+      steiner);
   };
   std::vector<int> identity(8);
   std::iota(identity.begin(), identity.end(), 0);
@@ -259,18 +295,26 @@ void TestFailures()
   {
     Ids tets;
     std::vector<uvr::SteinerPoint> steiner;
-    const uvr::PolyhedronReport r = tetrahedralizer.Tetrahedralize(nullptr, nullptr, 0, nullptr, tets, steiner);
+    const uvr::PolyhedronReport r =
+      tetrahedralizer.Tetrahedralize(nullptr, nullptr, 0, nullptr, tets, steiner);
     Check(!r.Ok && tets.empty(), "null input: error reported");
   }
 }
 
 // Strongly distorted hexes (random ids, nodes moved up to 0.5) for which the table split finds no
-// valid split, but whose rule-triangulated surface does not self-intersect: TetGen must handle every
-// one, with the rule's boundary and the exact volume. The first one is also glued to a neighbour
-// split by CellSplitter, to show both paths triangulate the shared face alike.
+// valid split, but whose rule-triangulated surface does not self-intersect: TetGen must handle
+// every one, with the rule's boundary and the exact volume. The first one is also glued to a
+// neighbour split by CellSplitter, to show both paths triangulate the shared face alike.
 void TestFallbackHexes()
 {
-  const double cube[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  const double cube[8][3] = { { 0, 0, 0 },
+    { 1, 0, 0 },
+    { 1, 1, 0 },
+    { 0, 1, 0 },
+    { 0, 0, 1 },
+    { 1, 0, 1 },
+    { 1, 1, 1 },
+    { 0, 1, 1 } };
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> jitter(-0.5, 0.5);
   uvr::CellSplitter splitter;
@@ -287,13 +331,15 @@ void TestFallbackHexes()
         points[3 * ids[i] + k] = cube[i][k] + jitter(rng);
     Ids tets;
     std::vector<uvr::SteinerPoint> steiner;
-    if (!splitter.Split(LinearCellType::Hexahedron, ids.data(), points.data(), tets, steiner).SelfIntersecting)
+    if (!splitter.Split(LinearCellType::Hexahedron, ids.data(), points.data(), tets, steiner)
+           .SelfIntersecting)
     {
       continue;
     }
     Ids boundary;
     uvr::CellSplitter::AppendBoundaryTriangles(LinearCellType::Hexahedron, ids.data(), boundary);
-    if (uvr::TriangleSurfaceSelfIntersects(points.data(), boundary.data(), static_cast<std::int64_t>(boundary.size() / 3)))
+    if (uvr::TriangleSurfaceSelfIntersects(
+          points.data(), boundary.data(), static_cast<std::int64_t>(boundary.size() / 3)))
     {
       continue; // genuinely broken cell: nothing can fix it
     }
@@ -302,11 +348,13 @@ void TestFallbackHexes()
     const double o[3] = { 0, 0, 0 };
     double volume = 0;
     for (std::size_t t = 0; t < boundary.size(); t += 3)
-      volume += uvr::SignedTetVolume(o, &points[3 * boundary[t]], &points[3 * boundary[t + 1]], &points[3 * boundary[t + 2]]);
+      volume += uvr::SignedTetVolume(
+        o, &points[3 * boundary[t]], &points[3 * boundary[t + 1]], &points[3 * boundary[t + 2]]);
 
     tets.clear();
     steiner.clear();
-    const uvr::PolyhedronReport r = tetrahedralizer.TetrahedralizeCell(LinearCellType::Hexahedron, ids.data(), points.data(), tets, steiner);
+    const uvr::PolyhedronReport r = tetrahedralizer.TetrahedralizeCell(
+      LinearCellType::Hexahedron, ids.data(), points.data(), tets, steiner);
     Check(r.Ok, what + ": TetGen fallback Ok (" + r.Error + ")");
     if (found == 1 && r.Ok)
     {
@@ -320,7 +368,8 @@ void TestFallbackHexes()
       }
       // New ids: 8 = node1 + x, 9 = node2 + x, 10 = node6 + x, 11 = node5 + x.
       const Ids neighbour = { ids[1], base, base + 1, ids[2], ids[5], base + 3, base + 2, ids[6] };
-      const uvr::CellSplitReport nr = splitter.Split(LinearCellType::Hexahedron, neighbour.data(), points.data(), tets, steiner);
+      const uvr::CellSplitReport nr =
+        splitter.Split(LinearCellType::Hexahedron, neighbour.data(), points.data(), tets, steiner);
       if (!nr.SelfIntersecting)
       {
         ++glued;
@@ -339,7 +388,8 @@ void TestFallbackHexes()
         for (const auto& kv : count)
           if (kv.second == 1)
             outer.insert(outer.end(), kv.first.begin(), kv.first.end());
-        Check(count.size() * 3 == outer.size() + 6, what + ": shared face triangulated alike by both paths");
+        Check(count.size() * 3 == outer.size() + 6,
+          what + ": shared face triangulated alike by both paths");
         std::vector<double> pts = points;
         Ids both = tets;
         ResolveSteiner(pts, both, steiner);
@@ -351,7 +401,8 @@ void TestFallbackHexes()
     ResolveSteiner(points, tets, steiner);
     const uvr::TetMeshReport v = Verify(points, tets, &boundary);
     Check(v.IsClean(), what + ": boundary is the rule's triangulation: " + v.Summary());
-    Check(Near(v.TotalVolume, volume, 1e-12), what + ": volume " + std::to_string(v.TotalVolume) + " vs " + std::to_string(volume));
+    Check(Near(v.TotalVolume, volume, 1e-12),
+      what + ": volume " + std::to_string(v.TotalVolume) + " vs " + std::to_string(volume));
   }
   Check(found >= 10, "found " + std::to_string(found) + " distorted hexes the table split rejects");
   Check(glued == 1, "the glued fallback check ran");

@@ -1,5 +1,6 @@
-// Unit tests for uvrTransferFunction and uvrRayIntegration: closed-form Psi against adaptive quadrature,
-// exact segment integration against brute-force marching, and the algebra of compositing.
+// Unit tests for uvrTransferFunction and uvrRayIntegration: closed-form Psi against adaptive
+// quadrature, exact segment integration against brute-force marching, and the algebra of
+// compositing.
 #include "uvrRayIntegration.h"
 #include "uvrTransferFunction.h"
 #include "uvrUnitTest.h"
@@ -14,13 +15,20 @@ namespace
 using uvrtest::Check;
 using uvrtest::CheckNear;
 
-// Adaptive 5-point Gauss-Legendre in long double: a reference independent of the kernel's closed forms.
+// Adaptive 5-point Gauss-Legendre in long double: a reference independent of the kernel's closed
+// forms.
 long double GL5(const std::function<long double(long double)>& f, long double lo, long double hi)
 {
-  static const long double xs[5] = { 0.0L, -0.538469310105683091036L, 0.538469310105683091036L,
-    -0.906179845938663992798L, 0.906179845938663992798L };
-  static const long double ws[5] = { 0.568888888888888888889L, 0.478628670499366468041L,
-    0.478628670499366468041L, 0.236926885056189087514L, 0.236926885056189087514L };
+  static const long double xs[5] = { 0.0L,
+    -0.538469310105683091036L,
+    0.538469310105683091036L,
+    -0.906179845938663992798L,
+    0.906179845938663992798L };
+  static const long double ws[5] = { 0.568888888888888888889L,
+    0.478628670499366468041L,
+    0.478628670499366468041L,
+    0.236926885056189087514L,
+    0.236926885056189087514L };
   const long double c = 0.5L * (lo + hi);
   const long double h = 0.5L * (hi - lo);
   long double s = 0.0L;
@@ -31,8 +39,12 @@ long double GL5(const std::function<long double(long double)>& f, long double lo
   return s * h;
 }
 
-long double Adaptive(const std::function<long double(long double)>& f, long double lo, long double hi,
-  long double whole, long double tol, int depth)
+long double Adaptive(const std::function<long double(long double)>& f,
+  long double lo,
+  long double hi,
+  long double whole,
+  long double tol,
+  int depth)
 {
   const long double mid = 0.5L * (lo + hi);
   const long double left = GL5(f, lo, mid);
@@ -41,10 +53,12 @@ long double Adaptive(const std::function<long double(long double)>& f, long doub
   {
     return left + right;
   }
-  return Adaptive(f, lo, mid, left, 0.5L * tol, depth + 1) + Adaptive(f, mid, hi, right, 0.5L * tol, depth + 1);
+  return Adaptive(f, lo, mid, left, 0.5L * tol, depth + 1) +
+    Adaptive(f, mid, hi, right, 0.5L * tol, depth + 1);
 }
 
-// Pieces shrink geometrically towards lo, so integrands peaked at lo (width down to 1e-12) are resolved.
+// Pieces shrink geometrically towards lo, so integrands peaked at lo (width down to 1e-12) are
+// resolved.
 double Quad(const std::function<long double(long double)>& f, double lo, double hi)
 {
   long double sum = 0.0L;
@@ -62,7 +76,8 @@ double PsiByQuadrature(double a, double b)
 {
   const long double la = a;
   const long double lb = b;
-  return Quad([=](long double u) { return std::exp(-(la * u + 0.5L * (lb - la) * u * u)); }, 0.0, 1.0);
+  return Quad(
+    [=](long double u) { return std::exp(-(la * u + 0.5L * (lb - la) * u * u)); }, 0.0, 1.0);
 }
 
 // Brute force: march in n equal steps, sampling the transfer function at each step's midpoint.
@@ -135,11 +150,14 @@ void TestTransferFunction()
 
 void TestSpecialFunctions()
 {
-  const double xs[] = { 0.0, 1e-6, 0.1, 0.5, 0.9, 1.0, 1.37, 2.0, 3.1, 4.5, 6.0, 6.62, 6.63, 8.0, 20.0, 300.0 };
+  const double xs[] = {
+    0.0, 1e-6, 0.1, 0.5, 0.9, 1.0, 1.37, 2.0, 3.1, 4.5, 6.0, 6.62, 6.63, 8.0, 20.0, 300.0
+  };
   for (double x : xs)
   {
     const long double lx = x;
-    const double ref = x == 0.0 ? 0.0 : Quad([=](long double u) { return std::exp(-u * (2 * lx - u)); }, 0.0, x);
+    const double ref =
+      x == 0.0 ? 0.0 : Quad([=](long double u) { return std::exp(-u * (2 * lx - u)); }, 0.0, x);
     CheckNear(uvr::Dawson(x), ref, 1e-14, "Dawson against quadrature");
     CheckNear(uvr::Dawson(-x), -ref, 1e-14, "Dawson is odd");
   }
@@ -149,16 +167,39 @@ void TestSpecialFunctions()
   {
     const long double lx = x;
     const double upper = 40.0 / (1.0 + x) + 10.0;
-    const double ref =
-      1.1283791670955125739 * Quad([=](long double t) { return std::exp(-t * t - 2 * lx * t); }, 0.0, upper);
+    const double ref = 1.1283791670955125739 *
+      Quad([=](long double t) { return std::exp(-t * t - 2 * lx * t); }, 0.0, upper);
     CheckNear(uvr::Erfcx(x) / ref, 1.0, 1e-12, "Erfcx relative to quadrature");
   }
 }
 
 void TestPsi()
 {
-  const double vals[] = { 0.0, 1e-300, 1e-12, 1e-8, 1e-5, 0.99e-4, 1.01e-4, 2e-4, 1e-3, 0.01, 0.1, 0.5, 1.0, 1.999,
-    2.0, 2.0001, 3.3, 5.0, 10.0, 13.3, 27.0, 50.0, 100.0, 333.0, 1000.0 };
+  const double vals[] = { 0.0,
+    1e-300,
+    1e-12,
+    1e-8,
+    1e-5,
+    0.99e-4,
+    1.01e-4,
+    2e-4,
+    1e-3,
+    0.01,
+    0.1,
+    0.5,
+    1.0,
+    1.999,
+    2.0,
+    2.0001,
+    3.3,
+    5.0,
+    10.0,
+    13.3,
+    27.0,
+    50.0,
+    100.0,
+    333.0,
+    1000.0 };
   double worst = 0.0;
   for (double a : vals)
   {
@@ -226,8 +267,13 @@ void TestFiveNode()
   {
     double sf, sb, len;
   };
-  const Case cases[] = { { -0.2, 1.3, 1.0 }, { 0.05, 0.95, 2.0 }, { 0.95, 0.05, 2.0 }, { 1.2, -0.1, 0.7 },
-    { 0.3, 0.6, 1.0 }, { 0.61, 0.79, 3.0 }, { 0.0, 1.0, 20.0 } };
+  const Case cases[] = { { -0.2, 1.3, 1.0 },
+    { 0.05, 0.95, 2.0 },
+    { 0.95, 0.05, 2.0 },
+    { 1.2, -0.1, 0.7 },
+    { 0.3, 0.6, 1.0 },
+    { 0.61, 0.79, 3.0 },
+    { 0.0, 1.0, 20.0 } };
   for (const Case& c : cases)
   {
     const uvr::RGBA got = uvr::IntegrateSegment(tf, c.sf, c.sb, c.len);
@@ -251,7 +297,9 @@ void TestFiveNode()
   step.AddNode(1.0, 0.0, 1.0, 1.0, 1.0);
   for (const Case& c : { Case{ 0.0, 1.0, 1.0 }, Case{ 1.0, 0.0, 1.0 }, Case{ 0.5, 0.9, 1.0 } })
   {
-    CheckRGBA(uvr::IntegrateSegment(step, c.sf, c.sb, c.len), March(step, c.sf, c.sb, c.len, 1000000), 1e-6,
+    CheckRGBA(uvr::IntegrateSegment(step, c.sf, c.sb, c.len),
+      March(step, c.sf, c.sb, c.len, 1000000),
+      1e-6,
       "step TF against marching");
   }
 }
@@ -271,7 +319,8 @@ void TestAlgebra()
   // Reversing a segment keeps alpha but not colour (the front colour weighs more).
   const uvr::RGBA rev = uvr::IntegrateSegment(tf, sb, sf, len);
   CheckNear(rev.A, whole.A, 1e-14, "reversed segment has the same alpha");
-  Check(std::abs(rev.R - whole.R) > 1e-3, "reversed segment has a different colour", rev.R, whole.R);
+  Check(
+    std::abs(rev.R - whole.R) > 1e-3, "reversed segment has a different colour", rev.R, whole.R);
 
   const uvr::RGBA zero = uvr::IntegrateSegment(tf, 0.2, 0.9, 0.0);
   Check(zero.R == 0 && zero.G == 0 && zero.B == 0 && zero.A == 0, "zero-length segment is zero");
@@ -302,7 +351,9 @@ void TestPsiTable()
     const float texel = table.GetTexels()[std::size_t(p[1]) * n + p[0]];
     CheckNear(texel, uvr::Psi(a, b), 1e-7, "texel holds Psi at its centre (row = back)");
     CheckNear(texel, uvr::PsiTable::TexelValue(p[0], p[1], n), 0.0, "TexelValue matches the table");
-    CheckNear(table.Lookup(uvr::PsiTable::TexelGamma(p[0], n), uvr::PsiTable::TexelGamma(p[1], n)), texel, 1e-7,
+    CheckNear(table.Lookup(uvr::PsiTable::TexelGamma(p[0], n), uvr::PsiTable::TexelGamma(p[1], n)),
+      texel,
+      1e-7,
       "Lookup at a texel centre");
   }
   const uvr::PsiTable big(512);
@@ -327,7 +378,8 @@ void Timing()
   {
     sum += uvr::Psi(0.001 * (i % 5000), 0.0013 * (i % 3001));
   }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const double us =
+    std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   std::printf("Psi: %.1f ns per call (checksum %g)\n", 1000.0 * us / n, sum);
 }
 }

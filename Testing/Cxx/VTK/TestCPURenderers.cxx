@@ -1,6 +1,7 @@
 // UVR::Rendering without OpenGL: the cell walk against the marched reference on the tornado,
 // a scalar-only change picked up by the cached walk, and bad input refused with a message.
-// Links UVR::Rendering and UVR::Filters only, so it also runs in a build with UVR_ENABLE_OPENGL=OFF.
+// Links UVR::Rendering and UVR::Filters only, so it also runs in a build with
+// UVR_ENABLE_OPENGL=OFF.
 #include "vtkCellWalkRayCaster.h"
 #include "vtkMarchedVolumeReference.h"
 #include "vtkTornadoSource.h"
@@ -42,16 +43,16 @@ struct ErrorLog
   explicit ErrorLog(vtkObject* object)
   {
     this->Command->SetClientData(this);
-    this->Command->SetCallback([](vtkObject*, unsigned long, void* self, void* message) {
-      static_cast<ErrorLog*>(self)->Messages += static_cast<const char*>(message);
-    });
+    this->Command->SetCallback([](vtkObject*, unsigned long, void* self, void* message)
+      { static_cast<ErrorLog*>(self)->Messages += static_cast<const char*>(message); });
     object->AddObserver(vtkCommand::ErrorEvent, this->Command);
   }
 };
 
 double CoveredPSNR(vtkImageData* reference, vtkImageData* image)
 {
-  return vtkVolumeImageComparison::ComputePSNR(reference, image, reference->GetPointData()->GetArray("Coverage"));
+  return vtkVolumeImageComparison::ComputePSNR(
+    reference, image, reference->GetPointData()->GetArray("Coverage"));
 }
 }
 
@@ -96,7 +97,8 @@ int main()
   // 1. The exact walk agrees with the marched reference.
   Check(walk->Render() && reference->Render(), "both renderers render the tornado");
   const double psnr = CoveredPSNR(reference->GetOutput(), walk->GetOutput());
-  std::printf("cell walk against the reference: %.1f dB over %lld covered pixels, %d threads\n", psnr,
+  std::printf("cell walk against the reference: %.1f dB over %lld covered pixels, %d threads\n",
+    psnr,
     static_cast<long long>(vtkVolumeImageComparison::CountMaskedPixels(
       reference->GetOutput(), reference->GetOutput()->GetPointData()->GetArray("Coverage"))),
     walk->GetLastNumberOfThreads());
