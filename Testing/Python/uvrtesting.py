@@ -1,6 +1,14 @@
-"""Shared helpers of UVR's Python tests: data paths, checks that count failures, figure lines."""
+"""Shared helpers of UVR's Python tests: data paths, checks that count failures, figure lines,
+and the unittest harness.
+
+A test file holds unittest cases (TestCase below) whose methods make their checks with check():
+every check of a method runs and prints its line, and the method fails, listing those that
+failed, when any did. main() runs them: `python3 TestX.py` runs all, `python3 TestX.py
+TestX.test_name` one (with PYTHONPATH, UVR_TEST_DATA and UVR_TEST_OUTPUT as ctest sets them).
+"""
 import os
 import sys
+import unittest
 
 from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
@@ -68,6 +76,23 @@ def check_baseline(name, png, output, threshold=0.05):
     figure("%s: vtkTesting image difference" % name, testing.GetImageDifference())
     check(result == vtkTesting.PASSED, "%s matches its baseline (difference %.4f <= %.2f)"
           % (name, testing.GetImageDifference(), threshold))
+
+
+class TestCase(unittest.TestCase):
+    """A unittest case whose methods check with check(), vtk_defect() and check_baseline()."""
+
+    def setUp(self):
+        self._first_failure = len(failures)
+
+    def tearDown(self):
+        failed = failures[self._first_failure:]
+        if failed:
+            self.fail("%d check(s) failed:\n  %s" % (len(failed), "\n  ".join(failed)))
+
+
+def main():
+    """Runs the test file's cases (or those named on the command line); exits non-zero on a failure."""
+    unittest.main(verbosity=2)
 
 
 def finish():
