@@ -106,7 +106,11 @@ void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWor
   this->Caster.SetCellScalars(input.GetCellScalarValues());
 }
 
-bool VTKCellWalk::SetCamera(vtkCamera* source, int width, int height, bool& approximated)
+bool VTKCellWalk::SetCamera(vtkCamera* source,
+  int width,
+  int height,
+  bool& approximated,
+  double aspect)
 {
   Camera camera;
   source->GetPosition(camera.Position);
@@ -121,7 +125,7 @@ bool VTKCellWalk::SetCamera(vtkCamera* source, int width, int height, bool& appr
   approximated = source->GetUseHorizontalViewAngle() || source->GetUseOffAxisProjection() ||
     center[0] != 0.0 || center[1] != 0.0 || shear[0] != 0.0 || shear[1] != 0.0;
   this->NearPlane = camera.ClippingRange[0];
-  return this->Caster.SetCamera(camera, width, height);
+  return this->Caster.SetCamera(camera, width, height, aspect);
 }
 
 void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel)
@@ -139,16 +143,30 @@ void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>
   this->Caster.SetPixelFarLimits(this->FarLimits.data());
 }
 
-void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths)
+void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths, int depthWidth, int depthHeight)
 {
   if (!depths)
   {
     this->Caster.SetPixelFarLimits(nullptr);
     return;
   }
+  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
+  if (depthWidth <= 0 || depthHeight <= 0)
+  {
+    depthWidth = width;
+    depthHeight = height;
+  }
+  const bool sameGrid = depthWidth == width && depthHeight == height;
   this->SetFarLimits(
     [&](int i, int j, std::size_t p)
     {
+      if (!sameGrid)
+      {
+        // The finer grid's pixel under this ray's centre.
+        const int x = std::min(depthWidth - 1, static_cast<int>((i + 0.5) * depthWidth / width));
+        const int y = std::min(depthHeight - 1, static_cast<int>((j + 0.5) * depthHeight / height));
+        p = static_cast<std::size_t>(y) * depthWidth + x;
+      }
       return std::isfinite(depths[p])
         ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depths[p]))
         : std::numeric_limits<float>::infinity();

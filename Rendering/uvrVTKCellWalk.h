@@ -38,14 +38,17 @@ public:
   /// point, a zero view angle) or size. `approximated` is set when the camera uses what the kernel
   /// does not model (a horizontal view angle, an off-axis projection, a window centre or view
   /// shear): the plain vertical view angle stands for it.
-  bool SetCamera(vtkCamera* camera, int width, int height, bool& approximated);
+  /// `aspect`: as uvr::CellWalkRayCaster::SetCamera (0: width / height).
+  bool SetCamera(vtkCamera* camera, int width, int height, bool& approximated, double aspect = 0.0);
 
   ///@{
   /// Per-pixel far limits (one value a pixel, row 0 at the bottom, of the size given to SetCamera;
   /// kept here until the next call): view depths of an opaque surface (a depth buffer read back;
   /// +inf where none), or distances along each ray from the near plane (vtkVolumeImageRenderer's
   /// OpaqueDistance; +inf and NaN where none). nullptr clears them.
-  void SetFarLimitsFromViewDepths(const float* depths);
+  /// The view depths may be of a finer grid (depthWidth x depthHeight; 0: the camera's): each ray
+  /// then takes the depth of the pixel its centre falls in.
+  void SetFarLimitsFromViewDepths(const float* depths, int depthWidth = 0, int depthHeight = 0);
   void SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances);
   ///@}
 

@@ -112,6 +112,7 @@ uvr_add_python_test(TestShirleyTuchmanFallback DISPLAY)
 uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
 uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestThreading DISPLAY)
+uvr_add_python_test(TestInteractiveFrames DISPLAY)
 
 # The command-line tools: the package entry point lists them, and a launcher runs one.
 add_test(NAME python.ToolsEntryPoint COMMAND "${UVR_PYTHON_EXECUTABLE}" -m uvr --help)
@@ -145,6 +146,12 @@ if (UVR_USE_PARAVIEW AND UVR_PVPYTHON_EXECUTABLE AND UVR_PARAVIEW_PLUGIN_DIR)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PVPYTHON_EXECUTABLE}"
             --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestParaViewPlugin.py")
   set_tests_properties(paraview.TestParaViewPlugin PROPERTIES
+    ENVIRONMENT "${uvr_paraview_env}" TIMEOUT 600 LABELS "paraview")
+  # (a') pvpython: a moving camera (interactive renders) keeps the volume, the still render is exact.
+  add_test(NAME paraview.TestParaViewInteraction
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PVPYTHON_EXECUTABLE}"
+            --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestParaViewInteraction.py")
+  set_tests_properties(paraview.TestParaViewInteraction PROPERTIES
     ENVIRONMENT "${uvr_paraview_env}" TIMEOUT 600 LABELS "paraview")
   # (b) pvbatch on 1 and 2 MPI ranks, the plugin from PV_PLUGIN_PATH on every rank; the driver
   #     is /usr/bin/python3, not pvpython (an MPI singleton cannot start mpiexec).

@@ -1,6 +1,8 @@
 #include "vtkMPVOVolumeRepresentation.h"
 
 #include "vtkAbstractVolumeMapper.h"
+#include "vtkAlgorithm.h"
+#include "vtkAlgorithmOutput.h"
 #include "vtkDataSet.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -8,6 +10,8 @@
 #include "vtkMPVOVisibilitySort.h"
 #include "vtkMath.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
 #include "vtkPassThrough.h"
 #include "vtkProjectedTetrahedraMapper.h"
 #include "vtkUnstructuredGrid.h"
@@ -61,6 +65,33 @@ int vtkMPVOVolumeRepresentation::RequestData(vtkInformation* request,
   piece->GetBounds(this->DataBounds);
   this->PassesCellsThrough = true;
   return this->vtkVolumeRepresentation::RequestData(request, inputVector, outputVector);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* request_type,
+  vtkInformation* inInfo,
+  vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    this->InteractiveWithMapper = false;
+    vtkAlgorithmOutput* port = vtkPVRenderView::GetPieceProducer(inInfo, this);
+    auto* piece = port
+      ? vtkDataSet::SafeDownCast(port->GetProducer()->GetOutputDataObject(port->GetIndex()))
+      : nullptr;
+    if (inInfo->Has(vtkPVRenderView::USE_LOD()) &&
+      this->GetActiveVolumeMapper() == this->MPVOMapper.GetPointer() && piece &&
+      piece->GetNumberOfCells() > 0)
+    {
+      this->Actor->SetEnableLOD(0);
+      this->InteractiveWithMapper = true;
+    }
+  }
+  return 1;
 }
 
 //------------------------------------------------------------------------------

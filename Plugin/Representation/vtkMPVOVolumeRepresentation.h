@@ -92,6 +92,20 @@ public:
   /// Whether the last update handed the mapper the cells as they are (see above).
   vtkGetMacro(PassesCellsThrough, bool);
 
+  /**
+   * As the superclass, but interactive renders (a moving camera) keep UVR's mapper instead of
+   * ParaView's LOD (an outline or surface): the mapper casts fewer rays while the camera moves
+   * (its AutoAdjustSampleDistances, driven by the view's interactive update rate) and the still
+   * render after it is the full, exact image. Where this process holds no cells of the piece
+   * (a client without data), the LOD stays.
+   */
+  int ProcessViewRequest(vtkInformationRequestKey* request_type,
+    vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+  /// Whether the last render request drew UVR's mapper during interaction (instead of the LOD).
+  vtkGetMacro(InteractiveWithMapper, bool);
+
 protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   /// The cells go through as they are: UVR's mapper is active and the input one unstructured grid.
@@ -105,6 +119,7 @@ protected:
   vtkNew<vtkMPVOVisibilitySort> Sort;
   vtkNew<vtkPassThrough> Cells; ///< the input as it is, for the MPVO mapper
   bool PassesCellsThrough = false;
+  bool InteractiveWithMapper = false;
 
 private:
   vtkMPVOVolumeRepresentation(const vtkMPVOVolumeRepresentation&) = delete;

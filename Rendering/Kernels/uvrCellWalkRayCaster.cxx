@@ -520,7 +520,7 @@ void CellWalkRayCaster::SetBackground(double r, double g, double b)
   this->Background[2] = b;
 }
 
-bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
+bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height, double aspect)
 {
   this->Width = 0;
   this->Height = 0;
@@ -546,7 +546,10 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height)
   }
   double u[3];
   Cross(r, d, u);
-  const double aspect = static_cast<double>(width) / height;
+  if (!(aspect > 0.0))
+  {
+    aspect = static_cast<double>(width) / height;
+  }
   this->Parallel = camera.ParallelProjection;
   if (this->Parallel)
   {

@@ -119,7 +119,9 @@ public:
 
   /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for
   /// a degenerate camera or image size.
-  bool SetCamera(const Camera& camera, int width, int height);
+  /// `aspect` (width over height of the view) defaults to width / height; a coarser grid of the
+  /// same view (fewer rays, reconstructed to the window) gives the window's.
+  bool SetCamera(const Camera& camera, int width, int height, double aspect = 0.0);
   int GetWidth() const { return this->Width; }
   int GetHeight() const { return this->Height; }
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }

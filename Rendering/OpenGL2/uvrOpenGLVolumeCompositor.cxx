@@ -66,7 +66,9 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
 }
 
 vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& frame,
-  const float* rgba)
+  const float* rgba,
+  int width,
+  int height)
 {
   if (!this->CPUTexture)
   {
@@ -76,8 +78,7 @@ vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& f
   this->CPUTexture->SetInternalFormat(GL_RGBA32F);
   this->CPUTexture->SetFormat(GL_RGBA);
   this->CPUTexture->SetDataType(GL_FLOAT);
-  if (!this->CPUTexture->Create2DFromRaw(
-        frame.Width, frame.Height, 4, VTK_FLOAT, const_cast<float*>(rgba)))
+  if (!this->CPUTexture->Create2DFromRaw(width, height, 4, VTK_FLOAT, const_cast<float*>(rgba)))
   {
     return nullptr;
   }
@@ -108,8 +109,13 @@ bool OpenGLVolumeCompositor::Composite(const OpenGLVolumeFrame& frame,
     error = "Cannot compile the compositing shader.";
     return false;
   }
-  image->SetMinificationFilter(vtkTextureObject::Nearest);
-  image->SetMagnificationFilter(vtkTextureObject::Nearest);
+  // A coarser image (fewer rays while the camera moves) is reconstructed bilinearly; the texel
+  // centres lie at its rays' pixel centres.
+  const bool coarser = image->GetWidth() != static_cast<unsigned int>(frame.Width) ||
+    image->GetHeight() != static_cast<unsigned int>(frame.Height);
+  const int filter = coarser ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+  image->SetMinificationFilter(filter);
+  image->SetMagnificationFilter(filter);
   image->Activate();
   this->Quad->Program->SetUniformi("volumeImage", image->GetTextureUnit());
   frame.State->vtkglDisable(GL_DEPTH_TEST);

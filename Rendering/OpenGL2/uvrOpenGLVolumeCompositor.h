@@ -28,9 +28,12 @@ public:
   /// `error` set, when the depth buffer cannot be read (a multisampled framebuffer).
   bool ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::string& error);
 
-  /// Uploads a CPU image (4 floats a pixel, frame.Width x frame.Height, premultiplied) as the
-  /// texture to composite; nullptr on failure.
-  vtkTextureObject* UploadImage(const OpenGLVolumeFrame& frame, const float* rgba);
+  /// Uploads a CPU image (4 floats a pixel, width x height, premultiplied) as the texture to
+  /// composite; nullptr on failure. An image coarser than the viewport is filtered bilinearly.
+  vtkTextureObject* UploadImage(const OpenGLVolumeFrame& frame,
+    const float* rgba,
+    int width,
+    int height);
 
   /// Premultiplied "over" of `image` onto the renderer's framebuffer, no depth test (opaque
   /// geometry has already stopped the rays). False, with `error` set, when the shader fails.

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -254,6 +255,8 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   impl.Context = renWin;
   const int backend = this->ResolveBackend();
   this->LastBackend = backend;
+  this->LastImageSampleDistance = backend == CPU ? this->AdjustImageSampleDistance(volume) : 1.0f;
+  this->LastRayCastTime = 0.0;
 
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
@@ -295,8 +298,37 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     }
   }
   timer->StopTimer();
-  this->DrawTime = timer->GetElapsedTime() - this->SortTime;
+  this->TimeToDraw = timer->GetElapsedTime();
+  this->DrawTime = this->TimeToDraw - this->SortTime;
   vtkOpenGLCheckErrorMacro("failed after Render");
+}
+
+float vtkMPVOProjectedTetrahedraMapper::AdjustImageSampleDistance(vtkVolume* volume)
+{
+  // As vtkUnstructuredGridVolumeRayCastMapper: the rays cost ~ 1 / distance^2, so scaling the
+  // distance by sqrt(their last time / the time they may take) aims the next frame at the
+  // allotted time. The rest of the frame (depth read-back, upload, compositing) does not shrink
+  // with the rays: it is taken off the allotment first.
+  if (this->AutoAdjustSampleDistances)
+  {
+    // 90% of the allotment: the window's own work in the frame (clearing, swapping, other props)
+    // is not in the volume's measured time.
+    const double allotted = 0.9 * volume->GetAllocatedRenderTime();
+    if (this->TimeToDraw > 0.0 && allotted > 0.0)
+    {
+      double scale = std::sqrt(this->TimeToDraw / allotted); // VTK's rule, for a frame without rays
+      if (this->LastRayCastTime > 0.0)
+      {
+        const double forRays = allotted - std::max(0.0, this->TimeToDraw - this->LastRayCastTime);
+        scale = forRays > 0.0 ? std::sqrt(this->LastRayCastTime / forRays) : 1e30;
+      }
+      this->ImageSampleDistance = static_cast<float>(
+        std::min<double>(this->MaximumImageSampleDistance, this->ImageSampleDistance * scale));
+    }
+    this->ImageSampleDistance = std::min(this->MaximumImageSampleDistance,
+      std::max(this->MinimumImageSampleDistance, this->ImageSampleDistance));
+  }
+  return std::max(1.0f, this->ImageSampleDistance);
 }
 
 vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(uvr::OpenGLVolumeFrame& frame)
@@ -343,8 +375,19 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
                                                               : uvr::IntegrationMode::Exact);
   caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
   caster.SetTerminationAlpha(0.999);
+  // One ray per pixel at distance 1 (the exact image); fewer at a larger distance, over the same
+  // view (the window's aspect), composited with bilinear filtering.
+  const float distance = this->LastImageSampleDistance;
+  int width = frame.Width, height = frame.Height;
+  double aspect = 0.0;
+  if (distance > 1.0f)
+  {
+    width = std::max(1, static_cast<int>(std::lround(frame.Width / distance)));
+    height = std::max(1, static_cast<int>(std::lround(frame.Height / distance)));
+    aspect = static_cast<double>(frame.Width) / frame.Height;
+  }
   bool approximated = false;
-  if (!impl.Walk.SetCamera(frame.Camera, frame.Width, frame.Height, approximated))
+  if (!impl.Walk.SetCamera(frame.Camera, width, height, approximated, aspect))
   {
     vtkErrorMacro("Degenerate camera (position on the focal point, or a zero view angle).");
     return nullptr;
@@ -357,12 +400,16 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
     impl.WarnedCamera = true;
   }
   impl.Walk.SetFarLimitsFromViewDepths(
-    frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data());
-  impl.CPUImage.resize(4 * static_cast<std::size_t>(frame.Width) * frame.Height);
+    frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data(), frame.Width, frame.Height);
+  impl.CPUImage.resize(4 * static_cast<std::size_t>(width) * height);
+  vtkNew<vtkTimerLog> rays;
+  rays->StartTimer();
   impl.Walk.Render(impl.CPUImage.data());
+  rays->StopTimer();
+  this->LastRayCastTime = rays->GetElapsedTime();
   impl.Walk.SetFarLimitsFromViewDepths(nullptr);
   this->NumberOfTetsDrawn = impl.Input.GetNumberOfFiniteTets();
-  vtkTextureObject* image = impl.Compositor.UploadImage(frame, impl.CPUImage.data());
+  vtkTextureObject* image = impl.Compositor.UploadImage(frame, impl.CPUImage.data(), width, height);
   if (!image)
   {
     vtkErrorMacro("Cannot upload the ray-cast image as a floating-point texture.");
@@ -379,6 +426,12 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
   os << indent << "SortMode: " << vtkMPVOVisibilitySort::GetSortModeName(this->SortMode) << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "LastImageSampleDistance: " << this->LastImageSampleDistance << "\n";
+  os << indent << "TimeToDraw: " << this->TimeToDraw << "\n";
   const char* projectionMethods[2] = { "BackFaces", "ShirleyTuchman" };
   os << indent << "ProjectionMethod: " << projectionMethods[this->ProjectionMethod] << "\n";
   os << indent << "LastProjectionMethod: " << projectionMethods[this->LastProjectionMethod] << "\n";

@@ -171,6 +171,36 @@ public:
   vtkGetMacro(LastFrameUsedOpaqueDepth, bool);
 
   ///@{
+  /// Interactive frames, with the names and meaning of vtkUnstructuredGridVolumeRayCastMapper's
+  /// (CPU backend). ImageSampleDistance: pixels between the rays, per axis; 1 (the default) casts
+  /// one ray per pixel, the exact image; 2 casts one ray per 2 x 2 pixels and reconstructs the
+  /// viewport bilinearly. With AutoAdjustSampleDistances on (the default), each frame scales the
+  /// distance by the square root of the last frame's time over the time VTK allots to the volume
+  /// (the prop's AllocatedRenderTime, from the render window's DesiredUpdateRate), within
+  /// [MinimumImageSampleDistance, MaximumImageSampleDistance] (defaults 1 and 10), as VTK's ray
+  /// caster does; so a still render (a still update rate allots far more time than a frame
+  /// takes) is the full, exact image, and a moving camera casts fewer rays. Distances below 1 are
+  /// not supported (no supersampling): the range is [1, 100]. The OpenGL backend draws every
+  /// pixel and ignores them.
+  vtkSetClampMacro(ImageSampleDistance, float, 1.0f, 100.0f);
+  vtkGetMacro(ImageSampleDistance, float);
+  vtkSetClampMacro(MinimumImageSampleDistance, float, 1.0f, 100.0f);
+  vtkGetMacro(MinimumImageSampleDistance, float);
+  vtkSetClampMacro(MaximumImageSampleDistance, float, 1.0f, 100.0f);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  /// The distance between rays the last frame was cast with (1: every pixel, exact).
+  vtkGetMacro(LastImageSampleDistance, float);
+
+  /// Seconds the last frame took after its input was up to date (what AutoAdjustSampleDistances
+  /// compares with the allotted time).
+  vtkGetMacro(TimeToDraw, double);
+
+  ///@{
   /// Tets drawn per draw call (OpenGL backend). Default 65536.
   vtkSetClampMacro(BatchSize, int, 1024, VTK_INT_MAX);
   vtkGetMacro(BatchSize, int);
@@ -216,6 +246,8 @@ protected:
   /// OPENGL or CPU for this frame (needs the current context).
   int ResolveBackend();
   void RenderFrame(vtkRenderer* renderer, vtkVolume* volume);
+  /// The distance between rays for this frame (AutoAdjustSampleDistances), at least 1.
+  float AdjustImageSampleDistance(vtkVolume* volume);
 #ifndef __VTK_WRAP__
   /// The backends: the premultiplied volume image of the frame, nullptr when there is none.
   vtkTextureObject* RenderOpenGL(uvr::OpenGLVolumeFrame& frame);
@@ -239,6 +271,13 @@ protected:
   vtkIdType NumberOfCycleBreaks = 0;
   vtkIdType NumberOfTetsDrawn = 0;
   int LastNumberOfThreads = 1;
+  float ImageSampleDistance = 1.0f;
+  float MinimumImageSampleDistance = 1.0f;
+  float MaximumImageSampleDistance = 10.0f;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  float LastImageSampleDistance = 1.0f;
+  double TimeToDraw = 0.0;
+  double LastRayCastTime = 0.0; ///< of TimeToDraw, the rays (CPU backend)
 
 private:
   vtkMPVOProjectedTetrahedraMapper(const vtkMPVOProjectedTetrahedraMapper&) = delete;

@@ -13,6 +13,7 @@ TOOLS = {
     "sort-bench": ("uvr.tools.sort_bench", "the MPVO sort's modes beside vtkCellCenterDepthSort"),
     "split-bench": ("uvr.tools.split_bench", "vtkCrackFreeTetrahedralize beside vtkDataSetTriangleFilter"),
     "cellwalk-scaling": ("uvr.tools.cellwalk_scaling", "the cell walk's frame time over mesh and window sizes"),
+    "interaction-bench": ("uvr.tools.interaction_bench", "a moving camera, then still frames: UVR's mapper and VTK's"),
 }
 
 
