@@ -20,7 +20,20 @@ namespace uvr
 {
 namespace
 {
-vtkMTimeType ModificationTime(vtkDataSet* data)
+
+std::string NotATetrahedron(vtkIdType cell, int type)
+{
+  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+  std::ostringstream message;
+  message
+    << "Cell " << cell << " is a " << (name ? name : "cell of unknown type") << " (type " << type
+    << "), not a tetrahedron: split the mesh into tetrahedra first (vtkCrackFreeTetrahedralize).";
+  return message.str();
+}
+
+}
+
+vtkMTimeType GeometryModificationTime(vtkDataSet* data)
 {
   // MTimes are global and increasing, so a new object at a freed address has a newer time.
   // A grid's own GetMTime includes its point and cell data: new scalars (a time step) would
@@ -44,18 +57,6 @@ vtkMTimeType ModificationTime(vtkDataSet* data)
     }
   }
   return time;
-}
-
-std::string NotATetrahedron(vtkIdType cell, int type)
-{
-  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
-  std::ostringstream message;
-  message
-    << "Cell " << cell << " is a " << (name ? name : "cell of unknown type") << " (type " << type
-    << "), not a tetrahedron: split the mesh into tetrahedra first (vtkCrackFreeTetrahedralize).";
-  return message.str();
-}
-
 }
 
 void VTKTetMesh::Clear()
@@ -83,7 +84,7 @@ bool VTKTetMesh::Update(vtkDataSet* data)
     this->Message = "No input.";
     return false;
   }
-  const vtkMTimeType time = ModificationTime(data);
+  const vtkMTimeType time = GeometryModificationTime(data);
   if (this->Data == data && this->Time == time)
   {
     return true;

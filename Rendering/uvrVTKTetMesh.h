@@ -19,6 +19,11 @@ class vtkDataSet;
 
 namespace uvr
 {
+/// The time of a data set's geometry: for an unstructured grid the latest of its own time, its
+/// points', its connectivity's and its cell types' (not its point and cell data: new scalars,
+/// a time step, leave the mesh as it is); for other data sets their whole GetMTime.
+UVRRENDERING_EXPORT vtkMTimeType GeometryModificationTime(vtkDataSet* data);
+
 class UVRRENDERING_EXPORT VTKTetMesh
 {
 public:

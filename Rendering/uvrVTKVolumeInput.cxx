@@ -3,12 +3,17 @@
 #include "uvrTransferFunction.h"
 #include "uvrVTKScalars.h"
 
+#include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkCrackFreeTetrahedralize.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkSMPTools.h"
+#include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -32,6 +37,35 @@ bool AllTetrahedra(vtkDataSet* data)
       return false;
     }
   }
+  return true;
+}
+
+// A time step on a split mesh: the split's point data becomes the input's (its points are the
+// input's, in order), its cell data the input's through vtkOriginalCellIds. False when the split
+// added points (their values come from the split's own interpolation): split again then.
+bool PassAttributes(vtkDataSet* input, vtkUnstructuredGrid* split)
+{
+  auto* original =
+    vtkIdTypeArray::SafeDownCast(split->GetCellData()->GetArray("vtkOriginalCellIds"));
+  if (!original || split->GetNumberOfPoints() != input->GetNumberOfPoints())
+  {
+    return false;
+  }
+  split->GetPointData()->ShallowCopy(input->GetPointData());
+  const vtkIdType tets = split->GetNumberOfCells();
+  vtkNew<vtkIdList> from, to;
+  from->SetNumberOfIds(tets);
+  to->SetNumberOfIds(tets);
+  for (vtkIdType t = 0; t < tets; ++t)
+  {
+    from->SetId(t, original->GetValue(t));
+    to->SetId(t, t);
+  }
+  vtkNew<vtkCellData> cells;
+  cells->CopyAllocate(input->GetCellData(), tets);
+  cells->CopyData(input->GetCellData(), from, to);
+  cells->AddArray(original);
+  split->GetCellData()->ShallowCopy(cells);
   return true;
 }
 
@@ -99,21 +133,31 @@ bool VTKVolumeInput::UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra)
   this->Error.clear();
   this->Warnings.clear();
   this->SplitReport.clear();
+  this->SplitSeconds = 0.0;
   vtkDataSet* tetrahedra = input;
   if (splitNonTetrahedra && input->GetNumberOfCells() > 0 && !AllTetrahedra(input))
   {
-    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input
-    // changes.
-    if (this->SplitSource != input || this->SplitTime != input->GetMTime())
+    // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the cells or
+    // the points change; a time step (new point or cell data on the same cells) keeps the split
+    // and hands it the new data.
+    const vtkMTimeType geometry = GeometryModificationTime(input);
+    const vtkMTimeType whole = input->GetMTime();
+    const bool sameCells = this->SplitSource == input && this->SplitGeometryTime == geometry;
+    if (!sameCells || (this->SplitTime != whole && !PassAttributes(input, this->Split)))
     {
+      vtkNew<vtkTimerLog> timer;
+      timer->StartTimer();
       vtkNew<vtkCrackFreeTetrahedralize> split;
       split->SetInputData(input);
       split->Update();
       this->Split = split->GetOutput();
       this->SplitSource = input;
-      this->SplitTime = input->GetMTime();
+      this->SplitGeometryTime = geometry;
       this->SplitReport = split->GetReport();
+      timer->StopTimer();
+      this->SplitSeconds = timer->GetElapsedTime();
     }
+    this->SplitTime = whole;
     tetrahedra = this->Split;
   }
   if (!this->Mesh.Update(tetrahedra))

@@ -30,7 +30,8 @@ public:
   ~VTKVolumeInput();
 
   /// Takes the input's mesh. With splitNonTetrahedra, an input with cells other than tetrahedra
-  /// is split by vtkCrackFreeTetrahedralize (kept until the input changes); without, it is refused.
+  /// is split by vtkCrackFreeTetrahedralize, kept until its cells or points change (new point or
+  /// cell data, a time step, are handed to the kept split); without, it is refused.
   /// False with Error() set on unusable input. Warnings() holds what the user should hear of a
   /// mesh rebuilt by this call (empty otherwise).
   bool UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra);
@@ -67,6 +68,8 @@ public:
 
   const std::string& GetError() const { return this->Error; }
   const std::string& GetWarnings() const { return this->Warnings; }
+  /// Seconds the last UpdateMesh spent splitting (0 when the split was kept).
+  double GetSplitTime() const { return this->SplitSeconds; }
   /// The split's report when the last UpdateMesh split the input (empty otherwise).
   const std::string& GetSplitReport() const { return this->SplitReport; }
 
@@ -77,8 +80,11 @@ private:
   VTKTetMesh Mesh;
   vtkDataSet* Tetrahedra = nullptr;
   vtkSmartPointer<vtkUnstructuredGrid> Split;
-  vtkDataSet* SplitSource = nullptr; ///< identity only, with SplitTime
-  vtkMTimeType SplitTime = 0;
+  vtkDataSet* SplitSource = nullptr; ///< identity only, with the times below
+  vtkMTimeType SplitGeometryTime =
+    0;                        ///< of the input's cells and points (GeometryModificationTime)
+  vtkMTimeType SplitTime = 0; ///< of the whole input, data included, when last passed on
+  double SplitSeconds = 0.0;
   std::uint64_t MeshVersion = 0;
 
   std::vector<double> Scalars;

@@ -113,6 +113,7 @@ uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
 uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
 uvr_add_python_test(TestThreading DISPLAY)
 uvr_add_python_test(TestInteractiveFrames DISPLAY)
+uvr_add_python_test(TestTimeSteps DISPLAY)
 
 # The command-line tools: the package entry point lists them, and a launcher runs one.
 add_test(NAME python.ToolsEntryPoint COMMAND "${UVR_PYTHON_EXECUTABLE}" -m uvr --help)

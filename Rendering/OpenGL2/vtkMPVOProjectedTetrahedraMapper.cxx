@@ -97,6 +97,7 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
   // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
   const bool meshOk = input.UpdateMesh(grid, true);
   this->AdjacencyBuildTime = input.GetMesh().GetAdjacencyBuildTime();
+  this->SplitTime = input.GetSplitTime();
   if (!input.GetSplitReport().empty())
   {
     vtkDebugMacro(<< "Split the non-tetrahedral input: " << input.GetSplitReport());
@@ -441,6 +442,7 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OpenGLRenderer: " << this->Impl->RendererString << "\n";
   os << indent << "LastFrameUsedOpaqueDepth: " << this->LastFrameUsedOpaqueDepth << "\n";
   os << indent << "AdjacencyBuildTime: " << this->AdjacencyBuildTime << "\n";
+  os << indent << "SplitTime: " << this->SplitTime << "\n";
   os << indent << "SortTime: " << this->SortTime << "\n";
   os << indent << "DrawTime: " << this->DrawTime << "\n";
   os << indent << "SubmitTime: " << this->SubmitTime << "\n";

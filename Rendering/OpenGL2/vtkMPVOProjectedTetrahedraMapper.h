@@ -219,6 +219,11 @@ public:
   vtkGetMacro(NumberOfTetsDrawn, vtkIdType);
   ///@}
 
+  /// Seconds the last Render() spent splitting cells other than tetrahedra (0 when the split was
+  /// kept: it is redone only when the input's cells or points change, not for new point or cell
+  /// data, a time step, which the kept split takes on).
+  vtkGetMacro(SplitTime, double);
+
   /// Seconds of DrawTime (OpenGL backend) spent in the draw calls themselves. On a hardware GPU
   /// they only queue work; on a software OpenGL (llvmpipe) the geometry stage runs inside them, on
   /// the CPU. SortTime + DrawTime - SubmitTime is the mapper's own CPU work per frame.
@@ -264,6 +269,7 @@ protected:
   int LastBackend = AUTO;
   bool LastFrameUsedOpaqueDepth = false;
   double AdjacencyBuildTime = 0.0;
+  double SplitTime = 0.0;
   double SortTime = 0.0;
   double DrawTime = 0.0;
   double SubmitTime = 0.0;

@@ -4,9 +4,10 @@ Per dataset and mapper, in one process and one off-screen 512 x 512 window: a st
 set-up: adjacency, split, caches), then a scripted orbit of --frames frames (10 degrees of azimuth
 each) with the render window's DesiredUpdateRate at --rate (VTK's interactive budget, as a
 vtkRenderWindowInteractor sets it while the mouse drags), then still frames (DesiredUpdateRate
-0.0001, as the interactor sets on release) at every sixth camera of the orbit. Prints the median
-interactive frame time, the still frame time, and the interactive frames' PSNR against the still
-frame of the same camera and mapper (over the pixels the still frame covers). Each mapper runs
+0.0001, as the interactor sets on release) at every sixth camera of the orbit, and one still frame
+after new values of the array (a time step: the same cells). Prints the median interactive frame
+time, the still frame time, the time step's frame, and the interactive frames' PSNR against the
+still frame of the same camera and mapper (over the pixels the still frame covers). Each mapper runs
 with its own interactive settings: UVR's mapper and VTK's ray caster with AutoAdjustSampleDistances
 on (their default), VTK's projected tetrahedra as they are (they have none).
 """
@@ -68,12 +69,23 @@ def run(label, grid, name, association, mapper_name, args):
     for k, image in images.items():
         still_times.append(window.render(cameras[k]))
         psnrs.append(covered_psnr(window.image(), image, (1.0, 1.0, 1.0)))
+    # A time step: new values of the array on the same cells (as a reader's next step gives).
+    attributes = grid.GetPointData() if association == "point" else grid.GetCellData()
+    old = attributes.GetArray(name)
+    step = old.NewInstance()
+    step.DeepCopy(old)
+    for i in range(step.GetNumberOfTuples()):
+        step.SetTuple1(i, 0.9 * old.GetTuple1(i))
+    attributes.AddArray(step)
+    step_time = window.render(cameras[0])
+    attributes.AddArray(old)
     distance = mapper.GetImageSampleDistance() if hasattr(mapper, "GetImageSampleDistance") else float("nan")
     window.close()
     finite = [p for p in psnrs if p != float("inf")]
-    print("%-12s %9d %-8s %8.3f %10.3f %10.3f %9.1f %9.1f %8.2f" % (
+    print("%-12s %9d %-8s %8.3f %10.3f %10.3f %9.3f %9.1f %9.1f %8.2f" % (
         label, grid.GetNumberOfCells(), mapper_name, first, statistics.median(times), statistics.median(still_times),
-        min(finite) if finite else float("inf"), statistics.median(finite) if finite else float("inf"), distance))
+        step_time, min(finite) if finite else float("inf"), statistics.median(finite) if finite else float("inf"),
+        distance))
     sys.stdout.flush()
 
 
@@ -84,16 +96,17 @@ def main(argv=None):
     vtkObject.GlobalWarningDisplayOff()
     print("window %dx%d; %d orbit frames at DesiredUpdateRate %g (%.0f ms a frame allotted), still frames at %g"
           % (args.size, args.size, args.frames, args.rate, 1000.0 / args.rate, STILL_RATE))
-    print("%-12s %9s %-8s %8s %10s %10s %9s %9s %8s" % (
-        "dataset", "cells", "mapper", "first s", "moving s", "still s", "min dB", "median dB", "distance"))
-    print("-" * 92)
+    print("%-12s %9s %-8s %8s %10s %10s %9s %9s %9s %8s" % (
+        "dataset", "cells", "mapper", "first s", "moving s", "still s", "step s", "min dB", "median dB", "distance"))
+    print("-" * 102)
     for key in args.datasets:
         label, grid, name, association = load_dataset(key, args.data)
         for mapper_name in args.mappers:
             run(label, grid, name, association, mapper_name, args)
-    print("moving s: median frame while the camera moves; still s: median still frame; dB: the moving frames "
-          "against the still frame of the same camera (min, median), over the pixels it covers; distance: the "
-          "image sample distance the last frame used (AutoAdjustSampleDistances)")
+    print("moving s: median frame while the camera moves; still s: median still frame; step s: the still frame "
+          "after new values of the array on the same cells (a time step); dB: the moving frames against the still "
+          "frame of the same camera (min, median), over the pixels it covers; distance: the image sample distance "
+          "the last frame used (AutoAdjustSampleDistances)")
     return 0
 
 
