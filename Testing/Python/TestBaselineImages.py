@@ -28,18 +28,25 @@ def check(name, image):
     T.check_baseline(name, png, OUT, THRESHOLD)
 
 
-source = uvr.vtkTornadoSource()
-source.Update()
-tornado = source.GetOutput()
-prop = scene.standard_property(tornado, "two-point")
-check("TornadoReference.png", scene.reference(tornado, prop, scene.standard_camera(tornado.GetBounds())))
+class TestBaselineImages(T.TestCase):
+    def test_tornado_reference(self):
+        source = uvr.vtkTornadoSource()
+        source.Update()
+        tornado = source.GetOutput()
+        prop = scene.standard_property(tornado, "two-point")
+        check("TornadoReference.png", scene.reference(tornado, prop, scene.standard_camera(tornado.GetBounds())))
 
-spx, name, _ = data.load(T.data("SPX.vtu"))
-prop = scene.standard_property(spx, "five-point", name=name)
-check("SPXCellWalk.png", scene.cellwalk(spx, prop, scene.standard_camera(spx.GetBounds()), array=name)[0])
+    def test_spx_cell_walk(self):
+        spx, name, _ = data.load(T.data("SPX.vtu"))
+        prop = scene.standard_property(spx, "five-point", name=name)
+        check("SPXCellWalk.png", scene.cellwalk(spx, prop, scene.standard_camera(spx.GetBounds()), array=name)[0])
 
-fin, name, _ = data.load(T.data("bluntfinxyz.bin"))
-prop = scene.standard_property(fin, "two-point", name=name)
-check("BluntFinCellWalk.png",
-      scene.cellwalk(fin, prop, scene.standard_camera(fin.GetBounds(), 0, 0, True), array=name)[0])
-T.finish()
+    def test_blunt_fin_cell_walk(self):
+        fin, name, _ = data.load(T.data("bluntfinxyz.bin"))
+        prop = scene.standard_property(fin, "two-point", name=name)
+        check("BluntFinCellWalk.png",
+              scene.cellwalk(fin, prop, scene.standard_camera(fin.GetBounds(), 0, 0, True), array=name)[0])
+
+
+if __name__ == "__main__":
+    T.main()

@@ -32,7 +32,7 @@ def covered_mean_alpha(reference):
     return len(values), (sum(values) / len(values) if values else 0.0)
 
 
-worst = {}
+worst = {}  # per mapper, the worst PSNR of the cases run (figures, printed when the class ends)
 
 
 def case(label, drawn, tets, name, association, prop, camera, opaque=False):
@@ -55,24 +55,7 @@ def case(label, drawn, tets, name, association, prop, camera, opaque=False):
             T.check(psnr >= BAR, "%s, %s: %.1f dB >= %.0f" % (label, mapper_label, psnr, BAR))
 
 
-# The bracket as read (quadratic tets), and its split for the reference and VTK's mappers.
-path = T.data("bracket_quadratic_tets.vtu")
-bracket, bracket_array, association = data.load(path)
-as_read = data.read(path)
-T.check(as_read.GetCellType(0) != 10, "the bracket as read is not linear tets (cell type %d)" % as_read.GetCellType(0))
-as_read.GetCellData().SetActiveScalars(bracket_array)
-for view, azimuth, elevation in (("view 1", 30.0, 20.0), ("view 2", -65.0, 40.0)):
-    for parallel in (False, True):
-        camera = scene.standard_camera(bracket.GetBounds(), azimuth, elevation, parallel=parallel)
-        for opacity in ("two-point", "five-point"):
-            prop = scene.standard_property(bracket, opacity, name=bracket_array)
-            case("bracket %s %s %s" % (view, "parallel" if parallel else "perspective", opacity),
-                 as_read, bracket, bracket_array, association, prop, camera)
-
-# High opacity.
-spx, spx_array, spx_association = data.load(T.data("SPX.vtu"))
-for label, grid, name, assoc in (("SPX", spx, spx_array, spx_association),
-                                 ("wavelet 20^3", scene.wavelet(20), "RTData", "point")):
+def check_high_opacity(label, grid, name, assoc):
     for parallel in (False, True):
         camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
         for opacity in ("two-point", "five-point"):
@@ -81,6 +64,37 @@ for label, grid, name, assoc in (("SPX", spx, spx_array, spx_association),
             case("%s high opacity %s %s" % (label, "parallel" if parallel else "perspective", opacity),
                  grid, grid, name, assoc, prop, camera, opaque=True)
 
-for mapper_label, value in worst.items():
-    T.figure("worst case, %s: PSNR (dB)" % mapper_label, value)
-T.finish()
+
+class TestMPVOMapperBracketHighOpacity(T.TestCase):
+    @classmethod
+    def tearDownClass(cls):
+        # Over the cases that ran.
+        for mapper_label, value in worst.items():
+            T.figure("worst case, %s: PSNR (dB)" % mapper_label, value)
+
+    def test_bracket(self):
+        # The bracket as read (quadratic tets), and its split for the reference and VTK's mappers.
+        path = T.data("bracket_quadratic_tets.vtu")
+        bracket, bracket_array, association = data.load(path)
+        as_read = data.read(path)
+        T.check(as_read.GetCellType(0) != 10,
+                "the bracket as read is not linear tets (cell type %d)" % as_read.GetCellType(0))
+        as_read.GetCellData().SetActiveScalars(bracket_array)
+        for view, azimuth, elevation in (("view 1", 30.0, 20.0), ("view 2", -65.0, 40.0)):
+            for parallel in (False, True):
+                camera = scene.standard_camera(bracket.GetBounds(), azimuth, elevation, parallel=parallel)
+                for opacity in ("two-point", "five-point"):
+                    prop = scene.standard_property(bracket, opacity, name=bracket_array)
+                    case("bracket %s %s %s" % (view, "parallel" if parallel else "perspective", opacity),
+                         as_read, bracket, bracket_array, association, prop, camera)
+
+    def test_spx_high_opacity(self):
+        spx, spx_array, spx_association = data.load(T.data("SPX.vtu"))
+        check_high_opacity("SPX", spx, spx_array, spx_association)
+
+    def test_wavelet_high_opacity(self):
+        check_high_opacity("wavelet 20^3", scene.wavelet(20), "RTData", "point")
+
+
+if __name__ == "__main__":
+    T.main()

@@ -132,70 +132,94 @@ def render(grid, mapper, prop, camera, with_sphere=True):
     return image
 
 
-grid = scene.wavelet(20)
-prop = scene.standard_property(grid, "two-point")
-camera = scene.standard_camera(grid.GetBounds())
+class TestOpaqueGeometry(T.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        # The scene and both references, shared by every case.
+        cls.grid = grid = scene.wavelet(20)
+        cls.prop = prop = scene.standard_property(grid, "two-point")
+        cls.camera = camera = scene.standard_camera(grid.GetBounds())
+        distances, cls.hits = opaque_distances(camera, SIZE)
+        marcher = uvr.vtkMarchedVolumeReference()
+        marcher.SetInputData(grid)
+        marcher.SetVolumeProperty(prop)
+        marcher.SetCamera(camera)
+        marcher.SetSize(*SIZE)
+        marcher.SetOpaqueDistance(distances)
+        cls.rendered = marcher.Render()
+        cls.reference = composite_reference(marcher.GetOutput(), cls.hits)
+        cls.plain_reference = scene.reference(grid, prop, camera, size=SIZE)
+        if OUT:
+            scene.write_png(cls.reference, os.path.join(OUT, "OpaqueGeometry reference.png"))
+        cls.results = {}
 
-distances, hits = opaque_distances(camera, SIZE)
-marcher = uvr.vtkMarchedVolumeReference()
-marcher.SetInputData(grid)
-marcher.SetVolumeProperty(prop)
-marcher.SetCamera(camera)
-marcher.SetSize(*SIZE)
-marcher.SetOpaqueDistance(distances)
-T.check(marcher.Render(), "the marched reference with OpaqueDistance renders")
-reference = composite_reference(marcher.GetOutput(), hits)
-plain_reference = scene.reference(grid, prop, camera, size=SIZE)
+    def test_the_scene_can_fail(self):
+        reference, plain_reference, hits = self.reference, self.plain_reference, self.hits
+        T.check(self.rendered, "the marched reference with OpaqueDistance renders")
+        sphere_pixels = sum(hits)
+        covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(reference, scene.coverage(reference))
+        T.figure("pixels the sphere covers", sphere_pixels)
+        T.figure("pixels the volume covers", covered)
+        T.check(sphere_pixels > 800 and covered > 5000, "the sphere covers %d pixels, the volume %d"
+                % (sphere_pixels, covered))
+        # Where the sphere is hit, the reference stops the rays: less opacity than without it.
+        alpha = reference.GetPointData().GetArray("Alpha")
+        plain_alpha = plain_reference.GetPointData().GetArray("Alpha")
+        cut = sum(plain_alpha.GetValue(p) - alpha.GetValue(p) for p in range(len(hits)) if hits[p]) / sphere_pixels
+        T.figure("mean opacity the sphere takes off the rays it stops", cut)
+        T.check(cut > 0.05, "the opaque distance shortens the reference's rays (mean opacity %.3f less)" % cut)
 
-sphere_pixels = sum(hits)
-covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(reference, scene.coverage(reference))
-T.figure("pixels the sphere covers", sphere_pixels)
-T.figure("pixels the volume covers", covered)
-T.check(sphere_pixels > 800 and covered > 5000, "the sphere covers %d pixels, the volume %d"
-        % (sphere_pixels, covered))
-# Where the sphere is hit, the reference stops the rays: less opacity than without it.
-alpha = reference.GetPointData().GetArray("Alpha")
-plain_alpha = plain_reference.GetPointData().GetArray("Alpha")
-cut = sum(plain_alpha.GetValue(p) - alpha.GetValue(p) for p in range(len(hits)) if hits[p]) / sphere_pixels
-T.figure("mean opacity the sphere takes off the rays it stops", cut)
-T.check(cut > 0.05, "the opaque distance shortens the reference's rays (mean opacity %.3f less)" % cut)
+        ignored = scene.psnr(reference, over_sphere(plain_reference, hits))
+        T.figure("whole volume over the sphere (depth ignored): PSNR (dB)", ignored)
+        T.check(ignored < BAR, "ignoring the opaque depth fails the bar (%.1f dB < %.0f)" % (ignored, BAR))
 
-ignored = scene.psnr(reference, over_sphere(plain_reference, hits))
-T.figure("whole volume over the sphere (depth ignored): PSNR (dB)", ignored)
-T.check(ignored < BAR, "ignoring the opaque depth fails the bar (%.1f dB < %.0f)" % (ignored, BAR))
+    def rendered_by(self, label):
+        """(PSNR, mapper, image) of the scene with the sphere drawn by one mapper, rendered once a run (each
+        backend is compared with VTK PT)."""
+        if label in self.results:
+            return self.results[label]
+        mapper = scene.make_vtk_mapper("pt") if label == "VTK PT" else uvr.vtkMPVOProjectedTetrahedraMapper()
+        if label == "CPU backend":
+            mapper.SetBackendToCPU()
+        elif label.startswith("OpenGL backend"):
+            mapper.SetBackendToOpenGL()
+            if label.endswith("Shirley-Tuchman"):
+                mapper.SetProjectionMethodToShirleyTuchman()
+        image = render(self.grid, mapper, self.prop, self.camera)
+        if OUT:
+            scene.write_png(image, os.path.join(OUT, "OpaqueGeometry %s.png" % label))
+        value = scene.psnr(self.reference, image)
+        self.results[label] = (value, mapper, image)
+        T.figure("wavelet 20^3 two-point with an opaque sphere, %s: PSNR (dB)" % label, value)
+        return self.results[label]
 
-results = {}
-for label, make in (("VTK PT", lambda: scene.make_vtk_mapper("pt")),
-                    ("CPU backend", lambda: uvr.vtkMPVOProjectedTetrahedraMapper()),
-                    ("OpenGL backend", lambda: uvr.vtkMPVOProjectedTetrahedraMapper()),
-                    ("OpenGL backend, Shirley-Tuchman", lambda: uvr.vtkMPVOProjectedTetrahedraMapper())):
-    mapper = make()
-    if label == "CPU backend":
-        mapper.SetBackendToCPU()
-    elif label.startswith("OpenGL backend"):
-        mapper.SetBackendToOpenGL()
-        if label.endswith("Shirley-Tuchman"):
-            mapper.SetProjectionMethodToShirleyTuchman()
-    image = render(grid, mapper, prop, camera)
-    if OUT:
-        scene.write_png(image, os.path.join(OUT, "OpaqueGeometry %s.png" % label))
-    value = scene.psnr(reference, image)
-    results[label] = value
-    T.figure("wavelet 20^3 two-point with an opaque sphere, %s: PSNR (dB)" % label, value)
-    if label != "VTK PT":
+    def check_backend(self, label):
+        vtk_pt = self.rendered_by("VTK PT")[0]
+        value, mapper, image = self.rendered_by(label)
         T.check(mapper.GetLastFrameUsedOpaqueDepth(), "%s: found the opaque geometry in the depth buffer" % label)
         T.check(value >= BAR, "%s: %.1f dB >= %.0f against the reference stopped at the sphere" % (label, value, BAR))
-        T.vtk_defect(value > results["VTK PT"] + 5.0, "%s beats VTK PT (depth test per tet) by 5 dB (%.1f, %.1f dB)"
-                     % (label, value, results["VTK PT"]), "VTK PT cuts tets at opaque surfaces per tet, not per ray")
-        without = scene.psnr(plain_reference, image)
+        T.vtk_defect(value > vtk_pt + 5.0, "%s beats VTK PT (depth test per tet) by 5 dB (%.1f, %.1f dB)"
+                     % (label, value, vtk_pt), "VTK PT cuts tets at opaque surfaces per tet, not per ray")
+        without = scene.psnr(self.plain_reference, image)
         T.figure("%s against the reference without the sphere: PSNR (dB)" % label, without)
         T.check(value - without > 15.0, "%s: the sphere matters (%.1f dB with it, %.1f dB without)"
                 % (label, value, without))
-if OUT:
-    scene.write_png(reference, os.path.join(OUT, "OpaqueGeometry reference.png"))
 
-# Without opaque geometry nothing is read as opaque.
-mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
-render(grid, mapper, prop, camera, with_sphere=False)
-T.check(not mapper.GetLastFrameUsedOpaqueDepth(), "no opaque props: no opaque depth used")
-T.finish()
+    def test_cpu_backend(self):
+        self.check_backend("CPU backend")
+
+    def test_opengl_backend(self):
+        self.check_backend("OpenGL backend")
+
+    def test_opengl_backend_shirley_tuchman(self):
+        self.check_backend("OpenGL backend, Shirley-Tuchman")
+
+    def test_without_opaque_geometry(self):
+        # Without opaque geometry nothing is read as opaque.
+        mapper = uvr.vtkMPVOProjectedTetrahedraMapper()
+        render(self.grid, mapper, self.prop, self.camera, with_sphere=False)
+        T.check(not mapper.GetLastFrameUsedOpaqueDepth(), "no opaque props: no opaque depth used")
+
+
+if __name__ == "__main__":
+    T.main()

@@ -9,6 +9,11 @@ import subprocess
 import tempfile
 
 import uvrtesting as T
+import uvr
+from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
 
 BIN = os.path.join(os.environ["UVR_BINARY_DIR"], "bin", "uvr-render")
 OUT = os.environ.get("UVR_TEST_OUTPUT", tempfile.mkdtemp())
@@ -20,79 +25,99 @@ def run(*args):
     return subprocess.run([BIN] + list(args), capture_output=True, text=True, env=env, timeout=900)
 
 
-datasets = sorted(f for f in os.listdir(T.DATA)
-                  if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin", ".pvtu")))
-datasets.append(os.path.join("blood_vessels", "T0000000500.pvtu"))
-datasets += sorted(os.path.join("Stress", f) for f in os.listdir(T.data("Stress")) if f.endswith(".vtu"))
+def datasets():
+    names = sorted(f for f in os.listdir(T.DATA)
+                   if f.endswith((".vtu", ".vtk", ".ex2", ".exo", "xyz.bin", ".pvtu")))
+    names.append(os.path.join("blood_vessels", "T0000000500.pvtu"))
+    names += sorted(os.path.join("Stress", f) for f in os.listdir(T.data("Stress")) if f.endswith(".vtu"))
+    return names
+
+
 # These two files hold no data array at all: the right answer is the clear error.
 NO_ARRAYS = ("mesh_fs8.exo", "polyhedron2pieces.vtu")
-rows = []
-for name in datasets:
-    png = os.path.join(OUT, "render-" + os.path.basename(name).replace(".", "_") + ".png")
-    if os.path.exists(png):
-        os.remove(png)
-    result = run(T.data(name), "--size", "48", "48", "-o", png)
-    ok = result.returncode == 0 and os.path.getsize(png) > 100 if os.path.exists(png) else False
-    rows.append((name, "PNG" if ok else "error", (result.stdout + result.stderr).strip().splitlines()[-1:]))
-    if name in NO_ARRAYS:
-        lines = result.stderr.strip().splitlines()
-        T.check(result.returncode == 1 and len(lines) == 1 and "no scalar array" in lines[0],
-                "%s (no data arrays): one clear error line (got %r)" % (name, lines))
-    else:
-        T.check(ok, "%s renders to a PNG" % name)
 
-result = run("--size", "32", "32", "-o", os.path.join(OUT, "render-tornado.png"))
-T.check(result.returncode == 0 and os.path.exists(os.path.join(OUT, "render-tornado.png")),
-        "no FILE renders the bundled tornado")
-T.check("render" in result.stdout and " s" in result.stdout, "it prints the time it took")
 
-scratch = tempfile.mkdtemp()
-empty_vtu = os.path.join(scratch, "empty.vtu")
-surface_vtk = os.path.join(scratch, "surface.vtk")
-noscalar_vtu = os.path.join(scratch, "noscalars.vtu")
-text_file = os.path.join(scratch, "notes.vtu")
-with open(text_file, "w") as stream:
-    stream.write("this is not VTK XML\n")
-from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
-from vtkmodules.vtkFiltersSources import vtkSphereSource
-from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
-from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
-import uvr
-writer = vtkXMLUnstructuredGridWriter()
-writer.SetInputData(vtkUnstructuredGrid())
-writer.SetFileName(empty_vtu)
-writer.Write()
-sphere = vtkSphereSource()
-legacy = vtkPolyDataWriter()
-legacy.SetInputConnection(sphere.GetOutputPort())
-legacy.SetFileName(surface_vtk)
-legacy.Write()
-tornado = uvr.vtkTornadoSource()
-tornado.Update()
-bare = vtkUnstructuredGrid()
-bare.CopyStructure(tornado.GetOutput())
-writer.SetInputData(bare)
-writer.SetFileName(noscalar_vtu)
-writer.Write()
+def write_broken_inputs(scratch):
+    """The broken files test_broken_input feeds uvr-render: (empty .vtu, surface .vtk, no scalars .vtu, text)."""
+    empty_vtu = os.path.join(scratch, "empty.vtu")
+    surface_vtk = os.path.join(scratch, "surface.vtk")
+    noscalar_vtu = os.path.join(scratch, "noscalars.vtu")
+    text_file = os.path.join(scratch, "notes.vtu")
+    with open(text_file, "w") as stream:
+        stream.write("this is not VTK XML\n")
+    writer = vtkXMLUnstructuredGridWriter()
+    writer.SetInputData(vtkUnstructuredGrid())
+    writer.SetFileName(empty_vtu)
+    writer.Write()
+    sphere = vtkSphereSource()
+    legacy = vtkPolyDataWriter()
+    legacy.SetInputConnection(sphere.GetOutputPort())
+    legacy.SetFileName(surface_vtk)
+    legacy.Write()
+    tornado = uvr.vtkTornadoSource()
+    tornado.Update()
+    bare = vtkUnstructuredGrid()
+    bare.CopyStructure(tornado.GetOutput())
+    writer.SetInputData(bare)
+    writer.SetFileName(noscalar_vtu)
+    writer.Write()
+    return empty_vtu, surface_vtk, noscalar_vtu, text_file
 
-bad = [("missing file", [os.path.join(scratch, "nothing.vtu")], "no such file"),
-       ("unknown format", [T.data("PROVENANCE.md")], "unknown format"),
-       ("unreadable file", [text_file], "not a readable"),
-       ("no cells", [empty_vtu], "no cells"),
-       ("no 3D cells", [surface_vtk], "no 3D"),
-       ("no scalar array", [noscalar_vtu], "no scalar array"),
-       ("array that does not exist", [T.data("SPX.vtu"), "--array", "pressure"], "no array named 'pressure'"),
-       ("unknown mapper", [T.data("SPX.vtu"), "--mapper", "magic"], "mapper")]
-for label, args, words in bad:
-    result = run(*(args + ["-o", os.path.join(scratch, "bad.png")]))
-    lines = [line for line in result.stderr.strip().splitlines() if line.strip()]
-    T.check(result.returncode == 1, "%s: exit status 1 (got %d)" % (label, result.returncode))
-    T.check(len(lines) == 1 and lines[0].startswith("uvr-render: error:") and words in lines[0],
-            "%s: one clear line naming '%s' (got %r)" % (label, words, lines))
-    T.check("Traceback" not in result.stderr, "%s: no traceback" % label)
-    rows.append((label, "error", lines[:1]))
 
-print("\nuvr-render on each input:")
-for name, outcome, message in rows:
-    print("  %-42s %-6s %s" % (name, outcome, message[0] if message else ""))
-T.finish()
+class TestRenderCommand(T.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        # The table's rows, by case, printed in this order whichever cases ran.
+        cls.rows = {"datasets": [], "broken input": []}
+
+    @classmethod
+    def tearDownClass(cls):
+        print("\nuvr-render on each input:")
+        for name, outcome, message in cls.rows["datasets"] + cls.rows["broken input"]:
+            print("  %-42s %-6s %s" % (name, outcome, message[0] if message else ""))
+
+    def test_every_dataset(self):
+        for name in datasets():
+            png = os.path.join(OUT, "render-" + os.path.basename(name).replace(".", "_") + ".png")
+            if os.path.exists(png):
+                os.remove(png)
+            result = run(T.data(name), "--size", "48", "48", "-o", png)
+            ok = result.returncode == 0 and os.path.getsize(png) > 100 if os.path.exists(png) else False
+            self.rows["datasets"].append((name, "PNG" if ok else "error",
+                                          (result.stdout + result.stderr).strip().splitlines()[-1:]))
+            if name in NO_ARRAYS:
+                lines = result.stderr.strip().splitlines()
+                T.check(result.returncode == 1 and len(lines) == 1 and "no scalar array" in lines[0],
+                        "%s (no data arrays): one clear error line (got %r)" % (name, lines))
+            else:
+                T.check(ok, "%s renders to a PNG" % name)
+
+    def test_no_file_renders_the_tornado(self):
+        result = run("--size", "32", "32", "-o", os.path.join(OUT, "render-tornado.png"))
+        T.check(result.returncode == 0 and os.path.exists(os.path.join(OUT, "render-tornado.png")),
+                "no FILE renders the bundled tornado")
+        T.check("render" in result.stdout and " s" in result.stdout, "it prints the time it took")
+
+    def test_broken_input(self):
+        scratch = tempfile.mkdtemp()
+        empty_vtu, surface_vtk, noscalar_vtu, text_file = write_broken_inputs(scratch)
+        bad = [("missing file", [os.path.join(scratch, "nothing.vtu")], "no such file"),
+               ("unknown format", [T.data("PROVENANCE.md")], "unknown format"),
+               ("unreadable file", [text_file], "not a readable"),
+               ("no cells", [empty_vtu], "no cells"),
+               ("no 3D cells", [surface_vtk], "no 3D"),
+               ("no scalar array", [noscalar_vtu], "no scalar array"),
+               ("array that does not exist", [T.data("SPX.vtu"), "--array", "pressure"], "no array named 'pressure'"),
+               ("unknown mapper", [T.data("SPX.vtu"), "--mapper", "magic"], "mapper")]
+        for label, args, words in bad:
+            result = run(*(args + ["-o", os.path.join(scratch, "bad.png")]))
+            lines = [line for line in result.stderr.strip().splitlines() if line.strip()]
+            T.check(result.returncode == 1, "%s: exit status 1 (got %d)" % (label, result.returncode))
+            T.check(len(lines) == 1 and lines[0].startswith("uvr-render: error:") and words in lines[0],
+                    "%s: one clear line naming '%s' (got %r)" % (label, words, lines))
+            T.check("Traceback" not in result.stderr, "%s: no traceback" % label)
+            self.rows["broken input"].append((label, "error", lines[:1]))
+
+
+if __name__ == "__main__":
+    T.main()

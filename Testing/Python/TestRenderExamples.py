@@ -18,7 +18,6 @@ from vtkmodules.vtkIOImage import vtkPNGReader
 BIN = os.path.join(os.environ["UVR_BINARY_DIR"], "bin", "uvr-render")
 EXAMPLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "Examples", "render_volume.py")
 OUT = os.environ.get("UVR_TEST_OUTPUT", tempfile.mkdtemp())
-T.check(bool(os.environ.get("DISPLAY")), "a display is there (this test runs under with-xvfb.sh)")
 
 
 def psnr_of(png, reference):
@@ -28,7 +27,7 @@ def psnr_of(png, reference):
     return scene.psnr(reference, reader.GetOutput())
 
 
-for filename in ("SPX.vtu", "hexa.vtk"):
+def check_examples(filename):
     grid, name, _ = data.load(T.data(filename))
     prop = scene.standard_property(grid, "two-point", name=name)
     reference = scene.reference(grid, prop, scene.standard_camera(grid.GetBounds()), (128, 128), array=name)
@@ -46,4 +45,18 @@ for filename in ("SPX.vtu", "hexa.vtk"):
             value = psnr_of(png, reference)
             T.figure("%s %s: PSNR against the reference (dB)" % (label, filename), value)
             T.check(value >= 40, "%s %s: %.1f dB >= 40" % (label, filename, value))
-T.finish()
+
+
+class TestRenderExamples(T.TestCase):
+    def test_display(self):
+        T.check(bool(os.environ.get("DISPLAY")), "a display is there (this test runs under with-xvfb.sh)")
+
+    def test_spx(self):
+        check_examples("SPX.vtu")
+
+    def test_hexahedra(self):
+        check_examples("hexa.vtk")
+
+
+if __name__ == "__main__":
+    T.main()

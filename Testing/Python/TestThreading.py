@@ -32,25 +32,56 @@ def probe(command, **extra):
     return dict(item.split("=") for item in line[0].split()[1:])
 
 
-hosts = [("/usr/bin/python3", [sys.executable])]
-for name, flags in (("pvpython", ["--force-offscreen-rendering"]), ("pvbatch", ["--force-offscreen-rendering"])):
-    path = shutil.which(name)
-    if path:
-        hosts.append((name, [path] + flags))
-T.check(len(hosts) == 3, "hosts found: %s" % ", ".join(h for h, _ in hosts))
-for host, command in hosts:
+def find_hosts():
+    hosts = [("/usr/bin/python3", [sys.executable])]
+    for name, flags in (("pvpython", ["--force-offscreen-rendering"]), ("pvbatch", ["--force-offscreen-rendering"])):
+        path = shutil.which(name)
+        if path:
+            hosts.append((name, [path] + flags))
+    return hosts
+
+
+def check_host(test, host):
+    command = dict(find_hosts()).get(host)
+    if command is None:
+        test.skipTest("%s not found (test_hosts_found fails on it)" % host)
     got = probe(command)
     T.check(got is not None, "%s: the probe ran" % host)
     if got is None:
-        continue
+        return
     T.check(got["before"] == "Sequential" and got["after"] == "Sequential" and got["after_threads"] == "1",
             "%s: the host is on Sequential before and after UVR's calls (%s -> %s, %s thread(s) after)"
             % (host, got["before"], got["after"], got["after_threads"]))
     for part in ("caster", "sort", "mapper"):
         T.check(int(got[part]) == CORES, "%s: %s ran on %s threads (cores: %d)" % (host, part, got[part], CORES))
 
-for variable, value in (("VTK_SMP_BACKEND_IN_USE", "Sequential"), ("VTK_SMP_MAX_THREADS", "1")):
+
+def check_choice(variable, value):
     got = probe([sys.executable], **{variable: value})
     T.check(got is not None and all(got[p] == "1" for p in ("caster", "sort", "mapper")),
             "%s=%s: the user's choice wins, one thread (%s)" % (variable, value, got))
-T.finish()
+
+
+class TestThreading(T.TestCase):
+    def test_hosts_found(self):
+        hosts = find_hosts()
+        T.check(len(hosts) == 3, "hosts found: %s" % ", ".join(h for h, _ in hosts))
+
+    def test_python3(self):
+        check_host(self, "/usr/bin/python3")
+
+    def test_pvpython(self):
+        check_host(self, "pvpython")
+
+    def test_pvbatch(self):
+        check_host(self, "pvbatch")
+
+    def test_sequential_backend_chosen(self):
+        check_choice("VTK_SMP_BACKEND_IN_USE", "Sequential")
+
+    def test_one_thread_chosen(self):
+        check_choice("VTK_SMP_MAX_THREADS", "1")
+
+
+if __name__ == "__main__":
+    T.main()

@@ -32,54 +32,7 @@ def render_all(grid, prop, camera, name=None, association="point"):
     return images
 
 
-wavelet = scene.wavelet(10)
-value_range = scene.scalar_range(wavelet)
-camera = scene.standard_camera(wavelet.GetBounds())
-results = {}
-for opacity in ("uniform", "two-point", "five-point"):
-    prop = scene.make_property(value_range, opacity, "red", 1.0)
-    reference = scene.reference(wavelet, prop, camera)
-    for mapper, image in render_all(wavelet, prop, camera).items():
-        results[(opacity, mapper)] = (scene.psnr(reference, image), 255 * scene.mean_error(reference, image))
-        T.figure("wavelet 10^3 %s red, %s: PSNR (dB)" % (opacity, mapper), results[(opacity, mapper)][0])
-        T.figure("wavelet 10^3 %s red, %s: mean error (/255)" % (opacity, mapper), results[(opacity, mapper)][1])
-
-T.check(results[("uniform", "pt")][0] >= 45, "uniform opacity: VTK PT agrees with the reference (%.1f dB >= 45)"
-        % results[("uniform", "pt")][0])
-for mapper in ("raycast", "zsweep"):
-    psnr, mean = results[("five-point", mapper)]
-    T.vtk_defect(psnr < 20 and mean < -30, "five-point opacity: VTK %s too opaque (%.1f dB < 20, mean error %.1f/255 < -30)"
-                 % (mapper, psnr, mean), "VTK's %s renders interior opacity nodes too opaque" % mapper)
-T.check(results[("five-point", "pt")][0] > 30, "five-point opacity: VTK PT %.1f dB > 30"
-        % results[("five-point", "pt")][0])
-
-# Defect 2: an axis-aligned view, rays through the mesh's vertices and edges.
-prop = scene.make_property(value_range, "uniform", "red", 1.0)
-axis_camera = scene.standard_camera(wavelet.GetBounds(), 0.0, 0.0, parallel=True)
-reference = scene.reference(wavelet, prop, axis_camera)
-window = scene.Window(wavelet, scene.make_vtk_mapper("raycast"), prop)
-window.render(axis_camera)
-image = window.image()
-cover = scene.coverage(reference)
-ref_rgb, ray_rgb = reference.GetPointData().GetScalars(), image.GetPointData().GetScalars()
-depths, bad = [], 0
-for p in range(cover.GetNumberOfTuples()):
-    if cover.GetValue(p) > 0.5:
-        # Red over white: green = 1 - alpha = exp(-optical depth).
-        depths.append(-math.log(max(ref_rgb.GetComponent(p, 1), 1e-9)))
-        if abs(ray_rgb.GetComponent(p, 1) / 255.0 - ref_rgb.GetComponent(p, 1)) > 10 / 255.0:
-            bad += 1
-T.figure("axis view: reference optical depth, min", min(depths))
-T.figure("axis view: reference optical depth, max", max(depths))
-T.figure("axis view: VTK ray caster pixels off by > 10/255", bad)
-T.figure("axis view: VTK ray caster PSNR (dB)", scene.psnr(reference, image))
-T.check(abs(min(depths) - 3.0) < 1e-3 and abs(max(depths) - 3.0) < 1e-3,
-        "axis view: reference optical depth 3.0 on every covered pixel")
-T.vtk_defect(bad > 100, "axis view: VTK ray caster loses opacity on %d pixels (> 100)" % bad,
-             "VTK's ray caster loses rays through vertices and edges")
-
-# Real data, for the record.
-for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
+def check_real_data(label, filename):
     grid, name, association = data.load(T.data(filename))
     view = scene.standard_camera(grid.GetBounds())
     for opacity in ("two-point", "five-point"):
@@ -91,4 +44,75 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
             if opacity == "five-point":
                 T.vtk_defect(psnr < 45, "%s five-point: VTK %s below UVR's 45 dB bar (%.1f dB)" % (label, mapper, psnr),
                              "no VTK mapper reaches 45 dB with five-point opacity")
-T.finish()
+
+
+class TestVTKMappersFidelity(T.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        # The 10^3 wavelet of defects 1 and 2.
+        cls.wavelet = scene.wavelet(10)
+        cls.value_range = scene.scalar_range(cls.wavelet)
+
+    def test_interior_opacity_nodes(self):
+        wavelet, value_range = self.wavelet, self.value_range
+        camera = scene.standard_camera(wavelet.GetBounds())
+        results = {}
+        for opacity in ("uniform", "two-point", "five-point"):
+            prop = scene.make_property(value_range, opacity, "red", 1.0)
+            reference = scene.reference(wavelet, prop, camera)
+            for mapper, image in render_all(wavelet, prop, camera).items():
+                results[(opacity, mapper)] = (scene.psnr(reference, image), 255 * scene.mean_error(reference, image))
+                T.figure("wavelet 10^3 %s red, %s: PSNR (dB)" % (opacity, mapper), results[(opacity, mapper)][0])
+                T.figure("wavelet 10^3 %s red, %s: mean error (/255)" % (opacity, mapper),
+                         results[(opacity, mapper)][1])
+
+        T.check(results[("uniform", "pt")][0] >= 45, "uniform opacity: VTK PT agrees with the reference (%.1f dB >= 45)"
+                % results[("uniform", "pt")][0])
+        for mapper in ("raycast", "zsweep"):
+            psnr, mean = results[("five-point", mapper)]
+            T.vtk_defect(psnr < 20 and mean < -30,
+                         "five-point opacity: VTK %s too opaque (%.1f dB < 20, mean error %.1f/255 < -30)"
+                         % (mapper, psnr, mean), "VTK's %s renders interior opacity nodes too opaque" % mapper)
+        T.check(results[("five-point", "pt")][0] > 30, "five-point opacity: VTK PT %.1f dB > 30"
+                % results[("five-point", "pt")][0])
+
+    def test_rays_through_vertices_and_edges(self):
+        # Defect 2: an axis-aligned view, rays through the mesh's vertices and edges.
+        wavelet, value_range = self.wavelet, self.value_range
+        prop = scene.make_property(value_range, "uniform", "red", 1.0)
+        axis_camera = scene.standard_camera(wavelet.GetBounds(), 0.0, 0.0, parallel=True)
+        reference = scene.reference(wavelet, prop, axis_camera)
+        window = scene.Window(wavelet, scene.make_vtk_mapper("raycast"), prop)
+        window.render(axis_camera)
+        image = window.image()
+        cover = scene.coverage(reference)
+        ref_rgb, ray_rgb = reference.GetPointData().GetScalars(), image.GetPointData().GetScalars()
+        depths, bad = [], 0
+        for p in range(cover.GetNumberOfTuples()):
+            if cover.GetValue(p) > 0.5:
+                # Red over white: green = 1 - alpha = exp(-optical depth).
+                depths.append(-math.log(max(ref_rgb.GetComponent(p, 1), 1e-9)))
+                if abs(ray_rgb.GetComponent(p, 1) / 255.0 - ref_rgb.GetComponent(p, 1)) > 10 / 255.0:
+                    bad += 1
+        T.figure("axis view: reference optical depth, min", min(depths))
+        T.figure("axis view: reference optical depth, max", max(depths))
+        T.figure("axis view: VTK ray caster pixels off by > 10/255", bad)
+        T.figure("axis view: VTK ray caster PSNR (dB)", scene.psnr(reference, image))
+        T.check(abs(min(depths) - 3.0) < 1e-3 and abs(max(depths) - 3.0) < 1e-3,
+                "axis view: reference optical depth 3.0 on every covered pixel")
+        T.vtk_defect(bad > 100, "axis view: VTK ray caster loses opacity on %d pixels (> 100)" % bad,
+                     "VTK's ray caster loses rays through vertices and edges")
+
+    # Real data, for the record.
+    def test_spx(self):
+        check_real_data("SPX", "SPX.vtu")
+
+    def test_blunt_fin(self):
+        check_real_data("Blunt Fin", "bluntfinxyz.bin")
+
+    def test_combustor(self):
+        check_real_data("Combustor", "combxyz.bin")
+
+
+if __name__ == "__main__":
+    T.main()
