@@ -129,9 +129,8 @@ inline CellKindInfo ClassifyCell(int type, vtkIdType npts)
 /// Local node of the midpoint of edge (a, b) of a quadratic tet (corners 0..3).
 inline int QuadraticTetMid(int a, int b)
 {
-  static const int mid[4][4] = {
-    { -1, 4, 6, 7 }, { 4, -1, 5, 8 }, { 6, 5, -1, 9 }, { 7, 8, 9, -1 }
-  };
+  static const int mid[4][4] = { { -1, 4, 6, 7 }, { 4, -1, 5, 8 }, { 6, 5, -1, 9 },
+    { 7, 8, 9, -1 } };
   return mid[a][b];
 }
 
@@ -231,11 +230,8 @@ public:
 
   /// The cell's type and all its point ids (mapped through `map` when given). For a polyhedron,
   /// also its faces (mapped): faceIds and faceOffsets (numberOfFaces+1 entries).
-  int GetCell(vtkIdType cellId,
-    vtkIdList* scratch,
-    const std::int64_t* map,
-    std::vector<std::int64_t>& ids,
-    std::vector<std::int64_t>* faceIds = nullptr,
+  int GetCell(vtkIdType cellId, vtkIdList* scratch, const std::int64_t* map,
+    std::vector<std::int64_t>& ids, std::vector<std::int64_t>* faceIds = nullptr,
     std::vector<std::int64_t>* faceOffsets = nullptr) const
   {
     ids.clear();
@@ -311,12 +307,9 @@ private:
 /// The polygon faces of one 3D cell by the rules above (global ids), appended; `fromPolyhedron`
 /// gets one flag per face (polyhedron faces with 5+ nodes are triangulated by
 /// PolyhedronTetrahedralizer::TriangulateFace, all others by the smallest-id fan).
-inline bool AppendCellFaces(const CellKindInfo& info,
-  const std::vector<std::int64_t>& ids,
-  const std::vector<std::int64_t>& polyFaceIds,
-  const std::vector<std::int64_t>& polyFaceOffsets,
-  std::vector<std::int64_t>& faceIds,
-  std::vector<std::int64_t>& faceOffsets,
+inline bool AppendCellFaces(const CellKindInfo& info, const std::vector<std::int64_t>& ids,
+  const std::vector<std::int64_t>& polyFaceIds, const std::vector<std::int64_t>& polyFaceOffsets,
+  std::vector<std::int64_t>& faceIds, std::vector<std::int64_t>& faceOffsets,
   std::vector<char>& fromPolyhedron)
 {
   if (faceOffsets.empty())
@@ -355,8 +348,7 @@ inline bool AppendCellFaces(const CellKindInfo& info,
     case CellKind::Polyhedron:
       for (std::size_t f = 0; f + 1 < polyFaceOffsets.size(); ++f)
       {
-        faceIds.insert(faceIds.end(),
-          polyFaceIds.begin() + polyFaceOffsets[f],
+        faceIds.insert(faceIds.end(), polyFaceIds.begin() + polyFaceOffsets[f],
           polyFaceIds.begin() + polyFaceOffsets[f + 1]);
         faceOffsets.push_back(static_cast<std::int64_t>(faceIds.size()));
         fromPolyhedron.push_back(1);
@@ -369,11 +361,8 @@ inline bool AppendCellFaces(const CellKindInfo& info,
 
 /// Triangulates one polygon face by the filter's rule (orientation kept), appending 3 ids per
 /// triangle.
-inline void TriangulateFaceByRule(const std::int64_t* face,
-  int n,
-  bool fromPolyhedron,
-  const double* points,
-  std::vector<std::int64_t>& triangles)
+inline void TriangulateFaceByRule(const std::int64_t* face, int n, bool fromPolyhedron,
+  const double* points, std::vector<std::int64_t>& triangles)
 {
   if (fromPolyhedron && n > 4)
   {
@@ -403,8 +392,7 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
     }
     storage.resize(3 * static_cast<std::size_t>(n));
     vtkDataArray* data = points->GetData();
-    vtkSMPTools::For(0,
-      n,
+    vtkSMPTools::For(0, n,
       [&](vtkIdType begin, vtkIdType end)
       {
         for (vtkIdType i = begin; i < end; ++i)
@@ -420,8 +408,7 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
     double x[3];
     input->GetPoint(0, x); // the first call from one thread, as vtkDataSet::GetPoint asks
   }
-  vtkSMPTools::For(0,
-    n,
+  vtkSMPTools::For(0, n,
     [&](vtkIdType begin, vtkIdType end)
     {
       for (vtkIdType i = begin; i < end; ++i)
@@ -436,14 +423,12 @@ inline const double* CoordinatesAsDoubles(vtkDataSet* input, std::vector<double>
 /// number of points that are not their own representative (0: no duplicates, map left empty).
 /// Points are bucketed by a hash of their coordinate bits and sorted as integers, which is much
 /// cheaper than sorting by coordinates; equal coordinates are then compared within a bucket.
-inline vtkIdType ExactCoincidenceMap(const double* points,
-  vtkIdType n,
-  std::vector<std::int64_t>& map)
+inline vtkIdType ExactCoincidenceMap(
+  const double* points, vtkIdType n, std::vector<std::int64_t>& map)
 {
   map.clear();
   std::vector<std::pair<std::uint64_t, std::int64_t>> keys(static_cast<std::size_t>(n));
-  vtkSMPTools::For(0,
-    n,
+  vtkSMPTools::For(0, n,
     [&](vtkIdType begin, vtkIdType end)
     {
       for (vtkIdType i = begin; i < end; ++i)
@@ -506,8 +491,7 @@ inline vtkIdType ExactCoincidenceMap(const double* points,
 /// them belong to one cell, i.e. the collapsed edges and faces of degenerate cells (the singular
 /// lines of structured grids). Seams, whose copies never meet in a cell, stay apart. Empty when
 /// nothing collapses; returns the number of points mapped onto another.
-inline vtkIdType CollapseMap(const CellSource& cells,
-  const std::vector<std::int64_t>& coincidence,
+inline vtkIdType CollapseMap(const CellSource& cells, const std::vector<std::int64_t>& coincidence,
   std::vector<std::int64_t>& map)
 {
   map.clear();
@@ -576,11 +560,9 @@ struct BoundaryFaces
   std::int64_t NumberOfFaces() const { return static_cast<std::int64_t>(FaceOffsets.size()) - 1; }
 };
 
-template<typename Keep>
-void CollectBoundaryFaces(const CellSource& cells,
-  const std::int64_t* map,
-  Keep keep,
-  BoundaryFaces& out)
+template <typename Keep>
+void CollectBoundaryFaces(
+  const CellSource& cells, const std::int64_t* map, Keep keep, BoundaryFaces& out)
 {
   std::vector<std::int64_t> faceIds, faceOffsets{ 0 }, ids, polyIds, polyOffsets;
   std::vector<char> fromPoly;
@@ -612,8 +594,7 @@ void CollectBoundaryFaces(const CellSource& cells,
   }
   std::vector<std::size_t> order(nf);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(),
-    order.end(),
+  std::sort(order.begin(), order.end(),
     [&](std::size_t a, std::size_t b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
   for (std::size_t i = 0; i < nf;)
   {

@@ -24,7 +24,7 @@ UVRFILTERS_EXPORT std::string ChooseSMPBackend();
 
 /// Runs work() on the backend ChooseSMPBackend() names, the host's configuration restored after
 /// (also when work throws). Returns the number of threads vtkSMPTools reported inside.
-template<typename Work>
+template <typename Work>
 int RunOnAllCores(Work&& work)
 {
   int threads = 1;

@@ -81,12 +81,8 @@ void Note(std::vector<vtkIdType>& list, vtkIdType cellId)
 
 // The 6 tets of the cube around its diagonal 0-6, in uvr::CellSplitter's order for the cone from
 // node 0 (faces z+, x+, y+), so the structured fast path equals the general path exactly.
-constexpr int kKuhnTets[6][4] = { { 0, 4, 5, 6 },
-  { 0, 4, 6, 7 },
-  { 0, 1, 2, 6 },
-  { 0, 1, 6, 5 },
-  { 0, 3, 7, 6 },
-  { 0, 3, 6, 2 } };
+constexpr int kKuhnTets[6][4] = { { 0, 4, 5, 6 }, { 0, 4, 6, 7 }, { 0, 1, 2, 6 }, { 0, 1, 6, 5 },
+  { 0, 3, 7, 6 }, { 0, 3, 6, 2 } };
 
 // Quadratic tet: 4 corner tets, then the octahedron of the 6 edge nodes cut along one of its three
 // diagonals. Orders are made positive on the straight reference tet once.
@@ -151,12 +147,8 @@ const QuadraticTetTables& QuadraticTables()
 class SplitWorker
 {
 public:
-  SplitWorker(const CellSource& cells,
-    const double* points,
-    const std::int64_t* map,
-    bool tetgen,
-    std::vector<Block>& blocks,
-    vtkIdType numberOfCells)
+  SplitWorker(const CellSource& cells, const double* points, const std::int64_t* map, bool tetgen,
+    std::vector<Block>& blocks, vtkIdType numberOfCells)
     : Cells(cells)
     , Points(points)
     , Map(map)
@@ -293,11 +285,8 @@ private:
     block.Steiner.insert(block.Steiner.end(), s.SavedSteiner.begin(), s.SavedSteiner.end());
   }
 
-  void SplitLinear(vtkIdType c,
-    uvr::LinearCellType type,
-    const std::int64_t* ids,
-    Block& block,
-    Scratch& s)
+  void SplitLinear(
+    vtkIdType c, uvr::LinearCellType type, const std::int64_t* ids, Block& block, Scratch& s)
   {
     const std::size_t nt = block.Tets.size(), ns = block.Steiner.size();
     const uvr::CellSplitReport report =
@@ -445,10 +434,7 @@ private:
     for (std::int64_t f = 0; f < numberOfFaces; ++f)
     {
       uvr::vtkinternal::TriangulateFaceByRule(s.FaceIds.data() + s.FaceOffsets[f],
-        static_cast<int>(s.FaceOffsets[f + 1] - s.FaceOffsets[f]),
-        true,
-        this->Points,
-        s.Triangles);
+        static_cast<int>(s.FaceOffsets[f + 1] - s.FaceOffsets[f]), true, this->Points, s.Triangles);
     }
     std::vector<std::int64_t> nodes(s.Triangles);
     std::sort(nodes.begin(), nodes.end());
@@ -473,13 +459,9 @@ private:
       const std::size_t nt = block.Tets.size(), ns = block.Steiner.size();
       if (distinct)
       {
-        const uvr::CellSplitReport report = this->Splitter.SplitTriangulatedCell(nodes.data(),
-          static_cast<int>(nodes.size()),
-          local.data(),
-          numberOfTriangles,
-          this->Points,
-          block.Tets,
-          block.Steiner);
+        const uvr::CellSplitReport report =
+          this->Splitter.SplitTriangulatedCell(nodes.data(), static_cast<int>(nodes.size()),
+            local.data(), numberOfTriangles, this->Points, block.Tets, block.Steiner);
         if (report.Ok && !report.SelfIntersecting)
         {
           block.Count.Inverted += report.InvertedFixed;
@@ -496,11 +478,7 @@ private:
       ++block.Count.Fallback;
       Note(block.FallbackCells, c);
       const uvr::PolyhedronReport report = this->TetGenSplitter.Tetrahedralize(s.FaceIds.data(),
-        s.FaceOffsets.data(),
-        numberOfFaces,
-        this->Points,
-        block.Tets,
-        block.Steiner);
+        s.FaceOffsets.data(), numberOfFaces, this->Points, block.Tets, block.Steiner);
       if (report.Ok)
       {
         block.Count.Inverted += report.InvertedFixed;
@@ -577,8 +555,7 @@ std::string ListCells(const std::vector<vtkIdType>& ids, vtkIdType total)
 // Boundary faces (polygons used once by id) of the cells touching a duplicated point, whose
 // coordinates equal those of another boundary face: the two sides of an unmerged seam.
 vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells,
-  const std::vector<std::int64_t>& duplicateMap,
-  const std::vector<std::int64_t>& collapse)
+  const std::vector<std::int64_t>& duplicateMap, const std::vector<std::int64_t>& collapse)
 {
   std::vector<char> duplicated(duplicateMap.size(), 0);
   for (std::size_t i = 0; i < duplicateMap.size(); ++i)
@@ -593,19 +570,15 @@ vtkIdType CountCoincidentBoundaryFaces(const CellSource& cells,
   // its ids holds that point too, so the restricted boundary is exact for those faces.
   uvr::vtkinternal::BoundaryFaces boundary;
   uvr::vtkinternal::CollectBoundaryFaces(
-    cells,
-    collapse.empty() ? nullptr : collapse.data(),
+    cells, collapse.empty() ? nullptr : collapse.data(),
     [&](vtkIdType, const std::vector<std::int64_t>& ids)
     {
       return std::any_of(
         ids.begin(), ids.end(), [&](std::int64_t id) { return duplicated[id] != 0; });
     },
     boundary);
-  return uvr::CountCoincidentFaces(boundary.FaceIds.data(),
-    boundary.FaceOffsets.data(),
-    boundary.NumberOfFaces(),
-    duplicateMap.data(),
-    true);
+  return uvr::CountCoincidentFaces(boundary.FaceIds.data(), boundary.FaceOffsets.data(),
+    boundary.NumberOfFaces(), duplicateMap.data(), true);
 }
 }
 
@@ -640,9 +613,8 @@ std::string vtkCrackFreeTetrahedralize::Verify(vtkUnstructuredGrid* tets, vtkDat
   return verifier->GetSummary();
 }
 
-int vtkCrackFreeTetrahedralize::RequestData(vtkInformation*,
-  vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+int vtkCrackFreeTetrahedralize::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   // Every core by default (uvrSMPScope.h), the host's SMP configuration restored after.
   int result = 0;
@@ -650,8 +622,8 @@ int vtkCrackFreeTetrahedralize::RequestData(vtkInformation*,
   return result;
 }
 
-int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+int vtkCrackFreeTetrahedralize::Split(
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
@@ -725,12 +697,8 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
 
   const vtkIdType numberOfBlocks = (numberOfCells + kBlockSize - 1) / kBlockSize;
   std::vector<Block> blocks(static_cast<std::size_t>(numberOfBlocks));
-  SplitWorker worker(cells,
-    points,
-    map.empty() ? nullptr : map.data(),
-    this->UseTetGenFallback,
-    blocks,
-    numberOfCells);
+  SplitWorker worker(cells, points, map.empty() ? nullptr : map.data(), this->UseTetGenFallback,
+    blocks, numberOfCells);
   // A few serial rounds of threaded blocks: progress and abort are handled between rounds, from
   // this thread only.
   const vtkIdType rounds = std::min<vtkIdType>(numberOfBlocks, 20);
@@ -810,8 +778,7 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
   vtkIdType* offs = offsets->GetPointer(0);
   vtkIdType* orig = originalIds->GetPointer(0);
   unsigned char* typ = types->GetPointer(0);
-  vtkSMPTools::For(0,
-    static_cast<vtkIdType>(blocks.size()),
+  vtkSMPTools::For(0, static_cast<vtkIdType>(blocks.size()),
     [&](vtkIdType begin, vtkIdType end)
     {
       for (vtkIdType b = begin; b < end; ++b)
@@ -846,8 +813,7 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
   {
     ArrayList cellArrays;
     cellArrays.AddArrays(numberOfTets, inCD, outCD, 0.0, false);
-    vtkSMPTools::For(0,
-      numberOfTets,
+    vtkSMPTools::For(0, numberOfTets,
       [&](vtkIdType begin, vtkIdType end)
       {
         for (vtkIdType t = begin; t < end; ++t)
@@ -870,8 +836,7 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
     outPD->CopyAllocate(inPD, numberOfPoints + numberOfSteiner);
     ArrayList pointArrays;
     pointArrays.AddArrays(numberOfPoints + numberOfSteiner, inPD, outPD, 0.0, false);
-    vtkSMPTools::For(0,
-      numberOfPoints,
+    vtkSMPTools::For(0, numberOfPoints,
       [&](vtkIdType begin, vtkIdType end)
       {
         for (vtkIdType i = begin; i < end; ++i)
@@ -886,9 +851,7 @@ int vtkCrackFreeTetrahedralize::Split(vtkInformationVector** inputVector,
       {
         const uvr::SteinerPoint& sp = blocks[b].Steiner[k];
         ids.assign(sp.PointIds.begin(), sp.PointIds.end());
-        pointArrays.Interpolate(static_cast<int>(ids.size()),
-          ids.data(),
-          sp.Weights.data(),
+        pointArrays.Interpolate(static_cast<int>(ids.size()), ids.data(), sp.Weights.data(),
           numberOfPoints + steinerOffset[b] + static_cast<vtkIdType>(k));
       }
     }

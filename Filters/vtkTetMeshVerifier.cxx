@@ -128,19 +128,15 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
       }
       uvr::vtkinternal::BoundaryFaces faces;
       uvr::vtkinternal::CollectBoundaryFaces(
-        cells,
-        map ? map : (collapse.empty() ? nullptr : collapse.data()),
-        [](vtkIdType, const std::vector<std::int64_t>&) { return true; },
-        faces);
+        cells, map ? map : (collapse.empty() ? nullptr : collapse.data()),
+        [](vtkIdType, const std::vector<std::int64_t>&) { return true; }, faces);
       std::vector<std::int64_t> triangles;
       for (std::int64_t f = 0; f < faces.NumberOfFaces(); ++f)
       {
         triangles.clear();
         uvr::vtkinternal::TriangulateFaceByRule(faces.FaceIds.data() + faces.FaceOffsets[f],
           static_cast<int>(faces.FaceOffsets[f + 1] - faces.FaceOffsets[f]),
-          faces.FromPolyhedron[f] != 0,
-          points,
-          triangles);
+          faces.FromPolyhedron[f] != 0, points, triangles);
         for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
         {
           const std::int64_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
@@ -160,9 +156,9 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
   view.NumberOfPoints = numberOfPoints;
   view.Tets = tets.data();
   view.NumberOfTets = static_cast<std::int64_t>(tets.size() / 4);
-  const uvr::TetMeshReport report = uvr::TetMeshVerifier::Verify(view,
-    this->BoundaryGiven ? boundary.data() : nullptr,
-    static_cast<std::int64_t>(boundary.size() / 3));
+  const uvr::TetMeshReport report =
+    uvr::TetMeshVerifier::Verify(view, this->BoundaryGiven ? boundary.data() : nullptr,
+      static_cast<std::int64_t>(boundary.size() / 3));
 
   // A seam: two boundary triangles with other ids but the same three points.
   if (duplicates > 0 && !map)
@@ -171,19 +167,15 @@ bool vtkTetMeshVerifier::Verify(vtkUnstructuredGrid* grid, vtkDataSet* original)
     std::vector<std::int64_t> ids, offsets(1, 0);
     for (const auto& triangle : OnceUsedTriangles(tets))
     {
-      if (std::all_of(triangle.begin(),
-            triangle.end(),
+      if (std::all_of(triangle.begin(), triangle.end(),
             [numberOfPoints](std::int64_t id) { return id >= 0 && id < numberOfPoints; }))
       {
         ids.insert(ids.end(), triangle.begin(), triangle.end());
         offsets.push_back(static_cast<std::int64_t>(ids.size()));
       }
     }
-    this->CoincidentBoundaryTriangles = uvr::CountCoincidentFaces(ids.data(),
-      offsets.data(),
-      static_cast<std::int64_t>(offsets.size()) - 1,
-      coincidence.data(),
-      false);
+    this->CoincidentBoundaryTriangles = uvr::CountCoincidentFaces(ids.data(), offsets.data(),
+      static_cast<std::int64_t>(offsets.size()) - 1, coincidence.data(), false);
   }
 
   this->NumberOfTets = report.NumberOfTets;

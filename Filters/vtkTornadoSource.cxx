@@ -43,9 +43,8 @@ void vtkTornadoSource::EvaluateVelocity(const double p[3], double time, double v
   v[2] = scale * z0;
 }
 
-int vtkTornadoSource::RequestData(vtkInformation*,
-  vtkInformationVector**,
-  vtkInformationVector* outputVector)
+int vtkTornadoSource::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
   const vtkIdType n = this->Resolution;
@@ -69,9 +68,8 @@ int vtkTornadoSource::RequestData(vtkInformation*,
       for (vtkIdType i = 0; i < np; ++i)
       {
         const vtkIdType id = i + np * (j + np * k);
-        const double p[3] = {
-          static_cast<double>(i) / n, static_cast<double>(j) / n, static_cast<double>(k) / n
-        };
+        const double p[3] = { static_cast<double>(i) / n, static_cast<double>(j) / n,
+          static_cast<double>(k) / n };
         double v[3];
         EvaluateVelocity(p, this->Time, v);
         points->SetPoint(id, p);
@@ -86,9 +84,8 @@ int vtkTornadoSource::RequestData(vtkInformation*,
   // Kuhn split: the six monotone paths from corner 0 to corner 7 of a cube.
   // All six tets share the main diagonal, and every cube face is cut along the
   // diagonal through its lowest corner, so neighbouring cubes agree.
-  static const int kKuhnPaths[6][3] = {
-    { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
-  };
+  static const int kKuhnPaths[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 },
+    { 2, 0, 1 }, { 2, 1, 0 } };
   static const bool kOddPath[6] = { false, true, true, false, false, true };
   vtkNew<vtkIdTypeArray> connectivity;
   connectivity->SetNumberOfValues(6 * 4 * n * n * n);

@@ -106,11 +106,8 @@ void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWor
   this->Caster.SetCellScalars(input.GetCellScalarValues());
 }
 
-bool VTKCellWalk::SetCamera(vtkCamera* source,
-  int width,
-  int height,
-  bool& approximated,
-  double aspect)
+bool VTKCellWalk::SetCamera(
+  vtkCamera* source, int width, int height, bool& approximated, double aspect)
 {
   Camera camera;
   source->GetPosition(camera.Position);

@@ -18,10 +18,8 @@ namespace uvr
 double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component);
 
 /// ScalarAt for tuples [0, count), into `out` (resized).
-void ConvertScalars(vtkDataArray* scalars,
-  vtkIdType count,
-  int component,
-  std::vector<double>& out);
+void ConvertScalars(
+  vtkDataArray* scalars, vtkIdType count, int component, std::vector<double>& out);
 }
 
 #endif

@@ -70,8 +70,7 @@ void VTKTetMesh::Clear()
 TetMeshView VTKTetMesh::View() const
 {
   return TetMeshView{ this->PointCoordinates.data(),
-    static_cast<std::int64_t>(this->PointCoordinates.size() / 3),
-    this->Tets.data(),
+    static_cast<std::int64_t>(this->PointCoordinates.size() / 3), this->Tets.data(),
     static_cast<std::int64_t>(this->Tets.size() / 4) };
 }
 

@@ -14,9 +14,8 @@ namespace uvr
 /// sharpness 0 everywhere, ParaView's and VTK's defaults); otherwise each interval is sampled at
 /// kNonLinearSamples points, which is an approximation. Returns false for a property without
 /// colour or opacity functions.
-bool ConvertTransferFunction(vtkVolumeProperty* property,
-  TransferFunction& out,
-  bool* approximated = nullptr);
+bool ConvertTransferFunction(
+  vtkVolumeProperty* property, TransferFunction& out, bool* approximated = nullptr);
 
 constexpr int kNonLinearSamples = 64;
 }

@@ -34,10 +34,8 @@ struct CellStateTests
 };
 }
 
-vtkIdType SortBackToFront(const VTKTetMesh& mesh,
-  MPVOSort& sort,
-  const SampleView& view,
-  std::vector<std::int64_t>& order)
+vtkIdType SortBackToFront(
+  const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order)
 {
   const FaceAdjacency& adjacency = mesh.Adjacency();
   const TetMeshView tets = mesh.View();
@@ -47,9 +45,8 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh,
       "uvr::SortBackToFront: the face adjacency was built for another mesh");
   }
   MPVOSort::CellState* states = sort.CellStates(tets.NumberOfTets);
-  CellStateTests tests{
-    &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency), states, {}
-  };
+  CellStateTests tests{ &adjacency, view.ViewPoint, view.Parallel, sort.FaceOrderScratch(adjacency),
+    states, {} };
   // Large grains: a tet's face tests are a few flops, so small meshes stay on one thread.
   vtkSMPTools::For(0, tets.NumberOfTets, 1 << 15, tests);
   vtkIdType edgeOn = 0;
@@ -67,9 +64,7 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh,
     vtkSMPThreadLocal<std::vector<CellRelation>> found;
     const BoundaryFaceRaster& shared = raster;
     // Bands of 8 rows: enough of them to balance two to a few dozen threads.
-    vtkSMPTools::For(0,
-      view.Height,
-      8,
+    vtkSMPTools::For(0, view.Height, 8,
       [&](vtkIdType begin, vtkIdType end)
       {
         shared.Rasterize(
@@ -85,17 +80,10 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh,
   {
     // Per round one thread from the back, one from the front (one after the other if there
     // is one thread: the same order).
-    sort.OrderFromBothEnds(tets,
-      adjacency,
-      states,
-      view.ViewPoint,
-      view.Parallel,
-      order,
+    sort.OrderFromBothEnds(tets, adjacency, states, view.ViewPoint, view.Parallel, order,
       [&](auto&& releaseEnd)
       {
-        vtkSMPTools::For(0,
-          2,
-          1,
+        vtkSMPTools::For(0, 2, 1,
           [&](vtkIdType begin, vtkIdType end)
           {
             for (vtkIdType which = begin; which < end; ++which)
@@ -106,24 +94,13 @@ vtkIdType SortBackToFront(const VTKTetMesh& mesh,
       });
     return edgeOn;
   }
-  sort.OrderCellStates(tets,
-    adjacency,
-    states,
-    relations.data(),
-    static_cast<std::int64_t>(relations.size()),
-    view.ViewPoint,
-    view.Parallel,
-    order);
+  sort.OrderCellStates(tets, adjacency, states, relations.data(),
+    static_cast<std::int64_t>(relations.size()), view.ViewPoint, view.Parallel, order);
   return edgeOn;
 }
 
-bool ComputeSampleView(vtkCamera* camera,
-  vtkMatrix4x4* modelToWorld,
-  double aspect,
-  int width,
-  int height,
-  SampleView& view,
-  std::string& error)
+bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld, double aspect, int width,
+  int height, SampleView& view, std::string& error)
 {
   // The matrix is read here, not through a cached inverse, so one edited in place is honoured.
   const double* model = *modelToWorld->Element;
@@ -164,8 +141,7 @@ bool ComputeSampleView(vtkCamera* camera,
   view.Width = width;
   view.Height = height;
   vtkMatrix4x4::Multiply4x4(
-    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element,
-    model,
+    *camera->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0)->Element, model,
     view.ModelToNDC);
   return true;
 }

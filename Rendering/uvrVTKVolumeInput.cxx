@@ -71,10 +71,8 @@ bool PassAttributes(vtkDataSet* input, vtkUnstructuredGrid* split)
 
 // Whether the attenuation is positive anywhere on [lo, hi]: at lo, at hi, or at a node in
 // between (tau is linear between nodes). nonZeroBefore[i] counts the nodes j < i with tau > 0.
-bool HasOpacity(const TransferFunction& tf,
-  const std::vector<int>& nonZeroBefore,
-  double lo,
-  double hi)
+bool HasOpacity(
+  const TransferFunction& tf, const std::vector<int>& nonZeroBefore, double lo, double hi)
 {
   const std::ptrdiff_t k0 = tf.FindInterval(lo);
   const std::ptrdiff_t k1 = tf.FindInterval(hi);
@@ -233,9 +231,8 @@ const std::vector<unsigned char>& VTKVolumeInput::GetVisibility(const TransferFu
     nonZeroBefore[i + 1] = nonZeroBefore[i] + (tf.GetNodeValue(i).Tau > 0.0 ? 1 : 0);
   }
   this->Visibility.resize(static_cast<std::size_t>(mesh.NumberOfTets));
-  ClassifyTets classify{
-    mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore, this->Visibility.data()
-  };
+  ClassifyTets classify{ mesh.Tets, this->Scalars.data(), this->CellScalars, &tf, &nonZeroBefore,
+    this->Visibility.data() };
   vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384, classify);
   this->VisibilityKey = key;
   this->VisibilityScalars = this->ScalarsVersion;

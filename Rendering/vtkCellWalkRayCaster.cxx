@@ -31,10 +31,8 @@ vtkCellWalkRayCaster::vtkCellWalkRayCaster()
 
 vtkCellWalkRayCaster::~vtkCellWalkRayCaster() = default;
 
-bool vtkCellWalkRayCaster::RenderImage(vtkDataArray* scalars,
-  bool cellScalars,
-  float* rgb,
-  float* alpha)
+bool vtkCellWalkRayCaster::RenderImage(
+  vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha)
 {
   Internals& impl = *this->Impl;
   if (!impl.Input.UpdateMesh(this->Input, false))

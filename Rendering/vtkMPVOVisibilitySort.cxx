@@ -115,13 +115,9 @@ bool vtkMPVOVisibilitySort::ComputeSampleView()
   }
   // The camera's projection for the sample grid's aspect.
   std::string error;
-  if (!uvr::ComputeSampleView(this->Camera,
-        this->ModelTransform,
+  if (!uvr::ComputeSampleView(this->Camera, this->ModelTransform,
         static_cast<double>(this->SampleResolution[0]) / this->SampleResolution[1],
-        this->SampleResolution[0],
-        this->SampleResolution[1],
-        in.View,
-        error))
+        this->SampleResolution[0], this->SampleResolution[1], in.View, error))
   {
     vtkErrorMacro(<< error);
     return false;
@@ -221,10 +217,8 @@ vtkIdType vtkMPVOVisibilitySort::CountOrderViolations()
     in.Mesh.View(), in.Mesh.Adjacency(), in.View.ViewPoint, in.View.Parallel, in.Order);
 }
 
-vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(vtkUnstructuredGrid* grid,
-  vtkIdTypeArray* order,
-  const double eye[3],
-  bool parallel)
+vtkIdType vtkMPVOVisibilitySort::CountOrderViolationsOf(
+  vtkUnstructuredGrid* grid, vtkIdTypeArray* order, const double eye[3], bool parallel)
 {
   if (!grid || !order || !eye)
   {

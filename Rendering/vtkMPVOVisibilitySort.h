@@ -158,10 +158,8 @@ public:
    * of projection. Faces with a cell missing from `order` count too. Builds the
    * adjacency on every call. -1 for bad input.
    */
-  static vtkIdType CountOrderViolationsOf(vtkUnstructuredGrid* grid,
-    vtkIdTypeArray* order,
-    const double eye[3],
-    bool parallel);
+  static vtkIdType CountOrderViolationsOf(
+    vtkUnstructuredGrid* grid, vtkIdTypeArray* order, const double eye[3], bool parallel);
 
   /**
    * Brute-force ray check of the last computed order, independent of the sort

@@ -140,11 +140,9 @@ struct MarchRows
           // the boundary and the midpoint rule stays second order everywhere.
           std::vector<double>& breaks = breakpoints;
           breaks.assign(1, t0);
-          const double a[3] = { nearPoint[0] + t0 * direction[0],
-            nearPoint[1] + t0 * direction[1],
+          const double a[3] = { nearPoint[0] + t0 * direction[0], nearPoint[1] + t0 * direction[1],
             nearPoint[2] + t0 * direction[2] };
-          const double b[3] = { nearPoint[0] + t1 * direction[0],
-            nearPoint[1] + t1 * direction[1],
+          const double b[3] = { nearPoint[0] + t1 * direction[0], nearPoint[1] + t1 * direction[1],
             nearPoint[2] + t1 * direction[2] };
           vtkPoints* crossings = this->Crossings.Local();
           vtkIdList* faces = this->CrossedFaces.Local();
@@ -178,8 +176,7 @@ struct MarchRows
             for (int s = 0; s < steps && transmittance > 1e-6; ++s)
             {
               const double t = begin + (s + 0.5) * h;
-              double p[3] = { nearPoint[0] + t * direction[0],
-                nearPoint[1] + t * direction[1],
+              double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
                 nearPoint[2] + t * direction[2] };
               double pcoords[3], closest[3], dist2;
               int subId;
@@ -250,10 +247,8 @@ struct MarchRows
 };
 }
 
-bool vtkMarchedVolumeReference::RenderImage(vtkDataArray* scalars,
-  bool cellScalars,
-  float* rgbOut,
-  float* alphaOut)
+bool vtkMarchedVolumeReference::RenderImage(
+  vtkDataArray* scalars, bool cellScalars, float* rgbOut, float* alphaOut)
 {
   vtkNew<vtkStaticCellLocator> locator;
   locator->SetDataSet(this->Input);

@@ -90,17 +90,15 @@ double vtkVolumeImageComparison::ComputePSNR(vtkImageData* a, vtkImageData* b, v
   return mse == 0 ? std::numeric_limits<double>::infinity() : 10.0 * std::log10(1.0 / mse);
 }
 
-double vtkVolumeImageComparison::ComputeMeanDifference(vtkImageData* a,
-  vtkImageData* b,
-  vtkDataArray* mask)
+double vtkVolumeImageComparison::ComputeMeanDifference(
+  vtkImageData* a, vtkImageData* b, vtkDataArray* mask)
 {
   const DifferenceStatistics s = Compare(a, b, mask);
   return s.Valid ? s.Sum / (3.0 * s.Pixels) : 0.0;
 }
 
-double vtkVolumeImageComparison::ComputeMaxDifference(vtkImageData* a,
-  vtkImageData* b,
-  vtkDataArray* mask)
+double vtkVolumeImageComparison::ComputeMaxDifference(
+  vtkImageData* a, vtkImageData* b, vtkDataArray* mask)
 {
   return Compare(a, b, mask).Max;
 }

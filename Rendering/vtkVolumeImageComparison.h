@@ -31,13 +31,11 @@ public:
   static double ComputeRMSE(vtkImageData* a, vtkImageData* b, vtkDataArray* mask = nullptr);
   static double ComputePSNR(vtkImageData* a, vtkImageData* b, vtkDataArray* mask = nullptr);
   /// Mean of (b - a) over RGB and the masked pixels: negative when b is darker.
-  static double ComputeMeanDifference(vtkImageData* a,
-    vtkImageData* b,
-    vtkDataArray* mask = nullptr);
+  static double ComputeMeanDifference(
+    vtkImageData* a, vtkImageData* b, vtkDataArray* mask = nullptr);
   /// Largest |b - a| over RGB and the masked pixels.
-  static double ComputeMaxDifference(vtkImageData* a,
-    vtkImageData* b,
-    vtkDataArray* mask = nullptr);
+  static double ComputeMaxDifference(
+    vtkImageData* a, vtkImageData* b, vtkDataArray* mask = nullptr);
   /// Number of pixels the mask selects (all pixels without a mask).
   static vtkIdType CountMaskedPixels(vtkImageData* a, vtkDataArray* mask = nullptr);
 

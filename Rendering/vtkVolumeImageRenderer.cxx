@@ -190,8 +190,8 @@ void vtkVolumeImageRenderer::ReportProgress(double fraction)
   this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
 }
 
-void vtkVolumeImageRenderer::ForInBands(vtkIdType count,
-  const std::function<void(vtkIdType, vtkIdType)>& body)
+void vtkVolumeImageRenderer::ForInBands(
+  vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
 {
   // Events only from this thread, between bands: up to 20 of them, each at least 8 items a
   // thread, so that the threads stay balanced within a band.

@@ -18,11 +18,8 @@ namespace uvr
 /// face of a group of mapped-equal faces counts once the group holds two different sets of own
 /// ids. With collapseRepeats a point that a face (mapped) holds twice counts once, as in a
 /// polygon of a collapsed cell.
-inline std::int64_t CountCoincidentFaces(const std::int64_t* ids,
-  const std::int64_t* offsets,
-  std::int64_t numberOfFaces,
-  const std::int64_t* pointMap,
-  bool collapseRepeats)
+inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int64_t* offsets,
+  std::int64_t numberOfFaces, const std::int64_t* pointMap, bool collapseRepeats)
 {
   // Per face its mapped points and its own points, each sorted, in two flat arrays.
   std::vector<std::int64_t> mapped, own;
@@ -67,8 +64,7 @@ inline std::int64_t CountCoincidentFaces(const std::int64_t* ids,
   {
     order[f] = f;
   }
-  std::sort(order.begin(),
-    order.end(),
+  std::sort(order.begin(), order.end(),
     [&](std::int64_t a, std::int64_t b)
     {
       if (!equal(mapped, a, b))

@@ -16,40 +16,12 @@ constexpr int kSteinerLocal = kMaxNodes; // local index of the centroid in a can
 // Outward faces (right-hand rule) of positively oriented cells, in VTK node order, flattened
 // with a terminating -1 per face.
 constexpr int kTetraFaces[] = { 0, 1, 3, -1, 1, 2, 3, -1, 2, 0, 3, -1, 0, 2, 1, -1 };
-constexpr int kHexFaces[] = { 0,
-  3,
-  2,
-  1,
-  -1,
-  4,
-  5,
-  6,
-  7,
-  -1,
-  0,
-  1,
-  5,
-  4,
-  -1,
-  1,
-  2,
-  6,
-  5,
-  -1,
-  2,
-  3,
-  7,
-  6,
-  -1,
-  3,
-  0,
-  4,
-  7,
+constexpr int kHexFaces[] = { 0, 3, 2, 1, -1, 4, 5, 6, 7, -1, 0, 1, 5, 4, -1, 1, 2, 6, 5, -1, 2, 3,
+  7, 6, -1, 3, 0, 4, 7, -1 };
+constexpr int kWedgeFaces[] = { 0, 1, 2, -1, 3, 5, 4, -1, 0, 3, 4, 1, -1, 1, 4, 5, 2, -1, 2, 5, 3,
+  0, -1 };
+constexpr int kPyramidFaces[] = { 0, 3, 2, 1, -1, 0, 1, 4, -1, 1, 2, 4, -1, 2, 3, 4, -1, 3, 0, 4,
   -1 };
-constexpr int
-  kWedgeFaces[] = { 0, 1, 2, -1, 3, 5, 4, -1, 0, 3, 4, 1, -1, 1, 4, 5, 2, -1, 2, 5, 3, 0, -1 };
-constexpr int
-  kPyramidFaces[] = { 0, 3, 2, 1, -1, 0, 1, 4, -1, 1, 2, 4, -1, 2, 3, 4, -1, 3, 0, 4, -1 };
 // A voxel is a hexahedron numbered x-fastest: hexNode[k] = voxelNode[kHexFromVoxel[k]].
 constexpr int kHexFromVoxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
 
@@ -57,15 +29,9 @@ constexpr int kHexFromVoxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
 // {0,2,5,7} or {1,3,4,6}; orders checked positive on the unit cube.
 constexpr unsigned kHexClassA = (1u << 0) | (1u << 2) | (1u << 5) | (1u << 7);
 constexpr unsigned kHexClassB = (1u << 1) | (1u << 3) | (1u << 4) | (1u << 6);
-constexpr int kHexFiveA[5][4] = { { 0, 5, 2, 7 },
-  { 1, 2, 0, 5 },
-  { 3, 0, 2, 7 },
-  { 4, 7, 5, 0 },
+constexpr int kHexFiveA[5][4] = { { 0, 5, 2, 7 }, { 1, 2, 0, 5 }, { 3, 0, 2, 7 }, { 4, 7, 5, 0 },
   { 6, 5, 7, 2 } };
-constexpr int kHexFiveB[5][4] = { { 1, 3, 4, 6 },
-  { 0, 1, 3, 4 },
-  { 2, 3, 1, 6 },
-  { 5, 4, 6, 1 },
+constexpr int kHexFiveB[5][4] = { { 1, 3, 4, 6 }, { 0, 1, 3, 4 }, { 2, 3, 1, 6 }, { 5, 4, 6, 1 },
   { 7, 6, 4, 3 } };
 
 void AppendPrismFaces(int n, std::vector<int>& nodes, std::vector<int>& offsets)
@@ -108,7 +74,7 @@ void AppendTable(const int* table, int size, std::vector<int>& nodes, std::vecto
 
 // Fan from the smallest global id; on equal ids (collapsed faces) the first one wins, which still
 // yields the neighbour's triangle plus zero-area ones.
-template<typename Emit>
+template <typename Emit>
 void FanFromSmallest(const int* face, int n, const std::int64_t* ids, Emit emit)
 {
   int start = 0;
@@ -198,9 +164,8 @@ int NumberOfCellNodes(LinearCellType type)
   return 0;
 }
 
-bool CellSplitter::GetFaces(LinearCellType type,
-  std::vector<int>& faceNodes,
-  std::vector<int>& faceOffsets)
+bool CellSplitter::GetFaces(
+  LinearCellType type, std::vector<int>& faceNodes, std::vector<int>& faceOffsets)
 {
   faceNodes.clear();
   faceOffsets.clear();
@@ -236,9 +201,8 @@ bool CellSplitter::GetFaces(LinearCellType type,
   return false;
 }
 
-void CellSplitter::AppendFanTriangulation(const std::int64_t* polygon,
-  int n,
-  std::vector<std::int64_t>& triangles)
+void CellSplitter::AppendFanTriangulation(
+  const std::int64_t* polygon, int n, std::vector<std::int64_t>& triangles)
 {
   std::array<int, 64> local;
   if (n < 3 || n > static_cast<int>(local.size()))
@@ -249,9 +213,7 @@ void CellSplitter::AppendFanTriangulation(const std::int64_t* polygon,
   {
     local[i] = i;
   }
-  FanFromSmallest(local.data(),
-    n,
-    polygon,
+  FanFromSmallest(local.data(), n, polygon,
     [&](int a, int b, int c) {
       triangles.insert(triangles.end(), { polygon[a], polygon[b], polygon[c] });
     });
@@ -269,17 +231,15 @@ struct FaceLists
     for (int t = 0; t < kNumberOfLinearTypes; ++t)
     {
       CellSplitter::GetFaces(
-        static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t),
-        this->Nodes[t],
+        static_cast<LinearCellType>(static_cast<int>(LinearCellType::Tetra) + t), this->Nodes[t],
         this->Offsets[t]);
     }
   }
 };
 }
 
-bool CellSplitter::FaceTable(LinearCellType type,
-  const std::vector<int>*& faceNodes,
-  const std::vector<int>*& faceOffsets)
+bool CellSplitter::FaceTable(
+  LinearCellType type, const std::vector<int>*& faceNodes, const std::vector<int>*& faceOffsets)
 {
   static const FaceLists lists;
   const int t = static_cast<int>(type) - static_cast<int>(LinearCellType::Tetra);
@@ -293,9 +253,8 @@ bool CellSplitter::FaceTable(LinearCellType type,
   return true;
 }
 
-bool CellSplitter::AppendBoundaryTriangles(LinearCellType type,
-  const std::int64_t* ids,
-  std::vector<std::int64_t>& triangles)
+bool CellSplitter::AppendBoundaryTriangles(
+  LinearCellType type, const std::int64_t* ids, std::vector<std::int64_t>& triangles)
 {
   const std::vector<int>* nodes;
   const std::vector<int>* offsets;
@@ -305,9 +264,7 @@ bool CellSplitter::AppendBoundaryTriangles(LinearCellType type,
   }
   for (std::size_t f = 0; f + 1 < offsets->size(); ++f)
   {
-    FanFromSmallest(nodes->data() + (*offsets)[f],
-      (*offsets)[f + 1] - (*offsets)[f],
-      ids,
+    FanFromSmallest(nodes->data() + (*offsets)[f], (*offsets)[f + 1] - (*offsets)[f], ids,
       [&](int a, int b, int c) {
         triangles.insert(triangles.end(), { ids[a], ids[b], ids[c] });
       });
@@ -315,11 +272,8 @@ bool CellSplitter::AppendBoundaryTriangles(LinearCellType type,
   return true;
 }
 
-CellSplitReport CellSplitter::Split(LinearCellType type,
-  const std::int64_t* ids,
-  const double* points,
-  std::vector<std::int64_t>& tets,
-  std::vector<SteinerPoint>& steiner) const
+CellSplitReport CellSplitter::Split(LinearCellType type, const std::int64_t* ids,
+  const double* points, std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
 {
   const int n = NumberOfCellNodes(type);
   if (!ids || !points || n == 0)
@@ -377,9 +331,7 @@ CellSplitReport CellSplitter::Split(LinearCellType type,
   int numberOfTriangles = 0;
   for (std::size_t f = 0; f + 1 < offsets.size(); ++f)
   {
-    FanFromSmallest(nodes.data() + offsets[f],
-      offsets[f + 1] - offsets[f],
-      cellIds.data(),
+    FanFromSmallest(nodes.data() + offsets[f], offsets[f + 1] - offsets[f], cellIds.data(),
       [&](int a, int b, int c)
       {
         triangles[3 * numberOfTriangles] = a;
@@ -388,24 +340,13 @@ CellSplitReport CellSplitter::Split(LinearCellType type,
         ++numberOfTriangles;
       });
   }
-  return this->SplitTriangulatedCell(cellIds.data(),
-    n,
-    triangles.data(),
-    numberOfTriangles,
-    points,
-    tets,
-    steiner,
-    faceType == LinearCellType::Hexahedron);
+  return this->SplitTriangulatedCell(cellIds.data(), n, triangles.data(), numberOfTriangles, points,
+    tets, steiner, faceType == LinearCellType::Hexahedron);
 }
 
-CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids,
-  int n,
-  const int* localTriangles,
-  int numberOfTriangles,
-  const double* points,
-  std::vector<std::int64_t>& tets,
-  std::vector<SteinerPoint>& steiner,
-  bool hexFiveTet) const
+CellSplitReport CellSplitter::SplitTriangulatedCell(const std::int64_t* ids, int n,
+  const int* localTriangles, int numberOfTriangles, const double* points,
+  std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner, bool hexFiveTet) const
 {
   CellSplitReport report;
   if (!ids || !localTriangles || !points || n < 4 || n > kMaxNodes || numberOfTriangles < 4 ||

@@ -75,47 +75,35 @@ public:
   /// -1-k and refers to steiner[k], where `steiner` is appended to (so k counts over the whole
   /// vector, and the caller may accumulate Steiner points over many calls and renumber them at the
   /// end).
-  CellSplitReport Split(LinearCellType type,
-    const std::int64_t* ids,
-    const double* points,
-    std::vector<std::int64_t>& tets,
-    std::vector<SteinerPoint>& steiner) const;
+  CellSplitReport Split(LinearCellType type, const std::int64_t* ids, const double* points,
+    std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const;
 
   /// Lower level: the cell is given by `n` (<= 12) global ids and a closed, outward-oriented
   /// triangulation of its boundary in local indices (3 per triangle, at most 24 triangles).
   /// Used by Split; public so that callers with their own face triangulation (or tests of the
   /// Steiner path) can reuse the interior split. `hexFiveTet` enables the 5-tet candidate and
   /// requires the 8 nodes to be in VTK hexahedron order.
-  CellSplitReport SplitTriangulatedCell(const std::int64_t* ids,
-    int n,
-    const int* localTriangles,
-    int numberOfTriangles,
-    const double* points,
-    std::vector<std::int64_t>& tets,
-    std::vector<SteinerPoint>& steiner,
-    bool hexFiveTet = false) const;
+  CellSplitReport SplitTriangulatedCell(const std::int64_t* ids, int n, const int* localTriangles,
+    int numberOfTriangles, const double* points, std::vector<std::int64_t>& tets,
+    std::vector<SteinerPoint>& steiner, bool hexFiveTet = false) const;
 
   /// The cell's polygon faces in local node indices, outward by the right-hand rule for a
   /// positively oriented cell: `faceOffsets` gets numberOfFaces+1 entries into `faceNodes`.
   /// Voxels are reported in their own (voxel) node order. Returns false for unsupported types.
-  static bool GetFaces(LinearCellType type,
-    std::vector<int>& faceNodes,
-    std::vector<int>& faceOffsets);
+  static bool GetFaces(
+    LinearCellType type, std::vector<int>& faceNodes, std::vector<int>& faceOffsets);
   /// The same lists, built once for every type: for callers that run per cell. False (and null
   /// pointers) for unsupported types.
-  static bool FaceTable(LinearCellType type,
-    const std::vector<int>*& faceNodes,
-    const std::vector<int>*& faceOffsets);
+  static bool FaceTable(
+    LinearCellType type, const std::vector<int>*& faceNodes, const std::vector<int>*& faceOffsets);
 
   /// Appends the cell's boundary triangles by the conformity rule, as global ids (3 per triangle).
-  static bool AppendBoundaryTriangles(LinearCellType type,
-    const std::int64_t* ids,
-    std::vector<std::int64_t>& triangles);
+  static bool AppendBoundaryTriangles(
+    LinearCellType type, const std::int64_t* ids, std::vector<std::int64_t>& triangles);
 
   /// Triangulates one polygon (`n` global ids, any orientation kept) as a fan from its smallest id.
-  static void AppendFanTriangulation(const std::int64_t* polygon,
-    int n,
-    std::vector<std::int64_t>& triangles);
+  static void AppendFanTriangulation(
+    const std::int64_t* polygon, int n, std::vector<std::int64_t>& triangles);
 };
 }
 

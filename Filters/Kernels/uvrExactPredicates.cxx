@@ -59,9 +59,8 @@ double SignedTetVolume(const double a[3], const double b[3], const double c[3], 
     6.0;
 }
 
-bool TriangleSurfaceSelfIntersects(const double* points,
-  const std::int64_t* triangles,
-  std::int64_t n)
+bool TriangleSurfaceSelfIntersects(
+  const double* points, const std::int64_t* triangles, std::int64_t n)
 {
   const auto P = [&](std::int64_t t, int k) { return points + 3 * triangles[3 * t + k]; };
   std::vector<std::array<double, 6>> boxes(static_cast<std::size_t>(n));

@@ -22,9 +22,8 @@ double SignedTetVolume(const double a[3], const double b[3], const double c[3], 
 /// True when two triangles of the surface (3 point ids each) meet anywhere other than in the
 /// vertices or the edge they share by id, or when a triangle has zero area. Exact; O(n^2) after a
 /// bounding-box test, meant for the surface of one cell or polyhedron.
-bool TriangleSurfaceSelfIntersects(const double* points,
-  const std::int64_t* triangles,
-  std::int64_t n);
+bool TriangleSurfaceSelfIntersects(
+  const double* points, const std::int64_t* triangles, std::int64_t n);
 }
 
 #endif

@@ -34,8 +34,7 @@ int OrientAbout(const double* a, const double* b, const double* c, const double 
 
 // Polygons with 5 or more nodes. `canonical` starts at the smallest id and runs towards its
 // smaller neighbour, so both cells sharing the face compute bit-identical normals and choices.
-void TriangulateCanonical(const std::vector<std::int64_t>& canonical,
-  const double* points,
+void TriangulateCanonical(const std::vector<std::int64_t>& canonical, const double* points,
   std::vector<std::array<std::int64_t, 3>>& out)
 {
   const int n = static_cast<int>(canonical.size());
@@ -120,10 +119,8 @@ void TriangulateCanonical(const std::vector<std::int64_t>& canonical,
 }
 }
 
-void PolyhedronTetrahedralizer::TriangulateFace(const std::int64_t* face,
-  int n,
-  const double* points,
-  std::vector<std::int64_t>& triangles)
+void PolyhedronTetrahedralizer::TriangulateFace(
+  const std::int64_t* face, int n, const double* points, std::vector<std::int64_t>& triangles)
 {
   if (n < 3)
   {
@@ -154,9 +151,7 @@ void PolyhedronTetrahedralizer::TriangulateFace(const std::int64_t* face,
 }
 
 PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType type,
-  const std::int64_t* ids,
-  const double* points,
-  std::vector<std::int64_t>& tets,
+  const std::int64_t* ids, const double* points, std::vector<std::int64_t>& tets,
   std::vector<SteinerPoint>& steiner) const
 {
   const std::vector<int>* nodes;
@@ -173,20 +168,13 @@ PolyhedronReport PolyhedronTetrahedralizer::TetrahedralizeCell(LinearCellType ty
     faceIds.push_back(ids[node]);
   }
   faceOffsets.assign(offsets->begin(), offsets->end());
-  return this->Tetrahedralize(faceIds.data(),
-    faceOffsets.data(),
-    static_cast<std::int64_t>(faceOffsets.size()) - 1,
-    points,
-    tets,
-    steiner);
+  return this->Tetrahedralize(faceIds.data(), faceOffsets.data(),
+    static_cast<std::int64_t>(faceOffsets.size()) - 1, points, tets, steiner);
 }
 
 PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* faceIds,
-  const std::int64_t* faceOffsets,
-  std::int64_t numberOfFaces,
-  const double* points,
-  std::vector<std::int64_t>& tets,
-  std::vector<SteinerPoint>& steiner) const
+  const std::int64_t* faceOffsets, std::int64_t numberOfFaces, const double* points,
+  std::vector<std::int64_t>& tets, std::vector<SteinerPoint>& steiner) const
 {
   PolyhedronReport report;
   if (!faceIds || !faceOffsets || !points || numberOfFaces < 4)
@@ -335,9 +323,8 @@ PolyhedronReport PolyhedronTetrahedralizer::Tetrahedralize(const std::int64_t* f
         return report;
       }
     }
-    const double* p[4] = {
-      &localPoints[3 * v[0]], &localPoints[3 * v[1]], &localPoints[3 * v[2]], &localPoints[3 * v[3]]
-    };
+    const double* p[4] = { &localPoints[3 * v[0]], &localPoints[3 * v[1]], &localPoints[3 * v[2]],
+      &localPoints[3 * v[3]] };
     if (Orient3D(p[0], p[1], p[2], p[3]) < 0)
     {
       std::swap(v[1], v[2]);

@@ -49,25 +49,18 @@ public:
   /// surface; their orientation is free. `points`: 3 doubles per global id.
   /// Appends tets (4 ids each) and Steiner points with CellSplitter's convention: id -1-k refers to
   /// steiner[k], counted over the whole vector.
-  PolyhedronReport Tetrahedralize(const std::int64_t* faceIds,
-    const std::int64_t* faceOffsets,
-    std::int64_t numberOfFaces,
-    const double* points,
-    std::vector<std::int64_t>& tets,
+  PolyhedronReport Tetrahedralize(const std::int64_t* faceIds, const std::int64_t* faceOffsets,
+    std::int64_t numberOfFaces, const double* points, std::vector<std::int64_t>& tets,
     std::vector<SteinerPoint>& steiner) const;
 
   /// The fallback for a linear cell (ids in VTK order): its faces by CellSplitter::GetFaces.
-  PolyhedronReport TetrahedralizeCell(LinearCellType type,
-    const std::int64_t* ids,
-    const double* points,
-    std::vector<std::int64_t>& tets,
+  PolyhedronReport TetrahedralizeCell(LinearCellType type, const std::int64_t* ids,
+    const double* points, std::vector<std::int64_t>& tets,
     std::vector<SteinerPoint>& steiner) const;
 
   /// Appends the triangles of one face by the rule above, keeping the face's orientation.
-  static void TriangulateFace(const std::int64_t* face,
-    int n,
-    const double* points,
-    std::vector<std::int64_t>& triangles);
+  static void TriangulateFace(
+    const std::int64_t* face, int n, const double* points, std::vector<std::int64_t>& triangles);
 };
 }
 

@@ -87,8 +87,7 @@ std::string TetMeshReport::Summary() const
 }
 
 TetMeshReport TetMeshVerifier::Verify(const TetMeshView& mesh,
-  const std::int64_t* boundaryTriangles,
-  std::int64_t numberOfBoundaryTriangles)
+  const std::int64_t* boundaryTriangles, std::int64_t numberOfBoundaryTriangles)
 {
   TetMeshReport report;
   report.NumberOfTets = mesh.NumberOfTets;
@@ -112,9 +111,8 @@ TetMeshReport TetMeshVerifier::Verify(const TetMeshView& mesh,
       ++report.InvalidTets;
       continue;
     }
-    const double* p[4] = {
-      mesh.Points + 3 * v[0], mesh.Points + 3 * v[1], mesh.Points + 3 * v[2], mesh.Points + 3 * v[3]
-    };
+    const double* p[4] = { mesh.Points + 3 * v[0], mesh.Points + 3 * v[1], mesh.Points + 3 * v[2],
+      mesh.Points + 3 * v[3] };
     const int s = Orient3D(p[0], p[1], p[2], p[3]);
     report.InvertedTets += s < 0;
     report.ZeroVolumeTets += s == 0;

@@ -45,8 +45,7 @@ public:
   /// `boundaryTriangles`: optional, 3 ids per triangle, orientation ignored. Without it, triangles
   /// used once are only counted (BoundaryTriangles), since nothing tells a crack from the boundary.
   static TetMeshReport Verify(const TetMeshView& mesh,
-    const std::int64_t* boundaryTriangles = nullptr,
-    std::int64_t numberOfBoundaryTriangles = 0);
+    const std::int64_t* boundaryTriangles = nullptr, std::int64_t numberOfBoundaryTriangles = 0);
 };
 }
 

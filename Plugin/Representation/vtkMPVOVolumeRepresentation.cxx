@@ -39,9 +39,8 @@ bool vtkMPVOVolumeRepresentation::PassCellsThrough()
 }
 
 //------------------------------------------------------------------------------
-int vtkMPVOVolumeRepresentation::RequestData(vtkInformation* request,
-  vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+int vtkMPVOVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   this->PassesCellsThrough = false;
   if (!this->PassCellsThrough() || inputVector[0]->GetNumberOfInformationObjects() != 1 ||
@@ -68,9 +67,8 @@ int vtkMPVOVolumeRepresentation::RequestData(vtkInformation* request,
 }
 
 //------------------------------------------------------------------------------
-int vtkMPVOVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* request_type,
-  vtkInformation* inInfo,
-  vtkInformation* outInfo)
+int vtkMPVOVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
 {
   if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
   {

@@ -99,8 +99,7 @@ public:
    * render after it is the full, exact image. Where this process holds no cells of the piece
    * (a client without data), the LOD stays.
    */
-  int ProcessViewRequest(vtkInformationRequestKey* request_type,
-    vtkInformation* inInfo,
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
   /// Whether the last render request drew UVR's mapper during interaction (instead of the LOD).

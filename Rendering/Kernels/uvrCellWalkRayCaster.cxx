@@ -127,14 +127,9 @@ struct CellWalkRayCaster::Vertex
 namespace
 {
 
-template<typename Vtx, typename Record>
-inline void ProjectRecord(const Record& p,
-  std::int64_t id,
-  const double* o,
-  const double* d,
-  const double* e1,
-  const double* e2,
-  Vtx& v)
+template <typename Vtx, typename Record>
+inline void ProjectRecord(const Record& p, std::int64_t id, const double* o, const double* d,
+  const double* e1, const double* e2, Vtx& v)
 {
   const double q[3] = { p.X[0] - o[0], p.X[1] - o[1], p.X[2] - o[2] };
   v.Id = id;
@@ -147,7 +142,7 @@ inline void ProjectRecord(const Record& p,
 // Sign of orient(ray, p, q) for p.Id < q.Id, zeros resolved by simulation of simplicity
 // (Edelsbrunner and Muecke 1990): each point is perturbed in the plane, lower ids more, the ray
 // point not at all.
-template<typename Vtx>
+template <typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline)) // hot and small once the exact path is out of line
 #endif
@@ -176,7 +171,7 @@ SoSOrient(const Vtx& p, const Vtx& q)
 
 // Exactly antisymmetric as it stands (a product rounds alike either way round, and so does a
 // difference negated), so both cells of a face get the same value without ordering by id.
-template<typename Vtx>
+template <typename Vtx>
 double EdgeDet(const Vtx& a, const Vtx& b)
 {
   return a.X * b.Y - a.Y * b.X;
@@ -186,7 +181,7 @@ double EdgeDet(const Vtx& a, const Vtx& b)
 // Evaluated in the canonical (lower id first) order so both cells of a face see the same answer.
 // The filter is symmetric, so only the rare undecided case needs the order: no branch on the ids
 // before it.
-template<typename Vtx>
+template <typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
@@ -201,14 +196,14 @@ EdgeSignAndDet(const Vtx& a, const Vtx& b, double& det)
   return a.Id < b.Id ? SoSOrient(a, b) : -SoSOrient(b, a);
 }
 
-template<typename Vtx>
+template <typename Vtx>
 inline int EdgeSign(const Vtx& a, const Vtx& b)
 {
   double det;
   return EdgeSignAndDet(a, b, det);
 }
 
-template<typename Vtx>
+template <typename Vtx>
 bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
 {
   if (a.Id == b.Id || b.Id == c.Id || c.Id == a.Id)
@@ -228,24 +223,16 @@ bool FaceHit(const Vtx& a, const Vtx& b, const Vtx& c, int& sign)
 // exactly edge-on contains a piece of the ray: an entry takes its near end, an exit its far end, so
 // that the walk's lengths telescope to the full chord. detBC, detCA, detAB: EdgeDet of those edges,
 // which a caller may already have.
-template<typename Vtx>
+template <typename Vtx>
 void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, double& t, double& s);
 
-template<typename Vtx>
+template <typename Vtx>
 #if defined(__GNUC__)
 __attribute__((always_inline)) // once per step; the rare edge-on case stays out of line
 #endif
 inline void
-FacePointFromDets(const Vtx& a,
-  const Vtx& b,
-  const Vtx& c,
-  double detBC,
-  double detCA,
-  double detAB,
-  int sign,
-  bool farEnd,
-  double& t,
-  double& s)
+FacePointFromDets(const Vtx& a, const Vtx& b, const Vtx& c, double detBC, double detCA,
+  double detAB, int sign, bool farEnd, double& t, double& s)
 {
   const double wa = std::max(0.0, sign * detBC);
   const double wb = std::max(0.0, sign * detCA);
@@ -329,14 +316,9 @@ void FacePointEdgeOn(const Vtx& a, const Vtx& b, const Vtx& c, bool farEnd, doub
   s = bestS;
 }
 
-template<typename Vtx>
-void FacePoint(const Vtx& a,
-  const Vtx& b,
-  const Vtx& c,
-  int sign,
-  bool farEnd,
-  double& t,
-  double& s)
+template <typename Vtx>
+void FacePoint(
+  const Vtx& a, const Vtx& b, const Vtx& c, int sign, bool farEnd, double& t, double& s)
 {
   FacePointFromDets(a, b, c, EdgeDet(b, c), EdgeDet(c, a), EdgeDet(a, b), sign, farEnd, t, s);
 }
@@ -346,7 +328,7 @@ constexpr int kSortedOthers[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0
 
 // The local face of `tet` opposite its one vertex that is not in `ids`, or -1 when the tet does
 // not hold all three (a seam whose sides keep their own points, a corrupt adjacency).
-template<typename Index>
+template <typename Index>
 int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 {
   int opposite = -1;
@@ -363,10 +345,8 @@ int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 }
 }
 
-void CellWalkRayCaster::SetMesh(const TetMeshView& mesh,
-  const std::vector<std::int64_t>& neighbors,
-  const double* pointScalars,
-  const std::int64_t* joinedTets)
+void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors,
+  const double* pointScalars, const std::int64_t* joinedTets)
 {
   this->BoundaryFaces.clear();
   this->Tets.clear();
@@ -425,9 +405,8 @@ void CellWalkRayCaster::CopyPointScalars(const double* pointScalars)
   }
 }
 
-void CellWalkRayCaster::PackTets(const std::int64_t* ownIds,
-  const std::int64_t* joinedIds,
-  const std::int64_t* neighbors)
+void CellWalkRayCaster::PackTets(
+  const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors)
 {
   const std::int64_t numberOfPoints = static_cast<std::int64_t>(this->PointRecords.size());
   const std::int64_t numberOfTets = static_cast<std::int64_t>(this->Tets.size());
@@ -491,8 +470,7 @@ void CellWalkRayCaster::PackTets(const std::int64_t* ownIds,
         continue;
       }
       const std::int64_t shared[3] = { record.Points[kSortedOthers[f][0]],
-        record.Points[kSortedOthers[f][1]],
-        record.Points[kSortedOthers[f][2]] };
+        record.Points[kSortedOthers[f][1]], record.Points[kSortedOthers[f][2]] };
       const int in = FaceOpposite(this->Tets[static_cast<std::size_t>(nb)].Points, shared);
       record.Neighbors[f] = in >= 0 ? 4 * nb + in : -1;
     }
@@ -532,8 +510,7 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height, d
     return false;
   }
   double d[3] = { camera.FocalPoint[0] - camera.Position[0],
-    camera.FocalPoint[1] - camera.Position[1],
-    camera.FocalPoint[2] - camera.Position[2] };
+    camera.FocalPoint[1] - camera.Position[1], camera.FocalPoint[2] - camera.Position[2] };
   if (!Normalize(d))
   {
     return false;
@@ -799,10 +776,8 @@ void CellWalkRayCaster::ProjectFace(const Ray& ray, std::int64_t tet, int face, 
   }
 }
 
-bool CellWalkRayCaster::ClassifyEntry(const Ray& ray,
-  std::int64_t tet,
-  int face,
-  double tFace) const
+bool CellWalkRayCaster::ClassifyEntry(
+  const Ray& ray, std::int64_t tet, int face, double tFace) const
 {
   // A boundary crossing enters the mesh when the walk into its tet moves forward along the ray.
   // Only where that walk does not advance (flat tets, edge-on faces) is anything else needed.
@@ -1110,20 +1085,14 @@ RGBA CellWalkRayCaster::CastPixel(int i, int j, RayCastStats* stats) const
   return out;
 }
 
-RayCastStats CellWalkRayCaster::RenderRows(int rowBegin,
-  int rowEnd,
-  float* image,
-  float* volume) const
+RayCastStats CellWalkRayCaster::RenderRows(
+  int rowBegin, int rowEnd, float* image, float* volume) const
 {
   return this->RenderTile(0, this->Width, rowBegin, rowEnd, image, volume);
 }
 
-RayCastStats CellWalkRayCaster::RenderTile(int x0,
-  int x1,
-  int y0,
-  int y1,
-  float* image,
-  float* volume) const
+RayCastStats CellWalkRayCaster::RenderTile(
+  int x0, int x1, int y0, int y1, float* image, float* volume) const
 {
   RayCastStats stats;
   std::vector<Entry> entries;

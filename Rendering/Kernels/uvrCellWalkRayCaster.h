@@ -84,10 +84,8 @@ public:
   /// id where its scalar equals the joined point's, so a continuous field crosses the seam as if
   /// merged and a jump across it is kept. Packs the mesh, its neighbours and the scalars (O(points
   /// + tets)) and collects the boundary faces; none of the arrays is read after this call.
-  void SetMesh(const TetMeshView& mesh,
-    const std::vector<std::int64_t>& neighbors,
-    const double* pointScalars,
-    const std::int64_t* joinedTets = nullptr);
+  void SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors,
+    const double* pointScalars, const std::int64_t* joinedTets = nullptr);
   /// New point scalars (one per point, nullptr for none) for the mesh of the last SetMesh:
   /// O(points), the rest of the packed mesh stays (O(tets) when seams were joined: the joins follow
   /// the scalars). Copied.
@@ -134,8 +132,8 @@ public:
   /// Renders the pixels i in [x0, x1), j in [y0, y1) into image (and volume), laid out as for
   /// RenderRows. Writes only those pixels and changes no member: threads may render disjoint tiles
   /// concurrently.
-  RayCastStats RenderTile(int x0, int x1, int y0, int y1, float* image, float* volume = nullptr)
-    const;
+  RayCastStats RenderTile(
+    int x0, int x1, int y0, int y1, float* image, float* volume = nullptr) const;
   /// Serial driver: resizes the buffers and renders every row.
   RayCastStats Render(std::vector<float>& image, std::vector<float>* volume = nullptr) const;
   /// One pixel's premultiplied volume RGBA.
@@ -164,9 +162,8 @@ private:
   void CopyPointScalars(const double* pointScalars);
   /// Packs the tets from their own ids, their joined ids (nullptr: none) and their neighbours, with
   /// the joins the current point scalars allow, and collects the boundary faces.
-  void PackTets(const std::int64_t* ownIds,
-    const std::int64_t* joinedIds,
-    const std::int64_t* neighbors);
+  void PackTets(
+    const std::int64_t* ownIds, const std::int64_t* joinedIds, const std::int64_t* neighbors);
 
   /// One tet of the walk, half a cache line: its point ids in increasing order (local face f
   /// opposite point f), and across each face 4 * neighbour + the neighbour's local face there (-1:

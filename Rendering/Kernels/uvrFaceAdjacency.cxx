@@ -290,9 +290,9 @@ void FaceAdjacency::NumberFacesByTet()
   this->ErrorExponents.swap(exponents);
 }
 
-template<typename Record>
-void FaceAdjacency::MatchFaces(const TetMeshView& mesh,
-  const std::vector<std::int64_t>& bucketStart)
+template <typename Record>
+void FaceAdjacency::MatchFaces(
+  const TetMeshView& mesh, const std::vector<std::int64_t>& bucketStart)
 {
   const std::int64_t nt = mesh.NumberOfTets;
   std::vector<Record> records(bucketStart.back());
@@ -344,10 +344,8 @@ void FaceAdjacency::MatchFaces(const TetMeshView& mesh,
   }
 }
 
-void FaceAdjacency::AddInteriorFace(const TetMeshView& mesh,
-  const std::int64_t ids[3],
-  std::int64_t tfA,
-  std::int64_t tfB)
+void FaceAdjacency::AddInteriorFace(
+  const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB)
 {
   const std::int64_t tetA = tfA / 4, tetB = tfB / 4;
   const int faceA = static_cast<int>(tfA % 4), faceB = static_cast<int>(tfB % 4);
@@ -423,10 +421,7 @@ void FaceAdjacency::CountDuplicateBoundaryFaces(const TetMeshView& mesh)
     FaceIds(mesh.Tets + 4 * (tf / 4), static_cast<int>(tf % 4), ids.data() + 3 * f);
     offsets[f + 1] = static_cast<std::int64_t>(3 * (f + 1));
   }
-  this->NumberOfDuplicateBoundaryFaces = CountCoincidentFaces(ids.data(),
-    offsets.data(),
-    static_cast<std::int64_t>(this->BoundaryFaces.size()),
-    this->SeamPointMap.data(),
-    false);
+  this->NumberOfDuplicateBoundaryFaces = CountCoincidentFaces(ids.data(), offsets.data(),
+    static_cast<std::int64_t>(this->BoundaryFaces.size()), this->SeamPointMap.data(), false);
 }
 }

@@ -139,12 +139,10 @@ private:
   /// Fills Joined: the tets with the boundary points of equal coordinates renumbered to the
   /// smallest id.
   void JoinSeams(const TetMeshView& mesh);
-  template<typename Record>
+  template <typename Record>
   void MatchFaces(const TetMeshView& mesh, const std::vector<std::int64_t>& sortedFaceIds);
-  void AddInteriorFace(const TetMeshView& mesh,
-    const std::int64_t ids[3],
-    std::int64_t tfA,
-    std::int64_t tfB);
+  void AddInteriorFace(
+    const TetMeshView& mesh, const std::int64_t ids[3], std::int64_t tfA, std::int64_t tfB);
   void NumberFacesByTet();
   void CountDuplicateBoundaryFaces(const TetMeshView& mesh);
   /// SeamPointMap from the boundary faces: each boundary point of equal coordinates to the

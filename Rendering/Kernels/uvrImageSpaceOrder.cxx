@@ -10,9 +10,8 @@ namespace uvr
 BoundaryFaceRaster::BoundaryFaceRaster() = default;
 BoundaryFaceRaster::~BoundaryFaceRaster() = default;
 
-void BoundaryFaceRaster::Prepare(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const SampleView& view)
+void BoundaryFaceRaster::Prepare(
+  const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view)
 {
   if (adjacency.GetNumberOfTets() != mesh.NumberOfTets)
     throw std::invalid_argument(
@@ -84,10 +83,8 @@ void BoundaryFaceRaster::Prepare(const TetMeshView& mesh,
   }
 }
 
-void BoundaryFaceRaster::Rasterize(int rowBegin,
-  int rowEnd,
-  Scratch& scratch,
-  std::vector<CellRelation>& out) const
+void BoundaryFaceRaster::Rasterize(
+  int rowBegin, int rowEnd, Scratch& scratch, std::vector<CellRelation>& out) const
 {
   if (!this->Rays || rowEnd <= rowBegin)
     return;
@@ -156,8 +153,7 @@ void BoundaryFaceRaster::Rasterize(int rowBegin,
     {
       // At equal distance exits first: a cell touching another across a face (glued by
       // coordinates only) is entered where the first is left, and is behind it.
-      std::sort(sorted.begin() + begin,
-        sorted.begin() + end,
+      std::sort(sorted.begin() + begin, sorted.begin() + end,
         [](const Crossing& a, const Crossing& b)
         { return a.T != b.T ? a.T < b.T : (a.Exit != b.Exit ? a.Exit : a.Cell < b.Cell); });
       // Every exit since the last entry is related to the next entry.
@@ -186,10 +182,8 @@ void BoundaryFaceRaster::SortUnique(std::vector<CellRelation>& relations)
   relations.erase(std::unique(relations.begin(), relations.end()), relations.end());
 }
 
-void BoundaryFaceRaster::ComputeRelations(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const SampleView& view,
-  std::vector<CellRelation>& relations)
+void BoundaryFaceRaster::ComputeRelations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const SampleView& view, std::vector<CellRelation>& relations)
 {
   this->Prepare(mesh, adjacency, view);
   relations.clear();

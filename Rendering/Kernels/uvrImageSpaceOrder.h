@@ -68,10 +68,8 @@ public:
   /// Sorts and removes repeats: the result does not depend on how rows were split.
   static void SortUnique(std::vector<CellRelation>& relations);
   /// Prepare, every row, SortUnique: the serial whole.
-  void ComputeRelations(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    const SampleView& view,
-    std::vector<CellRelation>& relations);
+  void ComputeRelations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+    const SampleView& view, std::vector<CellRelation>& relations);
 
   int GetHeight() const { return this->Rays ? this->Rays->View().Height : 0; }
   std::int64_t GetNumberOfBoundaryFaces() const

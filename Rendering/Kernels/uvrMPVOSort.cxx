@@ -30,9 +30,7 @@ struct DepthMeasure
   }
 };
 
-double CellDepth(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const DepthMeasure& depth,
+double CellDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency, const DepthMeasure& depth,
   std::int64_t t)
 {
   if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
@@ -49,11 +47,8 @@ double CellDepth(const TetMeshView& mesh,
 
 // The farthest boundary face (the nearest, seen from the front): a cell seen across empty
 // space sits behind the gap by the depth of the face that borders the gap, not by its centroid.
-double BoundaryDepth(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const DepthMeasure& depth,
-  std::int64_t t,
-  bool farthest = true)
+double BoundaryDepth(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const DepthMeasure& depth, std::int64_t t, bool farthest = true)
 {
   if (adjacency.TetStatuses()[t] == FaceAdjacency::TetInvalid)
     return std::numeric_limits<double>::infinity();
@@ -87,16 +82,13 @@ inline void Prefetch(const void* p)
 // The sort is bound by scattered reads. Two-stage prefetch along a FIFO queue of cells: the
 // neighbour ids of a cell far ahead, then the states of the neighbours of a cell nearer ahead,
 // whose ids have arrived by then.
-template<typename Id>
+template <typename Id>
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((
   always_inline)) // once per cell placed; left to the compiler, it halved the ends' speed
 #endif
 inline void
-PrefetchAhead(const Id* queue,
-  std::int64_t head,
-  std::int64_t tail,
-  const std::int32_t* neighbors,
+PrefetchAhead(const Id* queue, std::int64_t head, std::int64_t tail, const std::int32_t* neighbors,
   const MPVOSort::CellState* cells)
 {
   if (head + 4 * kLookAhead < tail)
@@ -210,12 +202,9 @@ void SetCellState(MPVOSort::CellState& cell, unsigned first, unsigned waits, boo
 // from its cell A (onB 0) or B (onB 1). A tet's face r = 2 * face + side: the tet goes first
 // across it when the face's FaceOrder is 1 + side (AFirst for A, BFirst for B), and waits on it
 // when it is 2 - side.
-template<typename Decide>
-void FillCellStates(const FaceAdjacency& adjacency,
-  std::int64_t begin,
-  std::int64_t end,
-  MPVOSort::CellState* cells,
-  Decide&& decide)
+template <typename Decide>
+void FillCellStates(const FaceAdjacency& adjacency, std::int64_t begin, std::int64_t end,
+  MPVOSort::CellState* cells, Decide&& decide)
 {
   const std::int32_t* refs = adjacency.TetFaceToInteriorFace().data();
   for (std::int64_t t = begin; t < end; ++t)
@@ -240,12 +229,8 @@ void FillCellStates(const FaceAdjacency& adjacency,
 }
 }
 
-void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  std::int64_t begin,
-  std::int64_t end,
-  std::uint8_t* faceOrder)
+void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
+  bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
   for (std::int64_t i = begin; i < end; ++i)
@@ -253,12 +238,8 @@ void MPVOSort::ComputeFaceOrder(const FaceAdjacency& adjacency,
 }
 
 std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  std::int64_t begin,
-  std::int64_t end,
-  std::uint8_t* faceOrder,
-  CellState* cells)
+  const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end,
+  std::uint8_t* faceOrder, CellState* cells)
 {
   const FaceSideTest side(adjacency, viewPoint, parallel);
   // Interior faces are numbered in order of their cell A, the one with the smaller id: a
@@ -266,10 +247,7 @@ std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
   // is if the face's number is at least that of the range's first face met from A.
   std::int64_t firstFromA = std::numeric_limits<std::int64_t>::max();
   std::int64_t edgeOn = 0;
-  FillCellStates(adjacency,
-    begin,
-    end,
-    cells,
+  FillCellStates(adjacency, begin, end, cells,
     [&](std::int32_t face, unsigned onB) -> unsigned
     {
       if (onB)
@@ -282,30 +260,20 @@ std::int64_t MPVOSort::ComputeCellStatesForView(const FaceAdjacency& adjacency,
   return edgeOn;
 }
 
-void MPVOSort::Sort(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   if (this->SortMode == ImageSpaceExact)
     throw std::invalid_argument("uvr::MPVOSort: mode ImageSpaceExact needs a SampleView");
   CheckAdjacency(mesh, adjacency);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency,
-                     viewPoint,
-                     parallel,
-                     0,
-                     mesh.NumberOfTets,
-                     this->FaceOrderScratch(adjacency),
-                     cells),
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, viewPoint, parallel, 0,
+                     mesh.NumberOfTets, this->FaceOrderScratch(adjacency), cells),
     adjacency);
   this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::Sort(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const SampleView& view,
+void MPVOSort::Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
   std::vector<std::int64_t>& orderBackToFront)
 {
   if (this->SortMode != ImageSpaceExact)
@@ -316,34 +284,18 @@ void MPVOSort::Sort(const TetMeshView& mesh,
   CheckAdjacency(mesh, adjacency);
   this->BoundaryRaster.ComputeRelations(mesh, adjacency, view, this->Relations);
   CellState* cells = this->CellStates(mesh.NumberOfTets);
-  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency,
-                     view.ViewPoint,
-                     view.Parallel,
-                     0,
-                     mesh.NumberOfTets,
-                     this->FaceOrderScratch(adjacency),
-                     cells),
+  this->CountFaces(MPVOSort::ComputeCellStatesForView(adjacency, view.ViewPoint, view.Parallel, 0,
+                     mesh.NumberOfTets, this->FaceOrderScratch(adjacency), cells),
     adjacency);
-  this->OrderCellStates(mesh,
-    adjacency,
-    cells,
-    this->Relations.data(),
-    static_cast<std::int64_t>(this->Relations.size()),
-    view.ViewPoint,
-    view.Parallel,
+  this->OrderCellStates(mesh, adjacency, cells, this->Relations.data(),
+    static_cast<std::int64_t>(this->Relations.size()), view.ViewPoint, view.Parallel,
     orderBackToFront);
 }
 
-void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency,
-  const std::uint8_t* faceOrder,
-  std::int64_t begin,
-  std::int64_t end,
-  CellState* cells)
+void MPVOSort::ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
+  std::int64_t begin, std::int64_t end, CellState* cells)
 {
-  FillCellStates(adjacency,
-    begin,
-    end,
-    cells,
+  FillCellStates(adjacency, begin, end, cells,
     [faceOrder](std::int32_t face, unsigned) -> unsigned { return faceOrder[face] & 3u; });
 }
 
@@ -363,11 +315,8 @@ MPVOSort::CellState* MPVOSort::CellStates(std::int64_t count)
   return this->Cells.get();
 }
 
-void MPVOSort::OrderCells(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const std::uint8_t* faceOrder,
-  const double viewPoint[3],
-  bool parallel,
+void MPVOSort::OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
   std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
@@ -376,14 +325,9 @@ void MPVOSort::OrderCells(const TetMeshView& mesh,
   this->OrderCellStates(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::OrderCellStates(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  CellState* cells,
-  const CellRelation* extra,
-  std::int64_t extraCount,
-  const double viewPoint[3],
-  bool parallel,
-  std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
+  bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   if (!this->SortsFromBothEnds(extraCount))
@@ -392,12 +336,7 @@ void MPVOSort::OrderCellStates(const TetMeshView& mesh,
       mesh, adjacency, cells, extra, extraCount, viewPoint, parallel, orderBackToFront);
     return;
   }
-  this->OrderFromBothEnds(mesh,
-    adjacency,
-    cells,
-    viewPoint,
-    parallel,
-    orderBackToFront,
+  this->OrderFromBothEnds(mesh, adjacency, cells, viewPoint, parallel, orderBackToFront,
     [](auto&& releaseEnd)
     {
       releaseEnd(Back);
@@ -411,11 +350,8 @@ void MPVOSort::CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency)
   this->NumberOfOrderedFaces = adjacency.GetNumberOfInteriorFaces() - edgeOn;
 }
 
-void MPVOSort::PrepareEnds(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   orderBackToFront.resize(mesh.NumberOfTets);
@@ -469,7 +405,7 @@ void MPVOSort::ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, 
     this->ReleaseCells<false>(adjacency, cells, this->FrontQueue.data());
 }
 
-template<bool FromBack, typename Id>
+template <bool FromBack, typename Id>
 void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue)
 {
   const std::int64_t nt = adjacency.GetNumberOfTets();
@@ -561,12 +497,8 @@ void MPVOSort::ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id
   state.Tail = tail;
 }
 
-void MPVOSort::JoinEnds(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  CellState* cells,
-  const double viewPoint[3],
-  bool parallel,
-  std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+  const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nt = mesh.NumberOfTets;
@@ -591,14 +523,9 @@ void MPVOSort::JoinEnds(const TetMeshView& mesh,
   this->OrderFromBack(mesh, adjacency, cells, nullptr, 0, viewPoint, parallel, orderBackToFront);
 }
 
-void MPVOSort::OrderFromBack(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  CellState* cells,
-  const CellRelation* extra,
-  std::int64_t extraCount,
-  const double viewPoint[3],
-  bool parallel,
-  std::vector<std::int64_t>& orderBackToFront)
+void MPVOSort::OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  CellState* cells, const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3],
+  bool parallel, std::vector<std::int64_t>& orderBackToFront)
 {
   const std::int64_t nt = mesh.NumberOfTets;
   const std::int32_t* neighbors = adjacency.Neighbors32().data();
@@ -679,8 +606,7 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh,
         for (std::int64_t u = 0; u < nt; ++u)
           if (Count(cells[u].InDegree) > 0)
             this->Remaining.emplace_back(CellDepth(mesh, adjacency, depth, u), u);
-        std::sort(this->Remaining.begin(),
-          this->Remaining.end(),
+        std::sort(this->Remaining.begin(), this->Remaining.end(),
           [](const std::pair<double, std::int64_t>& x, const std::pair<double, std::int64_t>& y)
           { return HeapLess(y, x); });
         remainingBuilt = true;
@@ -707,8 +633,7 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh,
     {
       const CellRelation key = { static_cast<std::int32_t>(t), -1 };
       for (const CellRelation* r = std::lower_bound(extra, extra + extraCount, key);
-           r != extra + extraCount && r->First == t;
-           ++r)
+           r != extra + extraCount && r->First == t; ++r)
       {
         const std::int32_t u = r->Later;
         if (Count(cells[u].InDegree) > 0 && --extraIn[u] == 0 && LastWait(cells[u].InDegree))
@@ -718,11 +643,8 @@ void MPVOSort::OrderFromBack(const TetMeshView& mesh,
   }
 }
 
-std::int64_t CountOrderViolations(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  const std::vector<std::int64_t>& orderBackToFront)
+std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront)
 {
   CheckAdjacency(mesh, adjacency);
   const std::int64_t nf = adjacency.GetNumberOfInteriorFaces();

@@ -88,35 +88,23 @@ public:
   /// `adjacency` must have been built from this mesh (throws std::invalid_argument if its
   /// number of tets differs). Mode ImageSpaceExact needs a view: it throws
   /// std::invalid_argument here; use the overload with a SampleView.
-  void Sort(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    const double viewPoint[3],
-    bool parallel,
-    std::vector<std::int64_t>& orderBackToFront);
+  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::vector<std::int64_t>& orderBackToFront);
   /// The same, with the view point and projection taken from `view` (every mode; only
   /// ImageSpaceExact reads its matrix and size).
-  void Sort(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    const SampleView& view,
+  void Sort(const TetMeshView& mesh, const FaceAdjacency& adjacency, const SampleView& view,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// The face relations alone: FaceOrder values for interior faces [begin, end) into
   /// faceOrder[begin..end); touches nothing else, so ranges may run concurrently. Sort itself
   /// decides each face where it fills the cell states (ComputeCellStatesForView), the same way.
-  static void ComputeFaceOrder(const FaceAdjacency& adjacency,
-    const double viewPoint[3],
-    bool parallel,
-    std::int64_t begin,
-    std::int64_t end,
-    std::uint8_t* faceOrder);
+  static void ComputeFaceOrder(const FaceAdjacency& adjacency, const double viewPoint[3],
+    bool parallel, std::int64_t begin, std::int64_t end, std::uint8_t* faceOrder);
   /// Kahn's sort of the relations in faceOrder (one FaceOrder per interior face), with the
   /// mode's seeding and the cycle breaks: ComputeCellStates over all tets, then
   /// OrderCellStates without extra relations.
-  void OrderCells(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    const std::uint8_t* faceOrder,
-    const double viewPoint[3],
-    bool parallel,
+  void OrderCells(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+    const std::uint8_t* faceOrder, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// Per tet, what the sort needs of its faces, so the sort itself reads no face data. The
@@ -135,11 +123,8 @@ public:
   };
   /// Fills cells[begin..end) from the face relations; touches nothing else, so tet ranges may
   /// run concurrently.
-  static void ComputeCellStates(const FaceAdjacency& adjacency,
-    const std::uint8_t* faceOrder,
-    std::int64_t begin,
-    std::int64_t end,
-    CellState* cells);
+  static void ComputeCellStates(const FaceAdjacency& adjacency, const std::uint8_t* faceOrder,
+    std::int64_t begin, std::int64_t end, CellState* cells);
   /// The same from the view, deciding each face as ComputeFaceOrder does, once, at its cell
   /// A, and keeping the decision in faceOrder (FaceOrderScratch) for its cell B: one pass over
   /// the tets instead of one over the faces and another over the tets. Tet ranges may run
@@ -147,23 +132,14 @@ public:
   /// faces whose A it holds, and decides again those whose A lies in another. Returns the
   /// interior faces seen edge-on among those whose A lies in [begin, end).
   static std::int64_t ComputeCellStatesForView(const FaceAdjacency& adjacency,
-    const double viewPoint[3],
-    bool parallel,
-    std::int64_t begin,
-    std::int64_t end,
-    std::uint8_t* faceOrder,
-    CellState* cells);
+    const double viewPoint[3], bool parallel, std::int64_t begin, std::int64_t end,
+    std::uint8_t* faceOrder, CellState* cells);
   /// Kahn's sort from states filled by ComputeCellStates (consumed), plus `extra` relations
   /// (sorted and without repeats, as BoundaryFaceRaster::SortUnique leaves them; may be null
   /// when count is 0). Serial: without extra relations it runs the two ends' rounds one after
   /// the other, which gives the same order as two threads.
-  void OrderCellStates(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    CellState* cells,
-    const CellRelation* extra,
-    std::int64_t extraCount,
-    const double viewPoint[3],
-    bool parallel,
+  void OrderCellStates(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   /// Without extra relations (every mode but ImageSpaceExact) the sort runs from both ends
@@ -188,13 +164,9 @@ public:
     Front
   };
   bool SortsFromBothEnds(std::int64_t extraCount) const { return extraCount == 0; }
-  template<typename RunRound>
-  void OrderFromBothEnds(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    CellState* cells,
-    const double viewPoint[3],
-    bool parallel,
-    std::vector<std::int64_t>& orderBackToFront,
+  template <typename RunRound>
+  void OrderFromBothEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront,
     RunRound&& runRound)
   {
     this->PrepareEnds(mesh, adjacency, viewPoint, parallel, orderBackToFront);
@@ -229,11 +201,8 @@ private:
   // The steps of OrderFromBothEnds.
   /// Sizes the order to the mesh (the back end writes its cells straight into it) and keeps
   /// the view for the seeding; the mesh and the order must stay until JoinEnds.
-  void PrepareEnds(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    const double viewPoint[3],
-    bool parallel,
-    std::vector<std::int64_t>& orderBackToFront);
+  void PrepareEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
   /// Starts the next round: false once neither end has cells left to place.
   bool NextRound();
   /// One round of one end over states from ComputeCellStates. The two ends of a round may run
@@ -241,25 +210,16 @@ private:
   void ReleaseFromEnd(const FaceAdjacency& adjacency, CellState* cells, End end);
   /// The order from the two ends, in the vector given to PrepareEnds. If they left cells (a
   /// cycle), the states are reset and the serial sort with its cycle breaks gives the order.
-  void JoinEnds(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    CellState* cells,
-    const double viewPoint[3],
-    bool parallel,
-    std::vector<std::int64_t>& orderBackToFront);
+  void JoinEnds(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const double viewPoint[3], bool parallel, std::vector<std::int64_t>& orderBackToFront);
   void CountFaces(std::int64_t edgeOn, const FaceAdjacency& adjacency);
   /// One round of one end, queueing (and so ordering) its cells in `queue`.
-  template<bool FromBack, typename Id>
+  template <bool FromBack, typename Id>
   void ReleaseCells(const FaceAdjacency& adjacency, CellState* cells, Id* queue);
   /// Kahn's sort from the back alone, with the mode's seeding, the extra relations and the cycle
   /// breaks.
-  void OrderFromBack(const TetMeshView& mesh,
-    const FaceAdjacency& adjacency,
-    CellState* cells,
-    const CellRelation* extra,
-    std::int64_t extraCount,
-    const double viewPoint[3],
-    bool parallel,
+  void OrderFromBack(const TetMeshView& mesh, const FaceAdjacency& adjacency, CellState* cells,
+    const CellRelation* extra, std::int64_t extraCount, const double viewPoint[3], bool parallel,
     std::vector<std::int64_t>& orderBackToFront);
 
   Mode SortMode = MPVONC;
@@ -297,11 +257,8 @@ private:
 
 /// Interior faces whose relation (as ComputeFaceOrder decides it) `order` violates, plus
 /// interior faces with a cell missing from `order`. 0 for a correct MPVO order.
-std::int64_t CountOrderViolations(const TetMeshView& mesh,
-  const FaceAdjacency& adjacency,
-  const double viewPoint[3],
-  bool parallel,
-  const std::vector<std::int64_t>& orderBackToFront);
+std::int64_t CountOrderViolations(const TetMeshView& mesh, const FaceAdjacency& adjacency,
+  const double viewPoint[3], bool parallel, const std::vector<std::int64_t>& orderBackToFront);
 }
 
 #endif

@@ -17,7 +17,7 @@ constexpr double kDawsonStep = 0.25;
 constexpr int kDawsonCenters = 27; // 0, 0.25, ..., 6.5
 constexpr double kDawsonAsymptotic = kDawsonStep * (kDawsonCenters - 0.5);
 
-template<typename T>
+template <typename T>
 T DawsonTaylor(T x0, T f0, T h, int terms)
 {
   T cPrev = f0;
@@ -181,7 +181,7 @@ const ThinSeries& ThinSeriesCoefficients()
 namespace
 {
 // The thin series truncated after `terms` powers: sum over j of k^j Q_j(a), both by Horner.
-template<int Terms>
+template <int Terms>
 inline double ThinPsiHorner(const ThinSeries& series, double a, double k)
 {
   double sum = 0.0;
@@ -289,10 +289,8 @@ double Psi(double a, double b)
   return PsiWithZeta(a, b, nullptr);
 }
 
-RGBA IntegrateLinearPiece(const TFValue& front,
-  const TFValue& back,
-  double length,
-  double* depthOut)
+RGBA IntegrateLinearPiece(
+  const TFValue& front, const TFValue& back, double length, double* depthOut)
 {
   RGBA out;
   if (!(length > 0.0))
@@ -324,12 +322,8 @@ RGBA IntegrateLinearPiece(const TFValue& front,
   return out;
 }
 
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
-  IntegrationMode mode,
-  double& depth)
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, double& depth)
 {
   depth = 0.0;
   RGBA out;
@@ -412,12 +406,8 @@ RGBA IntegrateSegment(const TransferFunction& tf,
   return out;
 }
 
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
-  IntegrationMode mode,
-  IntervalHint& hint)
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, IntervalHint& hint)
 {
   const std::vector<double>& x = tf.GetNodeScalars();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
@@ -446,11 +436,8 @@ RGBA IntegrateSegment(const TransferFunction& tf,
   return IntegrateSegment(tf, sFront, sBack, length, mode, depth);
 }
 
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
-  IntegrationMode mode)
+RGBA IntegrateSegment(
+  const TransferFunction& tf, double sFront, double sBack, double length, IntegrationMode mode)
 {
   double depth = 0.0;
   return IntegrateSegment(tf, sFront, sBack, length, mode, depth);

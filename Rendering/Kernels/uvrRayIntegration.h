@@ -49,27 +49,18 @@ double Erfcx(double x);
 
 /// One piece along which colour and tau are linear in distance; depthOut (if given) receives the
 /// optical depth.
-RGBA IntegrateLinearPiece(const TFValue& front,
-  const TFValue& back,
-  double length,
-  double* depthOut = nullptr);
+RGBA IntegrateLinearPiece(
+  const TFValue& front, const TFValue& back, double length, double* depthOut = nullptr);
 
 /// The segment's premultiplied RGBA. length <= 0 gives zero.
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
   IntegrationMode mode = IntegrationMode::Exact);
 
 /// As IntegrateSegment, also returning the segment's optical depth (alpha = 1 - exp(-depth));
 /// callers that composite many segments can sum depths instead of alphas to keep precision for thin
 /// segments.
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
-  IntegrationMode mode,
-  double& depth);
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, double& depth);
 
 /// The transfer-function interval of the previous segment along one ray: consecutive segments
 /// mostly stay in one interval, so the search for the nodes inside a segment is skipped. Start each
@@ -81,12 +72,8 @@ struct IntervalHint
 
 /// IntegrateSegment(tf, sFront, sBack, length, mode), the same result to the last bit, reading and
 /// updating `hint`.
-RGBA IntegrateSegment(const TransferFunction& tf,
-  double sFront,
-  double sBack,
-  double length,
-  IntegrationMode mode,
-  IntervalHint& hint);
+RGBA IntegrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+  IntegrationMode mode, IntervalHint& hint);
 
 /// dst = dst + (1 - dst.A) * src: src lies behind dst.
 inline void CompositeFrontToBack(RGBA& dst, const RGBA& src)

@@ -31,8 +31,8 @@ ProjectedTriangleVertex Silhouette(const ProjectedTetVertex& v, const std::int64
 }
 
 // The thick vertex from its two ends (depth, scalar, w), ordered by depth.
-ProjectedTriangleVertex
-Thick(double x, double y, double d0, double s0, double w0, double d1, double s1, double w1)
+ProjectedTriangleVertex Thick(
+  double x, double y, double d0, double s0, double w0, double d1, double s1, double w1)
 {
   ProjectedTriangleVertex o;
   o.X = x;
@@ -51,12 +51,8 @@ Thick(double x, double y, double d0, double s0, double w0, double d1, double s1,
 }
 
 // The 3D point of edge (a, b) that projects at screen parameter alpha along the projected edge.
-void PointOnEdge(const ProjectedTetVertex& a,
-  const ProjectedTetVertex& b,
-  double alpha,
-  double& depth,
-  double& scalar,
-  double& w)
+void PointOnEdge(const ProjectedTetVertex& a, const ProjectedTetVertex& b, double alpha,
+  double& depth, double& scalar, double& w)
 {
   // Clip coordinates are affine in 3D; screen = clip.xy / w, so the 3D parameter is
   // t = alpha w_a / ((1 - alpha) w_b + alpha w_a).
@@ -128,13 +124,7 @@ void ProjectTetrahedron(const ProjectedTetVertex v[4], TetProjection& out)
     const double scalar = (ma * v[ia].Scalar + mb * v[ib].Scalar + mc * v[ic].Scalar) / sum;
     const double w = 1.0 / sum;
     const ProjectedTriangleVertex thick = Thick(q[p][0] / kSnapResolution,
-      q[p][1] / kSnapResolution,
-      v[p].Depth,
-      v[p].Scalar,
-      v[p].W,
-      depth,
-      scalar,
-      w);
+      q[p][1] / kSnapResolution, v[p].Depth, v[p].Scalar, v[p].W, depth, scalar, w);
     const ProjectedTriangleVertex sa = Silhouette(v[ia], q[ia]);
     const ProjectedTriangleVertex sb = Silhouette(v[ib], q[ib]);
     const ProjectedTriangleVertex sc = Silhouette(v[ic], q[ic]);

@@ -9,11 +9,8 @@
 
 namespace uvr
 {
-bool RayTetInterval(const TetMeshView& mesh,
-  std::int64_t t,
-  const Ray& ray,
-  double& tIn,
-  double& tOut)
+bool RayTetInterval(
+  const TetMeshView& mesh, std::int64_t t, const Ray& ray, double& tIn, double& tOut)
 {
   const std::int64_t* tet = mesh.Tets + 4 * t;
   for (int i = 0; i < 4; ++i)
@@ -64,10 +61,8 @@ bool RayTetInterval(const TetMeshView& mesh,
   return tOut > tIn;
 }
 
-RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh,
-  const std::vector<Ray>& rays,
-  const std::vector<std::int64_t>& orderBackToFront,
-  double minimumLength)
+RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh, const std::vector<Ray>& rays,
+  const std::vector<std::int64_t>& orderBackToFront, double minimumLength)
 {
   RayOrderCheckResult result;
   result.Rays = static_cast<std::int64_t>(rays.size());

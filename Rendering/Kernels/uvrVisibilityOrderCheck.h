@@ -27,19 +27,14 @@ struct RayOrderCheckResult
 
 /// The interval [tIn, tOut] of `ray` inside tet `t` (clipped to t >= ray.TMin); false when
 /// the ray misses it or the tet is flat or has an id out of range.
-bool RayTetInterval(const TetMeshView& mesh,
-  std::int64_t t,
-  const Ray& ray,
-  double& tIn,
-  double& tOut);
+bool RayTetInterval(
+  const TetMeshView& mesh, std::int64_t t, const Ray& ray, double& tIn, double& tOut);
 
 /// Checks `orderBackToFront` (cell ids) along each ray. minimumLength <= 0 picks
 /// 1e-9 times the diagonal of the mesh's bounding box. Serial: tets outer, rays inner, so the
 /// mesh is read once for all rays.
-RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh,
-  const std::vector<Ray>& rays,
-  const std::vector<std::int64_t>& orderBackToFront,
-  double minimumLength = 0.0);
+RayOrderCheckResult CheckRayOrder(const TetMeshView& mesh, const std::vector<Ray>& rays,
+  const std::vector<std::int64_t>& orderBackToFront, double minimumLength = 0.0);
 
 /// The rays through the centres of a columns x rows grid of pixels spread evenly over the
 /// sample grid of `view` (pixel i of a row: floor((c + 0.5) * Width / columns)), so that they

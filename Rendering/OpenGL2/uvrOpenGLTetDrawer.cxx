@@ -156,10 +156,8 @@ vtkIdType OpenGLTetDrawer::FilterDrawOrder(const std::vector<unsigned char>& vis
   return total;
 }
 
-bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
-  const VTKVolumeInput& input,
-  std::string& error,
-  vtkIdType& bytesUploaded)
+bool OpenGLTetDrawer::UploadMesh(
+  vtkWindow* window, const VTKVolumeInput& input, std::string& error, vtkIdType& bytesUploaded)
 {
   const TetMeshView mesh = input.GetMesh().View();
   const bool cellScalars = input.GetCellScalars();
@@ -174,13 +172,8 @@ bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
     return false;
   }
   auto upload = [window, &bytesUploaded](vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
-                  vtkSmartPointer<vtkTextureObject>& texture,
-                  const void* data,
-                  std::size_t bytes,
-                  unsigned int values,
-                  int components,
-                  int vtkType,
-                  unsigned int internalFormat)
+                  vtkSmartPointer<vtkTextureObject>& texture, const void* data, std::size_t bytes,
+                  unsigned int values, int components, int vtkType, unsigned int internalFormat)
   {
     if (!buffer)
     {
@@ -231,14 +224,8 @@ bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
       }
       texels[4 * p + 3] = cellScalars ? 0.0f : static_cast<float>(scalars[p]);
     }
-    if (!upload(this->PointBuffer,
-          this->PointTexture,
-          texels.data(),
-          texels.size() * sizeof(float),
-          static_cast<unsigned int>(mesh.NumberOfPoints),
-          4,
-          VTK_FLOAT,
-          GL_RGBA32F))
+    if (!upload(this->PointBuffer, this->PointTexture, texels.data(), texels.size() * sizeof(float),
+          static_cast<unsigned int>(mesh.NumberOfPoints), 4, VTK_FLOAT, GL_RGBA32F))
     {
       error = "Cannot upload the points.";
       return false;
@@ -247,18 +234,10 @@ bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
   if (!meshCurrent)
   {
     std::vector<std::int32_t> ids(4 * static_cast<std::size_t>(mesh.NumberOfTets));
-    std::transform(mesh.Tets,
-      mesh.Tets + ids.size(),
-      ids.begin(),
+    std::transform(mesh.Tets, mesh.Tets + ids.size(), ids.begin(),
       [](std::int64_t id) { return static_cast<std::int32_t>(id); });
-    if (!upload(this->TetBuffer,
-          this->TetTexture,
-          ids.data(),
-          ids.size() * sizeof(std::int32_t),
-          static_cast<unsigned int>(mesh.NumberOfTets),
-          4,
-          VTK_INT,
-          GL_RGBA32I))
+    if (!upload(this->TetBuffer, this->TetTexture, ids.data(), ids.size() * sizeof(std::int32_t),
+          static_cast<unsigned int>(mesh.NumberOfTets), 4, VTK_INT, GL_RGBA32I))
     {
       error = "Cannot upload the tetrahedra.";
       return false;
@@ -270,18 +249,11 @@ bool OpenGLTetDrawer::UploadMesh(vtkWindow* window,
     std::vector<float> values(cellScalars ? scalars.size() : 1, 0.0f);
     if (cellScalars)
     {
-      std::transform(scalars.begin(),
-        scalars.end(),
-        values.begin(),
+      std::transform(scalars.begin(), scalars.end(), values.begin(),
         [](double v) { return static_cast<float>(v); });
     }
-    if (!upload(this->CellScalarBuffer,
-          this->CellScalarTexture,
-          values.data(),
-          values.size() * sizeof(float),
-          static_cast<unsigned int>(values.size()),
-          1,
-          VTK_FLOAT,
+    if (!upload(this->CellScalarBuffer, this->CellScalarTexture, values.data(),
+          values.size() * sizeof(float), static_cast<unsigned int>(values.size()), 1, VTK_FLOAT,
           GL_R32F))
     {
       error = "Cannot upload the cell scalars.";
@@ -299,15 +271,13 @@ bool OpenGLTetDrawer::BuildProgram(vtkWindow* window, bool withShirleyTuchman, b
   const std::string dec = "//VTK::System::Dec\n";
   const std::string method = withShirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
   std::string fs = uvrTetFS;
-  fs.replace(0,
-    dec.size(),
+  fs.replace(0, dec.size(),
     dec + method +
       (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
                    : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
   // The classification's exact orientation tests need doubles (core since OpenGL 4.0).
   std::string gs = uvrTetGS;
-  gs.replace(0,
-    dec.size(),
+  gs.replace(0, dec.size(),
     dec +
       (withShirleyTuchman ? "#extension GL_ARB_gpu_shader_fp64 : require\n" + method
                           : std::string()));
@@ -322,12 +292,8 @@ bool OpenGLTetDrawer::BuildProgram(vtkWindow* window, bool withShirleyTuchman, b
   return this->Program && this->Program->GetCompiled();
 }
 
-vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
-  VTKVolumeInput& input,
-  const Settings& settings,
-  Stats& stats,
-  std::string& error,
-  std::string& warning)
+vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput& input,
+  const Settings& settings, Stats& stats, std::string& error, std::string& warning)
 {
   vtkOpenGLRenderWindow* renWin = frame.Window;
   const int width = frame.Width, height = frame.Height;
@@ -451,8 +417,7 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
     this->OrderTexture->SetContext(renWin);
     this->OrderTexture->SetInternalFormat(GL_R32I);
   }
-  if (!this->OrderBuffer->Upload(this->DrawOrder.data(),
-        static_cast<std::size_t>(drawn),
+  if (!this->OrderBuffer->Upload(this->DrawOrder.data(), static_cast<std::size_t>(drawn),
         vtkOpenGLBufferObject::TextureBuffer) ||
     !this->OrderTexture->CreateTextureBuffer(
       static_cast<unsigned int>(drawn), 1, VTK_INT, this->OrderBuffer))
@@ -518,9 +483,8 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
   program->SetUniformMatrix4x4("centredToClip", matrix);
   vtkNew<vtkMatrix4x4> inverseProjection;
   vtkMatrix4x4::Invert(projection, inverseProjection);
-  const char* columnNames[4] = {
-    "inverseColumn0", "inverseColumn1", "inverseColumn2", "inverseColumn3"
-  };
+  const char* columnNames[4] = { "inverseColumn0", "inverseColumn1", "inverseColumn2",
+    "inverseColumn3" };
   for (int c = 0; c < 4; ++c)
   {
     float column[4];
@@ -543,8 +507,7 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
   const double direction = std::sqrt(eye[0] * eye[0] + eye[1] * eye[1] + eye[2] * eye[2]);
   const double scale = std::abs(eye[3]) > 1e-12 * direction ? eye[3] : direction;
   const float eyePoint[4] = { static_cast<float>(eye[0] / scale),
-    static_cast<float>(eye[1] / scale),
-    static_cast<float>(eye[2] / scale),
+    static_cast<float>(eye[1] / scale), static_cast<float>(eye[2] / scale),
     static_cast<float>(eye[3] / scale) };
   program->SetUniform4f("eyePoint", eyePoint);
   program->SetUniformi("cellScalars", input.GetCellScalars() ? 1 : 0);
@@ -601,20 +564,12 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
-    vtkTextureObject* textures[] = { this->PsiTexture,
-      this->OrderTexture,
-      this->TetTexture,
-      this->PointTexture,
-      this->CellScalarTexture,
+    vtkTextureObject* textures[] = { this->PsiTexture, this->OrderTexture, this->TetTexture,
+      this->PointTexture, this->CellScalarTexture,
       opaque ? this->OpaqueDepthTexture.Get() : nullptr,
       tfInTexture ? this->TFTexture.Get() : nullptr };
-    const char* samplers[] = { "psiTexture",
-      "orderTexture",
-      "tetTexture",
-      "pointTexture",
-      "cellScalarTexture",
-      "opaqueDepth",
-      "tfTexture" };
+    const char* samplers[] = { "psiTexture", "orderTexture", "tetTexture", "pointTexture",
+      "cellScalarTexture", "opaqueDepth", "tfTexture" };
     for (int k = 0; k < 7; ++k)
     {
       if (textures[k])
@@ -655,23 +610,17 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame,
 
 void OpenGLTetDrawer::ReleaseGraphicsResources(vtkWindow* window)
 {
-  for (vtkTextureObject* texture : { this->PsiTexture.Get(),
-         this->TFTexture.Get(),
-         this->OpaqueDepthTexture.Get(),
-         this->PointTexture.Get(),
-         this->TetTexture.Get(),
-         this->CellScalarTexture.Get(),
-         this->OrderTexture.Get() })
+  for (vtkTextureObject* texture : { this->PsiTexture.Get(), this->TFTexture.Get(),
+         this->OpaqueDepthTexture.Get(), this->PointTexture.Get(), this->TetTexture.Get(),
+         this->CellScalarTexture.Get(), this->OrderTexture.Get() })
   {
     if (texture)
     {
       texture->ReleaseGraphicsResources(window);
     }
   }
-  for (vtkOpenGLBufferObject* buffer : { this->PointBuffer.Get(),
-         this->TetBuffer.Get(),
-         this->CellScalarBuffer.Get(),
-         this->OrderBuffer.Get() })
+  for (vtkOpenGLBufferObject* buffer : { this->PointBuffer.Get(), this->TetBuffer.Get(),
+         this->CellScalarBuffer.Get(), this->OrderBuffer.Get() })
   {
     if (buffer)
     {

@@ -59,12 +59,8 @@ public:
   /// Draws the frame's volume. Returns the premultiplied image to composite, or nullptr: with
   /// `error` empty when no tet is visible, else why. `warning` is set once a context when
   /// SHIRLEY_TUCHMAN falls back to back faces.
-  vtkTextureObject* Draw(OpenGLVolumeFrame& frame,
-    VTKVolumeInput& input,
-    const Settings& settings,
-    Stats& stats,
-    std::string& error,
-    std::string& warning);
+  vtkTextureObject* Draw(OpenGLVolumeFrame& frame, VTKVolumeInput& input, const Settings& settings,
+    Stats& stats, std::string& error, std::string& warning);
 
   void ReleaseGraphicsResources(vtkWindow* window);
 
@@ -72,10 +68,8 @@ private:
   OpenGLTetDrawer(const OpenGLTetDrawer&) = delete;
   void operator=(const OpenGLTetDrawer&) = delete;
 
-  bool UploadMesh(vtkWindow* window,
-    const VTKVolumeInput& input,
-    std::string& error,
-    vtkIdType& bytesUploaded);
+  bool UploadMesh(
+    vtkWindow* window, const VTKVolumeInput& input, std::string& error, vtkIdType& bytesUploaded);
   /// The order's visible tets into DrawOrder; returns how many.
   vtkIdType FilterDrawOrder(const std::vector<unsigned char>& visible);
   bool BuildProgram(vtkWindow* window, bool shirleyTuchman, bool tfInTexture);

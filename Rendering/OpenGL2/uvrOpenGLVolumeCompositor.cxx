@@ -65,10 +65,8 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
   return true;
 }
 
-vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& frame,
-  const float* rgba,
-  int width,
-  int height)
+vtkTextureObject* OpenGLVolumeCompositor::UploadImage(
+  const OpenGLVolumeFrame& frame, const float* rgba, int width, int height)
 {
   if (!this->CPUTexture)
   {
@@ -87,9 +85,8 @@ vtkTextureObject* OpenGLVolumeCompositor::UploadImage(const OpenGLVolumeFrame& f
   return this->CPUTexture;
 }
 
-bool OpenGLVolumeCompositor::Composite(const OpenGLVolumeFrame& frame,
-  vtkTextureObject* image,
-  std::string& error)
+bool OpenGLVolumeCompositor::Composite(
+  const OpenGLVolumeFrame& frame, vtkTextureObject* image, std::string& error)
 {
   vtkOpenGLRenderWindow* window = frame.Window;
   if (!this->Quad)

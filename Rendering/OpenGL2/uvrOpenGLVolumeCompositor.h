@@ -30,10 +30,8 @@ public:
 
   /// Uploads a CPU image (4 floats a pixel, width x height, premultiplied) as the texture to
   /// composite; nullptr on failure. An image coarser than the viewport is filtered bilinearly.
-  vtkTextureObject* UploadImage(const OpenGLVolumeFrame& frame,
-    const float* rgba,
-    int width,
-    int height);
+  vtkTextureObject* UploadImage(
+    const OpenGLVolumeFrame& frame, const float* rgba, int width, int height);
 
   /// Premultiplied "over" of `image` onto the renderer's framebuffer, no depth test (opaque
   /// geometry has already stopped the rays). False, with `error` set, when the shader fails.

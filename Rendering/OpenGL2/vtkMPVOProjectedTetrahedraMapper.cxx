@@ -113,12 +113,8 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
   }
 
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input.GetTetrahedra(),
-    this->ScalarMode,
-    this->ArrayAccessMode,
-    this->ArrayId,
-    this->ArrayName,
-    cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input.GetTetrahedra(), this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
     vtkErrorMacro("No scalars to render: the input has no scalars"

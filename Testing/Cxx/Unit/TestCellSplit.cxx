@@ -119,9 +119,7 @@ double TetVolume(const Ids& tets, const double* points, int* nonPositive)
   double v = 0;
   for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
   {
-    const double* p[4] = { points + 3 * tets[t],
-      points + 3 * tets[t + 1],
-      points + 3 * tets[t + 2],
+    const double* p[4] = { points + 3 * tets[t], points + 3 * tets[t + 1], points + 3 * tets[t + 2],
       points + 3 * tets[t + 3] };
     *nonPositive += uvr::Orient3D(p[0], p[1], p[2], p[3]) <= 0;
     v += uvr::SignedTetVolume(p[0], p[1], p[2], p[3]);
@@ -143,54 +141,27 @@ struct Canonical
 std::vector<Canonical> CanonicalCells()
 {
   std::vector<Canonical> cells;
-  cells.push_back({ "tetra",
-    LinearCellType::Tetra,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
-    1.0 / 6,
-    1 });
-  cells.push_back({ "hexahedron",
-    LinearCellType::Hexahedron,
-    { { 0, 0, 0 },
-      { 1, 0, 0 },
-      { 1, 1, 0 },
-      { 0, 1, 0 },
-      { 0, 0, 1 },
-      { 1, 0, 1 },
-      { 1, 1, 1 },
+  cells.push_back({ "tetra", LinearCellType::Tetra,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, 1.0 / 6, 1 });
+  cells.push_back({ "hexahedron", LinearCellType::Hexahedron,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 },
       { 0, 1, 1 } },
-    1.0,
-    6 });
-  cells.push_back({ "voxel",
-    LinearCellType::Voxel,
-    { { 0, 0, 0 },
-      { 1, 0, 0 },
-      { 0, 1, 0 },
-      { 1, 1, 0 },
-      { 0, 0, 1 },
-      { 1, 0, 1 },
-      { 0, 1, 1 },
+    1.0, 6 });
+  cells.push_back({ "voxel", LinearCellType::Voxel,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 },
       { 1, 1, 1 } },
-    1.0,
-    6 });
+    1.0, 6 });
   // VTK wedge: (0,1,2) normal points away from (3,4,5).
-  cells.push_back({ "wedge",
-    LinearCellType::Wedge,
-    { { 0, 0, 0 }, { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 1 }, { 1, 0, 1 } },
-    0.5,
-    3 });
-  cells.push_back({ "pyramid",
-    LinearCellType::Pyramid,
-    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } },
-    1.0 / 3,
-    2 });
+  cells.push_back({ "wedge", LinearCellType::Wedge,
+    { { 0, 0, 0 }, { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 1 }, { 1, 0, 1 } }, 0.5, 3 });
+  cells.push_back({ "pyramid", LinearCellType::Pyramid,
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } }, 1.0 / 3, 2 });
   const double pi = std::acos(-1.0);
   for (int n : { 5, 6 })
   {
     Canonical c{ n == 5 ? "pentagonal prism" : "hexagonal prism",
-      n == 5 ? LinearCellType::PentagonalPrism : LinearCellType::HexagonalPrism,
-      {},
-      0.5 * n * std::sin(2 * pi / n),
-      3 * (n - 2) };
+      n == 5 ? LinearCellType::PentagonalPrism : LinearCellType::HexagonalPrism, {},
+      0.5 * n * std::sin(2 * pi / n), 3 * (n - 2) };
     for (int z = 0; z < 2; ++z)
     {
       for (int i = 0; i < n; ++i)
@@ -353,8 +324,7 @@ void TestCollapsedHex()
     for (int trial = 0; trial < 100; ++trial)
     {
       Mesh m = OneCell(cells[1], perm);
-      std::copy(m.Points.begin() + 3 * perm[7],
-        m.Points.begin() + 3 * perm[7] + 3,
+      std::copy(m.Points.begin() + 3 * perm[7], m.Points.begin() + 3 * perm[7] + 3,
         m.Points.begin() + 3 * perm[6]);
       if (repeated)
       {
@@ -467,13 +437,7 @@ struct Placed
 Placed LeftHex()
 {
   return { LinearCellType::Hexahedron,
-    { { 0, 0, 0 },
-      { 1, 0, 0 },
-      { 1, 1, 0 },
-      { 0, 1, 0 },
-      { 0, 0, 1 },
-      { 1, 0, 1 },
-      { 1, 1, 1 },
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 },
       { 0, 1, 1 } } };
 }
 Placed LeftWedge()
@@ -484,13 +448,7 @@ Placed LeftWedge()
 Placed RightHex()
 {
   return { LinearCellType::Hexahedron,
-    { { 1, 0, 0 },
-      { 2, 0, 0 },
-      { 2, 1, 0 },
-      { 1, 1, 0 },
-      { 1, 0, 1 },
-      { 2, 0, 1 },
-      { 2, 1, 1 },
+    { { 1, 0, 0 }, { 2, 0, 0 }, { 2, 1, 0 }, { 1, 1, 0 }, { 1, 0, 1 }, { 2, 0, 1 }, { 2, 1, 1 },
       { 1, 1, 1 } } };
 }
 Placed RightWedge()
@@ -512,11 +470,8 @@ double PlacedVolume(const Placed& p)
 
 // `alternative`: the right cell fans its faces from the LARGEST id instead (a deliberately broken
 // rule), so the test proves it can see a crack.
-bool PairIsConforming(const Placed& a,
-  const Placed& b,
-  const std::vector<int>& perm,
-  bool alternative,
-  std::string* why)
+bool PairIsConforming(const Placed& a, const Placed& b, const std::vector<int>& perm,
+  bool alternative, std::string* why)
 {
   std::map<std::array<double, 3>, int> unique;
   std::vector<Cell> cells;
@@ -560,13 +515,9 @@ bool PairIsConforming(const Placed& a,
       local.push_back(
         static_cast<int>(std::find(negated.begin(), negated.end(), id) - negated.begin()));
     }
-    r = splitter.SplitTriangulatedCell(cells[1].Nodes.data(),
-      static_cast<int>(cells[1].Nodes.size()),
-      local.data(),
-      static_cast<int>(local.size() / 3),
-      m.Points.data(),
-      m.Tets,
-      m.Steiner);
+    r =
+      splitter.SplitTriangulatedCell(cells[1].Nodes.data(), static_cast<int>(cells[1].Nodes.size()),
+        local.data(), static_cast<int>(local.size() / 3), m.Points.data(), m.Tets, m.Steiner);
   }
   inverted += r.InvertedFixed;
   m.ResolveSteiner();
@@ -586,8 +537,7 @@ void TestPairs()
   };
   // Right cells all attach on x = 1; a wedge on the left is mirrored from the right one.
   const std::vector<Pair> pairs = { { "hex-hex", LeftHex(), RightHex() },
-    { "hex-wedge", LeftHex(), RightWedge() },
-    { "hex-pyramid", LeftHex(), RightPyramid() },
+    { "hex-wedge", LeftHex(), RightWedge() }, { "hex-pyramid", LeftHex(), RightPyramid() },
     { "wedge-pyramid", LeftWedge(), RightPyramid() },
     { "wedge-wedge", LeftWedge(), RightWedge() } };
   std::mt19937 rng(11);
@@ -686,13 +636,9 @@ void TestRandomHexMesh(unsigned seed)
     for (int j = 0; j < N; ++j)
       for (int i = 0; i < N; ++i)
       {
-        const std::int64_t h[8] = { gid[index(i, j, k)],
-          gid[index(i + 1, j, k)],
-          gid[index(i + 1, j + 1, k)],
-          gid[index(i, j + 1, k)],
-          gid[index(i, j, k + 1)],
-          gid[index(i + 1, j, k + 1)],
-          gid[index(i + 1, j + 1, k + 1)],
+        const std::int64_t h[8] = { gid[index(i, j, k)], gid[index(i + 1, j, k)],
+          gid[index(i + 1, j + 1, k)], gid[index(i, j + 1, k)], gid[index(i, j, k + 1)],
+          gid[index(i + 1, j, k + 1)], gid[index(i + 1, j + 1, k + 1)],
           gid[index(i, j + 1, k + 1)] };
         const int choice = kind(rng);
         const auto minOf = [](std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d)
@@ -727,12 +673,8 @@ void TestRandomHexMesh(unsigned seed)
           m.Points.insert(m.Points.end(), c, c + 3);
           boundaryMask.push_back(0);
           // Pyramid base normal points to the apex, i.e. the reversed outward hex face.
-          const int faces[6][4] = { { 0, 1, 2, 3 },
-            { 4, 7, 6, 5 },
-            { 0, 4, 5, 1 },
-            { 1, 5, 6, 2 },
-            { 2, 6, 7, 3 },
-            { 3, 7, 4, 0 } };
+          const int faces[6][4] = { { 0, 1, 2, 3 }, { 4, 7, 6, 5 }, { 0, 4, 5, 1 }, { 1, 5, 6, 2 },
+            { 2, 6, 7, 3 }, { 3, 7, 4, 0 } };
           for (const auto& f : faces)
           {
             m.Cells.push_back(

@@ -65,13 +65,9 @@ struct Mesh : uvrtest::OwnedMesh
 // n[0] x n[1] x n[2] cubes of size h from origin o, each split into the 6 Kuhn tets around its main
 // diagonal (conforming across cubes). keep(i,j,k) may drop cubes; invert swaps two vertices of each
 // tet.
-void AddGrid(Mesh& m,
-  const int n[3],
-  const double o[3],
-  double h,
+void AddGrid(Mesh& m, const int n[3], const double o[3], double h,
   const std::function<double(const double*)>& scalar,
-  const std::function<bool(int, int, int)>& keep = nullptr,
-  bool invert = false)
+  const std::function<bool(int, int, int)>& keep = nullptr, bool invert = false)
 {
   const std::int64_t base = static_cast<std::int64_t>(m.Points.size() / 3);
   for (int k = 0; k <= n[2]; ++k)
@@ -88,9 +84,8 @@ void AddGrid(Mesh& m,
   }
   auto id = [&](int i, int j, int k)
   { return base + i + (n[0] + 1) * (j + (n[1] + 1) * static_cast<std::int64_t>(k)); };
-  const int perms[6][3] = {
-    { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
-  };
+  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
   for (int k = 0; k < n[2]; ++k)
   {
     for (int j = 0; j < n[1]; ++j)
@@ -148,13 +143,11 @@ TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
     return n;
   };
   norm(d);
-  double r[3] = { d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1],
-    d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2],
+  double r[3] = { d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1], d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2],
     d[0] * c.ViewUp[1] - d[1] * c.ViewUp[0] };
   norm(r);
-  const double u[3] = {
-    r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2], r[0] * d[1] - r[1] * d[0]
-  };
+  const double u[3] = { r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2],
+    r[0] * d[1] - r[1] * d[0] };
   const double x = 2.0 * (i + 0.5) / w - 1.0;
   const double y = 2.0 * (j + 0.5) / h - 1.0;
   const double aspect = double(w) / h;
@@ -244,14 +237,8 @@ bool CleanStats(const uvr::RayCastStats& s, const char* what)
 // Every pixel against 1 - exp(-tau L) for the analytic chord through the box. Rays lying exactly in
 // the box's boundary planes (onBoundary) may count as inside or outside, but must be all or
 // nothing.
-void CheckUniformBox(const Mesh& m,
-  const uvr::Camera& cam,
-  int w,
-  int h,
-  double tau,
-  const double lo[3],
-  const double hi[3],
-  const char* what)
+void CheckUniformBox(const Mesh& m, const uvr::Camera& cam, int w, int h, double tau,
+  const double lo[3], const double hi[3], const char* what)
 {
   uvr::CellWalkRayCaster rc;
   rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
@@ -317,13 +304,7 @@ void TestAxisViews()
       // Pixel centres at -0.5 + i/4: on the cube faces, every grid line and every Kuhn diagonal.
       const double eye[3] = { 0.375, 0.375, 5.0 };
       const double focal[3] = { 0.375, 0.375, 0.0 };
-      CheckUniformBox(m,
-        Parallel(eye, focal, up, 1.0),
-        8,
-        8,
-        1.3,
-        lo,
-        hi,
+      CheckUniformBox(m, Parallel(eye, focal, up, 1.0), 8, 8, 1.3, lo, hi,
         "axis view -z: alpha = 1 - exp(-tau L)");
       const double eye2[3] = { 0.375, 0.375, -5.0 };
       CheckUniformBox(m, Parallel(eye2, focal, up, 1.0), 8, 8, 0.7, lo, hi, "axis view +z");
@@ -357,9 +338,7 @@ void TestDiagonalView()
     rc.SetTransferFunction(Constant(1.1));
     rc.SetCamera(Parallel(eye, focal, up, 1.0), 33, 33);
     Check(std::abs(rc.CastPixel(16, 16).A - -std::expm1(-1.1 * std::sqrt(3.0))) < 1e-6,
-      "diagonal ray: chord sqrt(3)",
-      rc.CastPixel(16, 16).A,
-      -std::expm1(-1.1 * std::sqrt(3.0)));
+      "diagonal ray: chord sqrt(3)", rc.CastPixel(16, 16).A, -std::expm1(-1.1 * std::sqrt(3.0)));
     // A general perspective view.
     uvr::Camera c;
     const double e2[3] = { 2.3, -1.4, 1.9 };
@@ -418,11 +397,7 @@ void TestNonConvex()
   Mesh c;
   const int dims[3] = { 2, 1, 3 };
   AddGrid(
-    c,
-    dims,
-    lo,
-    1.0,
-    [](const double*) { return 0.5; },
+    c, dims, lo, 1.0, [](const double*) { return 0.5; },
     [](int i, int, int k) { return !(i == 1 && k == 1); });
   c.BuildNeighbors();
   uvr::CellWalkRayCaster rc2;
@@ -507,9 +482,7 @@ void TestLinearField()
         {
           Check(std::abs(got.R - want.R) < 1e-6 && std::abs(got.G - want.G) < 1e-6 &&
               std::abs(got.B - want.B) < 1e-6 && std::abs(got.A - want.A) < 1e-6,
-            "linear field: walk = exact chord integral",
-            got.A,
-            want.A);
+            "linear field: walk = exact chord integral", got.A, want.A);
         }
         else
         {
@@ -647,10 +620,8 @@ void TestImageAndTermination()
   const double a = -std::expm1(-0.6);
   const std::size_t in = 4 * (4 * 8 + 4);  // x = y = 0.5
   const std::size_t out = 4 * (0 * 8 + 0); // x = y = -0.5
-  Check(std::abs(image[in + 0] - (0.9 * a + (1 - a) * 0.1)) < 1e-6,
-    "over background: red",
-    image[in],
-    0.9 * a + (1 - a) * 0.1);
+  Check(std::abs(image[in + 0] - (0.9 * a + (1 - a) * 0.1)) < 1e-6, "over background: red",
+    image[in], 0.9 * a + (1 - a) * 0.1);
   Check(std::abs(image[in + 2] - (0.1 * a + (1 - a) * 1.0)) < 1e-6, "over background: blue");
   Check(std::abs(image[in + 3] - a) < 1e-6, "image alpha = volume alpha");
   Check(std::abs(volume[in + 1] - 0.5 * a) < 1e-6, "raw volume premultiplied green");
@@ -665,14 +636,10 @@ void TestImageAndTermination()
   rc.SetTransferFunction(Constant(50.0));
   uvr::RayCastStats stats;
   const uvr::RGBA thick = rc.CastPixel(4, 4, &stats);
-  Check(thick.A >= 0.995 && thick.A <= 1.0,
-    "thick: alpha reaches the termination threshold",
-    thick.A,
-    0.995);
-  Check(stats.EarlyTerminations == 1,
-    "thick: the ray terminated early",
-    double(stats.EarlyTerminations),
-    1);
+  Check(thick.A >= 0.995 && thick.A <= 1.0, "thick: alpha reaches the termination threshold",
+    thick.A, 0.995);
+  Check(stats.EarlyTerminations == 1, "thick: the ray terminated early",
+    double(stats.EarlyTerminations), 1);
   // Degenerate cameras are refused.
   uvr::Camera bad = Parallel(eye, eye, up, 1.0);
   Check(!rc.SetCamera(bad, 8, 8), "eye == focal point is refused");
@@ -745,10 +712,8 @@ void TestFarLimits()
         n = std::sqrt(n);
         const double cosine = (ray.D[0] * vd[0] + ray.D[1] * vd[1] + ray.D[2] * vd[2]) / n;
         const double t = 2.5;
-        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12,
-          "DistanceOfViewDepth",
-          rc.DistanceOfViewDepth(i, j, t * cosine),
-          t);
+        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12, "DistanceOfViewDepth",
+          rc.DistanceOfViewDepth(i, j, t * cosine), t);
       }
     }
     Check(covered > w * h / 8, "far limits: the view covers pixels", covered, w * h / 8);
@@ -759,9 +724,7 @@ void TestFarLimits()
     {
       const double depth = -std::log1p(-static_cast<double>(image[4 * p + 3]));
       Check(std::abs(depth - 0.5 * tau * chord[p]) < 1e-5,
-        "a limit halfway halves the optical depth",
-        depth,
-        0.5 * tau * chord[p]);
+        "a limit halfway halves the optical depth", depth, 0.5 * tau * chord[p]);
     }
     const int pi = w / 2;
     const int pj = h / 2;
@@ -784,8 +747,7 @@ void TestFarLimits()
       for (std::size_t p = 0; p < half.size(); ++p)
       {
         Check(std::abs(image[4 * p + 3] - -std::expm1(-tau * chord[p])) < 1e-6,
-          "limits beyond the exit (or NaN) change nothing",
-          image[4 * p + 3],
+          "limits beyond the exit (or NaN) change nothing", image[4 * p + 3],
           -std::expm1(-tau * chord[p]));
       }
     }
@@ -839,10 +801,8 @@ void TestSeams()
   const double eye[3] = { -5.0, 1.03, 0.97 };
   const double focal[3] = { 2.0, 1.03, 0.97 };
   const double up[3] = { 0, 0, 1 };
-  auto render = [&](const Mesh& m,
-                  const std::vector<std::int64_t>& neighbors,
-                  const std::int64_t* joined,
-                  std::vector<float>& image)
+  auto render = [&](const Mesh& m, const std::vector<std::int64_t>& neighbors,
+                  const std::int64_t* joined, std::vector<float>& image)
   {
     uvr::CellWalkRayCaster rc;
     rc.SetMesh(m.View(), neighbors, m.Scalars.data(), joined);
@@ -864,10 +824,7 @@ void TestSeams()
     Mesh seam;
     AddGrid(seam, n, o0, 1.0, field);
     const std::size_t half = seam.Scalars.size();
-    AddGrid(seam,
-      n,
-      o1,
-      1.0,
+    AddGrid(seam, n, o1, 1.0,
       [&](const double* p)
       {
         return jump == 0 ? field(p)
@@ -876,10 +833,8 @@ void TestSeams()
       });
     uvr::FaceAdjacency adjacency;
     adjacency.Build(seam.View());
-    Check(adjacency.GetNumberOfJoinedSeamFaces() == 16,
-      "the seam's 8 triangles are joined",
-      static_cast<double>(adjacency.GetNumberOfJoinedSeamFaces()),
-      16.0);
+    Check(adjacency.GetNumberOfJoinedSeamFaces() == 16, "the seam's 8 triangles are joined",
+      static_cast<double>(adjacency.GetNumberOfJoinedSeamFaces()), 16.0);
     std::vector<float> image, expected;
     const uvr::RayCastStats stats =
       render(seam, adjacency.Neighbors(), adjacency.JoinedTets().data(), image);
@@ -887,18 +842,15 @@ void TestSeams()
     if (jump == 0)
     {
       const uvr::RayCastStats whole = render(merged, merged.Neighbors, nullptr, expected);
-      Check(stats.Entries == whole.Entries,
-        "continuous across the seam: one walk a ray, as merged",
-        static_cast<double>(stats.Entries),
-        static_cast<double>(whole.Entries));
+      Check(stats.Entries == whole.Entries, "continuous across the seam: one walk a ray, as merged",
+        static_cast<double>(stats.Entries), static_cast<double>(whole.Entries));
     }
     else
     {
       // The second block alone, with the values it has in the seam mesh, composited behind the
       // first.
       Mesh back = second;
-      std::copy(seam.Scalars.begin() + static_cast<std::ptrdiff_t>(half),
-        seam.Scalars.end(),
+      std::copy(seam.Scalars.begin() + static_cast<std::ptrdiff_t>(half), seam.Scalars.end(),
         back.Scalars.begin());
       std::vector<float> front, behind;
       render(first, first.Neighbors, nullptr, front);
@@ -959,11 +911,9 @@ void Bench()
   const auto t2 = std::chrono::steady_clock::now();
   std::printf(
     "bench: %zu tets, %zu boundary faces, 64x64: SetCamera %.2f ms, Render %.2f ms, %lld steps\n",
-    m.Tets.size() / 4,
-    rc.GetNumberOfBoundaryFaces(),
+    m.Tets.size() / 4, rc.GetNumberOfBoundaryFaces(),
     std::chrono::duration<double, std::milli>(t1 - t0).count(),
-    std::chrono::duration<double, std::milli>(t2 - t1).count(),
-    static_cast<long long>(s.Steps));
+    std::chrono::duration<double, std::milli>(t2 - t1).count(), static_cast<long long>(s.Steps));
 }
 }
 

@@ -8,8 +8,7 @@
 namespace
 {
 std::int64_t Count(const std::vector<std::vector<std::int64_t>>& faces,
-  const std::vector<std::int64_t>& map,
-  bool collapseRepeats = false)
+  const std::vector<std::int64_t>& map, bool collapseRepeats = false)
 {
   std::vector<std::int64_t> ids, offsets(1, 0);
   for (const auto& face : faces)
@@ -17,11 +16,8 @@ std::int64_t Count(const std::vector<std::vector<std::int64_t>>& faces,
     ids.insert(ids.end(), face.begin(), face.end());
     offsets.push_back(static_cast<std::int64_t>(ids.size()));
   }
-  return uvr::CountCoincidentFaces(ids.data(),
-    offsets.data(),
-    static_cast<std::int64_t>(faces.size()),
-    map.data(),
-    collapseRepeats);
+  return uvr::CountCoincidentFaces(ids.data(), offsets.data(),
+    static_cast<std::int64_t>(faces.size()), map.data(), collapseRepeats);
 }
 
 std::vector<std::int64_t> Identity(int n)

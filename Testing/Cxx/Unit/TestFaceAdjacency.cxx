@@ -55,9 +55,7 @@ bool NeighborsConsistent(const OwnedMesh& m, const uvr::FaceAdjacency& adj)
   const std::int64_t nt = static_cast<std::int64_t>(m.Tets.size() / 4);
   if (static_cast<std::int64_t>(adj.Neighbors().size()) != 4 * nt)
     return false;
-  if (!std::equal(adj.Neighbors().begin(),
-        adj.Neighbors().end(),
-        adj.Neighbors32().begin(),
+  if (!std::equal(adj.Neighbors().begin(), adj.Neighbors().end(), adj.Neighbors32().begin(),
         adj.Neighbors32().end()))
     return false;
   // Cell A < cell B, and faces numbered in the order of their cell A.
@@ -332,8 +330,7 @@ void Bench()
   adj.Build(m.View());
   const auto t1 = std::chrono::steady_clock::now();
   std::printf("FaceAdjacency::Build, %lld tets: %.3f s (%lld interior, %lld boundary faces)\n",
-    static_cast<long long>(adj.GetNumberOfTets()),
-    std::chrono::duration<double>(t1 - t0).count(),
+    static_cast<long long>(adj.GetNumberOfTets()), std::chrono::duration<double>(t1 - t0).count(),
     static_cast<long long>(adj.GetNumberOfInteriorFaces()),
     static_cast<long long>(adj.GetNumberOfBoundaryFaces()));
   UVR_CHECK(adj.GetNumberOfBoundaryFaces() == 6 * 56 * 56 * 2);

@@ -20,8 +20,7 @@ namespace
 using uvrtest::OwnedMesh;
 using uvrtest::TwoTets;
 
-const uvr::MPVOSort::Mode kModes[] = { uvr::MPVOSort::MPVO,
-  uvr::MPVOSort::MPVONC,
+const uvr::MPVOSort::Mode kModes[] = { uvr::MPVOSort::MPVO, uvr::MPVOSort::MPVONC,
   uvr::MPVOSort::MPVONCDeferBoundary };
 const char* const kModeNames[] = { "MPVO", "MPVONC", "MPVONCDeferBoundary" };
 
@@ -75,14 +74,8 @@ struct BlockCase
 
 // Checks one view of a mesh: a permutation, no face violations, no cycle breaks, and the
 // ray check. Returns the ray pairs seen.
-std::int64_t CheckView(const OwnedMesh& m,
-  const uvr::FaceAdjacency& adj,
-  uvr::MPVOSort& sort,
-  const BlockCase& c,
-  const double lo[3],
-  const double hi[3],
-  int rays,
-  bool expectExact,
+std::int64_t CheckView(const OwnedMesh& m, const uvr::FaceAdjacency& adj, uvr::MPVOSort& sort,
+  const BlockCase& c, const double lo[3], const double hi[3], int rays, bool expectExact,
   std::mt19937& rng)
 {
   std::vector<std::int64_t> order;
@@ -99,23 +92,15 @@ std::int64_t CheckView(const OwnedMesh& m,
   if (expectExact)
   {
     char what[200];
-    std::snprintf(what,
-      sizeof(what),
-      "view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks",
-      c.Name,
-      c.V[0],
-      c.V[1],
-      c.V[2],
-      static_cast<long long>(violations),
-      static_cast<long long>(rayFailures),
-      static_cast<long long>(sort.GetNumberOfCycleBreaks()));
+    std::snprintf(what, sizeof(what),
+      "view %s (%g %g %g): %lld face violations, %lld ray failures, %lld cycle breaks", c.Name,
+      c.V[0], c.V[1], c.V[2], static_cast<long long>(violations),
+      static_cast<long long>(rayFailures), static_cast<long long>(sort.GetNumberOfCycleBreaks()));
     uvrtest::Check(violations == 0 && rayFailures == 0 && sort.GetNumberOfCycleBreaks() == 0, what);
   }
   if (!expectExact)
-    std::printf("  (informative) %s: %lld face violations, %lld of %lld ray pairs wrong\n",
-      c.Name,
-      static_cast<long long>(violations),
-      static_cast<long long>(rayFailures),
+    std::printf("  (informative) %s: %lld face violations, %lld of %lld ray pairs wrong\n", c.Name,
+      static_cast<long long>(violations), static_cast<long long>(rayFailures),
       static_cast<long long>(pairs));
   return pairs;
 }
@@ -194,10 +179,7 @@ void TestUShape()
 {
   const int n[3] = { 5, 1, 4 };
   const double origin[3] = { 0, 0, 0 };
-  const OwnedMesh m = uvrtest::MakeKuhnBlock(n,
-    origin,
-    1.0,
-    1,
+  const OwnedMesh m = uvrtest::MakeKuhnBlock(n, origin, 1.0, 1,
     [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
@@ -362,9 +344,8 @@ void TestBothEnds()
   uvr::FaceAdjacency adj;
   adj.Build(m.View());
   const std::int64_t nt = adj.GetNumberOfTets(), nf = adj.GetNumberOfInteriorFaces();
-  const double views[4][3] = {
-    { -9, 53, 70 }, { 15.5, 10.5, 10 }, { 0.3, -0.8, 0.5 }, { 0, 0, 1 }
-  };
+  const double views[4][3] = { { -9, 53, 70 }, { 15.5, 10.5, 10 }, { 0.3, -0.8, 0.5 },
+    { 0, 0, 1 } };
   std::vector<std::uint8_t> faceOrder(nf);
   for (uvr::MPVOSort::Mode mode : kModes)
     for (int v = 0; v < 4; ++v)
@@ -382,12 +363,7 @@ void TestBothEnds()
         std::vector<std::int64_t>& order = orders[interleave];
         // back first, front first, or alternating by round
         int round = 0;
-        sort.OrderFromBothEnds(m.View(),
-          adj,
-          cells,
-          views[v],
-          parallel,
-          order,
+        sort.OrderFromBothEnds(m.View(), adj, cells, views[v], parallel, order,
           [&](auto&& releaseEnd)
           {
             const bool frontFirst = interleave == 1 || (interleave == 2 && round % 2);
@@ -476,17 +452,15 @@ void Bench()
   auto t0 = std::chrono::steady_clock::now();
   adj.Build(m.View());
   auto t1 = std::chrono::steady_clock::now();
-  std::printf("Build %lld tets: %.1f ms\n",
-    static_cast<long long>(adj.GetNumberOfTets()),
+  std::printf("Build %lld tets: %.1f ms\n", static_cast<long long>(adj.GetNumberOfTets()),
     1e3 * std::chrono::duration<double>(t1 - t0).count());
   for (uvr::MPVOSort::Mode mode : kModes)
   {
     uvr::MPVOSort sort;
     sort.SetMode(mode);
     std::vector<std::int64_t> order;
-    const double views[4][3] = {
-      { -40, 100, 130 }, { 28.3, 27.9, 29.1 }, { 0.3, -0.5, 0.8 }, { 1, 0, 0 }
-    };
+    const double views[4][3] = { { -40, 100, 130 }, { 28.3, 27.9, 29.1 }, { 0.3, -0.5, 0.8 },
+      { 1, 0, 0 } };
     for (int v = 0; v < 4; ++v)
     {
       const bool parallel = v >= 2;
@@ -499,10 +473,7 @@ void Bench()
         best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
       }
       std::printf("%s, view %d (%s): %.2f ms, %lld cycle breaks, %lld face violations\n",
-        kModeNames[mode],
-        v,
-        parallel ? "parallel" : "perspective",
-        1e3 * best,
+        kModeNames[mode], v, parallel ? "parallel" : "perspective", 1e3 * best,
         static_cast<long long>(sort.GetNumberOfCycleBreaks()),
         static_cast<long long>(
           uvr::CountOrderViolations(m.View(), adj, views[v], parallel, order)));
@@ -513,13 +484,8 @@ void Bench()
 
 // A look-at view: perspective with half-angle tan `t`, or parallel with half-height `t`, on
 // a w x h grid (square pixels: the x extent scales with w / h).
-uvr::SampleView LookAt(const double eye[3],
-  const double target[3],
-  const double up[3],
-  double t,
-  bool parallel,
-  int w,
-  int h)
+uvr::SampleView LookAt(const double eye[3], const double target[3], const double up[3], double t,
+  bool parallel, int w, int h)
 {
   auto normalize = [](double v[3])
   {
@@ -601,10 +567,8 @@ void TestExactTwoSeparateTets()
       const uvr::RayOrderCheckResult r = uvr::CheckRayOrder(m.View(), rays, order);
       UVR_CHECK(r.Pairs >= 4 && r.Violations == r.Pairs); // every ray through both sees it
       if (r.Pairs < 4 || r.Violations != r.Pairs)
-        std::fprintf(stderr,
-          "  two tets: %lld pairs, %lld violations\n",
-          static_cast<long long>(r.Pairs),
-          static_cast<long long>(r.Violations));
+        std::fprintf(stderr, "  two tets: %lld pairs, %lld violations\n",
+          static_cast<long long>(r.Pairs), static_cast<long long>(r.Violations));
     }
     uvr::MPVOSort exact;
     exact.SetMode(uvr::MPVOSort::ImageSpaceExact);
@@ -729,10 +693,7 @@ void TestExactNonConvex()
 {
   const int nu[3] = { 5, 1, 4 }, nb[3] = { 2, 2, 2 };
   const double o0[3] = { 0, 0, 0 }, o2[3] = { 3.5, 0, 0 };
-  const OwnedMesh u = uvrtest::MakeKuhnBlock(nu,
-    o0,
-    1.0,
-    1,
+  const OwnedMesh u = uvrtest::MakeKuhnBlock(nu, o0, 1.0, 1,
     [](std::int64_t i, std::int64_t, std::int64_t k) { return k == 0 || i == 0 || i == 4; });
   OwnedMesh blocks = uvrtest::MakeKuhnBlock(nb, o2, 1.0, 1);
   blocks.Append(uvrtest::MakeKuhnBlock(nb, o0, 1.0, 1));
@@ -742,10 +703,8 @@ void TestExactNonConvex()
     double Eye[3], Target[3];
   };
   const Case cases[] = { { &u, { -6, 0.45, 2.6 }, { 2.5, 0.5, 2.5 } },
-    { &u, { -5, 4, 4.5 }, { 2.5, 0.5, 2 } },
-    { &u, { 9, -3, 3.1 }, { 2.5, 0.5, 2.5 } },
-    { &blocks, { -6, 1.1, 0.9 }, { 2.75, 1, 1 } },
-    { &blocks, { 12, 1.1, 0.9 }, { 2.75, 1, 1 } },
+    { &u, { -5, 4, 4.5 }, { 2.5, 0.5, 2 } }, { &u, { 9, -3, 3.1 }, { 2.5, 0.5, 2.5 } },
+    { &blocks, { -6, 1.1, 0.9 }, { 2.75, 1, 1 } }, { &blocks, { 12, 1.1, 0.9 }, { 2.75, 1, 1 } },
     { &blocks, { -4, -3, 5 }, { 2.75, 1, 1 } } };
   const double up[3] = { 0, 0, 1 };
   std::int64_t wrongMPVO = 0, relations = 0;
@@ -781,8 +740,7 @@ void TestExactNonConvex()
   }
   std::printf("  (informative) U and two blocks, 12 views: MPVO %lld ray pairs wrong, exact 0; "
               "%lld boundary relations\n",
-    static_cast<long long>(wrongMPVO),
-    static_cast<long long>(relations));
+    static_cast<long long>(wrongMPVO), static_cast<long long>(relations));
   UVR_CHECK(wrongMPVO > 0); // the cases do need the boundary relations
   UVR_CHECK(relations > 0);
 }

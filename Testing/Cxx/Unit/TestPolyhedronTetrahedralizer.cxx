@@ -35,10 +35,8 @@ struct Polyhedron
 };
 
 // Runs the tetrahedralizer and checks the result against the rule's triangulation of the faces.
-void CheckPolyhedron(const Polyhedron& p,
-  double volume,
-  const std::string& what,
-  int* steinerOut = nullptr)
+void CheckPolyhedron(
+  const Polyhedron& p, double volume, const std::string& what, int* steinerOut = nullptr)
 {
   Ids ids, offsets = { 0 }, boundary;
   for (const Ids& f : p.Faces)
@@ -51,12 +49,8 @@ void CheckPolyhedron(const Polyhedron& p,
   Ids tets;
   std::vector<uvr::SteinerPoint> steiner;
   uvr::PolyhedronTetrahedralizer tetrahedralizer;
-  const uvr::PolyhedronReport r = tetrahedralizer.Tetrahedralize(ids.data(),
-    offsets.data(),
-    static_cast<std::int64_t>(p.Faces.size()),
-    p.Points.data(),
-    tets,
-    steiner);
+  const uvr::PolyhedronReport r = tetrahedralizer.Tetrahedralize(ids.data(), offsets.data(),
+    static_cast<std::int64_t>(p.Faces.size()), p.Points.data(), tets, steiner);
   Check(r.Ok, what + ": Ok (" + r.Error + ")");
   Check(r.TetsAppended == static_cast<int>(tets.size() / 4) &&
       r.SteinerPointsAdded == static_cast<int>(steiner.size()),
@@ -75,22 +69,15 @@ void CheckPolyhedron(const Polyhedron& p,
 Polyhedron Cube(const std::vector<int>& perm, bool flipSome)
 {
   Polyhedron p;
-  const double c[8][3] = { { 0, 0, 0 },
-    { 1, 0, 0 },
-    { 1, 1, 0 },
-    { 0, 1, 0 },
-    { 0, 0, 1 },
-    { 1, 0, 1 },
-    { 1, 1, 1 },
-    { 0, 1, 1 } };
+  const double c[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
   p.Points.assign(24, 0.0);
   for (int i = 0; i < 8; ++i)
   {
     std::copy(c[i], c[i] + 3, p.Points.begin() + 3 * perm[i]);
   }
-  const int faces[6][4] = {
-    { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 }, { 2, 3, 7, 6 }, { 3, 0, 4, 7 }
-  };
+  const int faces[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
+    { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
   for (int f = 0; f < 6; ++f)
   {
     Ids face;
@@ -225,14 +212,8 @@ void TestSchoenhardt()
     q[0] = c + cs * x - sn * y;
     q[1] = c + sn * x + cs * y;
   }
-  p.Faces = { { 0, 1, 2 },
-    { 3, 5, 4 },
-    { 0, 3, 4 },
-    { 0, 4, 1 },
-    { 1, 4, 5 },
-    { 1, 5, 2 },
-    { 2, 5, 3 },
-    { 2, 3, 0 } };
+  p.Faces = { { 0, 1, 2 }, { 3, 5, 4 }, { 0, 3, 4 }, { 0, 4, 1 }, { 1, 4, 5 }, { 1, 5, 2 },
+    { 2, 5, 3 }, { 2, 3, 0 } };
   // Height 1 and congruent caps of area 1/2, twisted: the volume is fixed by the triangulated
   // surface.
   Ids tris;
@@ -263,12 +244,8 @@ void TestFailures()
       ids.insert(ids.end(), f.begin(), f.end());
       offsets.push_back(static_cast<std::int64_t>(ids.size()));
     }
-    return tetrahedralizer.Tetrahedralize(ids.data(),
-      offsets.data(),
-      static_cast<std::int64_t>(p.Faces.size()),
-      p.Points.data(),
-      tets,
-      steiner);
+    return tetrahedralizer.Tetrahedralize(ids.data(), offsets.data(),
+      static_cast<std::int64_t>(p.Faces.size()), p.Points.data(), tets, steiner);
   };
   std::vector<int> identity(8);
   std::iota(identity.begin(), identity.end(), 0);
@@ -307,14 +284,8 @@ void TestFailures()
 // neighbour split by CellSplitter, to show both paths triangulate the shared face alike.
 void TestFallbackHexes()
 {
-  const double cube[8][3] = { { 0, 0, 0 },
-    { 1, 0, 0 },
-    { 1, 1, 0 },
-    { 0, 1, 0 },
-    { 0, 0, 1 },
-    { 1, 0, 1 },
-    { 1, 1, 1 },
-    { 0, 1, 1 } };
+  const double cube[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> jitter(-0.5, 0.5);
   uvr::CellSplitter splitter;

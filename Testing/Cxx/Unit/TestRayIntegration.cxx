@@ -19,16 +19,10 @@ using uvrtest::CheckNear;
 // forms.
 long double GL5(const std::function<long double(long double)>& f, long double lo, long double hi)
 {
-  static const long double xs[5] = { 0.0L,
-    -0.538469310105683091036L,
-    0.538469310105683091036L,
-    -0.906179845938663992798L,
-    0.906179845938663992798L };
-  static const long double ws[5] = { 0.568888888888888888889L,
-    0.478628670499366468041L,
-    0.478628670499366468041L,
-    0.236926885056189087514L,
-    0.236926885056189087514L };
+  static const long double xs[5] = { 0.0L, -0.538469310105683091036L, 0.538469310105683091036L,
+    -0.906179845938663992798L, 0.906179845938663992798L };
+  static const long double ws[5] = { 0.568888888888888888889L, 0.478628670499366468041L,
+    0.478628670499366468041L, 0.236926885056189087514L, 0.236926885056189087514L };
   const long double c = 0.5L * (lo + hi);
   const long double h = 0.5L * (hi - lo);
   long double s = 0.0L;
@@ -39,12 +33,8 @@ long double GL5(const std::function<long double(long double)>& f, long double lo
   return s * h;
 }
 
-long double Adaptive(const std::function<long double(long double)>& f,
-  long double lo,
-  long double hi,
-  long double whole,
-  long double tol,
-  int depth)
+long double Adaptive(const std::function<long double(long double)>& f, long double lo,
+  long double hi, long double whole, long double tol, int depth)
 {
   const long double mid = 0.5L * (lo + hi);
   const long double left = GL5(f, lo, mid);
@@ -150,9 +140,8 @@ void TestTransferFunction()
 
 void TestSpecialFunctions()
 {
-  const double xs[] = {
-    0.0, 1e-6, 0.1, 0.5, 0.9, 1.0, 1.37, 2.0, 3.1, 4.5, 6.0, 6.62, 6.63, 8.0, 20.0, 300.0
-  };
+  const double xs[] = { 0.0, 1e-6, 0.1, 0.5, 0.9, 1.0, 1.37, 2.0, 3.1, 4.5, 6.0, 6.62, 6.63, 8.0,
+    20.0, 300.0 };
   for (double x : xs)
   {
     const long double lx = x;
@@ -175,31 +164,8 @@ void TestSpecialFunctions()
 
 void TestPsi()
 {
-  const double vals[] = { 0.0,
-    1e-300,
-    1e-12,
-    1e-8,
-    1e-5,
-    0.99e-4,
-    1.01e-4,
-    2e-4,
-    1e-3,
-    0.01,
-    0.1,
-    0.5,
-    1.0,
-    1.999,
-    2.0,
-    2.0001,
-    3.3,
-    5.0,
-    10.0,
-    13.3,
-    27.0,
-    50.0,
-    100.0,
-    333.0,
-    1000.0 };
+  const double vals[] = { 0.0, 1e-300, 1e-12, 1e-8, 1e-5, 0.99e-4, 1.01e-4, 2e-4, 1e-3, 0.01, 0.1,
+    0.5, 1.0, 1.999, 2.0, 2.0001, 3.3, 5.0, 10.0, 13.3, 27.0, 50.0, 100.0, 333.0, 1000.0 };
   double worst = 0.0;
   for (double a : vals)
   {
@@ -267,13 +233,8 @@ void TestFiveNode()
   {
     double sf, sb, len;
   };
-  const Case cases[] = { { -0.2, 1.3, 1.0 },
-    { 0.05, 0.95, 2.0 },
-    { 0.95, 0.05, 2.0 },
-    { 1.2, -0.1, 0.7 },
-    { 0.3, 0.6, 1.0 },
-    { 0.61, 0.79, 3.0 },
-    { 0.0, 1.0, 20.0 } };
+  const Case cases[] = { { -0.2, 1.3, 1.0 }, { 0.05, 0.95, 2.0 }, { 0.95, 0.05, 2.0 },
+    { 1.2, -0.1, 0.7 }, { 0.3, 0.6, 1.0 }, { 0.61, 0.79, 3.0 }, { 0.0, 1.0, 20.0 } };
   for (const Case& c : cases)
   {
     const uvr::RGBA got = uvr::IntegrateSegment(tf, c.sf, c.sb, c.len);
@@ -298,9 +259,7 @@ void TestFiveNode()
   for (const Case& c : { Case{ 0.0, 1.0, 1.0 }, Case{ 1.0, 0.0, 1.0 }, Case{ 0.5, 0.9, 1.0 } })
   {
     CheckRGBA(uvr::IntegrateSegment(step, c.sf, c.sb, c.len),
-      March(step, c.sf, c.sb, c.len, 1000000),
-      1e-6,
-      "step TF against marching");
+      March(step, c.sf, c.sb, c.len, 1000000), 1e-6, "step TF against marching");
   }
 }
 
@@ -352,9 +311,7 @@ void TestPsiTable()
     CheckNear(texel, uvr::Psi(a, b), 1e-7, "texel holds Psi at its centre (row = back)");
     CheckNear(texel, uvr::PsiTable::TexelValue(p[0], p[1], n), 0.0, "TexelValue matches the table");
     CheckNear(table.Lookup(uvr::PsiTable::TexelGamma(p[0], n), uvr::PsiTable::TexelGamma(p[1], n)),
-      texel,
-      1e-7,
-      "Lookup at a texel centre");
+      texel, 1e-7, "Lookup at a texel centre");
   }
   const uvr::PsiTable big(512);
   double worst = 0.0;

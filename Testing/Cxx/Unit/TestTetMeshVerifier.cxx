@@ -32,8 +32,8 @@ enum
   U
 };
 // The 8 side triangles, outward.
-const Ids
-  kOctaBoundary = { A, B, T, B, C, T, C, D, T, D, A, T, B, A, U, C, B, U, D, C, U, A, D, U };
+const Ids kOctaBoundary = { A, B, T, B, C, T, C, D, T, D, A, T, B, A, U, C, B, U, D, C, U, A, D,
+  U };
 
 void TestTwoTets()
 {

@@ -33,8 +33,7 @@ double Field(double x, double y, double z)
   return x + 2 * y + 3 * z;
 }
 
-double Area(const uvr::ProjectedTriangleVertex& a,
-  const uvr::ProjectedTriangleVertex& b,
+double Area(const uvr::ProjectedTriangleVertex& a, const uvr::ProjectedTriangleVertex& b,
   const uvr::ProjectedTriangleVertex& c)
 {
   return 0.5 * ((b.X - a.X) * (c.Y - a.Y) - (b.Y - a.Y) * (c.X - a.X));
@@ -141,10 +140,8 @@ void TestDegenerate()
   const double edgeOn[4][3] = { { 0, 0, 0 }, { 10, 0, 0 }, { 3, 0, 5 }, { 7, 0, 2 } };
   Parallel(edgeOn, v);
   uvr::ProjectTetrahedron(v, t);
-  Check(t.NumberOfTriangles == 0 && t.Kind == uvr::TetProjection::Empty,
-    "edge-on: no triangles",
-    t.NumberOfTriangles,
-    0);
+  Check(t.NumberOfTriangles == 0 && t.Kind == uvr::TetProjection::Empty, "edge-on: no triangles",
+    t.NumberOfTriangles, 0);
   // A face seen edge-on (vertices 0, 1, 3 project onto one line) but the tet is not: the
   // crossing lies on the projected edge 01, which is class 1 with vertex 3 on an edge.
   const double faceOn[4][3] = { { 0, 0, 0 }, { 10, 0, 0 }, { 4, 6, 1 }, { 4, 0, 2 } };
@@ -191,9 +188,8 @@ bool RayChord(const double p[4][3], const double o[3], const double dir[3], doub
     const double* opp = p[f];
     const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
     const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-    double n[3] = {
-      e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]
-    };
+    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+      e1[0] * e2[1] - e1[1] * e2[0] };
     // Inside: n . (x - a) has the sign of n . (opp - a); make that positive.
     const double so = n[0] * (opp[0] - a[0]) + n[1] * (opp[1] - a[1]) + n[2] * (opp[2] - a[2]);
     if (so < 0)
@@ -242,9 +238,7 @@ void TestPerspectiveChord()
   CheckNear(thick.FrontDepth, t0, 1e-3, "perspective: entry depth");
   CheckNear(thick.BackDepth, t1, 1e-3, "perspective: exit depth");
   const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + 1.0);
-  CheckNear((thick.BackDepth - thick.FrontDepth) * norm,
-    (t1 - t0) * norm,
-    1e-3,
+  CheckNear((thick.BackDepth - thick.FrontDepth) * norm, (t1 - t0) * norm, 1e-3,
     "perspective: chord length");
   CheckNear(
     thick.FrontScalar, Field(t0 * dir[0], t0 * dir[1], t0), 1e-2, "perspective: entry scalar");
@@ -356,11 +350,8 @@ void TestRandomCoverage()
   Check(badCorners == 0, "random tets: Corners name the vertices they copy", badCorners, 0);
   Check(badDepth == 0, "random tets: interpolated entry and exit equal the chord", badDepth, 0);
   Check(counts[1] > 100 && counts[2] > 100, "random tets: both classes seen", counts[1], counts[2]);
-  std::printf("random tets: %d class 1, %d class 2, %d empty, %d samples inside\n",
-    counts[1],
-    counts[2],
-    counts[0],
-    samples);
+  std::printf("random tets: %d class 1, %d class 2, %d empty, %d samples inside\n", counts[1],
+    counts[2], counts[0], samples);
 }
 }
 

@@ -14,8 +14,8 @@
 namespace uvrtest
 {
 /// The view of points (3 doubles each) and tets (4 ids each) held in vectors.
-inline uvr::TetMeshView MakeView(const std::vector<double>& points,
-  const std::vector<std::int64_t>& tets)
+inline uvr::TetMeshView MakeView(
+  const std::vector<double>& points, const std::vector<std::int64_t>& tets)
 {
   uvr::TetMeshView v;
   v.Points = points.data();
@@ -67,12 +67,9 @@ inline double SignedVolume6(const double* pts, const std::int64_t* tet)
 /// diagonals of their shared squares and the mesh conforms. orientation +1 makes every tet
 /// positively oriented, -1 every one negatively.
 /// keep(i, j, k) says which cubes to build (all by default): points stay, unused or not.
-template<typename Keep>
-inline OwnedMesh MakeKuhnBlock(const int n[3],
-  const double origin[3],
-  double h,
-  int orientation,
-  Keep keep)
+template <typename Keep>
+inline OwnedMesh MakeKuhnBlock(
+  const int n[3], const double origin[3], double h, int orientation, Keep keep)
 {
   OwnedMesh m;
   const std::int64_t px = n[0] + 1, py = n[1] + 1, pz = n[2] + 1;
@@ -81,9 +78,8 @@ inline OwnedMesh MakeKuhnBlock(const int n[3],
     for (std::int64_t j = 0; j < py; ++j)
       for (std::int64_t i = 0; i < px; ++i)
         m.AddPoint(origin[0] + h * i, origin[1] + h * j, origin[2] + h * k);
-  static const int perms[6][3] = {
-    { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
-  };
+  static const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
   m.Tets.reserve(24 * static_cast<std::size_t>(n[0]) * n[1] * n[2]);
   for (std::int64_t k = 0; k < n[2]; ++k)
     for (std::int64_t j = 0; j < n[1]; ++j)

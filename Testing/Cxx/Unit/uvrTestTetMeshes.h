@@ -37,13 +37,8 @@ inline OwnedMesh TwoTets(bool flipOrientation = false)
 
 /// The parameter interval [tIn, tOut] (tIn >= tMin) of the ray o + t d inside tet `t`;
 /// false when the ray misses it or only grazes it.
-inline bool RayTetInterval(const OwnedMesh& m,
-  std::int64_t t,
-  const double o[3],
-  const double d[3],
-  double tMin,
-  double& tIn,
-  double& tOut)
+inline bool RayTetInterval(const OwnedMesh& m, std::int64_t t, const double o[3], const double d[3],
+  double tMin, double& tIn, double& tOut)
 {
   uvr::Ray ray;
   for (int k = 0; k < 3; ++k)
@@ -59,15 +54,9 @@ inline bool RayTetInterval(const OwnedMesh& m,
 /// farther one comes earlier in `order`. Perspective: rays from the eye `v` to points of the
 /// box [lo, hi]; parallel: rays along `v` through such points. Returns the failures; `pairs`
 /// gets the number of pairs checked, so a caller can insist the check saw something.
-template<typename Rng>
-std::int64_t RayOrderCheck(const OwnedMesh& m,
-  const std::vector<std::int64_t>& order,
-  const double v[3],
-  bool parallel,
-  const double lo[3],
-  const double hi[3],
-  int rays,
-  Rng& rng,
+template <typename Rng>
+std::int64_t RayOrderCheck(const OwnedMesh& m, const std::vector<std::int64_t>& order,
+  const double v[3], bool parallel, const double lo[3], const double hi[3], int rays, Rng& rng,
   std::int64_t& pairs)
 {
   const std::int64_t nt = static_cast<std::int64_t>(m.Tets.size() / 4);
@@ -106,11 +95,8 @@ std::int64_t RayOrderCheck(const OwnedMesh& m,
       if (position[hits[i + 1].second] > position[hits[i].second])
       {
         if (failures < 5)
-          std::fprintf(stderr,
-            "  ray %d: tet %lld (nearer) drawn before tet %lld\n",
-            r,
-            static_cast<long long>(hits[i].second),
-            static_cast<long long>(hits[i + 1].second));
+          std::fprintf(stderr, "  ray %d: tet %lld (nearer) drawn before tet %lld\n", r,
+            static_cast<long long>(hits[i].second), static_cast<long long>(hits[i + 1].second));
         ++failures;
       }
     }

@@ -21,8 +21,7 @@ inline bool Near(double a, double b, double rel)
 }
 
 /// Steiner ids -1-k become points appended after the given ones.
-inline void ResolveSteiner(std::vector<double>& points,
-  std::vector<std::int64_t>& tets,
+inline void ResolveSteiner(std::vector<double>& points, std::vector<std::int64_t>& tets,
   std::vector<uvr::SteinerPoint>& steiner)
 {
   const std::int64_t base = static_cast<std::int64_t>(points.size() / 3);
@@ -42,11 +41,9 @@ inline void ResolveSteiner(std::vector<double>& points,
 
 /// The verifier's report on the mesh, against the boundary triangles when given.
 inline uvr::TetMeshReport Verify(const std::vector<double>& points,
-  const std::vector<std::int64_t>& tets,
-  const std::vector<std::int64_t>* boundary = nullptr)
+  const std::vector<std::int64_t>& tets, const std::vector<std::int64_t>* boundary = nullptr)
 {
-  return uvr::TetMeshVerifier::Verify(MakeView(points, tets),
-    boundary ? boundary->data() : nullptr,
+  return uvr::TetMeshVerifier::Verify(MakeView(points, tets), boundary ? boundary->data() : nullptr,
     boundary ? static_cast<std::int64_t>(boundary->size() / 3) : 0);
 }
 }
