@@ -8,6 +8,7 @@ Checks: PSNR >= 50 dB over the covered pixels against the marched reference give
 distances; the distances matter (the unstopped image is more than 20 dB further from that
 reference); rows stopped at 0 have zero opacity; columns at +inf match the unstopped image.
 """
+import functools
 import math
 
 import uvrtesting as T
@@ -60,27 +61,48 @@ def alpha_of(image, i, j):
     return image.GetPointData().GetArray("Alpha").GetValue(j * SIZE[0] + i)
 
 
-grid = scene.wavelet(20)
-for opacity in ("two-point", "five-point"):
-    for parallel in (False, True):
-        label = "%s, %s" % (opacity, "parallel" if parallel else "perspective")
-        prop = scene.standard_property(grid, opacity)
-        camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
-        distances = distance_field(camera)
-        reference = render(uvr.vtkMarchedVolumeReference, grid, prop, camera, distances)
-        image = render(uvr.vtkCellWalkRayCaster, grid, prop, camera, distances)
-        unstopped = render(uvr.vtkCellWalkRayCaster, grid, prop, camera, None)
+@functools.lru_cache(maxsize=None)
+def wavelet():
+    return scene.wavelet(20)
 
-        psnr = scene.psnr(reference, image)
-        T.figure("%s: cell walk vs reference, both stopped (dB)" % label, psnr)
-        T.check(psnr >= THRESHOLD, "%s: %.1f dB >= %.0f" % (label, psnr, THRESHOLD))
-        ignored = scene.psnr(reference, unstopped)
-        T.figure("%s: unstopped cell walk vs stopped reference (dB)" % label, ignored)
-        T.check(ignored < psnr - 20.0, "%s: the distances matter (%.1f dB without them)" % (label, ignored))
 
-        stopped = max(alpha_of(image, i, j) for j in range(STOPPED_ROWS) for i in range(FREE_COLUMNS, SIZE[0]))
-        T.check(stopped == 0.0, "%s: rays stopped at the near plane stay empty (max alpha %g)" % (label, stopped))
-        free = max(abs(alpha_of(image, i, j) - alpha_of(unstopped, i, j))
-                   for j in range(SIZE[1]) for i in range(FREE_COLUMNS))
-        T.check(free < 1e-6, "%s: rays without a limit match the unstopped image (%g)" % (label, free))
-T.finish()
+def check_stopped(opacity, parallel):
+    grid = wavelet()
+    label = "%s, %s" % (opacity, "parallel" if parallel else "perspective")
+    prop = scene.standard_property(grid, opacity)
+    camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
+    distances = distance_field(camera)
+    reference = render(uvr.vtkMarchedVolumeReference, grid, prop, camera, distances)
+    image = render(uvr.vtkCellWalkRayCaster, grid, prop, camera, distances)
+    unstopped = render(uvr.vtkCellWalkRayCaster, grid, prop, camera, None)
+
+    psnr = scene.psnr(reference, image)
+    T.figure("%s: cell walk vs reference, both stopped (dB)" % label, psnr)
+    T.check(psnr >= THRESHOLD, "%s: %.1f dB >= %.0f" % (label, psnr, THRESHOLD))
+    ignored = scene.psnr(reference, unstopped)
+    T.figure("%s: unstopped cell walk vs stopped reference (dB)" % label, ignored)
+    T.check(ignored < psnr - 20.0, "%s: the distances matter (%.1f dB without them)" % (label, ignored))
+
+    stopped = max(alpha_of(image, i, j) for j in range(STOPPED_ROWS) for i in range(FREE_COLUMNS, SIZE[0]))
+    T.check(stopped == 0.0, "%s: rays stopped at the near plane stay empty (max alpha %g)" % (label, stopped))
+    free = max(abs(alpha_of(image, i, j) - alpha_of(unstopped, i, j))
+               for j in range(SIZE[1]) for i in range(FREE_COLUMNS))
+    T.check(free < 1e-6, "%s: rays without a limit match the unstopped image (%g)" % (label, free))
+
+
+class TestCellWalkOpaqueDistance(T.TestCase):
+    def test_two_point_perspective(self):
+        check_stopped("two-point", False)
+
+    def test_two_point_parallel(self):
+        check_stopped("two-point", True)
+
+    def test_five_point_perspective(self):
+        check_stopped("five-point", False)
+
+    def test_five_point_parallel(self):
+        check_stopped("five-point", True)
+
+
+if __name__ == "__main__":
+    T.main()

@@ -16,9 +16,11 @@ import threading
 import uvrtesting as T
 import uvr
 from uvr import data, scene
-from vtkmodules.vtkCommonCore import vtkObject, vtkIdList
+from vtkmodules.vtkCommonCore import vtkCommand, vtkObject, vtkIdList
 from vtkmodules.vtkFiltersCore import vtkExtractCells
+from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.util.vtkConstants import VTK_DOUBLE
 
 vtkObject.GlobalWarningDisplayOff()
 THRESHOLD = 50.0
@@ -81,17 +83,14 @@ def two_blocks():
     return extract.GetOutput()
 
 
-cases = [("SPX", data.load(T.data("SPX.vtu"))[:2]),
-         ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[:2]),
-         ("Combustor", data.load(T.data("combxyz.bin"))[:2]),
-         ("wavelet 20^3", (scene.wavelet(20), "RTData"))]
-for label, (grid, name) in cases:
+def compare_views(label, grid, name, axis_aligned=False):
+    """Both opacities, perspective and parallel; with axis_aligned also the views along the axes."""
     for opacity in ("two-point", "five-point"):
         for parallel in (False, True):
             camera = scene.standard_camera(grid.GetBounds(), 30, 20, parallel)
             compare("%s %s %s" % (label, opacity, "parallel" if parallel else "perspective"),
                     grid, name, opacity, camera)
-    if label in ("Blunt Fin", "wavelet 20^3"):
+    if axis_aligned:
         for azimuth, elevation in ((0, 0), (90, 0), (0, 90)):
             camera = scene.standard_camera(grid.GetBounds(), azimuth, elevation, True)
             compare("%s axis-aligned parallel az %d el %d" % (label, azimuth, elevation),
@@ -99,70 +98,11 @@ for label, (grid, name) in cases:
         compare("%s axis-aligned perspective" % label, grid, name, "five-point",
                 scene.standard_camera(grid.GetBounds(), 0, 0, False))
 
-bracket, bracket_array, association = data.load(T.data("bracket_quadratic_tets.vtu"))
-T.check(association == "cell", "the bracket's stress is cell data")
-compare("bracket (cell scalars) two-point", bracket, bracket_array, "two-point",
-        scene.standard_camera(bracket.GetBounds()))
 
-for label, grid in (("block with holes", holes()), ("two separate blocks", two_blocks())):
+def compare_non_convex(label, grid):
     for azimuth, elevation in ((30, 20), (0, 0), (10, 80)):
         compare("%s az %d el %d" % (label, azimuth, elevation), grid, "VelocityMagnitude", "five-point",
                 scene.standard_camera(grid.GetBounds(), azimuth, elevation, False))
-
-# The camera inside the volume: rays start at the near plane.
-grid = scene.wavelet(20)
-camera = scene.standard_camera(grid.GetBounds())
-camera.SetPosition(2.0, 1.0, 3.0)
-camera.SetFocalPoint(-5.0, -3.0, -2.0)
-camera.SetClippingRange(0.05, 100.0)
-compare("wavelet, camera inside", grid, "RTData", "five-point", camera)
-
-# One caster over several renders keeps its mesh and scalars, and must follow changes to them:
-# after the scalars and then the points change, it must match a fresh caster (bit for bit) and
-# differ from its own previous image.
-grid = scene.wavelet(12)
-prop = scene.standard_property(grid, "two-point")
-camera = scene.standard_camera(grid.GetBounds())
-kept = uvr.vtkCellWalkRayCaster()
-kept.SetInputData(grid)
-kept.SetVolumeProperty(prop)
-kept.SetCamera(camera)
-
-
-def kept_image():
-    T.check(kept.Render(), "the kept caster renders")
-    return vtk_to_numpy(kept.GetOutput().GetPointData().GetArray("RGB")).copy()
-
-
-before = kept_image()
-T.check((kept_image() == before).all(), "rendering again unchanged gives the same image")
-scalars = grid.GetPointData().GetArray("RTData")
-for p in range(scalars.GetNumberOfTuples()):
-    scalars.SetValue(p, 0.5 * scalars.GetValue(p) + 40.0)
-scalars.Modified()
-for label, change in (("scalars", None), ("points", "points")):
-    if change == "points":
-        points = grid.GetPoints()
-        for p in range(points.GetNumberOfPoints()):
-            x, y, z = points.GetPoint(p)
-            points.SetPoint(p, 0.9 * x, y, 1.1 * z)
-        points.Modified()
-    after = kept_image()
-    # New scalars are not a new mesh: the adjacency is kept; moved points rebuild it.
-    rebuilt = kept.GetAdjacencyBuildTime() > 0.0
-    T.check(rebuilt == (change == "points"), "after a change of the %s: adjacency %s" % (
-        label, "rebuilt" if rebuilt else "kept"))
-    fresh_image, seconds, fresh = scene.cellwalk(grid, prop, camera)
-    fresh_rgb = vtk_to_numpy(fresh_image.GetPointData().GetArray("RGB"))
-    T.check((after == fresh_rgb).all(), "after a change of the %s: the kept caster matches a fresh one" % label)
-    T.check(abs(after - before).max() > 0.05, "after a change of the %s: the image changed (%.3f)"
-            % (label, abs(after - before).max()))
-    before = after
-
-# Progress events.
-from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.util.misc import calldata_type
-from vtkmodules.util.vtkConstants import VTK_DOUBLE
 
 
 class Events:
@@ -183,21 +123,105 @@ class Events:
         self.threads.add(threading.get_ident())
 
 
-for label, renderer in (("cell walk", uvr.vtkCellWalkRayCaster()), ("marched reference", uvr.vtkMarchedVolumeReference())):
-    renderer.SetInputData(grid)
-    renderer.SetVolumeProperty(prop)
-    renderer.SetCamera(camera)
-    renderer.SetSize(256, 256)  # 256 tiles or rows: several bands on up to 8 threads
-    if label == "marched reference":
-        renderer.SetStepsPerDiagonal(50)  # the events are checked here, not the picture
-    events = Events(renderer)
-    T.check(renderer.Render(), "%s: renders" % label)
-    f = events.fractions
-    T.check(events.names[0] == "StartEvent" and events.names[-1] == "EndEvent"
-            and events.names.count("StartEvent") == 1 and events.names.count("EndEvent") == 1,
-            "%s: StartEvent first, EndEvent last, once each" % label)
-    T.check(len(f) >= 5 and f[0] == 0.0 and f[-1] == 1.0 and all(a < b for a, b in zip(f, f[1:])),
-            "%s: %d progress events rising from 0 to 1 (%s)" % (label, len(f), ", ".join("%.2f" % x for x in f)))
-    T.check(events.threads == {threading.get_ident()} and renderer.GetProgress() == 1.0,
-            "%s: every event from the calling thread; GetProgress() %.2f" % (label, renderer.GetProgress()))
-T.finish()
+class TestCellWalkRayCaster(T.TestCase):
+    def test_spx(self):
+        compare_views("SPX", *data.load(T.data("SPX.vtu"))[:2])
+
+    def test_blunt_fin(self):
+        compare_views("Blunt Fin", *data.load(T.data("bluntfinxyz.bin"))[:2], axis_aligned=True)
+
+    def test_combustor(self):
+        compare_views("Combustor", *data.load(T.data("combxyz.bin"))[:2])
+
+    def test_wavelet(self):
+        compare_views("wavelet 20^3", scene.wavelet(20), "RTData", axis_aligned=True)
+
+    def test_bracket_cell_scalars(self):
+        bracket, bracket_array, association = data.load(T.data("bracket_quadratic_tets.vtu"))
+        T.check(association == "cell", "the bracket's stress is cell data")
+        compare("bracket (cell scalars) two-point", bracket, bracket_array, "two-point",
+                scene.standard_camera(bracket.GetBounds()))
+
+    def test_block_with_holes(self):
+        compare_non_convex("block with holes", holes())
+
+    def test_two_separate_blocks(self):
+        compare_non_convex("two separate blocks", two_blocks())
+
+    def test_camera_inside(self):
+        # Rays start at the near plane.
+        grid = scene.wavelet(20)
+        camera = scene.standard_camera(grid.GetBounds())
+        camera.SetPosition(2.0, 1.0, 3.0)
+        camera.SetFocalPoint(-5.0, -3.0, -2.0)
+        camera.SetClippingRange(0.05, 100.0)
+        compare("wavelet, camera inside", grid, "RTData", "five-point", camera)
+
+    def test_kept_caster_follows_changes(self):
+        # One caster over several renders keeps its mesh and scalars, and must follow changes to them:
+        # after the scalars and then the points change, it must match a fresh caster (bit for bit) and
+        # differ from its own previous image.
+        grid = scene.wavelet(12)
+        prop = scene.standard_property(grid, "two-point")
+        camera = scene.standard_camera(grid.GetBounds())
+        kept = uvr.vtkCellWalkRayCaster()
+        kept.SetInputData(grid)
+        kept.SetVolumeProperty(prop)
+        kept.SetCamera(camera)
+
+        def kept_image():
+            T.check(kept.Render(), "the kept caster renders")
+            return vtk_to_numpy(kept.GetOutput().GetPointData().GetArray("RGB")).copy()
+
+        before = kept_image()
+        T.check((kept_image() == before).all(), "rendering again unchanged gives the same image")
+        scalars = grid.GetPointData().GetArray("RTData")
+        for p in range(scalars.GetNumberOfTuples()):
+            scalars.SetValue(p, 0.5 * scalars.GetValue(p) + 40.0)
+        scalars.Modified()
+        for label, change in (("scalars", None), ("points", "points")):
+            if change == "points":
+                points = grid.GetPoints()
+                for p in range(points.GetNumberOfPoints()):
+                    x, y, z = points.GetPoint(p)
+                    points.SetPoint(p, 0.9 * x, y, 1.1 * z)
+                points.Modified()
+            after = kept_image()
+            # New scalars are not a new mesh: the adjacency is kept; moved points rebuild it.
+            rebuilt = kept.GetAdjacencyBuildTime() > 0.0
+            T.check(rebuilt == (change == "points"), "after a change of the %s: adjacency %s" % (
+                label, "rebuilt" if rebuilt else "kept"))
+            fresh_image, seconds, fresh = scene.cellwalk(grid, prop, camera)
+            fresh_rgb = vtk_to_numpy(fresh_image.GetPointData().GetArray("RGB"))
+            T.check((after == fresh_rgb).all(), "after a change of the %s: the kept caster matches a fresh one" % label)
+            T.check(abs(after - before).max() > 0.05, "after a change of the %s: the image changed (%.3f)"
+                    % (label, abs(after - before).max()))
+            before = after
+
+    def test_progress_events(self):
+        grid = scene.wavelet(12)
+        prop = scene.standard_property(grid, "two-point")
+        camera = scene.standard_camera(grid.GetBounds())
+        for label, renderer in (("cell walk", uvr.vtkCellWalkRayCaster()),
+                                ("marched reference", uvr.vtkMarchedVolumeReference())):
+            renderer.SetInputData(grid)
+            renderer.SetVolumeProperty(prop)
+            renderer.SetCamera(camera)
+            renderer.SetSize(256, 256)  # 256 tiles or rows: several bands on up to 8 threads
+            if label == "marched reference":
+                renderer.SetStepsPerDiagonal(50)  # the events are checked here, not the picture
+            events = Events(renderer)
+            T.check(renderer.Render(), "%s: renders" % label)
+            f = events.fractions
+            T.check(events.names[0] == "StartEvent" and events.names[-1] == "EndEvent"
+                    and events.names.count("StartEvent") == 1 and events.names.count("EndEvent") == 1,
+                    "%s: StartEvent first, EndEvent last, once each" % label)
+            T.check(len(f) >= 5 and f[0] == 0.0 and f[-1] == 1.0 and all(a < b for a, b in zip(f, f[1:])),
+                    "%s: %d progress events rising from 0 to 1 (%s)"
+                    % (label, len(f), ", ".join("%.2f" % x for x in f)))
+            T.check(events.threads == {threading.get_ident()} and renderer.GetProgress() == 1.0,
+                    "%s: every event from the calling thread; GetProgress() %.2f" % (label, renderer.GetProgress()))
+
+
+if __name__ == "__main__":
+    T.main()

@@ -99,12 +99,12 @@ def verify(tets, original, merge=False):
 
 
 # --- 1. Every test mesh ------------------------------------------------------------------------
-FILES = ["hexa.vtk", "disk_out_ref.ex2", "can.vtu", "AngularSector.vtk", "PentaHexa.vtk",
-         "polyhedron2pieces.vtu", "mesh_fs8.exo", "uGridEx.vtk", "bracket_quadratic_tets.vtu",
-         "CylinderQuadratic.vtk", "CylinderLinear.vtk", "bluntfinxyz.bin", "combxyz.bin"]
 # Meshes whose own cells overlap: their worst cells have no valid split (reported, not hidden).
 SELF_INTERSECTING = {"can.vtu"}
-for name in FILES:
+
+
+def check_mesh(name):
+    """Split one test mesh (and its structured form, for the grid files) and verify the tets."""
     variants = [("unstructured", uvr_data.read(T.data(name)))]
     if name.endswith("xyz.bin"):
         variants.append(("structured", uvr_data.read(T.data(name), keep_structured=True)))
@@ -156,26 +156,6 @@ for name in FILES:
         T.check(a.shape == b.shape and (a == b).all(),
                 "%s: the structured fast path gives exactly the general path's tets" % name)
 
-# Lower-dimensional cells are dropped and counted; quadratic tets give 8 tets each.
-f, _, _ = split(uvr_data.read(T.data("uGridEx.vtk")))
-T.check(f.GetNumberOfDroppedCells() == 8, "uGridEx.vtk: 8 lower-dimensional cells dropped (%d)" % f.GetNumberOfDroppedCells())
-f, tets, _ = split(uvr_data.read(T.data("CylinderQuadratic.vtk")))
-T.check(tets.GetNumberOfCells() == 8 * 1522, "CylinderQuadratic.vtk: 8 tets per quadratic tet")
-f, tets, _ = split(uvr_data.read(T.data("mesh_fs8.exo")))
-T.check(f.GetNumberOfMirroredCells() == 1344, "mesh_fs8.exo: its mirrored wedges are counted and reoriented (%d)" %
-        f.GetNumberOfMirroredCells())
-# Point data passes through; cell data is copied to every tet of its cell.
-disk = uvr_data.read(T.data("disk_out_ref.ex2"))
-f, tets, _ = split(disk)
-T.check(tets.GetPointData().GetNumberOfArrays() == disk.GetPointData().GetNumberOfArrays() and
-        tets.GetNumberOfPoints() == disk.GetNumberOfPoints(), "disk_out_ref.ex2: point data passed through")
-orig = vtk_to_numpy(tets.GetCellData().GetArray("vtkOriginalCellIds"))
-for i in range(disk.GetCellData().GetNumberOfArrays()):
-    a_in, a_out = disk.GetCellData().GetArray(i), tets.GetCellData().GetArray(disk.GetCellData().GetArrayName(i))
-    if a_in is not None and a_out is not None:
-        T.check((vtk_to_numpy(a_out) == vtk_to_numpy(a_in)[orig]).all(),
-                "disk_out_ref.ex2: cell array %s copied to the tets" % a_in.GetName())
-
 
 # A Schoenhardt prism as a VTK_POLYHEDRON has no split without an interior point: the Steiner
 # point gets point data interpolated from the polyhedron's nodes.
@@ -205,23 +185,6 @@ def schoenhardt(twist, diagonal):
     volume = abs(sum(np.dot(p[a], np.cross(p[b], p[c])) for a, b, c in faces)) / 6.0  # divergence theorem
     return grid, volume
 
-
-steiner_found = False
-for twist in (np.pi / 6, -np.pi / 6):
-    for diagonal in (True, False):
-        prism, prism_volume = schoenhardt(twist, diagonal)
-        f, tets, _ = split(prism)
-        if f.GetNumberOfSteinerPoints() == 0:
-            continue
-        steiner_found = True
-        v = verify(tets, prism)
-        values = vtk_to_numpy(tets.GetPointData().GetArray("s"))
-        T.check(v.GetClean() and abs(v.GetTotalVolume() - prism_volume) < 1e-12,
-                "Schoenhardt polyhedron: clean split with %d Steiner point(s) (%s)" % (
-                    f.GetNumberOfSteinerPoints(), v.GetSummary()))
-        T.check(len(values) == 6 + f.GetNumberOfSteinerPoints() and values[6:].min() > 0 and values[6:].max() < 25,
-                "Schoenhardt polyhedron: Steiner point data interpolated from the nodes (%s)" % values[6:])
-T.check(steiner_found, "a Schoenhardt polyhedron needs a Steiner point")
 
 # --- 2. Randomized glued meshes ----------------------------------------------------------------
 def random_mesh(seed, n=12, jitter=0.15):
@@ -291,39 +254,6 @@ def random_mesh(seed, n=12, jitter=0.15):
     return grid, mirrored, n ** 3
 
 
-total_cells = 0
-for seed in range(6):
-    grid, mirrored, volume = random_mesh(seed)
-    f, tets, warnings = split(grid)
-    v = verify(tets, grid)
-    total_cells += grid.GetNumberOfCells()
-    ok = v.GetClean() and f.GetNumberOfFailedCells() == 0 and abs(v.GetTotalVolume() - volume) < 1e-9 * volume
-    T.check(ok, "random mesh %d (%d cells): verifier clean, volume %.12g == %d (%s)" % (
-        seed, grid.GetNumberOfCells(), v.GetTotalVolume(), volume, v.GetSummary()))
-    T.check(f.GetNumberOfMirroredCells() >= mirrored, "random mesh %d: %d mirrored cells found (%d mirrored)" % (
-        seed, f.GetNumberOfMirroredCells(), mirrored))
-T.figure("randomized meshes: cells split and verified", total_cells)
-
-# Self-intersecting cells: a bow-tied hexahedron and a folded wedge give a warning and a count.
-grid, _, _ = random_mesh(99, n=4)
-bad = vtkUnstructuredGrid()
-bad.DeepCopy(grid)
-points = bad.GetPoints()
-base = points.GetNumberOfPoints()
-for k, p in enumerate([(10, 0, 0), (11, 0, 0), (11, 1, 0), (10, 1, 0), (10, 0, 1), (11, 0, 1), (10, 1, 1), (11, 1, 1),
-                       (20, 0, 0), (21, 0, 0), (20, 1, 0), (21, 1, 1), (20, 1, 1), (20, 0, 1)]):
-    points.InsertNextPoint(p)
-bad.InsertNextCell(VTK_HEXAHEDRON, 8, [base + k for k in range(8)])  # top face is a bow tie
-bad.InsertNextCell(VTK_WEDGE, 6, [base + 8 + k for k in range(6)])  # top triangle folded over
-bad.InsertNextCell(VTK_TETRA, 4, [base, base + 1, base + 2, base + 3])  # flat tet
-f, tets, warnings = split(bad)
-T.check(f.GetNumberOfFailedCells() + f.GetNumberOfFallbackCells() >= 2 and f.GetNumberOfZeroVolumeTetsDropped() >= 1,
-        "self-intersecting cells are counted (fallback %d, failed %d, zero-volume %d)" % (
-            f.GetNumberOfFallbackCells(), f.GetNumberOfFailedCells(), f.GetNumberOfZeroVolumeTetsDropped()))
-T.check(f.GetNumberOfFailedCells() == 0 or len(warnings) > 0, "failed cells come with a warning (%d)" % len(warnings))
-T.check(tets.GetNumberOfCells() > 0, "the rest of the mesh is split (%d tets)" % tets.GetNumberOfCells())
-
-
 # --- 3. Duplicated seams: reported, and closed by MergePoints -----------------------------------
 def two_halves(n=6):
     """An n^3 box of hexes cut at x = n/2 into two blocks whose shared points are duplicated."""
@@ -346,7 +276,7 @@ def two_halves(n=6):
     return grid
 
 
-for label, grid in (("two glued halves", two_halves()), ("AngularSector.vtk", uvr_data.read(T.data("AngularSector.vtk")))):
+def check_seam(label, grid):
     f, tets, warnings = split(grid)
     v = verify(tets, grid)
     T.check(f.GetNumberOfCoincidentBoundaryFaces() > 0 and v.GetCoincidentBoundaryTriangles() > 0 and not v.GetClean()
@@ -356,21 +286,157 @@ for label, grid in (("two glued halves", two_halves()), ("AngularSector.vtk", uv
     f, tets, _ = split(grid, merge=True)
     v = verify(tets, grid, merge=True)
     T.check(f.GetNumberOfMergedPoints() > 0 and v.GetCoincidentBoundaryTriangles() == 0 and v.GetClean(),
-            "%s, MergePoints: %d points merged, seam closed (%s)" % (label, f.GetNumberOfMergedPoints(), v.GetSummary()))
+            "%s, MergePoints: %d points merged, seam closed (%s)" % (
+                label, f.GetNumberOfMergedPoints(), v.GetSummary()))
     T.check(f.GetNumberOfCoincidentBoundaryFaces() == 0, "%s, MergePoints: no coincident faces left" % label)
 
-# --- 4. Rendering: the split of a hexahedral mesh beside vtkDataSetTriangleFilter's ---------------
-hexa = uvr_data.read(T.data("hexa.vtk"))
-_, ours, _ = split(hexa)
-theirs = vtkDataSetTriangleFilter()
-theirs.SetInputData(hexa)
-theirs.TetrahedraOnlyOn()
-theirs.Update()
-prop = scene.standard_property(hexa)
-camera = scene.standard_camera(hexa.GetBounds())
-image_ours = scene.reference(ours, prop, camera)
-image_theirs = scene.reference(theirs.GetOutput(), prop, camera)
-value = scene.psnr(image_theirs, image_ours)
-T.figure("hexa.vtk: PSNR of UVR's split vs vtkDataSetTriangleFilter's (marched reference)", value, "dB")
-T.check(value >= 45.0, "hexa.vtk: rendered splits agree, PSNR %.1f dB >= 45" % value)
-T.finish()
+
+class TestCrackFreeTetrahedralize(T.TestCase):
+    # 1. Every test mesh.
+    def test_hexa(self):
+        check_mesh("hexa.vtk")
+
+    def test_disk_out_ref(self):
+        check_mesh("disk_out_ref.ex2")
+
+    def test_can(self):
+        check_mesh("can.vtu")
+
+    def test_angular_sector(self):
+        check_mesh("AngularSector.vtk")
+
+    def test_penta_hexa(self):
+        check_mesh("PentaHexa.vtk")
+
+    def test_polyhedron2pieces(self):
+        check_mesh("polyhedron2pieces.vtu")
+
+    def test_mesh_fs8(self):
+        check_mesh("mesh_fs8.exo")
+
+    def test_ugrid_ex(self):
+        check_mesh("uGridEx.vtk")
+
+    def test_bracket_quadratic_tets(self):
+        check_mesh("bracket_quadratic_tets.vtu")
+
+    def test_cylinder_quadratic(self):
+        check_mesh("CylinderQuadratic.vtk")
+
+    def test_cylinder_linear(self):
+        check_mesh("CylinderLinear.vtk")
+
+    def test_blunt_fin(self):
+        check_mesh("bluntfinxyz.bin")
+
+    def test_combustor(self):
+        check_mesh("combxyz.bin")
+
+    def test_cell_counts(self):
+        # Lower-dimensional cells are dropped and counted; quadratic tets give 8 tets each.
+        f, _, _ = split(uvr_data.read(T.data("uGridEx.vtk")))
+        T.check(f.GetNumberOfDroppedCells() == 8,
+                "uGridEx.vtk: 8 lower-dimensional cells dropped (%d)" % f.GetNumberOfDroppedCells())
+        f, tets, _ = split(uvr_data.read(T.data("CylinderQuadratic.vtk")))
+        T.check(tets.GetNumberOfCells() == 8 * 1522, "CylinderQuadratic.vtk: 8 tets per quadratic tet")
+        f, tets, _ = split(uvr_data.read(T.data("mesh_fs8.exo")))
+        T.check(f.GetNumberOfMirroredCells() == 1344,
+                "mesh_fs8.exo: its mirrored wedges are counted and reoriented (%d)" % f.GetNumberOfMirroredCells())
+
+    def test_point_and_cell_data(self):
+        # Point data passes through; cell data is copied to every tet of its cell.
+        disk = uvr_data.read(T.data("disk_out_ref.ex2"))
+        f, tets, _ = split(disk)
+        T.check(tets.GetPointData().GetNumberOfArrays() == disk.GetPointData().GetNumberOfArrays() and
+                tets.GetNumberOfPoints() == disk.GetNumberOfPoints(), "disk_out_ref.ex2: point data passed through")
+        orig = vtk_to_numpy(tets.GetCellData().GetArray("vtkOriginalCellIds"))
+        for i in range(disk.GetCellData().GetNumberOfArrays()):
+            a_in = disk.GetCellData().GetArray(i)
+            a_out = tets.GetCellData().GetArray(disk.GetCellData().GetArrayName(i))
+            if a_in is not None and a_out is not None:
+                T.check((vtk_to_numpy(a_out) == vtk_to_numpy(a_in)[orig]).all(),
+                        "disk_out_ref.ex2: cell array %s copied to the tets" % a_in.GetName())
+
+    def test_schoenhardt_steiner_point(self):
+        steiner_found = False
+        for twist in (np.pi / 6, -np.pi / 6):
+            for diagonal in (True, False):
+                prism, prism_volume = schoenhardt(twist, diagonal)
+                f, tets, _ = split(prism)
+                if f.GetNumberOfSteinerPoints() == 0:
+                    continue
+                steiner_found = True
+                v = verify(tets, prism)
+                values = vtk_to_numpy(tets.GetPointData().GetArray("s"))
+                T.check(v.GetClean() and abs(v.GetTotalVolume() - prism_volume) < 1e-12,
+                        "Schoenhardt polyhedron: clean split with %d Steiner point(s) (%s)" % (
+                            f.GetNumberOfSteinerPoints(), v.GetSummary()))
+                T.check(len(values) == 6 + f.GetNumberOfSteinerPoints() and values[6:].min() > 0
+                        and values[6:].max() < 25,
+                        "Schoenhardt polyhedron: Steiner point data interpolated from the nodes (%s)" % values[6:])
+        T.check(steiner_found, "a Schoenhardt polyhedron needs a Steiner point")
+
+    # 2. Randomized glued meshes.
+    def test_randomized_meshes(self):
+        total_cells = 0
+        for seed in range(6):
+            grid, mirrored, volume = random_mesh(seed)
+            f, tets, warnings = split(grid)
+            v = verify(tets, grid)
+            total_cells += grid.GetNumberOfCells()
+            ok = v.GetClean() and f.GetNumberOfFailedCells() == 0 and abs(v.GetTotalVolume() - volume) < 1e-9 * volume
+            T.check(ok, "random mesh %d (%d cells): verifier clean, volume %.12g == %d (%s)" % (
+                seed, grid.GetNumberOfCells(), v.GetTotalVolume(), volume, v.GetSummary()))
+            T.check(f.GetNumberOfMirroredCells() >= mirrored,
+                    "random mesh %d: %d mirrored cells found (%d mirrored)" % (
+                        seed, f.GetNumberOfMirroredCells(), mirrored))
+        T.figure("randomized meshes: cells split and verified", total_cells)
+
+    def test_self_intersecting_cells(self):
+        # A bow-tied hexahedron and a folded wedge give a warning and a count.
+        grid, _, _ = random_mesh(99, n=4)
+        bad = vtkUnstructuredGrid()
+        bad.DeepCopy(grid)
+        points = bad.GetPoints()
+        base = points.GetNumberOfPoints()
+        for p in [(10, 0, 0), (11, 0, 0), (11, 1, 0), (10, 1, 0), (10, 0, 1), (11, 0, 1), (10, 1, 1), (11, 1, 1),
+                  (20, 0, 0), (21, 0, 0), (20, 1, 0), (21, 1, 1), (20, 1, 1), (20, 0, 1)]:
+            points.InsertNextPoint(p)
+        bad.InsertNextCell(VTK_HEXAHEDRON, 8, [base + k for k in range(8)])  # top face is a bow tie
+        bad.InsertNextCell(VTK_WEDGE, 6, [base + 8 + k for k in range(6)])  # top triangle folded over
+        bad.InsertNextCell(VTK_TETRA, 4, [base, base + 1, base + 2, base + 3])  # flat tet
+        f, tets, warnings = split(bad)
+        T.check(f.GetNumberOfFailedCells() + f.GetNumberOfFallbackCells() >= 2
+                and f.GetNumberOfZeroVolumeTetsDropped() >= 1,
+                "self-intersecting cells are counted (fallback %d, failed %d, zero-volume %d)" % (
+                    f.GetNumberOfFallbackCells(), f.GetNumberOfFailedCells(), f.GetNumberOfZeroVolumeTetsDropped()))
+        T.check(f.GetNumberOfFailedCells() == 0 or len(warnings) > 0,
+                "failed cells come with a warning (%d)" % len(warnings))
+        T.check(tets.GetNumberOfCells() > 0, "the rest of the mesh is split (%d tets)" % tets.GetNumberOfCells())
+
+    # 3. Duplicated seams: reported, and closed by MergePoints.
+    def test_seam_two_glued_halves(self):
+        check_seam("two glued halves", two_halves())
+
+    def test_seam_angular_sector(self):
+        check_seam("AngularSector.vtk", uvr_data.read(T.data("AngularSector.vtk")))
+
+    # 4. Rendering: the split of a hexahedral mesh beside vtkDataSetTriangleFilter's.
+    def test_rendered_split(self):
+        hexa = uvr_data.read(T.data("hexa.vtk"))
+        _, ours, _ = split(hexa)
+        theirs = vtkDataSetTriangleFilter()
+        theirs.SetInputData(hexa)
+        theirs.TetrahedraOnlyOn()
+        theirs.Update()
+        prop = scene.standard_property(hexa)
+        camera = scene.standard_camera(hexa.GetBounds())
+        image_ours = scene.reference(ours, prop, camera)
+        image_theirs = scene.reference(theirs.GetOutput(), prop, camera)
+        value = scene.psnr(image_theirs, image_ours)
+        T.figure("hexa.vtk: PSNR of UVR's split vs vtkDataSetTriangleFilter's (marched reference)", value, "dB")
+        T.check(value >= 45.0, "hexa.vtk: rendered splits agree, PSNR %.1f dB >= 45" % value)
+
+
+if __name__ == "__main__":
+    T.main()

@@ -19,6 +19,8 @@
    exact mode (sample grid = the window's pixels) is stated beside them; its order must have no
    ray violations.
 """
+import functools
+
 import numpy as np
 
 import uvrtesting as T
@@ -63,15 +65,27 @@ def violations(grid, order, camera):
 
 
 # 1. Face order on real meshes, with the face tests on threads.
-vtkSMPTools.SetBackend("STDThread")
-meshes = [("SPX", data.load(T.data("SPX.vtu"))[0]),
-          ("Blunt Fin", data.load(T.data("bluntfinxyz.bin"))[0]),
-          ("Combustor", data.load(T.data("combxyz.bin"))[0]),
-          ("wavelet 20^3", scene.wavelet(20)),
-          ("wavelet 60^3", scene.wavelet(60))]
-# MPVONC (the default, serial) and MPVO (sorted from both ends on two threads).
-for (label, grid), mode in [(m, mode) for m in meshes for mode in ("MPVONC", "MPVO")]:
-    label = "%s, %s" % (label, mode)
+MESHES = {"SPX": lambda: data.load(T.data("SPX.vtu"))[0],
+          "Blunt Fin": lambda: data.load(T.data("bluntfinxyz.bin"))[0],
+          "Combustor": lambda: data.load(T.data("combxyz.bin"))[0],
+          "wavelet 20^3": lambda: scene.wavelet(20),
+          "wavelet 60^3": lambda: scene.wavelet(60)}
+
+
+@functools.lru_cache(maxsize=None)
+def mesh(label):
+    """One of MESHES, built once for every test that uses it."""
+    return MESHES[label]()
+
+
+def check_face_order(label):
+    grid = mesh(label)
+    # MPVONC (the default, serial) and MPVO (sorted from both ends on two threads).
+    for mode in ("MPVONC", "MPVO"):
+        check_face_order_mode("%s, %s" % (label, mode), grid, mode)
+
+
+def check_face_order_mode(label, grid, mode):
     mpvo = Sort()
     getattr(mpvo, "SetSortModeTo" + mode)()
     mpvo.SetInput(grid)
@@ -110,71 +124,6 @@ for (label, grid), mode in [(m, mode) for m in meshes for mode in ("MPVONC", "MP
             "%s: vtkCellCenterDepthSort has many face violations (%d over %d views, MPVO at most %d per view)"
             % (label, total_ccds, len(VIEWS), worst))
 
-# The face tests and the two ends of the sort run on vtkSMPTools threads: the order must not
-# depend on the backend.
-grid = meshes[-1][1]
-camera = scene.standard_camera(grid.GetBounds())
-for mode in ("MPVONC", "MPVO", "MPVONCDeferBoundary"):
-    by_backend = {}
-    for backend in ("Sequential", "STDThread"):
-        vtkSMPTools.SetBackend(backend)
-        sort = Sort()
-        getattr(sort, "SetSortModeTo" + mode)()
-        sort.SetInput(grid)
-        sort.SetCamera(camera)
-        sort.InitTraversal()
-        by_backend[backend] = (drain(sort), sort.GetNumberOfEdgeOnFaces(), vtkSMPTools.GetEstimatedNumberOfThreads())
-    T.check(np.array_equal(by_backend["Sequential"][0], by_backend["STDThread"][0])
-            and by_backend["Sequential"][1] == by_backend["STDThread"][1],
-            "%s, %s: the same order and edge-on count with Sequential and STDThread (%d threads)"
-            % (meshes[-1][0], mode, by_backend["STDThread"][2]))
-vtkSMPTools.SetBackend("STDThread")
-
-# FRONT_TO_BACK is the reverse; batches respect MaxCellsReturned.
-grid = meshes[0][1]
-camera = scene.standard_camera(grid.GetBounds())
-sort = Sort()
-sort.SetInput(grid)
-sort.SetCamera(camera)
-sort.SetMaxCellsReturned(777)
-sort.InitTraversal()
-sizes = []
-batch = sort.GetNextCells()
-back_to_front = []
-while batch is not None:
-    sizes.append(batch.GetNumberOfTuples())
-    back_to_front.extend(batch.GetValue(i) for i in range(batch.GetNumberOfTuples()))
-    batch = sort.GetNextCells()
-T.check(max(sizes) == 777 and sum(sizes) == grid.GetNumberOfCells(),
-        "batches of at most MaxCellsReturned (%d batches, largest %d)" % (len(sizes), max(sizes)))
-sort.SetDirectionToFrontToBack()
-sort.InitTraversal()
-front_to_back = drain(sort)
-T.check(list(front_to_back) == back_to_front[::-1], "FRONT_TO_BACK gives the reverse order")
-T.check(sort.GetNextCells() is None, "GetNextCells gives None once drained")
-
-# A model transform: sorting in model coordinates with the camera moved along with the model
-# gives an order right for the untransformed view.
-transform = vtkTransform()
-transform.Translate(3.0, -1.0, 2.0)
-transform.RotateWXYZ(37.0, 0.3, 0.8, -0.5)
-transform.Scale(2.0, 0.5, 1.5)  # non-uniform: directions must go through the inverse's linear part
-model = transform.GetMatrix()
-for parallel in (False, True):
-    camera = scene.standard_camera(grid.GetBounds(), 50.0, 30.0, parallel=parallel)
-    moved = vtkCamera()
-    moved.DeepCopy(camera)
-    moved.SetPosition(transform.TransformPoint(camera.GetPosition()))
-    moved.SetFocalPoint(transform.TransformPoint(camera.GetFocalPoint()))
-    sort = Sort()
-    sort.SetInput(grid)
-    sort.SetModelTransform(model)
-    sort.SetCamera(moved)
-    sort.InitTraversal()
-    count = violations(grid, drain(sort), camera)
-    T.check(count == 0, "model transform, %s: the order has %d face violations in model coordinates"
-            % ("parallel" if parallel else "perspective", count))
-
 
 # 2. Bad input.
 def tet_grid(points, tets, extra_cell=None):
@@ -203,64 +152,12 @@ def traverse(grid, times=2):
     return sort, messages, orders
 
 
-vtkObject.GlobalWarningDisplayOn()  # the observers see the messages only while this is on
-base = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.2, 0.2, 1), (0.3, 0.3, -1)]
-sort, messages, orders = traverse(tet_grid(base, [(3, 0, 1, 2), (1, 2, 0, 4)], (VTK_TRIANGLE, (0, 1, 2))))
-T.check(len(orders[-1]) == 0, "a triangle among the tets: no cells returned")
-T.check(len(messages.errors) >= 1 and "Cell 2" in messages.errors[0] and "vtkTriangle" in messages.errors[0],
-        "a triangle among the tets: the error names cell 2 and its type (%s)"
-        % (messages.errors[0].strip().splitlines()[-1] if messages.errors else "no error"))
-hexes = scene.wavelet(3, tetrahedralize=False)
-sort, messages, orders = traverse(hexes, 1)
-T.check(len(orders[-1]) == 0 and len(messages.errors) == 1 and "Cell 0" in messages.errors[0],
-        "hexahedral input: one error naming cell 0, no cells")
+BASE = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.2, 0.2, 1), (0.3, 0.3, -1)]
 
-# Two tets glued by coordinates but not by ids (a duplicated seam): counted, joined without a word,
-# and ordered across the joined face (tet 0 lies above it, tet 1 below); counted again after the
-# mesh changes.
-duplicated = tet_grid(base + [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(3, 0, 1, 2), (6, 7, 5, 4)])
-sort, messages, orders = traverse(duplicated, 3)
-T.check(len(messages.warnings) == 0 and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
-        "duplicate points: the seam is counted (%d coincident boundary faces) and joined without a warning (%s)"
-        % (sort.GetNumberOfDuplicateBoundaryFaces(), messages.warnings))
-T.check(all(sorted(o) == [0, 1] for o in orders), "duplicate points: both cells returned")
-for eye, expected in (((0.3, 0.3, 6.0), [1, 0]), ((0.3, 0.3, -6.0), [0, 1])):
-    camera = vtkCamera()
-    camera.SetPosition(*eye)
-    camera.SetFocalPoint(0.3, 0.3, 0.0)
-    camera.SetViewUp(0, 1, 0)
-    sort.SetCamera(camera)
-    sort.SetSortMode(Sort.MPVO)
-    sort.InitTraversal()
-    order = list(drain(sort))
-    T.check(order == expected and sort.CountOrderViolations() == 0,
-            "duplicate points, eye at z = %g: the order %s crosses the joined face (%s expected)"
-            % (eye[2], order, expected))
-duplicated.GetPoints().SetPoint(0, 0.0, 0.0, 0.0)
-duplicated.GetPoints().Modified()
-sort.InitTraversal()
-T.check(len(messages.warnings) == 0 and sort.GetAdjacencyBuildTime() > 0 and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
-        "duplicate points: the adjacency is rebuilt once the points change, the seam joined again")
-sort.InitTraversal()
-T.check(sort.GetAdjacencyBuildTime() == 0, "an unchanged mesh keeps its adjacency")
-
-# Three tets on one triangle: non-manifold, warned once.
-sort, messages, orders = traverse(tet_grid(base + [(0.1, 0.1, 2)], [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 2, 5)]), 2)
-T.check(len(messages.warnings) == 1 and sort.GetNumberOfNonManifoldFaces() == 1
-        and "more than two tets" in messages.warnings[0],
-        "non-manifold face: one warning over 2 traversals")
-T.check(sorted(orders[-1]) == [0, 1, 2], "non-manifold face: every cell returned")
-
-# Degenerate tets: flat, repeated ids. No message, every cell once.
-# (0.5, 0.1, 0.5) lies in the face (0, 1, 3) of the first tet: a flat tet glued to it.
-sort, messages, orders = traverse(tet_grid(base + [(0.5, 0.1, 0.5)],
-                                           [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 3, 5), (0, 0, 1, 3)]), 1)
-T.check(not messages.errors and not messages.warnings and sorted(orders[-1]) == [0, 1, 2, 3],
-        "degenerate tets: no message, every cell returned once")
-vtkObject.GlobalWarningDisplayOff()
 
 # 3. VTK's projected tetrahedra with either sort, against the marched reference.
-for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
+def check_projected_tetrahedra(label, filename):
+    vtkObject.GlobalWarningDisplayOff()
     grid, name, association = data.load(T.data(filename))
     camera = scene.standard_camera(grid.GetBounds())
     prop = scene.standard_property(grid, "two-point", name=name)
@@ -293,4 +190,180 @@ for label, filename in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("
     T.check(results["MPVO image-space exact"] > results["MPVO"] - 0.5,
             "%s: VTK PT with the exact sort within 0.5 dB of plain MPVO or better (%+.3f dB)"
             % (label, results["MPVO image-space exact"] - results["MPVO"]))
-T.finish()
+
+
+class TestMPVOVisibilitySort(T.TestCase):
+    def setUp(self):
+        super().setUp()
+        # The face tests on threads (a test that switches the backend may have failed half way).
+        vtkSMPTools.SetBackend("STDThread")
+
+    def hear_messages(self):
+        """Section 2 hears the sort's messages: the observers see them only while this is on."""
+        vtkObject.GlobalWarningDisplayOn()
+        self.addCleanup(vtkObject.GlobalWarningDisplayOff)
+
+    # 1. Face order on real meshes, with the face tests on threads.
+    def test_face_order_spx(self):
+        check_face_order("SPX")
+
+    def test_face_order_blunt_fin(self):
+        check_face_order("Blunt Fin")
+
+    def test_face_order_combustor(self):
+        check_face_order("Combustor")
+
+    def test_face_order_wavelet_20(self):
+        check_face_order("wavelet 20^3")
+
+    def test_face_order_wavelet_60(self):
+        check_face_order("wavelet 60^3")
+
+    def test_order_independent_of_backend(self):
+        # The face tests and the two ends of the sort run on vtkSMPTools threads: the order must not
+        # depend on the backend.
+        label = "wavelet 60^3"
+        grid = mesh(label)
+        camera = scene.standard_camera(grid.GetBounds())
+        for mode in ("MPVONC", "MPVO", "MPVONCDeferBoundary"):
+            by_backend = {}
+            for backend in ("Sequential", "STDThread"):
+                vtkSMPTools.SetBackend(backend)
+                sort = Sort()
+                getattr(sort, "SetSortModeTo" + mode)()
+                sort.SetInput(grid)
+                sort.SetCamera(camera)
+                sort.InitTraversal()
+                by_backend[backend] = (drain(sort), sort.GetNumberOfEdgeOnFaces(),
+                                       vtkSMPTools.GetEstimatedNumberOfThreads())
+            T.check(np.array_equal(by_backend["Sequential"][0], by_backend["STDThread"][0])
+                    and by_backend["Sequential"][1] == by_backend["STDThread"][1],
+                    "%s, %s: the same order and edge-on count with Sequential and STDThread (%d threads)"
+                    % (label, mode, by_backend["STDThread"][2]))
+        vtkSMPTools.SetBackend("STDThread")
+
+    def test_batches_and_front_to_back(self):
+        # FRONT_TO_BACK is the reverse; batches respect MaxCellsReturned.
+        grid = mesh("SPX")
+        camera = scene.standard_camera(grid.GetBounds())
+        sort = Sort()
+        sort.SetInput(grid)
+        sort.SetCamera(camera)
+        sort.SetMaxCellsReturned(777)
+        sort.InitTraversal()
+        sizes = []
+        batch = sort.GetNextCells()
+        back_to_front = []
+        while batch is not None:
+            sizes.append(batch.GetNumberOfTuples())
+            back_to_front.extend(batch.GetValue(i) for i in range(batch.GetNumberOfTuples()))
+            batch = sort.GetNextCells()
+        T.check(max(sizes) == 777 and sum(sizes) == grid.GetNumberOfCells(),
+                "batches of at most MaxCellsReturned (%d batches, largest %d)" % (len(sizes), max(sizes)))
+        sort.SetDirectionToFrontToBack()
+        sort.InitTraversal()
+        front_to_back = drain(sort)
+        T.check(list(front_to_back) == back_to_front[::-1], "FRONT_TO_BACK gives the reverse order")
+        T.check(sort.GetNextCells() is None, "GetNextCells gives None once drained")
+
+    def test_model_transform(self):
+        # Sorting in model coordinates with the camera moved along with the model gives an order
+        # right for the untransformed view.
+        grid = mesh("SPX")
+        transform = vtkTransform()
+        transform.Translate(3.0, -1.0, 2.0)
+        transform.RotateWXYZ(37.0, 0.3, 0.8, -0.5)
+        transform.Scale(2.0, 0.5, 1.5)  # non-uniform: directions must go through the inverse's linear part
+        model = transform.GetMatrix()
+        for parallel in (False, True):
+            camera = scene.standard_camera(grid.GetBounds(), 50.0, 30.0, parallel=parallel)
+            moved = vtkCamera()
+            moved.DeepCopy(camera)
+            moved.SetPosition(transform.TransformPoint(camera.GetPosition()))
+            moved.SetFocalPoint(transform.TransformPoint(camera.GetFocalPoint()))
+            sort = Sort()
+            sort.SetInput(grid)
+            sort.SetModelTransform(model)
+            sort.SetCamera(moved)
+            sort.InitTraversal()
+            count = violations(grid, drain(sort), camera)
+            T.check(count == 0, "model transform, %s: the order has %d face violations in model coordinates"
+                    % ("parallel" if parallel else "perspective", count))
+
+    # 2. Bad input.
+    def test_non_tetrahedral_cells(self):
+        self.hear_messages()
+        sort, messages, orders = traverse(tet_grid(BASE, [(3, 0, 1, 2), (1, 2, 0, 4)], (VTK_TRIANGLE, (0, 1, 2))))
+        T.check(len(orders[-1]) == 0, "a triangle among the tets: no cells returned")
+        T.check(len(messages.errors) >= 1 and "Cell 2" in messages.errors[0] and "vtkTriangle" in messages.errors[0],
+                "a triangle among the tets: the error names cell 2 and its type (%s)"
+                % (messages.errors[0].strip().splitlines()[-1] if messages.errors else "no error"))
+        hexes = scene.wavelet(3, tetrahedralize=False)
+        sort, messages, orders = traverse(hexes, 1)
+        T.check(len(orders[-1]) == 0 and len(messages.errors) == 1 and "Cell 0" in messages.errors[0],
+                "hexahedral input: one error naming cell 0, no cells")
+
+    def test_duplicated_seam(self):
+        # Two tets glued by coordinates but not by ids (a duplicated seam): counted, joined without a
+        # word, and ordered across the joined face (tet 0 lies above it, tet 1 below); counted again
+        # after the mesh changes.
+        self.hear_messages()
+        duplicated = tet_grid(BASE + [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(3, 0, 1, 2), (6, 7, 5, 4)])
+        sort, messages, orders = traverse(duplicated, 3)
+        T.check(len(messages.warnings) == 0 and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
+                "duplicate points: the seam is counted (%d coincident boundary faces) and joined without a warning "
+                "(%s)" % (sort.GetNumberOfDuplicateBoundaryFaces(), messages.warnings))
+        T.check(all(sorted(o) == [0, 1] for o in orders), "duplicate points: both cells returned")
+        for eye, expected in (((0.3, 0.3, 6.0), [1, 0]), ((0.3, 0.3, -6.0), [0, 1])):
+            camera = vtkCamera()
+            camera.SetPosition(*eye)
+            camera.SetFocalPoint(0.3, 0.3, 0.0)
+            camera.SetViewUp(0, 1, 0)
+            sort.SetCamera(camera)
+            sort.SetSortMode(Sort.MPVO)
+            sort.InitTraversal()
+            order = list(drain(sort))
+            T.check(order == expected and sort.CountOrderViolations() == 0,
+                    "duplicate points, eye at z = %g: the order %s crosses the joined face (%s expected)"
+                    % (eye[2], order, expected))
+        duplicated.GetPoints().SetPoint(0, 0.0, 0.0, 0.0)
+        duplicated.GetPoints().Modified()
+        sort.InitTraversal()
+        T.check(len(messages.warnings) == 0 and sort.GetAdjacencyBuildTime() > 0
+                and sort.GetNumberOfDuplicateBoundaryFaces() == 2,
+                "duplicate points: the adjacency is rebuilt once the points change, the seam joined again")
+        sort.InitTraversal()
+        T.check(sort.GetAdjacencyBuildTime() == 0, "an unchanged mesh keeps its adjacency")
+
+    def test_non_manifold_face(self):
+        # Three tets on one triangle: non-manifold, warned once.
+        self.hear_messages()
+        sort, messages, orders = traverse(tet_grid(BASE + [(0.1, 0.1, 2)],
+                                                   [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 2, 5)]), 2)
+        T.check(len(messages.warnings) == 1 and sort.GetNumberOfNonManifoldFaces() == 1
+                and "more than two tets" in messages.warnings[0],
+                "non-manifold face: one warning over 2 traversals")
+        T.check(sorted(orders[-1]) == [0, 1, 2], "non-manifold face: every cell returned")
+
+    def test_degenerate_tets(self):
+        # Flat, repeated ids. No message, every cell once.
+        # (0.5, 0.1, 0.5) lies in the face (0, 1, 3) of the first tet: a flat tet glued to it.
+        self.hear_messages()
+        sort, messages, orders = traverse(tet_grid(BASE + [(0.5, 0.1, 0.5)],
+                                                   [(3, 0, 1, 2), (1, 2, 0, 4), (0, 1, 3, 5), (0, 0, 1, 3)]), 1)
+        T.check(not messages.errors and not messages.warnings and sorted(orders[-1]) == [0, 1, 2, 3],
+                "degenerate tets: no message, every cell returned once")
+
+    # 3. VTK's projected tetrahedra with either sort, against the marched reference.
+    def test_projected_tetrahedra_spx(self):
+        check_projected_tetrahedra("SPX", "SPX.vtu")
+
+    def test_projected_tetrahedra_blunt_fin(self):
+        check_projected_tetrahedra("Blunt Fin", "bluntfinxyz.bin")
+
+    def test_projected_tetrahedra_combustor(self):
+        check_projected_tetrahedra("Combustor", "combxyz.bin")
+
+
+if __name__ == "__main__":
+    T.main()

@@ -11,55 +11,72 @@ say whether a --script failed. PYTHONPATH must hold Testing/Python (__file__ is 
 """
 import os
 import sys
+import unittest
 
 import uvrparaview as P  # noqa: E402
 import uvrtesting as T  # noqa: E402
 from paraview import simple as pv  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkSMPTools  # noqa: E402
 
 OUT = os.environ.get("UVR_TEST_OUTPUT", "/tmp")
-P.load_plugin()
-T.check(hasattr(pv, "CrackFreeTetrahedralize"), "the GUI loaded the plugin (Crack-Free Tetrahedralize exists)")
 
-view = pv.GetActiveViewOrCreate("RenderView")  # the GUI's own view
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [1.0, 1.0, 1.0]
-spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
-spx.PointArrayStatus = ["density"]
-P.set_standard_camera(view, P.bounds(spx))
 
-display = P.show(spx, view, "density", "MPVO Volume")
-T.check("MPVO Volume" in display.Representation.Available, "'MPVO Volume' is offered for SPX in the GUI")
-T.check(display.Representation == "MPVO Volume", "the representation is 'MPVO Volume'")
-mpvo_png = os.path.join(OUT, "ParaViewGUIMPVOVolumeSPX.png")
-pv.Render(view)
-pv.SaveScreenshot(mpvo_png, view, ImageResolution=[256, 256], TransparentBackground=0)
-mpvo = P.read_png(mpvo_png)
-# All cores by default in the GUI too, the GUI's own SMP backend left as it was.
-from vtkmodules.vtkCommonCore import vtkSMPTools  # noqa: E402
-mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
-cores = os.cpu_count() or 1
-T.check(mapper.GetLastNumberOfThreads() == cores or "VTK_SMP_BACKEND_IN_USE" in os.environ,
-        "GUI: the mapper ran on %d threads (cores: %d)" % (mapper.GetLastNumberOfThreads(), cores))
-T.check(vtkSMPTools.GetBackend() == os.environ.get("VTK_SMP_BACKEND_IN_USE", "Sequential"),
-        "GUI: the GUI's vtkSMPTools backend is still %s" % vtkSMPTools.GetBackend())
-pv.Hide(spx, view)
+class TestParaViewGUI(T.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        P.load_plugin()
 
-P.show(spx, view, "density", "Volume", mapper="Bunyk ray cast")
-bunyk_png = os.path.join(OUT, "ParaViewGUIBunykSPX.png")
-pv.Render(view)
-pv.SaveScreenshot(bunyk_png, view, ImageResolution=[256, 256], TransparentBackground=0)
-bunyk = P.read_png(bunyk_png)
-value, pixels = P.psnr(bunyk, mpvo)
-T.figure("GUI: MPVO Volume vs Bunyk ray cast on SPX, PSNR over %d covered pixels" % pixels, value, "dB")
-T.check(pixels > 5000, "the volume covers %d pixels of the GUI's view" % pixels)
-T.check(value >= 35.0, "GUI: MPVO Volume matches Bunyk ray cast (%.2f dB >= 35 dB)" % value)
-# Leave "MPVO Volume" on screen, as a user would.
-pv.Hide(spx, view)
-pv.Show(spx, view).SetRepresentationType("MPVO Volume")
-pv.Render(view)
-if T.failures:
-    raise RuntimeError("UVR GUI test: %d check(s) failed: %s" % (len(T.failures), "; ".join(T.failures)))
-print("UVR GUI TEST PASSED")
-sys.stdout.flush()
+    def test_plugin_loaded(self):
+        T.check(hasattr(pv, "CrackFreeTetrahedralize"), "the GUI loaded the plugin (Crack-Free Tetrahedralize exists)")
+
+    def test_mpvo_volume_in_the_gui_view(self):
+        # One scenario in the GUI's one view: MPVO Volume, then Bunyk beside it, then MPVO Volume left on screen.
+        view = pv.GetActiveViewOrCreate("RenderView")  # the GUI's own view
+        view.OrientationAxesVisibility = 0
+        if hasattr(view, "UseColorPaletteForBackground"):
+            view.UseColorPaletteForBackground = 0
+        view.Background = [1.0, 1.0, 1.0]
+        spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
+        spx.PointArrayStatus = ["density"]
+        P.set_standard_camera(view, P.bounds(spx))
+
+        display = P.show(spx, view, "density", "MPVO Volume")
+        T.check("MPVO Volume" in display.Representation.Available, "'MPVO Volume' is offered for SPX in the GUI")
+        T.check(display.Representation == "MPVO Volume", "the representation is 'MPVO Volume'")
+        mpvo_png = os.path.join(OUT, "ParaViewGUIMPVOVolumeSPX.png")
+        pv.Render(view)
+        pv.SaveScreenshot(mpvo_png, view, ImageResolution=[256, 256], TransparentBackground=0)
+        mpvo = P.read_png(mpvo_png)
+        # All cores by default in the GUI too, the GUI's own SMP backend left as it was.
+        mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
+        cores = os.cpu_count() or 1
+        T.check(mapper.GetLastNumberOfThreads() == cores or "VTK_SMP_BACKEND_IN_USE" in os.environ,
+                "GUI: the mapper ran on %d threads (cores: %d)" % (mapper.GetLastNumberOfThreads(), cores))
+        T.check(vtkSMPTools.GetBackend() == os.environ.get("VTK_SMP_BACKEND_IN_USE", "Sequential"),
+                "GUI: the GUI's vtkSMPTools backend is still %s" % vtkSMPTools.GetBackend())
+        pv.Hide(spx, view)
+
+        P.show(spx, view, "density", "Volume", mapper="Bunyk ray cast")
+        bunyk_png = os.path.join(OUT, "ParaViewGUIBunykSPX.png")
+        pv.Render(view)
+        pv.SaveScreenshot(bunyk_png, view, ImageResolution=[256, 256], TransparentBackground=0)
+        bunyk = P.read_png(bunyk_png)
+        value, pixels = P.psnr(bunyk, mpvo)
+        T.figure("GUI: MPVO Volume vs Bunyk ray cast on SPX, PSNR over %d covered pixels" % pixels, value, "dB")
+        T.check(pixels > 5000, "the volume covers %d pixels of the GUI's view" % pixels)
+        T.check(value >= 35.0, "GUI: MPVO Volume matches Bunyk ray cast (%.2f dB >= 35 dB)" % value)
+        # Leave "MPVO Volume" on screen, as a user would.
+        pv.Hide(spx, view)
+        pv.Show(spx, view).SetRepresentationType("MPVO Volume")
+        pv.Render(view)
+
+
+if __name__ == "__main__":
+    # Not T.main(): its sys.exit would end the GUI. The GUI's exit status does not say whether the script
+    # failed, so the result is an exception (failed) or the line ctest looks for (passed).
+    result = unittest.main(argv=["TestParaViewGUI"], exit=False, verbosity=2).result
+    if not result.wasSuccessful():
+        raise RuntimeError("UVR GUI test: %d test(s) failed or in error, %d check(s) failed: %s"
+                           % (len(result.failures) + len(result.errors), len(T.failures), "; ".join(T.failures)))
+    print("UVR GUI TEST PASSED")
+    sys.stdout.flush()

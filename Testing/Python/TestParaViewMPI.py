@@ -20,6 +20,7 @@ The driver must not be an MPI process itself: pvpython is (an Open MPI singleton
 mpiexec started from it exits with status 1 and no message. Open MPI as root needs --allow-run-as-root and OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM); the shared-memory
 transport is told not to use single-copy (CMA) transfers, which containers often forbid.
 """
+import functools
 import os
 import sys
 import tempfile
@@ -43,14 +44,19 @@ if "PV_PLUGIN_PATH" not in env:
     env["PV_PLUGIN_PATH"] = os.path.dirname(P.plugin_path())
 
 
-def run(ranks, prefix):
+def launch(ranks, prefix):
+    """Runs pvbatch on `ranks` ranks: (ok, status, exit code, output)."""
     command = P.mpi_command(ranks, os.path.join(HERE, "ParaViewMPVORender.py"), prefix,
                             mpiexec=MPIEXEC, pvbatch=PVBATCH)
     status, code, output = P.run_mpi(command, env, TIMEOUT)
     lines = [line for line in output.splitlines() if line.startswith("rendered")]
     for line in lines:
         print("  " + line)
-    ok = status == "ok" and len(lines) == len(NAMES)
+    return status == "ok" and len(lines) == len(NAMES), status, code, output
+
+
+def check_launch(ranks, launched):
+    ok, status, code, output = launched
     T.check(ok, "pvbatch on %d rank(s) rendered the %d datasets and exited with status 0 (%s, status %s, "
             "limit %d s)" % (ranks, len(NAMES), status, code, TIMEOUT))
     T.check("require remote rendering" not in output,
@@ -58,6 +64,19 @@ def run(ranks, prefix):
     if not ok:
         print(output[-6000:])
     return ok
+
+
+def run(ranks, prefix):
+    return check_launch(ranks, launch(ranks, prefix))
+
+
+ONE = os.path.join(OUT, "ParaViewMPI-1rank")
+
+
+@functools.lru_cache(maxsize=None)
+def one_rank():
+    """The 1-rank run, once: its pictures are what the 2- and 4-rank runs are compared with."""
+    return launch(1, ONE)
 
 
 def compare(reference, prefix, label, names=NAMES):
@@ -70,16 +89,30 @@ def compare(reference, prefix, label, names=NAMES):
                 % (name, label, value))
 
 
-one = os.path.join(OUT, "ParaViewMPI-1rank")
-if run(1, one):
-    for attempt in range(RUNS):
-        two = os.path.join(OUT, "ParaViewMPI-2ranks")
-        if run(2, two):
-            compare(one, two, "2-rank")
-    four = os.path.join(OUT, "ParaViewMPI-4ranks")
-    if run(4, four):
-        # Not the vessels: their 4 pieces carry different values at the points they share (all 1,382
-        # of them), so the field after Crack-Free Tetrahedralize with MergePoints, which merges only
-        # within a rank, depends on how the pieces fall on the ranks.
-        compare(one, four, "4-rank", names=("wavelet", "hexahedra"))
-T.finish()
+class TestParaViewMPI(T.TestCase):
+    def need_one_rank(self):
+        if not one_rank()[0]:
+            self.fail("the 1-rank run failed (see test_one_rank): no picture to compare with")
+
+    def test_one_rank(self):
+        check_launch(1, one_rank())
+
+    def test_two_ranks(self):
+        self.need_one_rank()
+        for attempt in range(RUNS):
+            two = os.path.join(OUT, "ParaViewMPI-2ranks")
+            if run(2, two):
+                compare(ONE, two, "2-rank")
+
+    def test_four_ranks(self):
+        self.need_one_rank()
+        four = os.path.join(OUT, "ParaViewMPI-4ranks")
+        if run(4, four):
+            # Not the vessels: their 4 pieces carry different values at the points they share (all 1,382
+            # of them), so the field after Crack-Free Tetrahedralize with MergePoints, which merges only
+            # within a rank, depends on how the pieces fall on the ranks.
+            compare(ONE, four, "4-rank", names=("wavelet", "hexahedra"))
+
+
+if __name__ == "__main__":
+    T.main()

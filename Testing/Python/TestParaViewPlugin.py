@@ -1,7 +1,7 @@
 """The UVR ParaView plugin in pvpython: "MPVO Volume" against ParaView's own Bunyk ray caster,
 and against a stored, reviewed baseline.
 
-Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py
+Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py [TestParaViewPlugin.test_hexa]
 (UVR_BINARY_DIR = the build; the plugin from PV_PLUGIN_PATH, UVR_PARAVIEW_PLUGIN or the build).
 
 - The plugin loads; "MPVO Volume" is a representation type of unstructured grids; its active
@@ -32,9 +32,6 @@ OUT = os.environ.get("UVR_TEST_OUTPUT", tempfile.mkdtemp())
 os.makedirs(OUT, exist_ok=True)
 SIZE = (256, 256)
 THRESHOLD = 0.05
-
-CrackFreeTetrahedralize = P.load_plugin()
-T.check(CrackFreeTetrahedralize is not None, "the plugin's filter Crack-Free Tetrahedralize exists")
 
 
 def reference_of(source, array, bounds):
@@ -139,15 +136,30 @@ def options(label, source, array, mpvo, reference):
     pv.Delete(view)
 
 
-spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
-spx.PointArrayStatus = ["density"]
-mpvo, reference = compare("SPX", spx, "density", "ParaViewMPVOVolumeSPX.png")
-options("SPX", spx, "density", mpvo, reference)
+class TestParaViewPlugin(T.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        # The filter's constructor, kept as a plain function (not a method of the test).
+        cls.CrackFreeTetrahedralize = staticmethod(P.load_plugin())
 
-hexa = pv.LegacyVTKReader(FileNames=[T.data("hexa.vtk")])
-tets = CrackFreeTetrahedralize(Input=hexa)
-tets.UpdatePipeline()
-cells = tets.GetDataInformation().GetNumberOfCells()
-T.check(cells >= 5 * 10648, "hexa: Crack-Free Tetrahedralize gave %d tets from 10,648 hexahedra" % cells)
-compare("Hexa", tets, "scalars")
-T.finish()
+    def test_plugin_filter(self):
+        T.check(self.CrackFreeTetrahedralize is not None, "the plugin's filter Crack-Free Tetrahedralize exists")
+
+    def test_spx(self):
+        # Against Bunyk, the reference and the baseline; then the options, which compare with those pictures.
+        spx = pv.XMLUnstructuredGridReader(FileName=[T.data("SPX.vtu")])
+        spx.PointArrayStatus = ["density"]
+        mpvo, reference = compare("SPX", spx, "density", "ParaViewMPVOVolumeSPX.png")
+        options("SPX", spx, "density", mpvo, reference)
+
+    def test_hexa(self):
+        hexa = pv.LegacyVTKReader(FileNames=[T.data("hexa.vtk")])
+        tets = self.CrackFreeTetrahedralize(Input=hexa)
+        tets.UpdatePipeline()
+        cells = tets.GetDataInformation().GetNumberOfCells()
+        T.check(cells >= 5 * 10648, "hexa: Crack-Free Tetrahedralize gave %d tets from 10,648 hexahedra" % cells)
+        compare("Hexa", tets, "scalars")
+
+
+if __name__ == "__main__":
+    T.main()

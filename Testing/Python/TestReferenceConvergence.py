@@ -20,13 +20,7 @@ def tornado():
     return source.GetOutput(), "VelocityMagnitude"
 
 
-cases = [("tornado", tornado, "two-point"),
-         ("SPX", lambda: data.load(T.data("SPX.vtu"))[:2], "two-point"),
-         ("Blunt Fin", lambda: data.load(T.data("bluntfinxyz.bin"))[:2], "two-point"),
-         ("Combustor", lambda: data.load(T.data("combxyz.bin"))[:2], "five-point"),
-         ("wavelet 10^3", lambda: (scene.wavelet(10), "RTData"), "five-point")]
-for label, make, opacity in cases:
-    grid, name = make()
+def check_converged(label, grid, name, opacity):
     prop = scene.standard_property(grid, opacity, name=name)
     camera = scene.standard_camera(grid.GetBounds())
     coarse = scene.reference(grid, prop, camera, (128, 128), 1000, array=name)
@@ -38,4 +32,24 @@ for label, make, opacity in cases:
     T.figure("%s %s: max pixel change (/255)" % (label, opacity), worst)
     T.check(compare.CountMaskedPixels(coarse, mask) > 1000, "%s covers more than 1000 pixels" % label)
     T.check(rmse < 0.25, "%s: halving the step changes the image by %.3f/255 < 0.25/255" % (label, rmse))
-T.finish()
+
+
+class TestReferenceConvergence(T.TestCase):
+    def test_tornado(self):
+        check_converged("tornado", *tornado(), "two-point")
+
+    def test_spx(self):
+        check_converged("SPX", *data.load(T.data("SPX.vtu"))[:2], "two-point")
+
+    def test_blunt_fin(self):
+        check_converged("Blunt Fin", *data.load(T.data("bluntfinxyz.bin"))[:2], "two-point")
+
+    def test_combustor(self):
+        check_converged("Combustor", *data.load(T.data("combxyz.bin"))[:2], "five-point")
+
+    def test_wavelet(self):
+        check_converged("wavelet 10^3", scene.wavelet(10), "RTData", "five-point")
+
+
+if __name__ == "__main__":
+    T.main()

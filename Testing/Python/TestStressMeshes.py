@@ -22,6 +22,7 @@ vtkMarchedVolumeReference; for the seams also no covered pixel more than 10/255 
    and OpenGL backends and vtkCellWalkRayCaster alike, and magnitude of a 3-component array is the
    vector's length; both against the reference of the array those rules give.
 """
+import functools
 import math
 import os
 import subprocess
@@ -118,126 +119,110 @@ def stress(name):
 
 
 # 1. Seams.
-ring = stress("ogrid-seam")
-blocks = stress("glued-blocks")
-sector = data.read(T.data("AngularSector.vtk"))
-sector_name = data.pick_array(sector)[0]
-sector.GetPointData().SetActiveScalars(sector_name)
-sector.GetPointData().GetArray(sector_name).SetName("s")
-seam_views = {
+def sector():
+    grid = data.read(T.data("AngularSector.vtk"))
+    name = data.pick_array(grid)[0]
+    grid.GetPointData().SetActiveScalars(name)
+    grid.GetPointData().GetArray(name).SetName("s")
+    return grid
+
+
+def seam_views(name, grid):
     # the O-grid's seam is the half plane y = 0, x > 0; the blocks' the plane x = 0.5
-    "ring": [("along the seam", camera_at((6, 0, 0.5), (0, 0, 0.5))),
-             ("along the seam, parallel", camera_at((6, 0, 0.5), (0, 0, 0.5), parallel=True, scale=0.7)),
-             ("across the seam", camera_at((0.75, -6, 0.5), (0.75, 0, 0.5))),
-             ("oblique", scene.standard_camera(ring.GetBounds()))],
-    "blocks": [("along the seam", camera_at((0.5, -5, 0.5), (0.5, 0.5, 0.5))),
-               ("along the seam from above", camera_at((0.5, 0.5, 6), (0.5, 0.5, 0.5), up=(0, 1, 0))),
-               ("across the seam", camera_at((6, 0.55, 0.45), (0.5, 0.55, 0.45))),
-               ("oblique", scene.standard_camera(blocks.GetBounds()))],
-    "AngularSector.vtk": [("azimuth %d elevation %d" % (a, e), scene.standard_camera(sector.GetBounds(), a, e))
-                          for a, e in ((0, 0), (30, 20), (90, 0))],
-}
-for name, grid in (("ring", ring), ("blocks", blocks), ("AngularSector.vtk", sector)):
+    if name == "ring":
+        return [("along the seam", camera_at((6, 0, 0.5), (0, 0, 0.5))),
+                ("along the seam, parallel", camera_at((6, 0, 0.5), (0, 0, 0.5), parallel=True, scale=0.7)),
+                ("across the seam", camera_at((0.75, -6, 0.5), (0.75, 0, 0.5))),
+                ("oblique", scene.standard_camera(grid.GetBounds()))]
+    if name == "blocks":
+        return [("along the seam", camera_at((0.5, -5, 0.5), (0.5, 0.5, 0.5))),
+                ("along the seam from above", camera_at((0.5, 0.5, 6), (0.5, 0.5, 0.5), up=(0, 1, 0))),
+                ("across the seam", camera_at((6, 0.55, 0.45), (0.5, 0.55, 0.45))),
+                ("oblique", scene.standard_camera(grid.GetBounds()))]
+    return [("azimuth %d elevation %d" % (a, e), scene.standard_camera(grid.GetBounds(), a, e))
+            for a, e in ((0, 0), (30, 20), (90, 0))]
+
+
+def check_seams(name, grid):
+    views = seam_views(name, grid)
     for split_label, split in (("vtkDataSetTriangleFilter", vtk_split), ("vtkCrackFreeTetrahedralize", uvr_split)):
         tets = split(grid)
         sort = uvr.vtkMPVOVisibilitySort()
         sort.SetInput(tets)
-        sort.SetCamera(seam_views[name][0][1])
+        sort.SetCamera(views[0][1])
         sort.InitTraversal()
         T.check(sort.GetNumberOfDuplicateBoundaryFaces() > 0,
                 "%s through %s: the seam is there (%d coincident boundary faces)"
                 % (name, split_label, sort.GetNumberOfDuplicateBoundaryFaces()))
         prop = scene.standard_property(tets, "two-point", name="s")
-        for view, camera in seam_views[name]:
+        for view, camera in views:
             check_all("%s, %s, %s" % (name, split_label, view), tets, prop, camera, pixels=True)
 
+
 # 2. Non-finite scalars.
-finite = uvr_split(S.glued_blocks(8))
-broken, without = S.with_non_finite(finite)
-prop = scene.standard_property(broken, "two-point", name="s")
-lo, hi = scene.scalar_range(broken, "s")
-values = [broken.GetPointData().GetArray("s").GetValue(p) for p in range(broken.GetNumberOfPoints())]
-finite_values = [v for v in values if math.isfinite(v)]
-T.check((lo, hi) == (min(finite_values), max(finite_values)) and len(finite_values) < len(values),
-        "the default range of an array with NaN and +-Inf is that of its finite values (%g, %g)" % (lo, hi))
-for view, camera in (("oblique", scene.standard_camera(broken.GetBounds())),
-                     ("from the side", scene.standard_camera(broken.GetBounds(), 90, 10))):
-    check_all("NaN/+Inf/-Inf, %s" % view, broken, prop, camera, reference_grid=without)
+@functools.lru_cache(maxsize=None)
+def non_finite():
+    """(the finite mesh, the mesh with NaN/+-Inf, the mesh without the cells that use them)."""
+    finite = uvr_split(S.glued_blocks(8))
+    broken, without = S.with_non_finite(finite)
+    return finite, broken, without
+
 
 RENDER = os.path.join(os.environ["UVR_BINARY_DIR"], "bin", "uvr-render")
-env = dict(os.environ)
-env.pop("DISPLAY", None)
-pngs = {}
-for label, grid in (("with", broken), ("without", without)):
-    path = os.path.join(OUT, "stress-nonfinite-%s.vtu" % label)
-    writer = vtkXMLUnstructuredGridWriter()
-    writer.SetFileName(path)
-    writer.SetInputData(grid)
-    writer.Write()
-    pngs[label] = os.path.join(OUT, "stress-nonfinite-%s.png" % label)
-    result = subprocess.run([RENDER, path, "--array", "s", "--range", repr(lo), repr(hi), "--size", "96", "96",
-                             "-o", pngs[label]], capture_output=True, text=True, env=env, timeout=600)
-    T.check(result.returncode == 0, "uvr-render on the mesh %s non-finite values: exit 0 (%s)"
-            % (label, (result.stderr or result.stdout).strip().splitlines()[-1:]))
-readers = {}
-for label, png in pngs.items():
-    readers[label] = vtkPNGReader()
-    readers[label].SetFileName(png)
-    readers[label].Update()
-value = uvr.vtkVolumeImageComparison.ComputePSNR(readers["without"].GetOutput(), readers["with"].GetOutput(), None)
-T.figure("uvr-render, NaN/+Inf/-Inf against the mesh without those cells: PSNR (dB)", value)
-T.check(value >= BAR, "uvr-render: the mesh with NaN/+-Inf renders as the mesh without those cells (%.1f dB)" % value)
-empty, _ = S.with_non_finite(finite, every=1)
-for p in range(3):
-    empty.GetPointData().GetArray("s").SetValue(p, float("nan"))
-path = os.path.join(OUT, "stress-nonfinite-none.vtu")
-writer = vtkXMLUnstructuredGridWriter()
-writer.SetFileName(path)
-writer.SetInputData(empty)
-writer.Write()
-result = subprocess.run([RENDER, path, "--array", "s", "-o", os.path.join(OUT, "none.png")],
-                        capture_output=True, text=True, env=env, timeout=600)
-lines = result.stderr.strip().splitlines()
-T.check(result.returncode == 1 and len(lines) == 1 and "no finite values" in lines[0],
-        "uvr-render: an array without one finite value is refused in one line (%r)" % lines)
+
+
+def render_env():
+    """uvr-render's environment: no DISPLAY, as on a headless machine."""
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    return env
+
 
 # 3. The corpus.
-corpus = [("pole (cells collapsed onto the axis)", "pole"), ("aspect ratio 1000", "aspect-1000"),
-          ("offset by 1e6", "offset-1e6"), ("scaled by 1e-6", "scaled-1e-6"), ("cells of 1e-9", "cells-1e-9")]
-T.check(sorted(name for name, _ in S.corpus()) == sorted(f[:-4] for f in os.listdir(T.data("Stress"))
-                                                         if f.endswith(".vtu")),
-        "Testing/Data/Stress holds the corpus uvrstress.corpus() generates")
-for label, name in corpus:
+CORPUS = {"pole": "pole (cells collapsed onto the axis)", "aspect-1000": "aspect ratio 1000",
+          "offset-1e6": "offset by 1e6", "scaled-1e-6": "scaled by 1e-6", "cells-1e-9": "cells of 1e-9"}
+
+
+def check_corpus(name):
+    label = CORPUS[name]
     tets = uvr_split(stress(name))
     prop = scene.standard_property(tets, "two-point", name="s")
     for view, (a, e) in (("oblique", (30, 20)), ("side", (90, 5))):
         check_all("%s, %s" % (label, view), tets, prop, scene.standard_camera(tets.GetBounds(), a, e))
 
+
 # 4. One scalar rule.
-signed = uvr_split(stress("glued-blocks"))
-values = signed.GetPointData().GetArray("s")
-shift = 0.5 * (values.GetRange()[0] + values.GetRange()[1])
-for p in range(values.GetNumberOfTuples()):
-    values.SetValue(p, values.GetValue(p) - shift)  # negative and positive values
-vectors = vtkDoubleArray()
-vectors.SetName("v")
-vectors.SetNumberOfComponents(3)
-length = vtkDoubleArray()
-length.SetName("length")
-for p in range(values.GetNumberOfTuples()):
-    x = values.GetValue(p)
-    vectors.InsertNextTuple3(0.6 * x, -0.8 * x, 0.0)
-    length.InsertNextValue(abs(x))
-signed.GetPointData().AddArray(vectors)
-signed.GetPointData().AddArray(length)
-camera = scene.standard_camera(signed.GetBounds())
-for array, component, expected in (("s", -1, "s"), ("v", -1, "length")):
+@functools.lru_cache(maxsize=None)
+def signed_mesh():
+    """The glued blocks with "s" shifted to negative and positive values, a 3-component "v" = s (0.6, -0.8, 0)
+    and its length |s|."""
+    signed = uvr_split(stress("glued-blocks"))
+    values = signed.GetPointData().GetArray("s")
+    shift = 0.5 * (values.GetRange()[0] + values.GetRange()[1])
+    for p in range(values.GetNumberOfTuples()):
+        values.SetValue(p, values.GetValue(p) - shift)  # negative and positive values
+    vectors = vtkDoubleArray()
+    vectors.SetName("v")
+    vectors.SetNumberOfComponents(3)
+    length = vtkDoubleArray()
+    length.SetName("length")
+    for p in range(values.GetNumberOfTuples()):
+        x = values.GetValue(p)
+        vectors.InsertNextTuple3(0.6 * x, -0.8 * x, 0.0)
+        length.InsertNextValue(abs(x))
+    signed.GetPointData().AddArray(vectors)
+    signed.GetPointData().AddArray(length)
+    return signed
+
+
+def check_scalar_rule(array, component, expected):
+    signed = signed_mesh()
+    camera = scene.standard_camera(signed.GetBounds())
     prop = scene.standard_property(signed, "two-point", name=expected)
     reference = scene.reference(signed, prop, camera, size=SIZE, array=expected)
     for label, backend in (("CPU", M.CPU), ("OPENGL", M.OPENGL), ("vtkCellWalkRayCaster", None)):
         if backend is None:
-            from uvr import vtkCellWalkRayCaster
-            caster = vtkCellWalkRayCaster()
+            caster = uvr.vtkCellWalkRayCaster()
             caster.SetInputData(signed)
             caster.SetVolumeProperty(prop)
             caster.SetCamera(camera)
@@ -256,4 +241,102 @@ for array, component, expected in (("s", -1, "s"), ("v", -1, "length")):
         T.check(value >= BAR, "component %d of '%s' (%d component(s)), %s: renders '%s', %.1f dB >= %.0f"
                 % (component, array, signed.GetPointData().GetArray(array).GetNumberOfComponents(), label,
                    expected, value, BAR))
-T.finish()
+
+
+class TestStressMeshes(T.TestCase):
+    # 1. Seams.
+    def test_seams_ring(self):
+        check_seams("ring", stress("ogrid-seam"))
+
+    def test_seams_blocks(self):
+        check_seams("blocks", stress("glued-blocks"))
+
+    def test_seams_angular_sector(self):
+        check_seams("AngularSector.vtk", sector())
+
+    # 2. Non-finite scalars.
+    def test_non_finite_backends(self):
+        _, broken, without = non_finite()
+        prop = scene.standard_property(broken, "two-point", name="s")
+        lo, hi = scene.scalar_range(broken, "s")
+        values = [broken.GetPointData().GetArray("s").GetValue(p) for p in range(broken.GetNumberOfPoints())]
+        finite_values = [v for v in values if math.isfinite(v)]
+        T.check((lo, hi) == (min(finite_values), max(finite_values)) and len(finite_values) < len(values),
+                "the default range of an array with NaN and +-Inf is that of its finite values (%g, %g)" % (lo, hi))
+        for view, camera in (("oblique", scene.standard_camera(broken.GetBounds())),
+                             ("from the side", scene.standard_camera(broken.GetBounds(), 90, 10))):
+            check_all("NaN/+Inf/-Inf, %s" % view, broken, prop, camera, reference_grid=without)
+
+    def test_non_finite_uvr_render(self):
+        _, broken, without = non_finite()
+        lo, hi = scene.scalar_range(broken, "s")
+        pngs = {}
+        for label, grid in (("with", broken), ("without", without)):
+            path = os.path.join(OUT, "stress-nonfinite-%s.vtu" % label)
+            writer = vtkXMLUnstructuredGridWriter()
+            writer.SetFileName(path)
+            writer.SetInputData(grid)
+            writer.Write()
+            pngs[label] = os.path.join(OUT, "stress-nonfinite-%s.png" % label)
+            result = subprocess.run([RENDER, path, "--array", "s", "--range", repr(lo), repr(hi), "--size", "96", "96",
+                                     "-o", pngs[label]], capture_output=True, text=True, env=render_env(), timeout=600)
+            T.check(result.returncode == 0, "uvr-render on the mesh %s non-finite values: exit 0 (%s)"
+                    % (label, (result.stderr or result.stdout).strip().splitlines()[-1:]))
+        readers = {}
+        for label, png in pngs.items():
+            readers[label] = vtkPNGReader()
+            readers[label].SetFileName(png)
+            readers[label].Update()
+        value = uvr.vtkVolumeImageComparison.ComputePSNR(readers["without"].GetOutput(), readers["with"].GetOutput(),
+                                                         None)
+        T.figure("uvr-render, NaN/+Inf/-Inf against the mesh without those cells: PSNR (dB)", value)
+        T.check(value >= BAR,
+                "uvr-render: the mesh with NaN/+-Inf renders as the mesh without those cells (%.1f dB)" % value)
+
+    def test_uvr_render_refuses_no_finite_values(self):
+        finite = non_finite()[0]
+        empty, _ = S.with_non_finite(finite, every=1)
+        for p in range(3):
+            empty.GetPointData().GetArray("s").SetValue(p, float("nan"))
+        path = os.path.join(OUT, "stress-nonfinite-none.vtu")
+        writer = vtkXMLUnstructuredGridWriter()
+        writer.SetFileName(path)
+        writer.SetInputData(empty)
+        writer.Write()
+        result = subprocess.run([RENDER, path, "--array", "s", "-o", os.path.join(OUT, "none.png")],
+                                capture_output=True, text=True, env=render_env(), timeout=600)
+        lines = result.stderr.strip().splitlines()
+        T.check(result.returncode == 1 and len(lines) == 1 and "no finite values" in lines[0],
+                "uvr-render: an array without one finite value is refused in one line (%r)" % lines)
+
+    # 3. The corpus.
+    def test_corpus_is_the_generated_one(self):
+        T.check(sorted(name for name, _ in S.corpus()) == sorted(f[:-4] for f in os.listdir(T.data("Stress"))
+                                                                 if f.endswith(".vtu")),
+                "Testing/Data/Stress holds the corpus uvrstress.corpus() generates")
+
+    def test_corpus_pole(self):
+        check_corpus("pole")
+
+    def test_corpus_aspect_1000(self):
+        check_corpus("aspect-1000")
+
+    def test_corpus_offset_1e6(self):
+        check_corpus("offset-1e6")
+
+    def test_corpus_scaled_1e_6(self):
+        check_corpus("scaled-1e-6")
+
+    def test_corpus_cells_1e_9(self):
+        check_corpus("cells-1e-9")
+
+    # 4. One scalar rule.
+    def test_scalar_rule_signed(self):
+        check_scalar_rule("s", -1, "s")
+
+    def test_scalar_rule_vector_magnitude(self):
+        check_scalar_rule("v", -1, "length")
+
+
+if __name__ == "__main__":
+    T.main()
