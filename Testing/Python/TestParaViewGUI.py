@@ -5,7 +5,8 @@
 with PV_PLUGIN_PATH naming the plugin's folder (the GUI loads it at start-up). It opens SPX.vtu,
 checks that "MPVO Volume" is offered for it, selects it (as the Representation combo box does),
 renders in the GUI's own render view, and compares a 256 x 256 screenshot of that view with
-"Volume" / "Bunyk ray cast" in the same view (PSNR over covered pixels >= 35 dB). Prints
+"Volume" / "Bunyk ray cast" in the same view (PSNR over covered pixels >= 35 dB). A drag (interactive
+renders driven from the script) keeps the volume on screen and the still render after it exact. Prints
 "UVR GUI TEST PASSED" at the end: ctest looks for it, because the GUI's exit status does not
 say whether a --script failed. PYTHONPATH must hold Testing/Python (__file__ is not set here).
 """
@@ -69,6 +70,34 @@ class TestParaViewGUI(T.TestCase):
         pv.Hide(spx, view)
         pv.Show(spx, view).SetRepresentationType("MPVO Volume")
         pv.Render(view)
+
+    def test_moving_camera_in_the_gui_view(self):
+        # A drag in the GUI: interactive renders of the GUI's view (LOD threshold 0, so each asks for
+        # the LOD), then the still render on release. "MPVO Volume" keeps the volume, the still
+        # render is exact; the interactive and still render times are read from the view.
+        import uvr  # noqa: F401  (wraps the mapper's class for Python)
+        view = pv.GetActiveViewOrCreate("RenderView")
+        view.LODThreshold = 0.0
+        wavelet = pv.Wavelet(WholeExtent=[-16, 16, -16, 16, -16, 16])
+        tets = pv.Tetrahedralize(Input=wavelet)
+        for source in pv.GetSources().values():
+            pv.Hide(source, view)
+        display = P.show(tets, view, "RTData", "MPVO Volume")
+        P.set_standard_camera(view, P.bounds(tets))
+        pv.Render(view)
+        still_time = view.GetRenderer().GetLastRenderTimeInSeconds()
+        mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
+        still = P.grab(view)
+        worst, times, distance, renderer_times = P.interact(view, mapper)
+        pv.Render(view)
+        T.figure("GUI: still render, renderer time (s)", still_time)
+        T.figure("GUI: interactive render, renderer time, median (s)", sorted(renderer_times)[len(renderer_times) // 2])
+        T.figure("GUI: interactive render, largest image sample distance", distance)
+        T.check(worst >= 25.0, "GUI: interactive renders draw the volume (%.1f dB >= 25 against the still render)"
+                % worst)
+        T.check(mapper.GetLastImageSampleDistance() == 1.0 and (P.grab(view) == still).all(),
+                "GUI: the still render after the drag is the exact still image")
+        pv.Hide(tets, view)
 
 
 if __name__ == "__main__":

@@ -14,29 +14,8 @@ wavelet with the LOD threshold at 0 (so every interactive render asks for the LO
 """
 import uvrparaview as P
 import uvrtesting as T
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 SIZE = (256, 256)
-
-
-def grab(view):
-    """The view's current picture, without rendering again."""
-    capture = vtkWindowToImageFilter()
-    capture.SetInput(view.GetRenderWindow())
-    capture.ShouldRerenderOff()
-    capture.ReadFrontBufferOff()
-    capture.SetInputBufferTypeToRGB()
-    capture.Update()
-    return vtk_to_numpy(capture.GetOutput().GetPointData().GetScalars()).copy()
-
-
-def covered_psnr(still, image):
-    import numpy
-    mask = (still != 255).any(axis=1)
-    diff = still[mask].astype(float) - image[mask].astype(float)
-    mse = numpy.mean(diff ** 2) / 255.0 ** 2 if mask.any() else 0.0
-    return float("inf") if mse == 0 else 10 * numpy.log10(1.0 / mse)
 
 
 class TestParaViewInteraction(T.TestCase):
@@ -54,29 +33,19 @@ class TestParaViewInteraction(T.TestCase):
         representation = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
         mapper = representation.GetActiveVolumeMapper()
         T.check(mapper.GetClassName() == "vtkMPVOProjectedTetrahedraMapper", "the view draws UVR's mapper")
-        still_before = grab(view)
+        still_before = P.grab(view)
         T.check(mapper.GetLastImageSampleDistance() == 1.0, "still render: one ray per pixel")
-        start_position = list(view.CameraPosition)
-
-        times, distances, values = [], [], []
-        for k in range(6):
-            view.CameraPosition = [start_position[0], start_position[1] + 0.5 * k, start_position[2]]
-            view.SMProxy.InteractiveRender()
-            times.append(mapper.GetTimeToDraw())
-            distances.append(mapper.GetLastImageSampleDistance())
-            moving = grab(view)
-            pv.Render(view)
-            values.append(covered_psnr(grab(view), moving))
+        worst, times, distance, renderer_times = P.interact(view, mapper)
         T.figure("interactive render: mapper time, median (s)", sorted(times)[len(times) // 2])
-        T.figure("interactive render: largest image sample distance", max(distances))
-        T.figure("interactive render against the still render, worst (dB)", min(values))
-        T.check(min(values) >= 25.0, "interactive renders draw the volume: %.1f dB >= 25 against the still "
-                "render of the same camera (an outline would not)" % min(values))
+        T.figure("interactive render: renderer time, median (s)", sorted(renderer_times)[len(renderer_times) // 2])
+        T.figure("interactive render: largest image sample distance", distance)
+        T.figure("interactive render against the still render, worst (dB)", worst)
+        T.check(worst >= 25.0, "interactive renders draw the volume: %.1f dB >= 25 against the still "
+                "render of the same camera (an outline would not)" % worst)
 
-        view.CameraPosition = start_position
         pv.Render(view)
         T.figure("still render: mapper time (s)", mapper.GetTimeToDraw())
-        T.check(mapper.GetLastImageSampleDistance() == 1.0 and (grab(view) == still_before).all(),
+        T.check(mapper.GetLastImageSampleDistance() == 1.0 and (P.grab(view) == still_before).all(),
                 "the still render after interaction is the exact still image, bit for bit")
 
 

@@ -127,6 +127,51 @@ def read_png(path):
     return result
 
 
+def grab(view):
+    """The view's current picture as a numpy array of RGB rows, without rendering again (what an
+    interactive render left on screen)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+    capture = vtkWindowToImageFilter()
+    capture.SetInput(view.GetRenderWindow())
+    capture.ShouldRerenderOff()
+    capture.ReadFrontBufferOff()
+    capture.SetInputBufferTypeToRGB()
+    capture.Update()
+    return vtk_to_numpy(capture.GetOutput().GetPointData().GetScalars()).copy()
+
+
+def grabbed_psnr(still, image):
+    """PSNR (dB) of a grabbed image against a grabbed still one, over the pixels the still one covers
+    (not white)."""
+    import numpy
+    mask = (still != 255).any(axis=1)
+    diff = still[mask].astype(float) - image[mask].astype(float)
+    mse = numpy.mean(diff ** 2) / 255.0 ** 2 if mask.any() else 0.0
+    return float("inf") if mse == 0 else 10 * numpy.log10(1.0 / mse)
+
+
+def interact(view, mapper, frames=6):
+    """Moves the camera through `frames` interactive renders (what a mouse drag does), each
+    followed by a still render of the same camera; returns (the worst PSNR of an interactive
+    render against its still render, the mapper's interactive times, its largest sample distance,
+    the renderer's interactive times)."""
+    from paraview import simple as pv
+    start = list(view.CameraPosition)
+    values, times, distances, renderer_times = [], [], [], []
+    for k in range(frames):
+        view.CameraPosition = [start[0], start[1] + 0.5 * k, start[2]]
+        view.SMProxy.InteractiveRender()
+        times.append(mapper.GetTimeToDraw())
+        distances.append(mapper.GetLastImageSampleDistance())
+        renderer_times.append(view.GetRenderer().GetLastRenderTimeInSeconds())
+        moving = grab(view)
+        pv.Render(view)
+        values.append(grabbed_psnr(grab(view), moving))
+    view.CameraPosition = start
+    return min(values), times, max(distances), renderer_times
+
+
 def coverage(*images, background=255, tolerance=2):
     """1 where any of the images differs from the (white) background by more than `tolerance`."""
     from vtkmodules.vtkCommonCore import vtkFloatArray
