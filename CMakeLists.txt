@@ -101,18 +101,6 @@ if (UVR_WRAP_PYTHON)
 endif ()
 
 if (UVR_USE_PARAVIEW AND UVR_ENABLE_OPENGL)
-  # The ParaView plugin (Plugin/): its representation module needs ParaView::RemotingViews,
-  # so it is scanned and built here, beside UVR's own modules, and not Python-wrapped.
-  vtk_module_scan(
-    MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/Representation/vtk.module"
-    REQUEST_MODULES   UVR::ParaViewRepresentation
-    PROVIDES_MODULES  uvr_paraview_modules
-    ENABLE_TESTS      OFF)
-  vtk_module_build(
-    MODULES             ${uvr_paraview_modules}
-    PACKAGE             UVRParaView
-    INSTALL_HEADERS     OFF
-    TEST_DIRECTORY_NAME NONE)
   # The plugin lands in <build>/lib/paraview-X.Y/plugins/UVR/UVR.so (PV_PLUGIN_PATH).
   paraview_plugin_scan(
     PLUGIN_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
