@@ -308,9 +308,9 @@ float vtkMPVOProjectedTetrahedraMapper::AdjustImageSampleDistance(vtkVolume* vol
   // with the rays: it is taken off the allotment first.
   if (this->AutoAdjustSampleDistances)
   {
-    // 90% of the allotment: the window's own work in the frame (clearing, swapping, other props)
+    // 80% of the allotment: the window's own work in the frame (clearing, swapping, other props)
     // is not in the volume's measured time.
-    const double allotted = 0.9 * volume->GetAllocatedRenderTime();
+    const double allotted = 0.8 * volume->GetAllocatedRenderTime();
     if (this->TimeToDraw > 0.0 && allotted > 0.0)
     {
       double scale = std::sqrt(this->TimeToDraw / allotted); // VTK's rule, for a frame without rays
