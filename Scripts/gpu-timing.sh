@@ -8,7 +8,8 @@
 # (libtet1.5-dev, libcgal-dev on Debian), and a VTK >= 9.1 with its CMake package (VTK_DIR) and
 # Python wrapping, built with an OpenGL that reaches the GPU (off-screen: EGL, VTK_OPENGL_HAS_EGL
 # ON; or GLX with a display), with the python3 that imports it. It checks each and says what is
-# missing. Takes about 5 minutes to build on 16 cores and 2 to 3 minutes to time.
+# missing. On the 2-core development machine (llvmpipe, against ParaView's VTK) it built in about
+# a minute and timed in about two.
 # Usage: VTK_DIR=/path/to/lib/cmake/vtk-9.x bash Scripts/gpu-timing.sh [build folder]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,7 +33,7 @@ cmake -S . -B "$BUILD" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DUVR_USE_PA
   -DVTK_DIR="$VTK_DIR" -DUVR_PYTHON_EXECUTABLE="$(command -v "$PYTHON")" -DBUILD_TESTING=OFF
 cmake --build "$BUILD" -j "$(nproc)"
 
-export PYTHONPATH="$PWD/$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
+export PYTHONPATH="$(cd "$BUILD" && pwd)/python${PYTHONPATH:+:$PYTHONPATH}"
 "$PYTHON" -m uvr bench --datasets wavelet60 --mappers pt uvr-gl uvr-gl-st uvr --size 512 --views 5 --no-psnr \
   --data "$PWD/Testing/Data"
 "$PYTHON" - << 'PY'
