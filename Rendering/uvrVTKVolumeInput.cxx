@@ -12,6 +12,7 @@
 #include "vtkIdTypeArray.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
@@ -83,6 +84,29 @@ bool HasOpacity(
   return nonZeroBefore[k1 + 1] - nonZeroBefore[k0 + 1] > 0;
 }
 
+// The scalar range of tet t (one value for cell scalars); false when a value is NaN or infinite
+// (divergence, masked cells), which makes the tet transparent on every backend.
+bool TetScalarRange(const std::int64_t* tets, const double* scalars, bool cellScalars, vtkIdType t,
+  double& lo, double& hi)
+{
+  if (cellScalars)
+  {
+    lo = hi = scalars[t];
+    return std::isfinite(lo);
+  }
+  const std::int64_t* ids = tets + 4 * t;
+  lo = hi = scalars[ids[0]];
+  bool finite = std::isfinite(lo);
+  for (int k = 1; k < 4; ++k)
+  {
+    const double s = scalars[ids[k]];
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+    finite = finite && std::isfinite(s);
+  }
+  return finite;
+}
+
 // Per tet: visible (1) or not (0: a non-finite scalar, or zero attenuation over its scalar range).
 struct ClassifyTets
 {
@@ -97,26 +121,7 @@ struct ClassifyTets
     for (vtkIdType t = begin; t < end; ++t)
     {
       double lo, hi;
-      bool finite;
-      if (this->CellScalars)
-      {
-        lo = hi = this->Scalars[t];
-        finite = std::isfinite(lo);
-      }
-      else
-      {
-        const std::int64_t* ids = this->Tets + 4 * t;
-        lo = hi = this->Scalars[ids[0]];
-        finite = std::isfinite(lo);
-        for (int k = 1; k < 4; ++k)
-        {
-          const double s = this->Scalars[ids[k]];
-          lo = std::min(lo, s);
-          hi = std::max(hi, s);
-          finite = finite && std::isfinite(s);
-        }
-      }
-      // NaN and +-Inf (divergence, masked cells) make the tet transparent on every backend.
+      const bool finite = TetScalarRange(this->Tets, this->Scalars, this->CellScalars, t, lo, hi);
       this->Visible[t] = finite && HasOpacity(*this->TF, *this->NonZeroBefore, lo, hi);
     }
   }
@@ -197,16 +202,33 @@ bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int 
   this->ScalarComponent = component;
   this->CellScalars = cellScalars;
   ++this->ScalarsVersion;
-  this->FiniteTets = 0;
-  for (std::int64_t t = 0; t < mesh.NumberOfTets; ++t)
-  {
-    const std::int64_t* ids = mesh.Tets + 4 * t;
-    this->FiniteTets += cellScalars
-      ? std::isfinite(this->Scalars[t])
-      : std::isfinite(this->Scalars[ids[0]]) && std::isfinite(this->Scalars[ids[1]]) &&
-        std::isfinite(this->Scalars[ids[2]]) && std::isfinite(this->Scalars[ids[3]]);
-  }
   return true;
+}
+
+vtkIdType VTKVolumeInput::GetNumberOfFiniteTets()
+{
+  if (this->FiniteTetsScalars != this->ScalarsVersion)
+  {
+    const TetMeshView mesh = this->Mesh.View();
+    vtkSMPThreadLocal<vtkIdType> counts;
+    vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        vtkIdType& count = counts.Local();
+        double lo, hi;
+        for (vtkIdType t = begin; t < end; ++t)
+        {
+          count += TetScalarRange(mesh.Tets, this->Scalars.data(), this->CellScalars, t, lo, hi);
+        }
+      });
+    this->FiniteTets = 0;
+    for (vtkIdType count : counts)
+    {
+      this->FiniteTets += count;
+    }
+    this->FiniteTetsScalars = this->ScalarsVersion;
+  }
+  return this->FiniteTets;
 }
 
 const std::vector<unsigned char>& VTKVolumeInput::GetVisibility(const TransferFunction& tf)

@@ -54,8 +54,8 @@ public:
   {
     return this->CellScalars ? this->Scalars.data() : nullptr;
   }
-  /// Tets whose scalars are all finite.
-  vtkIdType GetNumberOfFiniteTets() const { return this->FiniteTets; }
+  /// Tets whose scalars are all finite, counted when first asked after the scalars change.
+  vtkIdType GetNumberOfFiniteTets();
 
   /// Counters that grow whenever the mesh or the scalars change: a consumer that keeps a copy
   /// (a packed kernel, GPU buffers) compares the values it saw.
@@ -93,6 +93,7 @@ private:
   int ScalarComponent = 0;
   bool CellScalars = false;
   vtkIdType FiniteTets = 0;
+  std::uint64_t FiniteTetsScalars = 0; ///< the scalars FiniteTets was counted for
   std::uint64_t ScalarsVersion = 0;
 
   std::vector<unsigned char> Visibility;

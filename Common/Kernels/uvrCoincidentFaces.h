@@ -18,47 +18,62 @@ namespace uvr
 /// face of a group of mapped-equal faces counts once the group holds two different sets of own
 /// ids. With collapseRepeats a point that a face (mapped) holds twice counts once, as in a
 /// polygon of a collapsed cell.
+namespace detail
+{
+/// One sorted set of point ids a face, in one flat array.
+struct FaceKeys
+{
+  std::vector<std::int64_t> Values;
+  std::vector<std::int64_t> Start{ 0 };
+  std::vector<std::int64_t>::const_iterator Begin(std::int64_t f) const
+  {
+    return this->Values.begin() + this->Start[f];
+  }
+  std::vector<std::int64_t>::const_iterator End(std::int64_t f) const
+  {
+    return this->Values.begin() + this->Start[f + 1];
+  }
+  bool Less(std::int64_t a, std::int64_t b) const
+  {
+    return std::lexicographical_compare(this->Begin(a), this->End(a), this->Begin(b), this->End(b));
+  }
+  bool Equal(std::int64_t a, std::int64_t b) const
+  {
+    return std::equal(this->Begin(a), this->End(a), this->Begin(b), this->End(b));
+  }
+  /// Appends a face's ids, sorted, once each with unique.
+  template <typename Ids>
+  void Add(Ids first, Ids last, bool unique)
+  {
+    const auto begin = static_cast<std::ptrdiff_t>(this->Values.size());
+    this->Values.insert(this->Values.end(), first, last);
+    std::sort(this->Values.begin() + begin, this->Values.end());
+    if (unique)
+    {
+      this->Values.erase(
+        std::unique(this->Values.begin() + begin, this->Values.end()), this->Values.end());
+    }
+    this->Start.push_back(static_cast<std::int64_t>(this->Values.size()));
+  }
+};
+}
+
 inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int64_t* offsets,
   std::int64_t numberOfFaces, const std::int64_t* pointMap, bool collapseRepeats)
 {
-  // Per face its mapped points and its own points, each sorted, in two flat arrays.
-  std::vector<std::int64_t> mapped, own;
-  std::vector<std::int64_t> mappedStart(1, 0), ownStart(1, 0);
-  mapped.reserve(static_cast<std::size_t>(offsets[numberOfFaces]));
-  own.reserve(static_cast<std::size_t>(offsets[numberOfFaces]));
+  // Per face its mapped points and its own points, each sorted.
+  detail::FaceKeys mapped, own;
+  std::vector<std::int64_t> face;
   for (std::int64_t f = 0; f < numberOfFaces; ++f)
   {
-    const auto begin = static_cast<std::ptrdiff_t>(mapped.size());
-    const auto ownBegin = static_cast<std::ptrdiff_t>(own.size());
+    face.clear();
     for (std::int64_t k = offsets[f]; k < offsets[f + 1]; ++k)
     {
-      mapped.push_back(pointMap[ids[k]]);
-      own.push_back(ids[k]);
+      face.push_back(pointMap[ids[k]]);
     }
-    std::sort(mapped.begin() + begin, mapped.end());
-    std::sort(own.begin() + ownBegin, own.end());
-    if (collapseRepeats)
-    {
-      mapped.erase(std::unique(mapped.begin() + begin, mapped.end()), mapped.end());
-    }
-    mappedStart.push_back(static_cast<std::int64_t>(mapped.size()));
-    ownStart.push_back(static_cast<std::int64_t>(own.size()));
+    mapped.Add(face.begin(), face.end(), collapseRepeats);
+    own.Add(ids + offsets[f], ids + offsets[f + 1], false);
   }
-  auto range = [&](const std::vector<std::int64_t>& values, std::int64_t f)
-  {
-    const std::vector<std::int64_t>& start = &values == &mapped ? mappedStart : ownStart;
-    return std::make_pair(values.begin() + start[f], values.begin() + start[f + 1]);
-  };
-  auto less = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b)
-  {
-    const auto x = range(values, a), y = range(values, b);
-    return std::lexicographical_compare(x.first, x.second, y.first, y.second);
-  };
-  auto equal = [&](const std::vector<std::int64_t>& values, std::int64_t a, std::int64_t b)
-  {
-    const auto x = range(values, a), y = range(values, b);
-    return std::equal(x.first, x.second, y.first, y.second);
-  };
   std::vector<std::int64_t> order(static_cast<std::size_t>(numberOfFaces));
   for (std::int64_t f = 0; f < numberOfFaces; ++f)
   {
@@ -66,21 +81,15 @@ inline std::int64_t CountCoincidentFaces(const std::int64_t* ids, const std::int
   }
   std::sort(order.begin(), order.end(),
     [&](std::int64_t a, std::int64_t b)
-    {
-      if (!equal(mapped, a, b))
-      {
-        return less(mapped, a, b);
-      }
-      return less(own, a, b);
-    });
+    { return mapped.Equal(a, b) ? own.Less(a, b) : mapped.Less(a, b); });
   std::int64_t coincident = 0;
   for (std::size_t run = 0; run < order.size();)
   {
     std::size_t runEnd = run + 1;
     bool otherIds = false;
-    while (runEnd < order.size() && equal(mapped, order[run], order[runEnd]))
+    while (runEnd < order.size() && mapped.Equal(order[run], order[runEnd]))
     {
-      otherIds = otherIds || !equal(own, order[run], order[runEnd]);
+      otherIds = otherIds || !own.Equal(order[run], order[runEnd]);
       ++runEnd;
     }
     if (otherIds)

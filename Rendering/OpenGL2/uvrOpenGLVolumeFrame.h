@@ -13,16 +13,12 @@
 class vtkCamera;
 class vtkOpenGLRenderWindow;
 class vtkOpenGLState;
-class vtkRenderer;
 class vtkTextureObject;
-class vtkVolume;
 
 namespace uvr
 {
 struct OpenGLVolumeFrame
 {
-  vtkRenderer* Renderer = nullptr;
-  vtkVolume* Volume = nullptr;
   vtkOpenGLRenderWindow* Window = nullptr;
   vtkOpenGLState* State = nullptr;
   vtkCamera* Camera = nullptr;

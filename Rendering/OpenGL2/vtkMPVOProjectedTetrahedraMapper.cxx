@@ -257,8 +257,6 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
 
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
-  frame.Renderer = renderer;
-  frame.Volume = volume;
   frame.Window = renWin;
   frame.State = renWin->GetState();
   frame.Camera = renderer->GetActiveCamera();
