@@ -12,6 +12,7 @@ set(adapters
   uvrVTKCellWalk
   uvrVTKScalars
   uvrVTKTetMesh
+  uvrVTKSampleView
   uvrVTKTransferFunction
   uvrVTKVisibilityOrder
   uvrVTKVolumeInput)

@@ -1,9 +1,11 @@
 #include "uvrVTKCellWalk.h"
 
+#include "uvrVTKSampleView.h"
 #include "uvrVTKVolumeInput.h"
 
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
+#include "vtkMatrix4x4.h"
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 
@@ -107,22 +109,28 @@ void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWor
 }
 
 bool VTKCellWalk::SetCamera(
-  vtkCamera* source, int width, int height, bool& approximated, double aspect)
+  vtkCamera* camera, int width, int height, std::string& error, double aspect)
 {
-  Camera camera;
-  source->GetPosition(camera.Position);
-  source->GetFocalPoint(camera.FocalPoint);
-  source->GetViewUp(camera.ViewUp);
-  camera.ViewAngle = source->GetViewAngle();
-  camera.ParallelProjection = source->GetParallelProjection() != 0;
-  camera.ParallelScale = source->GetParallelScale();
-  source->GetClippingRange(camera.ClippingRange);
-  const double* center = source->GetWindowCenter();
-  const double* shear = source->GetViewShear();
-  approximated = source->GetUseHorizontalViewAngle() || source->GetUseOffAxisProjection() ||
-    center[0] != 0.0 || center[1] != 0.0 || shear[0] != 0.0 || shear[1] != 0.0;
-  this->NearPlane = camera.ClippingRange[0];
-  return this->Caster.SetCamera(camera, width, height, aspect);
+  SampleView view;
+  if (!ComputeSampleView(camera, nullptr, aspect, width, height, view, error))
+  {
+    SampleView none;
+    none.Width = 0;
+    this->Caster.SetView(none); // renders nothing until a camera is accepted
+    return false;
+  }
+  if (!this->Caster.SetView(view))
+  {
+    error = "Degenerate camera: its projection matrix is singular.";
+    return false;
+  }
+  if (!(aspect > 0.0))
+  {
+    aspect = static_cast<double>(width) / height;
+  }
+  const double* projection = *camera->GetProjectionTransformMatrix(aspect, -1.0, 1.0)->Element;
+  std::copy(projection + 8, projection + 16, this->DepthRows);
+  return true;
 }
 
 void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel)
@@ -164,9 +172,15 @@ void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths, int depthWidth
         const int y = std::min(depthHeight - 1, static_cast<int>((j + 0.5) * depthHeight / height));
         p = static_cast<std::size_t>(y) * depthWidth + x;
       }
-      return std::isfinite(depths[p])
-        ? static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, depths[p]))
-        : std::numeric_limits<float>::infinity();
+      if (!std::isfinite(depths[p]))
+      {
+        return std::numeric_limits<float>::infinity();
+      }
+      // View space looks down -z: the depth d is at z = -d.
+      const double* r = this->DepthRows;
+      const double z = -depths[p];
+      const double ndc = (r[2] * z + r[3]) / (r[6] * z + r[7]);
+      return static_cast<float>(this->Caster.DistanceOfDepth(i, j, ndc));
     });
 }
 
@@ -177,15 +191,10 @@ void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
     this->Caster.SetPixelFarLimits(nullptr);
     return;
   }
-  // The kernel's ray parameter starts at the eye (perspective) or at the eye's plane (parallel);
-  // these distances start at the near plane, which lies at DistanceOfViewDepth(near) on the ray.
-  // NaN and +inf stay what they are: no limit.
-  this->SetFarLimits(
-    [&](int i, int j, std::size_t p)
-    {
-      return static_cast<float>(this->Caster.DistanceOfViewDepth(i, j, this->NearPlane) +
-        distances->GetComponent(static_cast<vtkIdType>(p), 0));
-    });
+  // The kernel's far limits are these distances already; NaN and +inf stay what they are: no
+  // limit.
+  this->SetFarLimits([&](int, int, std::size_t p)
+    { return static_cast<float>(distances->GetComponent(static_cast<vtkIdType>(p), 0)); });
 }
 
 RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 class vtkCamera;
@@ -34,20 +35,20 @@ public:
   /// The kernel, for the per-frame settings (transfer function, integration, background...).
   CellWalkRayCaster& GetCaster() { return this->Caster; }
 
-  /// The camera for a width x height image. False for a degenerate camera (position on the focal
-  /// point, a zero view angle) or size. `approximated` is set when the camera uses what the kernel
-  /// does not model (a horizontal view angle, an off-axis projection, a window centre or view
-  /// shear): the plain vertical view angle stands for it.
-  /// `aspect`: as uvr::CellWalkRayCaster::SetCamera (0: width / height).
-  bool SetCamera(vtkCamera* camera, int width, int height, bool& approximated, double aspect = 0.0);
+  /// The camera's view for a width x height grid of rays, at `aspect` (width over height of the
+  /// view; 0: width / height), through its composite projection matrix: off-axis frusta, window
+  /// centres and view shears are followed. A coarser grid than the window's with the window's
+  /// aspect samples the same view with fewer rays. False, with `error` set, for a degenerate
+  /// camera or size.
+  bool SetCamera(vtkCamera* camera, int width, int height, std::string& error, double aspect = 0.0);
 
   ///@{
-  /// Per-pixel far limits (one value a pixel, row 0 at the bottom, of the size given to SetCamera;
-  /// kept here until the next call): view depths of an opaque surface (a depth buffer read back;
-  /// +inf where none), or distances along each ray from the near plane (vtkVolumeImageRenderer's
-  /// OpaqueDistance; +inf and NaN where none). nullptr clears them.
-  /// The view depths may be of a finer grid (depthWidth x depthHeight; 0: the camera's): each ray
-  /// then takes the depth of the pixel its centre falls in.
+  /// Per-pixel far limits (one value a pixel, row 0 at the bottom, of the grid given to
+  /// SetCamera; kept here until the next call): view depths of an opaque surface (a depth buffer
+  /// read back and converted by the camera's projection; +inf where none), or distances along each
+  /// ray from the near plane (vtkVolumeImageRenderer's OpaqueDistance; +inf and NaN where none).
+  /// nullptr clears them. The view depths may be of a finer grid (depthWidth x depthHeight; 0: the
+  /// camera's): each ray then takes the depth of the pixel its centre falls in.
   void SetFarLimitsFromViewDepths(const float* depths, int depthWidth = 0, int depthHeight = 0);
   void SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances);
   ///@}
@@ -70,7 +71,8 @@ private:
   double Matrix[16] = {};
   std::vector<double> WorldPoints;
   std::vector<float> FarLimits;
-  double NearPlane = 0.0;
+  /// Rows 2 and 3 of the camera's projection: view depth to NDC depth.
+  double DepthRows[8] = {};
 };
 }
 

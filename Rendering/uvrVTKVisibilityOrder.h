@@ -1,6 +1,6 @@
 // uvrVTKVisibilityOrder: one frame's MPVO order over a uvr::VTKTetMesh, the face tests and the
-// two ends of the sort spread over vtkSMPTools, and the camera's view of the mesh that the order
-// is taken for. Private to UVR's modules: vtkMPVOVisibilitySort and the mapper's OpenGL backend.
+// two ends of the sort spread over vtkSMPTools. Private to UVR's modules: vtkMPVOVisibilitySort and
+// the mapper's OpenGL backend.
 #ifndef uvrVTKVisibilityOrder_h
 #define uvrVTKVisibilityOrder_h
 
@@ -12,11 +12,7 @@
 #include "vtkType.h"
 
 #include <cstdint>
-#include <string>
 #include <vector>
-
-class vtkCamera;
-class vtkMatrix4x4;
 
 namespace uvr
 {
@@ -29,13 +25,6 @@ class VTKTetMesh;
 /// throws what OrderCellStates throws.
 UVRRENDERING_EXPORT vtkIdType SortBackToFront(
   const VTKTetMesh& mesh, MPVOSort& sort, const SampleView& view, std::vector<std::int64_t>& order);
-
-/// The camera's view of a mesh placed by modelToWorld, in model coordinates: the eye (perspective)
-/// or the direction of projection (parallel) in view.ViewPoint and view.Parallel, and model to NDC
-/// for a width x height grid with the camera's projection at `aspect` in view.ModelToNDC. False,
-/// with `error` set, for a singular matrix or one that sends the eye to infinity.
-UVRRENDERING_EXPORT bool ComputeSampleView(vtkCamera* camera, vtkMatrix4x4* modelToWorld,
-  double aspect, int width, int height, SampleView& view, std::string& error);
 }
 
 #endif

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkCellWalkRayCaster);
@@ -71,17 +72,11 @@ bool vtkCellWalkRayCaster::RenderImage(
   caster.SetTerminationAlpha(this->TerminationOpacity);
 
   const int width = this->Size[0], height = this->Size[1];
-  bool cameraApproximated = false;
-  if (!impl.Walk.SetCamera(this->Camera, width, height, cameraApproximated))
+  std::string message;
+  if (!impl.Walk.SetCamera(this->Camera, width, height, message))
   {
-    vtkErrorMacro("Degenerate camera (position on the focal point, or a zero view angle).");
+    vtkErrorMacro(<< message);
     return false;
-  }
-  if (cameraApproximated)
-  {
-    vtkWarningMacro(
-      "Horizontal view angles, off-axis projections, window centres and view shears are not "
-      "supported; rendering with a plain vertical view angle.");
   }
 
   vtkDataArray* opaque = nullptr;

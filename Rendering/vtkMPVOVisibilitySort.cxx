@@ -1,6 +1,7 @@
 #include "vtkMPVOVisibilitySort.h"
 
 #include "uvrSMPScope.h"
+#include "uvrVTKSampleView.h"
 #include "uvrVTKTetMesh.h"
 #include "uvrVTKVisibilityOrder.h"
 #include "uvrVisibilityOrderCheck.h"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace uvr
 {
@@ -498,138 +499,70 @@ void CellWalkRayCaster::SetBackground(double r, double g, double b)
   this->Background[2] = b;
 }
 
-bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height, double aspect)
+bool CellWalkRayCaster::SetView(const SampleView& view)
 {
   this->Width = 0;
   this->Height = 0;
   this->BinStart.clear();
   this->BinFaces.clear();
   this->EveryBinFaces.clear();
-  if (width <= 0 || height <= 0)
+  this->Rays.reset();
+  if (view.Width <= 0 || view.Height <= 0)
   {
     return false;
   }
-  double d[3] = { camera.FocalPoint[0] - camera.Position[0],
-    camera.FocalPoint[1] - camera.Position[1], camera.FocalPoint[2] - camera.Position[2] };
-  if (!Normalize(d))
+  try
+  {
+    this->Rays.emplace(view);
+  }
+  catch (const std::invalid_argument&)
   {
     return false;
   }
-  double r[3];
-  Cross(d, camera.ViewUp, r);
-  if (!Normalize(r))
-  {
-    return false;
-  }
-  double u[3];
-  Cross(r, d, u);
-  if (!(aspect > 0.0))
-  {
-    aspect = static_cast<double>(width) / height;
-  }
-  this->Parallel = camera.ParallelProjection;
-  if (this->Parallel)
-  {
-    this->HalfHeight = camera.ParallelScale;
-  }
-  else
-  {
-    const double angle = camera.ViewAngle * 3.14159265358979323846 / 180.0;
-    if (!(angle > 0.0 && angle < 3.14159265358979323846))
-    {
-      return false;
-    }
-    this->HalfHeight = std::tan(0.5 * angle);
-  }
-  if (!(this->HalfHeight > 0.0))
-  {
-    return false;
-  }
-  this->HalfWidth = this->HalfHeight * aspect;
+  const int width = view.Width, height = view.Height;
+  double left[3], right[3];
+  this->Rays->Unproject(0.0, 0.5 * height, -1.0, left);
+  this->Rays->Unproject(width, 0.5 * height, -1.0, right);
   for (int k = 0; k < 3; ++k)
   {
-    this->Eye[k] = camera.Position[k];
-    this->Dir[k] = d[k];
-    this->Right[k] = r[k];
-    this->Up[k] = u[k];
+    this->Right[k] = right[k] - left[k];
   }
-  this->Near = camera.ClippingRange[0];
-  this->Far = camera.ClippingRange[1];
+  if (!Normalize(this->Right))
+  {
+    this->Rays.reset();
+    return false;
+  }
   this->Width = width;
   this->Height = height;
 
-  // Project every boundary face to pixel-centre coordinates (pixel i at x = i). Perspective maps a
-  // point behind the eye onto the pixel whose line contains it, so only faces cut by the eye plane
-  // have no bounded footprint; every ray tests those.
+  // Every boundary face's pixel footprint; only faces cut by the eye's plane have no bounded one,
+  // and every ray tests those.
   const std::size_t nFaces = this->BoundaryFaces.size();
-  std::vector<int> range(4 * nFaces, -1); // i0, i1, j0, j1 in pixels; i0 = -1 marks "not binned"
+  std::vector<PixelBox> boxes(nFaces); // X0 > X1 marks "not binned"
   double sideSum = 0.0;
   std::int64_t sideCount = 0;
-  const double margin = 1e-3;
   for (std::size_t f = 0; f < nFaces; ++f)
   {
     const BoundaryFace& bf = this->BoundaryFaces[f];
     const std::int32_t* ids = this->Tets[static_cast<std::size_t>(bf.Tet)].Points;
-    double lo[2] = { std::numeric_limits<double>::infinity(),
-      std::numeric_limits<double>::infinity() };
-    double hi[2] = { -lo[0], -lo[1] };
-    int depthSign = 0;
-    bool straddles = false;
-    bool finite = true;
+    const double* corners[3];
     for (int k = 0; k < 3; ++k)
     {
-      const double* p =
+      corners[k] =
         this->PointRecords[static_cast<std::size_t>(ids[kTetFaceVertices[bf.Face][k]])].X;
-      const double q[3] = { p[0] - this->Eye[0], p[1] - this->Eye[1], p[2] - this->Eye[2] };
-      double x = Dot(q, r);
-      double y = Dot(q, u);
-      if (!this->Parallel)
-      {
-        const double depth = Dot(q, d);
-        const int sgn = depth > 1e-12 * std::sqrt(Dot(q, q))
-          ? 1
-          : (depth < -1e-12 * std::sqrt(Dot(q, q)) ? -1 : 0);
-        if (sgn == 0 || (depthSign != 0 && sgn != depthSign))
-        {
-          straddles = true;
-        }
-        depthSign = sgn;
-        x /= depth;
-        y /= depth;
-      }
-      const double px = (x / this->HalfWidth + 1.0) * 0.5 * width - 0.5;
-      const double py = (y / this->HalfHeight + 1.0) * 0.5 * height - 0.5;
-      finite = finite && std::isfinite(px) && std::isfinite(py);
-      lo[0] = std::min(lo[0], px);
-      hi[0] = std::max(hi[0], px);
-      lo[1] = std::min(lo[1], py);
-      hi[1] = std::max(hi[1], py);
     }
-    if (straddles)
+    PixelBox& box = boxes[f];
+    const Footprint footprint = this->Rays->TriangleFootprint(corners, box);
+    if (footprint == Footprint::Unbounded)
     {
       this->EveryBinFaces.push_back(static_cast<std::int64_t>(f));
-      continue;
+      box = PixelBox();
     }
-    if (!finite)
+    else if (footprint == Footprint::Box)
     {
-      continue;
+      sideSum += 0.5 * (box.X1 - box.X0 + box.Y1 - box.Y0 + 2);
+      ++sideCount;
     }
-    const double m0 = margin * (1.0 + std::abs(lo[0]) * 1e-6);
-    const double i0 = std::ceil(lo[0] - m0);
-    const double i1 = std::floor(hi[0] + m0);
-    const double j0 = std::ceil(lo[1] - m0);
-    const double j1 = std::floor(hi[1] + m0);
-    if (i1 < 0.0 || j1 < 0.0 || i0 > width - 1.0 || j0 > height - 1.0 || i0 > i1 || j0 > j1)
-    {
-      continue;
-    }
-    int* rr = &range[4 * f];
-    rr[0] = static_cast<int>(std::max(i0, 0.0));
-    rr[1] = static_cast<int>(std::min(i1, width - 1.0));
-    rr[2] = static_cast<int>(std::max(j0, 0.0));
-    rr[3] = static_cast<int>(std::min(j1, height - 1.0));
-    sideSum += 0.5 * (rr[1] - rr[0] + rr[3] - rr[2] + 2);
-    ++sideCount;
   }
   // Bins about as large as a typical face footprint: fewer duplicates, still few candidates per
   // ray.
@@ -653,14 +586,14 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height, d
     }
     for (std::size_t f = 0; f < nFaces; ++f)
     {
-      const int* rr = &range[4 * f];
-      if (rr[0] < 0)
+      const PixelBox& box = boxes[f];
+      if (box.X0 > box.X1)
       {
         continue;
       }
-      for (int by = rr[2] / this->BinSize; by <= rr[3] / this->BinSize; ++by)
+      for (int by = box.Y0 / this->BinSize; by <= box.Y1 / this->BinSize; ++by)
       {
-        for (int bx = rr[0] / this->BinSize; bx <= rr[1] / this->BinSize; ++bx)
+        for (int bx = box.X0 / this->BinSize; bx <= box.X1 / this->BinSize; ++bx)
         {
           const std::size_t bin = static_cast<std::size_t>(by) * this->BinsX + bx;
           if (pass == 0)
@@ -678,49 +611,26 @@ bool CellWalkRayCaster::SetCamera(const Camera& camera, int width, int height, d
   return true;
 }
 
-void CellWalkRayCaster::PixelOffset(int i, int j, double& ox, double& oy) const
+void CellWalkRayCaster::MakeClippedRay(int i, int j, Ray& ray) const
 {
-  ox = (2.0 * (i + 0.5) / this->Width - 1.0) * this->HalfWidth;
-  oy = (2.0 * (j + 0.5) / this->Height - 1.0) * this->HalfHeight;
-}
-
-void CellWalkRayCaster::UnitDepthDirection(int i, int j, double d[3]) const
-{
-  double ox, oy;
-  this->PixelOffset(i, j, ox, oy);
+  double farPoint[3];
+  this->Rays->Segment(i + 0.5, j + 0.5, ray.O, farPoint);
   for (int k = 0; k < 3; ++k)
   {
-    d[k] = this->Dir[k] + ox * this->Right[k] + oy * this->Up[k];
+    ray.D[k] = farPoint[k] - ray.O[k];
   }
+  const double length = std::sqrt(Dot(ray.D, ray.D));
+  for (double& c : ray.D)
+  {
+    c /= length;
+  }
+  ray.TNear = 0.0;
+  ray.TFar = length;
 }
 
 void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
 {
-  if (this->Parallel)
-  {
-    double ox, oy;
-    this->PixelOffset(i, j, ox, oy);
-    for (int k = 0; k < 3; ++k)
-    {
-      ray.O[k] = this->Eye[k] + ox * this->Right[k] + oy * this->Up[k];
-      ray.D[k] = this->Dir[k];
-    }
-    ray.TNear = this->Near;
-    ray.TFar = this->Far;
-  }
-  else
-  {
-    std::copy(this->Eye, this->Eye + 3, ray.O);
-    this->UnitDepthDirection(i, j, ray.D);
-    // The unnormalised direction has unit view depth, so its length converts depth to distance.
-    const double len = std::sqrt(Dot(ray.D, ray.D));
-    for (double& c : ray.D)
-    {
-      c /= len;
-    }
-    ray.TNear = this->Near * len;
-    ray.TFar = this->Far * len;
-  }
+  this->MakeClippedRay(i, j, ray);
   if (this->FarLimits)
   {
     // NaN compares false: no limit.
@@ -740,15 +650,18 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
   Cross(ray.D, ray.E1, ray.E2);
 }
 
-double CellWalkRayCaster::DistanceOfViewDepth(int i, int j, double depth) const
+double CellWalkRayCaster::DistanceOfDepth(int i, int j, double z) const
 {
-  if (this->Parallel || this->Width <= 0)
+  if (!this->Rays)
   {
-    return depth;
+    return 0.0;
   }
-  double d[3];
-  this->UnitDepthDirection(i, j, d);
-  return depth * std::sqrt(Dot(d, d));
+  Ray ray;
+  this->MakeClippedRay(i, j, ray);
+  double p[3];
+  this->Rays->Unproject(i + 0.5, j + 0.5, z, p);
+  const double q[3] = { p[0] - ray.O[0], p[1] - ray.O[1], p[2] - ray.O[2] };
+  return Dot(q, ray.D);
 }
 
 inline void CellWalkRayCaster::ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const

@@ -33,27 +33,17 @@
 #define uvrCellWalkRayCaster_h
 
 #include "uvrRayIntegration.h"
+#include "uvrSampleView.h"
 #include "uvrTetMesh.h"
 #include "uvrTransferFunction.h"
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace uvr
 {
-/// The parts of a vtkCamera the caster needs, in model coordinates.
-struct Camera
-{
-  double Position[3] = { 0.0, 0.0, 1.0 };
-  double FocalPoint[3] = { 0.0, 0.0, 0.0 };
-  double ViewUp[3] = { 0.0, 1.0, 0.0 };
-  double ViewAngle = 30.0; ///< vertical, degrees (perspective)
-  bool ParallelProjection = false;
-  double ParallelScale = 1.0; ///< half the viewport height in world units (parallel)
-  double ClippingRange[2] = { 0.01, 1000.01 }; ///< near, far distances along the view direction
-};
-
 /// Counters summed over the rays of a RenderRows call.
 struct RayCastStats
 {
@@ -102,24 +92,25 @@ public:
   /// A ray stops once its opacity reaches this (default 0.995).
   void SetTerminationAlpha(double a) { this->TerminationAlpha = a; }
 
-  /// Optional per-pixel far limits: Width * Height values (row 0 at the bottom, of the size given
-  /// to SetCamera), each the distance along that pixel's ray, in the ray's own parameter (from the
-  /// eye in perspective, from the eye's view plane in parallel projection; see
-  /// DistanceOfViewDepth), at which an opaque surface stops it. Values beyond the far clipping
-  /// plane, +inf and NaN do not limit; values at or before the near plane leave the pixel empty.
-  /// nullptr (the default): no limits. Not copied: the array must stay alive while rendering.
+  /// Optional per-pixel far limits: Width * Height values (row 0 at the bottom, of the view's
+  /// grid), each the distance along that pixel's ray from the near clipping plane at which an
+  /// opaque surface stops it (see DistanceOfDepth). Values beyond the far clipping plane, +inf and
+  /// NaN do not limit; values at or before 0 leave the pixel empty. nullptr (the default): no
+  /// limits. Not copied: the array must stay alive while rendering.
   void SetPixelFarLimits(const float* distancesOrNull) { this->FarLimits = distancesOrNull; }
   const float* GetPixelFarLimits() const { return this->FarLimits; }
 
-  /// The ray parameter of pixel (i, j) at view depth `depth` (distance from the eye's plane along
-  /// the view direction): the conversion of a depth buffer into far limits. Needs SetCamera.
-  double DistanceOfViewDepth(int i, int j, double depth) const;
+  /// The far-limit distance of pixel (i, j) at NDC depth z (-1 at the near plane, +1 at the far
+  /// plane): the conversion of a depth buffer into far limits. Needs SetView.
+  double DistanceOfDepth(int i, int j, double z) const;
 
-  /// Once per frame: sets up the rays and bins the boundary faces. False (and nothing renders) for
-  /// a degenerate camera or image size.
-  /// `aspect` (width over height of the view) defaults to width / height; a coarser grid of the
-  /// same view (fewer rays, reconstructed to the window) gives the window's.
-  bool SetCamera(const Camera& camera, int width, int height, double aspect = 0.0);
+  /// Once per frame: sets up the rays and bins the boundary faces. The view's ModelToNDC maps the
+  /// coordinates of the mesh's points; pixel (i, j)'s ray is the line of its centre between the
+  /// near and far clipping planes (NDC z = -1 and +1), so any projection VTK builds, off-axis and
+  /// sheared ones included, is followed exactly. A coarser grid of the same matrix samples the
+  /// same view with fewer rays. False (and nothing renders) for a singular matrix or an empty
+  /// grid.
+  bool SetView(const SampleView& view);
   int GetWidth() const { return this->Width; }
   int GetHeight() const { return this->Height; }
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
@@ -148,10 +139,8 @@ private:
   struct Ray;
   struct Entry;
   struct Vertex;
-  /// Pixel (i, j)'s centre on the view plane at unit depth, in HalfWidth / HalfHeight units.
-  void PixelOffset(int i, int j, double& ox, double& oy) const;
-  /// The perspective ray of pixel (i, j), unnormalised: its view depth is 1.
-  void UnitDepthDirection(int i, int j, double d[3]) const;
+  /// Pixel (i, j)'s ray between the clipping planes, before any far limit.
+  void MakeClippedRay(int i, int j, Ray& ray) const;
   void MakeRay(int i, int j, Ray& ray) const;
   RGBA Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const;
   void ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const;
@@ -200,15 +189,9 @@ private:
   // Per frame.
   int Width = 0;
   int Height = 0;
-  bool Parallel = false;
-  double Eye[3] = { 0, 0, 0 };
-  double Dir[3] = { 0, 0, -1 };
-  double Right[3] = { 1, 0, 0 };
-  double Up[3] = { 0, 1, 0 };
-  double HalfWidth = 1.0; ///< perspective: tan(angle/2) * aspect; parallel: scale * aspect
-  double HalfHeight = 1.0;
-  double Near = 0.0;
-  double Far = 0.0;
+  std::optional<PixelRays> Rays;
+  double Right[3] = { 1, 0,
+    0 }; ///< the view's horizontal direction: the rays' frames start from it
   int BinSize = 8;
   int BinsX = 0;
   int BinsY = 0;

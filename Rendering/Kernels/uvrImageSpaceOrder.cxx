@@ -31,6 +31,12 @@ void BoundaryFaceRaster::Prepare(
       const double* p[3];
       for (int i = 0; i < 3; ++i)
         p[i] = mesh.Points + 3 * mesh.Tets[4 * t + kTetFaceVertices[f][i]];
+      PixelBox box;
+      const Footprint footprint = this->Rays->TriangleFootprint(p, box);
+      if (footprint == Footprint::Outside)
+        continue;
+      if (footprint == Footprint::Unbounded)
+        box = { 0, w - 1, 0, h - 1 };
       const double* opposite = mesh.Points + 3 * mesh.Tets[4 * t + f];
       double toOpposite[3];
       for (int k = 0; k < 3; ++k)
@@ -45,39 +51,10 @@ void BoundaryFaceRaster::Prepare(
         for (double& c : face.Outward)
           c = -c;
       face.Cell = static_cast<std::int32_t>(t);
-      // The pixels whose centres i + 0.5 fall in the projected triangle's box, widened by a
-      // thousandth of a pixel for the rounding of the projection: the exact ray test decides.
-      // A vertex on or behind the eye plane makes the projection unbounded: test every pixel.
-      double lo[2] = { INFINITY, INFINITY }, hi[2] = { -INFINITY, -INFINITY };
-      bool bounded = true;
-      for (int i = 0; i < 3 && bounded; ++i)
-      {
-        double x, y;
-        bounded = this->Rays->Project(p[i], x, y);
-        lo[0] = std::min(lo[0], x);
-        hi[0] = std::max(hi[0], x);
-        lo[1] = std::min(lo[1], y);
-        hi[1] = std::max(hi[1], y);
-      }
-      if (bounded)
-      {
-        constexpr double margin = 1e-3;
-        if (hi[0] < -1.0 || lo[0] > w + 1.0 || hi[1] < -1.0 || lo[1] > h + 1.0)
-          continue; // off the sample grid
-        face.X0 = std::max(0, static_cast<int>(std::ceil(lo[0] - 0.5 - margin)));
-        face.X1 = std::min(w - 1, static_cast<int>(std::floor(hi[0] - 0.5 + margin)));
-        face.Y0 = std::max(0, static_cast<int>(std::ceil(lo[1] - 0.5 - margin)));
-        face.Y1 = std::min(h - 1, static_cast<int>(std::floor(hi[1] - 0.5 + margin)));
-        if (face.X0 > face.X1 || face.Y0 > face.Y1)
-          continue; // covers no pixel centre
-      }
-      else
-      {
-        face.X0 = 0;
-        face.X1 = w - 1;
-        face.Y0 = 0;
-        face.Y1 = h - 1;
-      }
+      face.X0 = box.X0;
+      face.X1 = box.X1;
+      face.Y0 = box.Y0;
+      face.Y1 = box.Y1;
       this->Faces.push_back(face);
     }
   }

@@ -1,5 +1,6 @@
 #include "uvrSampleView.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,7 +45,7 @@ bool Invert4(const double m[16], double inv[16])
   return true;
 }
 
-void Unproject(const double inv[16], double x, double y, double z, double p[3])
+void UnprojectNDC(const double inv[16], double x, double y, double z, double p[3])
 {
   double h[4];
   for (int r = 0; r < 4; ++r)
@@ -78,7 +79,7 @@ void PixelRays::At(double x, double y, Ray& ray) const
   {
     // A whole line along the direction of projection through the pixel centre; the same
     // direction the face tests use, so both agree on which cell is nearer.
-    Unproject(this->Inverse, nx, ny, 0.0, onFar);
+    UnprojectNDC(this->Inverse, nx, ny, 0.0, onFar);
     for (int k = 0; k < 3; ++k)
     {
       ray.Origin[k] = onFar[k];
@@ -87,7 +88,7 @@ void PixelRays::At(double x, double y, Ray& ray) const
     ray.TMin = -INFINITY;
     return;
   }
-  Unproject(this->Inverse, nx, ny, 1.0, onFar);
+  UnprojectNDC(this->Inverse, nx, ny, 1.0, onFar);
   double d[3], len2 = 0.0;
   for (int k = 0; k < 3; ++k)
   {
@@ -114,5 +115,58 @@ bool PixelRays::Project(const double p[3], double& x, double& y) const
   x = 0.5 * (h[0] / h[3] + 1.0) * this->Samples.Width;
   y = 0.5 * (h[1] / h[3] + 1.0) * this->Samples.Height;
   return std::isfinite(x) && std::isfinite(y);
+}
+
+void PixelRays::Unproject(double x, double y, double z, double point[3]) const
+{
+  UnprojectNDC(this->Inverse, 2.0 * x / this->Samples.Width - 1.0,
+    2.0 * y / this->Samples.Height - 1.0, z, point);
+}
+
+void PixelRays::Segment(double x, double y, double nearPoint[3], double farPoint[3]) const
+{
+  this->Unproject(x, y, -1.0, nearPoint);
+  this->Unproject(x, y, 1.0, farPoint);
+}
+
+Footprint PixelRays::TriangleFootprint(const double* const corners[3], PixelBox& box) const
+{
+  const double* m = this->Samples.ModelToNDC;
+  const int w = this->Samples.Width, h = this->Samples.Height;
+  double lo[2] = { INFINITY, INFINITY }, hi[2] = { -INFINITY, -INFINITY };
+  int side = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double* p = corners[i];
+    double c[4];
+    for (int r = 0; r < 4; ++r)
+      c[r] = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
+    // A point behind the eye projects onto the pixel whose line holds it (both signs cancel), so
+    // only a triangle with corners on both sides of the eye's plane, or on it, is unbounded.
+    const double scale = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[3]);
+    const int s = c[3] > 1e-12 * scale ? 1 : (c[3] < -1e-12 * scale ? -1 : 0);
+    if (s == 0 || (side != 0 && s != side))
+      return Footprint::Unbounded;
+    side = s;
+    const double x = 0.5 * (c[0] / c[3] + 1.0) * w;
+    const double y = 0.5 * (c[1] / c[3] + 1.0) * h;
+    if (!std::isfinite(x) || !std::isfinite(y))
+      return Footprint::Outside;
+    lo[0] = std::min(lo[0], x);
+    hi[0] = std::max(hi[0], x);
+    lo[1] = std::min(lo[1], y);
+    hi[1] = std::max(hi[1], y);
+  }
+  // Pixel i's centre is at x = i + 0.5.
+  const double margin = 1e-3 * (1.0 + std::fabs(lo[0]) * 1e-6);
+  const double i0 = std::ceil(lo[0] - 0.5 - margin), i1 = std::floor(hi[0] - 0.5 + margin);
+  const double j0 = std::ceil(lo[1] - 0.5 - margin), j1 = std::floor(hi[1] - 0.5 + margin);
+  if (i1 < 0.0 || j1 < 0.0 || i0 > w - 1.0 || j0 > h - 1.0 || i0 > i1 || j0 > j1)
+    return Footprint::Outside;
+  box.X0 = static_cast<int>(std::max(i0, 0.0));
+  box.X1 = static_cast<int>(std::min(i1, w - 1.0));
+  box.Y0 = static_cast<int>(std::max(j0, 0.0));
+  box.Y1 = static_cast<int>(std::min(j1, h - 1.0));
+  return Footprint::Box;
 }
 }

@@ -1,7 +1,9 @@
-// uvrSampleView: the pixel rays of one frame, in model coordinates, for the image-space exact
-// visibility order (uvrImageSpaceOrder.h) and the brute-force ray check
-// (uvrVisibilityOrderCheck.h). Plain data: the VTK layer fills it from a camera, a model
-// transform and a viewport size.
+// uvrSampleView: the one description of a frame's view in the kernels: the pixel rays, in the
+// coordinates of the mesh's points, for the cell walk (uvrCellWalkRayCaster.h), the image-space
+// exact visibility order (uvrImageSpaceOrder.h) and the brute-force ray check
+// (uvrVisibilityOrderCheck.h). Plain data: the VTK layer fills it from a camera's projection
+// matrix (so off-axis frusta, window centres and view shears are what VTK draws), a model
+// transform and a grid size.
 #ifndef uvrSampleView_h
 #define uvrSampleView_h
 
@@ -31,6 +33,24 @@ struct Ray
   double TMin;
 };
 
+/// The pixels (i, j), X0 <= i <= X1 and Y0 <= j <= Y1, whose centres a projected triangle may
+/// cover.
+struct PixelBox
+{
+  int X0 = 0;
+  int X1 = -1;
+  int Y0 = 0;
+  int Y1 = -1;
+};
+
+/// What TriangleFootprint finds.
+enum class Footprint
+{
+  Outside,  ///< covers no pixel centre of the grid
+  Box,      ///< the centres it may cover lie in the box
+  Unbounded ///< cut by the eye's plane (perspective): any pixel's line may cross it
+};
+
 /// The rays of a SampleView. Throws std::invalid_argument for a singular matrix, a size
 /// below 1 or a zero direction of projection.
 class PixelRays
@@ -39,8 +59,17 @@ public:
   explicit PixelRays(const SampleView& view);
   /// The ray through pixel coordinates (x, y): pixel (i, j)'s centre is (i + 0.5, j + 0.5).
   void At(double x, double y, Ray& ray) const;
+  /// The points where the line of pixel coordinates (x, y) meets the near (NDC z = -1) and far
+  /// (z = +1) planes.
+  void Segment(double x, double y, double nearPoint[3], double farPoint[3]) const;
+  /// The point of pixel coordinates (x, y) at NDC depth z.
+  void Unproject(double x, double y, double z, double point[3]) const;
   /// Pixel coordinates of a model point; false when it lies on or behind the eye plane.
   bool Project(const double p[3], double& x, double& y) const;
+  /// The pixel centres whose lines (the whole line, also behind the eye) may cross the triangle
+  /// of the three corners: the box of their projections widened by a thousandth of a pixel for
+  /// the rounding of the projection, clipped to the grid. The exact ray test then decides.
+  Footprint TriangleFootprint(const double* const corners[3], PixelBox& box) const;
   const SampleView& View() const { return this->Samples; }
 
 private:

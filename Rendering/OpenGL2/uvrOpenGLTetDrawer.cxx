@@ -7,6 +7,7 @@
 #include "uvrTetGS.h"
 #include "uvrTetVS.h"
 #include "uvrTransferFunction.h"
+#include "uvrVTKSampleView.h"
 #include "uvrVTKVisibilityOrder.h"
 #include "uvrVTKVolumeInput.h"
 

@@ -56,7 +56,6 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   std::string RendererString;
   bool WarnedTextureBuffer = false;
   bool WarnedDepth = false;
-  bool WarnedCamera = false;
 
   void Release(vtkWindow* window)
   {
@@ -374,25 +373,16 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   // view (the window's aspect), composited with bilinear filtering.
   const float distance = this->LastImageSampleDistance;
   int width = frame.Width, height = frame.Height;
-  double aspect = 0.0;
   if (distance > 1.0f)
   {
     width = std::max(1, static_cast<int>(std::lround(frame.Width / distance)));
     height = std::max(1, static_cast<int>(std::lround(frame.Height / distance)));
-    aspect = static_cast<double>(frame.Width) / frame.Height;
   }
-  bool approximated = false;
-  if (!impl.Walk.SetCamera(frame.Camera, width, height, approximated, aspect))
+  std::string message;
+  if (!impl.Walk.SetCamera(frame.Camera, width, height, message, frame.Aspect))
   {
-    vtkErrorMacro("Degenerate camera (position on the focal point, or a zero view angle).");
+    vtkErrorMacro(<< message);
     return nullptr;
-  }
-  if (approximated && !impl.WarnedCamera)
-  {
-    vtkWarningMacro(
-      "The CPU backend does not model horizontal view angles, off-axis projections, window "
-      "centres or view shears; it renders with a plain vertical view angle.");
-    impl.WarnedCamera = true;
   }
   impl.Walk.SetFarLimitsFromViewDepths(
     frame.OpaqueDepth.empty() ? nullptr : frame.OpaqueDepth.data(), frame.Width, frame.Height);

@@ -45,8 +45,8 @@
  * the opaque depth (a texture of view depths), not by a depth test.
  *
  * Limits: the OpenGL order is exact for convex, acyclic meshes (MPVONC, the default, approximates
- * non-convex ones; see uvrMPVOSort.h); the CPU backend models no horizontal view angle,
- * off-axis projection, window centre or view shear (it warns once and renders the plain camera);
+ * non-convex ones; see uvrMPVOSort.h); both backends take the camera's projection matrix, so
+ * off-axis projections, window centres and view shears are drawn as VTK draws them;
  * composite blending only; shading is ignored. The depth buffer
  * is read back to the CPU every frame (a multisampled framebuffer cannot be read: opaque
  * geometry is then ignored, with a warning). The OpenGL backend needs geometry shaders and

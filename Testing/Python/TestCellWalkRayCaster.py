@@ -5,7 +5,8 @@ wavelet, two-point and five-point opacity, perspective and parallel views,
 including axis-aligned views of the grid-derived meshes where rays pass exactly
 through vertices and edges; the quadratic bracket (cell scalars, split into
 linear tets); non-convex meshes (SPX, a block with holes, two separate
-blocks); the camera inside the volume. Every walk must end at the boundary:
+blocks); the camera inside the volume; cameras beyond a plain look-at (a window
+centre, a view shear, a horizontal view angle on a wide image). Every walk must end at the boundary:
 no dead ends, no walk cut by the step limit. One caster kept over several
 renders follows changes to the scalars and to the points. Both CPU renderers
 (the cell walk and the marched reference) report their work: StartEvent, then
@@ -26,10 +27,10 @@ vtkObject.GlobalWarningDisplayOff()
 THRESHOLD = 50.0
 
 
-def compare(label, grid, name, opacity, camera):
+def compare(label, grid, name, opacity, camera, size=(128, 128)):
     prop = scene.standard_property(grid, opacity, name=name)
-    reference = scene.reference(grid, prop, camera, array=name)
-    image, seconds, caster = scene.cellwalk(grid, prop, camera, array=name)
+    reference = scene.reference(grid, prop, camera, size=size, array=name)
+    image, seconds, caster = scene.cellwalk(grid, prop, camera, size=size, array=name)
     psnr = scene.psnr(reference, image)
     covered = uvr.vtkVolumeImageComparison.CountMaskedPixels(reference, scene.coverage(reference))
     alpha = reference.GetPointData().GetArray("Alpha")
@@ -156,6 +157,21 @@ class TestCellWalkRayCaster(T.TestCase):
         camera.SetFocalPoint(-5.0, -3.0, -2.0)
         camera.SetClippingRange(0.05, 100.0)
         compare("wavelet, camera inside", grid, "RTData", "five-point", camera)
+
+    def test_cameras_beyond_look_at(self):
+        grid = scene.wavelet(20)
+        centred = scene.standard_camera(grid.GetBounds(), 20, 10)
+        centred.SetWindowCenter(-0.3, 0.25)
+        compare("wavelet, window centre", grid, "RTData", "five-point", centred, (144, 112))
+        sheared = scene.standard_camera(grid.GetBounds(), 20, 10)
+        sheared.SetViewShear(-0.15, 0.2, 0.0)
+        compare("wavelet, view shear", grid, "RTData", "five-point", sheared, (144, 112))
+        parallel = scene.standard_camera(grid.GetBounds(), 20, 10, True)
+        parallel.SetWindowCenter(0.2, 0.3)
+        compare("wavelet, parallel, window centre", grid, "RTData", "five-point", parallel, (144, 112))
+        horizontal = scene.standard_camera(grid.GetBounds(), 20, 10)
+        horizontal.UseHorizontalViewAngleOn()
+        compare("wavelet, horizontal view angle", grid, "RTData", "five-point", horizontal, (160, 96))
 
     def test_kept_caster_follows_changes(self):
         # One caster over several renders keeps its mesh and scalars, and must follow changes to them:

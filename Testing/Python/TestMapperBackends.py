@@ -35,6 +35,11 @@ caster, composited as a texture) and AUTO.
 12. Degenerate projections: a 10^3 wavelet seen along two axes and a face diagonal, parallel and
    perspective (vertices projecting onto edges and onto each other, tets edge-on), OPENGL with
    both projection methods, 50 dB against the marched reference.
+13. Cameras beyond a plain look-at, as ParaView's tiled displays, stereo and VR build them: a
+   window centre, a view shear, a horizontal view angle on a wide window and parallel projection
+   with a window centre (SPX, 160x112): every variant, 50 dB against the marched reference, which
+   unprojects through the camera's own composite projection matrix. The plain camera's image
+   stays far below the bar, so a backend that ignored the projection would fail.
 Cases 2-6 and 11 check the OpenGL backend with both ProjectionMethods (BACK_FACES and
 SHIRLEY_TUCHMAN); case 5 also covers SHIRLEY_TUCHMAN's fallback to back faces for the tets that
 reach the near plane.
@@ -393,6 +398,36 @@ class TestMapperBackends(T.TestCase):
                     T.figure("degenerate projections, %s: PSNR (dB)" % what, value)
                     T.check(value >= BAR and mapper.GetLastProjectionMethod() == mapper.GetProjectionMethod(),
                             "degenerate projections, %s: %.1f dB >= %.0f" % (what, value, BAR))
+
+    def test_cameras_beyond_look_at(self):
+        # 13. Window centre, view shear, horizontal view angle: the projection matrix is the camera.
+        grid, name, prop = self.grid, self.name, self.prop
+        size = (160, 112)
+        cases = []
+        centred = scene.standard_camera(grid.GetBounds())
+        centred.SetWindowCenter(0.3, -0.2)
+        cases.append(("window centre", centred))
+        sheared = scene.standard_camera(grid.GetBounds())
+        sheared.SetViewShear(0.2, -0.1, 0.0)
+        cases.append(("view shear", sheared))
+        horizontal = scene.standard_camera(grid.GetBounds())
+        horizontal.UseHorizontalViewAngleOn()
+        horizontal.SetViewAngle(40.0)
+        cases.append(("horizontal view angle", horizontal))
+        parallel = scene.standard_camera(grid.GetBounds(), parallel=True)
+        parallel.SetWindowCenter(-0.25, 0.2)
+        cases.append(("parallel, window centre", parallel))
+        for label, camera in cases:
+            reference = scene.reference(grid, prop, camera, size=size, array=name)
+            plain = scene.standard_camera(grid.GetBounds(), parallel=camera.GetParallelProjection())
+            plain_value = scene.psnr(reference, scene.reference(grid, prop, plain, size=size, array=name))
+            T.check(plain_value < 30.0, "%s: the plain camera's picture differs (%.1f dB)" % (label, plain_value))
+            for variant in VARIANTS:
+                mapper = make(variant)
+                image = scene.render_image(grid, mapper, prop, camera, array=name, size=size)
+                value = scene.psnr(reference, image)
+                T.figure("SPX, %s, %s: PSNR (dB)" % (label, variant), value)
+                T.check(value >= BAR, "SPX, %s, %s: %.1f dB >= %.0f" % (label, variant, value, BAR))
 
 
 if __name__ == "__main__":

@@ -117,7 +117,114 @@ void AddGrid(Mesh& m, const int n[3], const double o[3], double h,
   }
 }
 
-// The test's own copy of the camera conventions (vtkCamera): rays for pixel (i, j).
+// The test's own copy of the camera conventions (vtkCamera): the look-at camera, its projection
+// matrix (what vtkCamera::GetCompositeProjectionTransformMatrix gives) and the rays for pixel (i,
+// j), parametrised by the distance from the near plane.
+struct TestCamera
+{
+  double Position[3] = { 0.0, 0.0, 1.0 };
+  double FocalPoint[3] = { 0.0, 0.0, 0.0 };
+  double ViewUp[3] = { 0.0, 1.0, 0.0 };
+  double ViewAngle = 30.0; ///< vertical, degrees (perspective)
+  bool ParallelProjection = false;
+  double ParallelScale = 1.0; ///< half the viewport height in world units (parallel)
+  double ClippingRange[2] = { 0.01, 1000.01 };
+};
+
+// Unit direction of projection, right and up of a look-at camera.
+void CameraFrame(const TestCamera& c, double d[3], double r[3], double u[3])
+{
+  auto norm = [](double* v)
+  {
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k)
+    {
+      v[k] /= n;
+    }
+  };
+  for (int k = 0; k < 3; ++k)
+  {
+    d[k] = c.FocalPoint[k] - c.Position[k];
+  }
+  norm(d);
+  r[0] = d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1];
+  r[1] = d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2];
+  r[2] = d[0] * c.ViewUp[1] - d[1] * c.ViewUp[0];
+  norm(r);
+  u[0] = r[1] * d[2] - r[2] * d[1];
+  u[1] = r[2] * d[0] - r[0] * d[2];
+  u[2] = r[0] * d[1] - r[1] * d[0];
+}
+
+// Projection times view, row-major, for a w x h grid (aspect w / h), depth range [-1, 1].
+uvr::SampleView ViewOf(const TestCamera& c, int w, int h)
+{
+  double d[3], r[3], u[3];
+  CameraFrame(c, d, r, u);
+  const double n = c.ClippingRange[0], f = c.ClippingRange[1];
+  const double aspect = double(w) / h;
+  double view[16] = {};
+  for (int k = 0; k < 3; ++k)
+  {
+    view[k] = r[k];
+    view[4 + k] = u[k];
+    view[8 + k] = -d[k];
+  }
+  for (int row = 0; row < 3; ++row)
+  {
+    view[4 * row + 3] = -(view[4 * row] * c.Position[0] + view[4 * row + 1] * c.Position[1] +
+      view[4 * row + 2] * c.Position[2]);
+  }
+  view[15] = 1.0;
+  double projection[16] = {};
+  if (c.ParallelProjection)
+  {
+    projection[0] = 1.0 / (c.ParallelScale * aspect);
+    projection[5] = 1.0 / c.ParallelScale;
+    projection[10] = -2.0 / (f - n);
+    projection[11] = -(f + n) / (f - n);
+    projection[15] = 1.0;
+  }
+  else
+  {
+    const double th = std::tan(0.5 * c.ViewAngle * 3.14159265358979323846 / 180.0);
+    projection[0] = 1.0 / (th * aspect);
+    projection[5] = 1.0 / th;
+    projection[10] = -(f + n) / (f - n);
+    projection[11] = -2.0 * f * n / (f - n);
+    projection[14] = -1.0;
+  }
+  uvr::SampleView sv;
+  for (int row = 0; row < 4; ++row)
+  {
+    for (int col = 0; col < 4; ++col)
+    {
+      double sum = 0.0;
+      for (int k = 0; k < 4; ++k)
+      {
+        sum += projection[4 * row + k] * view[4 * k + col];
+      }
+      sv.ModelToNDC[4 * row + col] = sum;
+    }
+  }
+  sv.Width = w;
+  sv.Height = h;
+  sv.Parallel = c.ParallelProjection;
+  for (int k = 0; k < 3; ++k)
+  {
+    sv.ViewPoint[k] = c.ParallelProjection ? d[k] : c.Position[k];
+  }
+  return sv;
+}
+
+// The NDC depth of view depth `depth` (distance from the eye's plane along the view direction).
+double NDCDepthOf(const TestCamera& c, double depth)
+{
+  const double n = c.ClippingRange[0], f = c.ClippingRange[1];
+  return c.ParallelProjection ? (2.0 * depth - f - n) / (f - n)
+                              : (f + n) / (f - n) - 2.0 * f * n / ((f - n) * depth);
+}
+
 struct TestRay
 {
   double O[3];
@@ -126,32 +233,15 @@ struct TestRay
   double TFar;
 };
 
-TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
+TestRay MakeRay(const TestCamera& c, int w, int h, int i, int j)
 {
-  double d[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    d[k] = c.FocalPoint[k] - c.Position[k];
-  }
-  auto norm = [](double* v)
-  {
-    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    for (int k = 0; k < 3; ++k)
-    {
-      v[k] /= n;
-    }
-    return n;
-  };
-  norm(d);
-  double r[3] = { d[1] * c.ViewUp[2] - d[2] * c.ViewUp[1], d[2] * c.ViewUp[0] - d[0] * c.ViewUp[2],
-    d[0] * c.ViewUp[1] - d[1] * c.ViewUp[0] };
-  norm(r);
-  const double u[3] = { r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2],
-    r[0] * d[1] - r[1] * d[0] };
+  double d[3], r[3], u[3];
+  CameraFrame(c, d, r, u);
   const double x = 2.0 * (i + 0.5) / w - 1.0;
   const double y = 2.0 * (j + 0.5) / h - 1.0;
   const double aspect = double(w) / h;
   TestRay ray;
+  double nearDistance, farDistance; // from the eye (perspective) or its plane (parallel)
   if (c.ParallelProjection)
   {
     for (int k = 0; k < 3; ++k)
@@ -159,8 +249,8 @@ TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
       ray.O[k] = c.Position[k] + x * c.ParallelScale * aspect * r[k] + y * c.ParallelScale * u[k];
       ray.D[k] = d[k];
     }
-    ray.TNear = c.ClippingRange[0];
-    ray.TFar = c.ClippingRange[1];
+    nearDistance = c.ClippingRange[0];
+    farDistance = c.ClippingRange[1];
   }
   else
   {
@@ -170,10 +260,20 @@ TestRay MakeRay(const uvr::Camera& c, int w, int h, int i, int j)
       ray.O[k] = c.Position[k];
       ray.D[k] = d[k] + x * th * aspect * r[k] + y * th * u[k];
     }
-    const double len = norm(ray.D);
-    ray.TNear = c.ClippingRange[0] * len;
-    ray.TFar = c.ClippingRange[1] * len;
+    const double len = std::sqrt(ray.D[0] * ray.D[0] + ray.D[1] * ray.D[1] + ray.D[2] * ray.D[2]);
+    for (int k = 0; k < 3; ++k)
+    {
+      ray.D[k] /= len;
+    }
+    nearDistance = c.ClippingRange[0] * len;
+    farDistance = c.ClippingRange[1] * len;
   }
+  for (int k = 0; k < 3; ++k)
+  {
+    ray.O[k] += nearDistance * ray.D[k];
+  }
+  ray.TNear = 0.0;
+  ray.TFar = farDistance - nearDistance;
   return ray;
 }
 
@@ -212,9 +312,9 @@ uvr::TransferFunction Constant(double tau)
   return tf;
 }
 
-uvr::Camera Parallel(const double eye[3], const double focal[3], const double up[3], double scale)
+TestCamera Parallel(const double eye[3], const double focal[3], const double up[3], double scale)
 {
-  uvr::Camera c;
+  TestCamera c;
   for (int k = 0; k < 3; ++k)
   {
     c.Position[k] = eye[k];
@@ -237,13 +337,13 @@ bool CleanStats(const uvr::RayCastStats& s, const char* what)
 // Every pixel against 1 - exp(-tau L) for the analytic chord through the box. Rays lying exactly in
 // the box's boundary planes (onBoundary) may count as inside or outside, but must be all or
 // nothing.
-void CheckUniformBox(const Mesh& m, const uvr::Camera& cam, int w, int h, double tau,
+void CheckUniformBox(const Mesh& m, const TestCamera& cam, int w, int h, double tau,
   const double lo[3], const double hi[3], const char* what)
 {
   uvr::CellWalkRayCaster rc;
   rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
   rc.SetTransferFunction(Constant(tau));
-  Check(rc.SetCamera(cam, w, h), "SetCamera accepts the camera");
+  Check(rc.SetView(ViewOf(cam, w, h)), "SetCamera accepts the camera");
   std::vector<float> image;
   std::vector<float> volume;
   uvr::RayCastStats stats = rc.Render(image, &volume);
@@ -336,11 +436,11 @@ void TestDiagonalView()
     uvr::CellWalkRayCaster rc;
     rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
     rc.SetTransferFunction(Constant(1.1));
-    rc.SetCamera(Parallel(eye, focal, up, 1.0), 33, 33);
+    rc.SetView(ViewOf(Parallel(eye, focal, up, 1.0), 33, 33));
     Check(std::abs(rc.CastPixel(16, 16).A - -std::expm1(-1.1 * std::sqrt(3.0))) < 1e-6,
       "diagonal ray: chord sqrt(3)", rc.CastPixel(16, 16).A, -std::expm1(-1.1 * std::sqrt(3.0)));
     // A general perspective view.
-    uvr::Camera c;
+    TestCamera c;
     const double e2[3] = { 2.3, -1.4, 1.9 };
     for (int k = 0; k < 3; ++k)
     {
@@ -379,7 +479,7 @@ void TestNonConvex()
   {
     const double eye[3] = { 0.375, 0.375, dir < 0 ? 8.0 : -5.0 };
     const double focal[3] = { 0.375, 0.375, 1.5 };
-    rc.SetCamera(Parallel(eye, focal, up, 1.0), 8, 8);
+    rc.SetView(ViewOf(Parallel(eye, focal, up, 1.0), 8, 8));
     uvr::RGBA want = dir < 0 ? b : a;
     uvr::CompositeFrontToBack(want, dir < 0 ? a : b);
     uvr::RayCastStats stats;
@@ -406,7 +506,7 @@ void TestNonConvex()
   rc2.SetTransferFunction(Constant(tau));
   const double eye[3] = { 1.0, 0.5, 9.0 };
   const double focal[3] = { 1.0, 0.5, 0.0 };
-  rc2.SetCamera(Parallel(eye, focal, up, 1.0), 16, 8); // x = i/8 - 0.875 + 1
+  rc2.SetView(ViewOf(Parallel(eye, focal, up, 1.0), 16, 8)); // x = i/8 - 0.875 + 1
   uvr::RayCastStats stats;
   for (int i = 0; i < 16; ++i)
   {
@@ -436,7 +536,7 @@ void TestLinearField()
   tf.AddNode(0.0, 0.2, 0.3, 0.8, 0.5);
   tf.AddNode(0.8, 0.9, 0.9, 0.9, 4.0);
   tf.AddNode(1.7, 0.8, 0.1, 0.1, 1.0);
-  uvr::Camera cam;
+  TestCamera cam;
   const double eye[3] = { 2.2, 1.6, 2.9 };
   for (int k = 0; k < 3; ++k)
   {
@@ -453,7 +553,7 @@ void TestLinearField()
     rc.SetTransferFunction(tf);
     rc.SetIntegrationMode(mode);
     rc.SetTerminationAlpha(2.0); // no early termination: compare the full integral
-    rc.SetCamera(cam, w, h);
+    rc.SetView(ViewOf(cam, w, h));
     uvr::RayCastStats stats;
     int covered = 0;
     for (int j = 0; j < h; ++j)
@@ -504,7 +604,7 @@ void TestEyeInside()
   const int dims[3] = { 2, 2, 2 };
   AddGrid(m, dims, lo, 0.5, [](const double*) { return 0.5; });
   m.BuildNeighbors();
-  uvr::Camera cam;
+  TestCamera cam;
   const double eye[3] = { 0.4, 0.45, 0.55 };
   const double focal[3] = { 0.9, 0.6, 0.2 };
   for (int k = 0; k < 3; ++k)
@@ -517,7 +617,7 @@ void TestEyeInside()
   cam.ClippingRange[1] = 50.0;
   CheckUniformBox(m, cam, 17, 13, 1.7, lo, hi, "eye inside: chord from the near plane");
   // The eye exactly on a grid vertex, looking along an axis; and a far plane inside the cube.
-  uvr::Camera c2;
+  TestCamera c2;
   const double e2[3] = { 0.5, 0.5, 0.5 };
   for (int k = 0; k < 3; ++k)
   {
@@ -533,7 +633,7 @@ void TestEyeInside()
   const double up[3] = { 0, 1, 0 };
   const double pfocal[3] = { 0.375, 0.375, 0.0 };
   const double peye[3] = { 0.375, 0.375, 0.5 };
-  uvr::Camera pc = Parallel(peye, pfocal, up, 1.0);
+  TestCamera pc = Parallel(peye, pfocal, up, 1.0);
   pc.ClippingRange[0] = 0.2;
   CheckUniformBox(m, pc, 8, 8, 1.7, lo, hi, "parallel, near plane inside");
 }
@@ -612,7 +712,7 @@ void TestImageAndTermination()
   const double up[3] = { 0, 1, 0 };
   const double eye[3] = { 0.375, 0.375, 5.0 };
   const double focal[3] = { 0.375, 0.375, 0.0 };
-  rc.SetCamera(Parallel(eye, focal, up, 1.0), 8, 8);
+  rc.SetView(ViewOf(Parallel(eye, focal, up, 1.0), 8, 8));
   std::vector<float> image;
   std::vector<float> volume;
   rc.Render(image, &volume);
@@ -641,14 +741,15 @@ void TestImageAndTermination()
   Check(stats.EarlyTerminations == 1, "thick: the ray terminated early",
     double(stats.EarlyTerminations), 1);
   // Degenerate cameras are refused.
-  uvr::Camera bad = Parallel(eye, eye, up, 1.0);
-  Check(!rc.SetCamera(bad, 8, 8), "eye == focal point is refused");
-  Check(!rc.SetCamera(Parallel(eye, focal, up, 1.0), 0, 8), "zero width is refused");
+  TestCamera bad = Parallel(eye, eye, up, 1.0);
+  Check(
+    !rc.SetView(ViewOf(bad, 8, 8)), "a view with no direction (eye on the focal point) is refused");
+  Check(!rc.SetView(ViewOf(Parallel(eye, focal, up, 1.0), 0, 8)), "zero width is refused");
 }
 
 // Per-pixel far limits (opaque geometry): a limit halfway along each pixel's chord through a
 // uniform cube halves its optical depth exactly, in parallel and perspective views; limits before
-// the entry empty the pixel, limits beyond the exit and NaN change nothing; DistanceOfViewDepth
+// the entry empty the pixel, limits beyond the exit and NaN change nothing; DistanceOfDepth
 // agrees with the test's own rays. A NaN scalar makes its tets transparent.
 void TestFarLimits()
 {
@@ -659,7 +760,7 @@ void TestFarLimits()
   AddGrid(m, dims, lo, 1.0 / 3, [](const double*) { return 0.5; });
   m.BuildNeighbors();
   const double tau = 1.7;
-  uvr::Camera perspective;
+  TestCamera perspective;
   const double eye[3] = { 2.6, 1.9, 3.1 };
   const double up[3] = { 0, 0, 1 };
   for (int k = 0; k < 3; ++k)
@@ -670,8 +771,8 @@ void TestFarLimits()
   }
   perspective.ClippingRange[0] = 0.5;
   perspective.ClippingRange[1] = 20.0;
-  uvr::Camera parallel = Parallel(eye, perspective.FocalPoint, up, 0.9);
-  for (const uvr::Camera& cam : { perspective, parallel })
+  TestCamera parallel = Parallel(eye, perspective.FocalPoint, up, 0.9);
+  for (const TestCamera& cam : { perspective, parallel })
   {
     const int w = 23;
     const int h = 19;
@@ -679,7 +780,7 @@ void TestFarLimits()
     rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
     rc.SetTransferFunction(Constant(tau));
     rc.SetTerminationAlpha(1.0);
-    Check(rc.SetCamera(cam, w, h), "far limits: SetCamera");
+    Check(rc.SetView(ViewOf(cam, w, h)), "far limits: SetCamera");
     std::vector<float> half(static_cast<std::size_t>(w) * h);
     std::vector<float> before(half.size());
     std::vector<float> beyond(half.size());
@@ -700,20 +801,16 @@ void TestFarLimits()
         half[p] = static_cast<float>(hit ? 0.5 * (t0 + t1) : 1.0);
         before[p] = static_cast<float>(hit ? t0 - 0.01 : 1.0);
         beyond[p] = static_cast<float>(hit ? t1 + 0.01 : 1.0);
-        // The kernel's depth conversion against the test's ray: view depth = t * (D . view
-        // direction).
-        double vd[3];
-        double n = 0.0;
-        for (int k = 0; k < 3; ++k)
-        {
-          vd[k] = cam.FocalPoint[k] - cam.Position[k];
-          n += vd[k] * vd[k];
-        }
-        n = std::sqrt(n);
-        const double cosine = (ray.D[0] * vd[0] + ray.D[1] * vd[1] + ray.D[2] * vd[2]) / n;
+        // The kernel's depth conversion against the test's ray: the point at distance t from the
+        // near plane lies at view depth (near distance + t) * (D . view direction).
+        double vd[3], r[3], u[3];
+        CameraFrame(cam, vd, r, u);
+        const double cosine = ray.D[0] * vd[0] + ray.D[1] * vd[1] + ray.D[2] * vd[2];
+        const double nearDistance = cam.ClippingRange[0] / (cam.ParallelProjection ? 1.0 : cosine);
         const double t = 2.5;
-        Check(std::abs(rc.DistanceOfViewDepth(i, j, t * cosine) - t) < 1e-12, "DistanceOfViewDepth",
-          rc.DistanceOfViewDepth(i, j, t * cosine), t);
+        const double z = NDCDepthOf(cam, (nearDistance + t) * cosine);
+        Check(std::abs(rc.DistanceOfDepth(i, j, z) - t) < 1e-9, "DistanceOfDepth",
+          rc.DistanceOfDepth(i, j, z), t);
       }
     }
     Check(covered > w * h / 8, "far limits: the view covers pixels", covered, w * h / 8);
@@ -765,7 +862,7 @@ void TestFarLimits()
   const double eyeZ[3] = { 0.5, 0.5, 5.0 };
   const double focalZ[3] = { 0.5, 0.5, 0.0 };
   const double upY[3] = { 0, 1, 0 };
-  rc.SetCamera(Parallel(eyeZ, focalZ, upY, 0.5), 16, 16);
+  rc.SetView(ViewOf(Parallel(eyeZ, focalZ, upY, 0.5), 16, 16));
   std::vector<float> image;
   rc.Render(image);
   bool finite = true;
@@ -807,8 +904,8 @@ void TestSeams()
     uvr::CellWalkRayCaster rc;
     rc.SetMesh(m.View(), neighbors, m.Scalars.data(), joined);
     rc.SetTransferFunction(tf);
-    rc.SetCamera(
-      Parallel(eye, focal, up, 1.2), 17, 17); // odd: the middle rows run in the cube faces
+    rc.SetView(
+      ViewOf(Parallel(eye, focal, up, 1.2), 17, 17)); // odd: the middle rows run in the cube faces
     return rc.Render(image);
   };
   Mesh merged;
@@ -896,7 +993,7 @@ void Bench()
   uvr::CellWalkRayCaster rc;
   rc.SetMesh(m.View(), m.Neighbors, m.Scalars.data());
   rc.SetTransferFunction(tf);
-  uvr::Camera cam;
+  TestCamera cam;
   const double eye[3] = { 2.2, 1.6, 2.9 };
   for (int k = 0; k < 3; ++k)
   {
@@ -905,7 +1002,7 @@ void Bench()
   }
   std::vector<float> image;
   const auto t0 = std::chrono::steady_clock::now();
-  rc.SetCamera(cam, 64, 64);
+  rc.SetView(ViewOf(cam, 64, 64));
   const auto t1 = std::chrono::steady_clock::now();
   const uvr::RayCastStats s = rc.Render(image);
   const auto t2 = std::chrono::steady_clock::now();
@@ -951,7 +1048,7 @@ void TestTetVisibility()
   const double up[3] = { 0, 1, 0 };
   const double eye[3] = { 3.0, 2.0, 4.0 };
   const double focal[3] = { 0.5, 0.5, 0.5 };
-  uvr::Camera cam;
+  TestCamera cam;
   for (int k = 0; k < 3; ++k)
   {
     cam.Position[k] = eye[k];
@@ -960,7 +1057,7 @@ void TestTetVisibility()
   }
   cam.ClippingRange[0] = 0.1;
   cam.ClippingRange[1] = 100.0;
-  Check(rc.SetCamera(cam, 24, 24), "SetCamera accepts the camera");
+  Check(rc.SetView(ViewOf(cam, 24, 24)), "SetCamera accepts the camera");
   std::vector<float> all, masked, empty;
   rc.Render(all);
   rc.SetTetVisibility(visible.data());
