@@ -13,6 +13,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -33,36 +34,127 @@ std::string NotATetrahedron(vtkIdType cell, int type)
 
 }
 
-vtkMTimeType GeometryModificationTime(vtkDataSet* data)
+namespace
 {
-  // MTimes are global and increasing, so a new object at a freed address has a newer time.
-  // A grid's own GetMTime includes its point and cell data: new scalars (a time step) would
-  // rebuild the adjacency. Its geometry is its own time (SetPoints, SetCells, Modified), its
-  // points' and its connectivity's; other data sets keep the whole GetMTime.
+// The parts of an unstructured grid's geometry: points, connectivity, cell types, polyhedron
+// faces and their locations (a part is empty where the grid has none).
+std::vector<GeometrySnapshot::Part> GeometryParts(vtkUnstructuredGrid* grid)
+{
+  std::vector<GeometrySnapshot::Part> parts(5);
+  auto add =
+    [](GeometrySnapshot::Part& part, vtkObject* holder, std::initializer_list<vtkDataArray*> arrays)
+  {
+    if (!holder)
+    {
+      return;
+    }
+    part.Holder = holder;
+    part.HolderTime = holder->GetMTime();
+    for (vtkDataArray* array : arrays)
+    {
+      part.Arrays.emplace_back(array);
+      part.ArrayTimes.push_back(array ? array->GetMTime() : 0);
+    }
+  };
+  vtkPoints* points = grid->GetPoints();
+  add(parts[0], points, { points ? points->GetData() : nullptr });
+  vtkCellArray* cells = grid->GetCells();
+  add(parts[1], cells,
+    { cells ? cells->GetOffsetsArray() : nullptr,
+      cells ? cells->GetConnectivityArray() : nullptr });
+  add(parts[2], grid->GetCellTypesArray(), { grid->GetCellTypesArray() });
+  add(parts[3], grid->GetFaces(), { grid->GetFaces() });
+  add(parts[4], grid->GetFaceLocations(), { grid->GetFaceLocations() });
+  return parts;
+}
+
+// Whether an array now holds what `held` held when taken: the same array unchanged, or another
+// with equal values.
+bool SameValues(vtkDataArray* now, vtkDataArray* held, vtkMTimeType heldTime)
+{
+  if (now == held)
+  {
+    return !now || now->GetMTime() == heldTime;
+  }
+  if (!now || !held || now->GetDataType() != held->GetDataType() ||
+    now->GetNumberOfComponents() != held->GetNumberOfComponents() ||
+    now->GetNumberOfTuples() != held->GetNumberOfTuples() || !now->HasStandardMemoryLayout() ||
+    !held->HasStandardMemoryLayout() || held->GetMTime() != heldTime)
+  {
+    return false;
+  }
+  const std::size_t bytes =
+    static_cast<std::size_t>(now->GetNumberOfValues()) * now->GetDataTypeSize();
+  return bytes == 0 || std::memcmp(now->GetVoidPointer(0), held->GetVoidPointer(0), bytes) == 0;
+}
+}
+
+void GeometrySnapshot::Clear()
+{
+  this->Parts.clear();
+  this->Other = nullptr;
+  this->OtherTime = 0;
+}
+
+void GeometrySnapshot::Take(vtkDataSet* data)
+{
+  this->Clear();
   auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
-  vtkMTimeType time = grid ? grid->vtkDataObject::GetMTime() : data->GetMTime();
   if (grid)
   {
-    if (grid->GetPoints())
+    this->Parts = GeometryParts(grid);
+  }
+  else
+  {
+    this->Other = data;
+    this->OtherTime = data ? data->GetMTime() : 0;
+  }
+}
+
+bool GeometrySnapshot::Same(vtkDataSet* data) const
+{
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
+  if (!grid)
+  {
+    // MTimes are global and increasing, so a new object at a freed address has a newer time.
+    return data && this->Parts.empty() && data == this->Other &&
+      data->GetMTime() == this->OtherTime;
+  }
+  if (this->Parts.empty())
+  {
+    return false;
+  }
+  const std::vector<Part> now = GeometryParts(grid);
+  for (std::size_t k = 0; k < now.size(); ++k)
+  {
+    const Part& held = this->Parts[k];
+    if (now[k].Holder == held.Holder)
     {
-      time = std::max(time, grid->GetPoints()->GetMTime());
+      // The same holder: unchanged unless modified since (an in-place edit then Modified()).
+      if (now[k].HolderTime != held.HolderTime)
+      {
+        return false;
+      }
+      continue;
     }
-    if (grid->GetCells())
+    if (now[k].Arrays.size() != held.Arrays.size())
     {
-      time = std::max(time, grid->GetCells()->GetMTime());
+      return false;
     }
-    if (grid->GetCellTypesArray())
+    for (std::size_t a = 0; a < held.Arrays.size(); ++a)
     {
-      time = std::max(time, grid->GetCellTypesArray()->GetMTime());
+      if (!SameValues(now[k].Arrays[a], held.Arrays[a], held.ArrayTimes[a]))
+      {
+        return false;
+      }
     }
   }
-  return time;
+  return true;
 }
 
 void VTKTetMesh::Clear()
 {
-  this->Data = nullptr;
-  this->Time = 0;
+  this->Geometry.Clear();
   this->PointCoordinates.clear();
   this->Tets.clear();
 }
@@ -83,9 +175,9 @@ bool VTKTetMesh::Update(vtkDataSet* data)
     this->Message = "No input.";
     return false;
   }
-  const vtkMTimeType time = GeometryModificationTime(data);
-  if (this->Data == data && this->Time == time)
+  if (this->Geometry.Same(data))
   {
+    this->Geometry.Take(data); // equal contents: the next frame compares by identity
     return true;
   }
   this->Clear();
@@ -144,8 +236,7 @@ bool VTKTetMesh::Update(vtkDataSet* data)
     return false;
   }
   this->BuildTime = vtkTimerLog::GetUniversalTime() - start;
-  this->Data = data;
-  this->Time = time;
+  this->Geometry.Take(data);
   this->Rebuilt = true;
   this->Message.clear();
   return true;

@@ -9,6 +9,8 @@
 #include "uvrFaceAdjacency.h"
 #include "uvrTetMesh.h"
 
+#include "vtkDataArray.h"
+#include "vtkSmartPointer.h"
 #include "vtkType.h"
 
 #include <cstdint>
@@ -19,10 +21,34 @@ class vtkDataSet;
 
 namespace uvr
 {
-/// The time of a data set's geometry: for an unstructured grid the latest of its own time, its
-/// points', its connectivity's and its cell types' (not its point and cell data: new scalars,
-/// a time step, leave the mesh as it is); for other data sets their whole GetMTime.
-UVRRENDERING_EXPORT vtkMTimeType GeometryModificationTime(vtkDataSet* data);
+/// What a mesh's geometry was taken from, to tell whether a later data set has the same: for an
+/// unstructured grid its points, connectivity, cell types and polyhedron faces, held by reference
+/// with their times; for other data sets the object and its whole GetMTime. Same() holds for the
+/// same arrays unchanged and for other arrays with equal contents (a reader's next time step reads
+/// the same points and cells anew; ParaView hands them over in a new object), so new point or cell
+/// data alone never counts as a new mesh. An array changed in place (a newer time) does.
+class UVRRENDERING_EXPORT GeometrySnapshot
+{
+public:
+  void Take(vtkDataSet* data);
+  bool Same(vtkDataSet* data) const;
+  void Clear();
+
+  /// One part of the geometry: the object that holds it (vtkPoints, vtkCellArray, an array) and
+  /// the arrays its values are in, each with its time when taken.
+  struct Part
+  {
+    vtkSmartPointer<vtkObject> Holder;
+    vtkMTimeType HolderTime = 0;
+    std::vector<vtkSmartPointer<vtkDataArray>> Arrays;
+    std::vector<vtkMTimeType> ArrayTimes;
+  };
+
+private:
+  std::vector<Part> Parts;
+  vtkDataSet* Other = nullptr; ///< not an unstructured grid: identity only, with OtherTime
+  vtkMTimeType OtherTime = 0;
+};
 
 class UVRRENDERING_EXPORT VTKTetMesh
 {
@@ -54,8 +80,7 @@ public:
   std::string Warnings() const;
 
 private:
-  vtkDataSet* Data = nullptr;
-  vtkMTimeType Time = 0;
+  GeometrySnapshot Geometry;
   bool Rebuilt = false;
   double BuildTime = 0.0;
   std::vector<double> PointCoordinates;

@@ -143,9 +143,8 @@ bool VTKVolumeInput::UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra)
     // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the cells or
     // the points change; a time step (new point or cell data on the same cells) keeps the split
     // and hands it the new data.
-    const vtkMTimeType geometry = GeometryModificationTime(input);
     const vtkMTimeType whole = input->GetMTime();
-    const bool sameCells = this->SplitSource == input && this->SplitGeometryTime == geometry;
+    const bool sameCells = this->Split && this->SplitGeometry.Same(input);
     if (!sameCells || (this->SplitTime != whole && !PassAttributes(input, this->Split)))
     {
       vtkNew<vtkTimerLog> timer;
@@ -154,12 +153,11 @@ bool VTKVolumeInput::UpdateMesh(vtkDataSet* input, bool splitNonTetrahedra)
       split->SetInputData(input);
       split->Update();
       this->Split = split->GetOutput();
-      this->SplitSource = input;
-      this->SplitGeometryTime = geometry;
       this->SplitReport = split->GetReport();
       timer->StopTimer();
       this->SplitSeconds = timer->GetElapsedTime();
     }
+    this->SplitGeometry.Take(input); // equal contents: the next frame compares by identity
     this->SplitTime = whole;
     tetrahedra = this->Split;
   }

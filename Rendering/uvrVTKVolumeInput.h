@@ -80,10 +80,8 @@ private:
   VTKTetMesh Mesh;
   vtkDataSet* Tetrahedra = nullptr;
   vtkSmartPointer<vtkUnstructuredGrid> Split;
-  vtkDataSet* SplitSource = nullptr; ///< identity only, with the times below
-  vtkMTimeType SplitGeometryTime =
-    0;                        ///< of the input's cells and points (GeometryModificationTime)
-  vtkMTimeType SplitTime = 0; ///< of the whole input, data included, when last passed on
+  GeometrySnapshot SplitGeometry; ///< of the input the split was made from
+  vtkMTimeType SplitTime = 0;     ///< of the whole input, data included, when last passed on
   double SplitSeconds = 0.0;
   std::uint64_t MeshVersion = 0;
 

@@ -6,7 +6,10 @@ UVR's mapper on hexahedra (split crack-free inside the mapper), CPU backend:
    image a fresh mapper gives for the new values, bit for bit;
 2. the same for cell scalars (the split's tets take their cell's new value);
 3. moved points do split again;
-4. a mesh whose split adds points (a polyhedron's centre) splits again on a time step, since those
+4. a reader's next step: a new grid object whose points and cells are copies (new arrays, the same
+   values) with new scalars keeps the split and the adjacency, for hexahedra and for tetrahedra,
+   and gives the fresh mapper's image; the same copies with one point moved split again;
+5. a mesh whose split adds points (a polyhedron's centre) splits again on a time step, since those
    points' values come from the split, and still gives the fresh mapper's image.
 """
 import uvrtesting as T
@@ -108,6 +111,33 @@ class TestTimeSteps(T.TestCase):
         image(window, camera, times)
         T.check(times[0] > 0 and times[1] > 0, "moved points: split and adjacency again")
         window.close()
+
+    def test_next_step_in_new_objects(self):
+        for label, grid in (("hexahedra", scene.wavelet(10, tetrahedralize=False)), ("tetrahedra", scene.wavelet(10))):
+            prop = scene.standard_property(grid, name="RTData")
+            camera = scene.standard_camera(grid.GetBounds())
+            mapper = scene.make_mapper("uvr")
+            mapper.SetBackendToCPU()
+            window = scene.Window(grid, mapper, prop, size=SIZE, array="RTData")
+            image(window, camera)
+            for moved in (False, True):
+                step = vtkUnstructuredGrid()
+                step.DeepCopy(grid)  # new points, cells and types arrays with the same values
+                new_values(step, "RTData", "point", 0.8, 5.0, in_place=False)
+                if moved:
+                    step.GetPoints().SetPoint(7, *[c + 0.01 for c in step.GetPoints().GetPoint(7)])
+                mapper.SetInputData(step)
+                times = []
+                frame = image(window, camera, times)
+                if moved:
+                    T.check(times[1] > 0, "%s: a moved point in the next step's copies builds the mesh "
+                            "again (split %.3f s, adjacency %.3f s)" % (label, times[0], times[1]))
+                else:
+                    T.check(times == [0.0, 0.0], "%s: the next step in new objects keeps the split and "
+                            "adjacency (split %.3f s, adjacency %.3f s)" % (label, times[0], times[1]))
+                T.check((frame == fresh_image(step, "RTData", "point", prop, camera)).all(),
+                        "%s, %s: the fresh mapper's image, bit for bit" % (label, "moved" if moved else "same mesh"))
+            window.close()
 
     def test_split_with_added_points(self):
         grid = data.read(T.data("polyhedron2pieces.vtu"))
