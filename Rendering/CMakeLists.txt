@@ -3,7 +3,7 @@ set(classes
   vtkMarchedVolumeReference
   vtkMPVOVisibilitySort
   vtkVolumeImageComparison
-  vtkVolumeImageRenderer)
+  vtkVolumeRayCaster)
 
 # uvrVTK*: one adapter per idea between VTK's objects and the kernels (the volume input, the cell
 # walk's set-up, scalars, transfer functions, the mesh cache), shared with UVR::RenderingOpenGL2

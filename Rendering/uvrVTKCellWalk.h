@@ -46,7 +46,7 @@ public:
   /// Per-pixel far limits (one value a pixel, row 0 at the bottom, of the grid given to
   /// SetCamera; kept here until the next call): view depths of an opaque surface (a depth buffer
   /// read back and converted by the camera's projection; +inf where none), or distances along each
-  /// ray from the near plane (vtkVolumeImageRenderer's OpaqueDistance; +inf and NaN where none).
+  /// ray from the near plane (vtkVolumeRayCaster's OpaqueDistance; +inf and NaN where none).
   /// nullptr clears them. The view depths may be of a finer grid (depthWidth x depthHeight; 0: the
   /// camera's): each ray then takes the depth of the pixel its centre falls in.
   void SetFarLimitsFromViewDepths(const float* depths, int depthWidth = 0, int depthHeight = 0);

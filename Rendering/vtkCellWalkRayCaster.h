@@ -11,7 +11,7 @@
  * Moreland and Angel's Psi in closed form). Same optical model as VTK's ray
  * caster: attenuation = opacity / ScalarOpacityUnitDistance. Rays start at the
  * near plane, so a camera inside the volume works; rays end at OpaqueDistance
- * (see vtkVolumeImageRenderer) where opaque geometry stops them. Threads:
+ * (see vtkVolumeRayCaster) where opaque geometry stops them. Threads:
  * vtkSMPTools over 16x16 tiles. No OpenGL and no display.
  *
  * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with
@@ -22,15 +22,15 @@
 #define vtkCellWalkRayCaster_h
 
 #include "uvrRenderingModule.h"
-#include "vtkVolumeImageRenderer.h"
+#include "vtkVolumeRayCaster.h"
 
 #include <memory>
 
-class UVRRENDERING_EXPORT vtkCellWalkRayCaster : public vtkVolumeImageRenderer
+class UVRRENDERING_EXPORT vtkCellWalkRayCaster : public vtkVolumeRayCaster
 {
 public:
   static vtkCellWalkRayCaster* New();
-  vtkTypeMacro(vtkCellWalkRayCaster, vtkVolumeImageRenderer);
+  vtkTypeMacro(vtkCellWalkRayCaster, vtkVolumeRayCaster);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum IntegrationModes

@@ -175,7 +175,7 @@ public:
   vtkGetMacro(RayCheckHits, vtkIdType);
 
   /// Threads vtkSMPTools had for the last InitTraversal() (every core by default: see
-  /// vtkVolumeImageRenderer).
+  /// vtkVolumeRayCaster).
   vtkGetMacro(LastNumberOfThreads, int);
 
 protected:

@@ -20,19 +20,19 @@
  * "Coverage" (1 where the ray met a cell). Row 0 is the bottom row, as VTK
  * reads back a render window.
  *
- * Opaque geometry: OpaqueDistance (see vtkVolumeImageRenderer).
+ * Opaque geometry: OpaqueDistance (see vtkVolumeRayCaster).
  */
 #ifndef vtkMarchedVolumeReference_h
 #define vtkMarchedVolumeReference_h
 
 #include "uvrRenderingModule.h"
-#include "vtkVolumeImageRenderer.h"
+#include "vtkVolumeRayCaster.h"
 
-class UVRRENDERING_EXPORT vtkMarchedVolumeReference : public vtkVolumeImageRenderer
+class UVRRENDERING_EXPORT vtkMarchedVolumeReference : public vtkVolumeRayCaster
 {
 public:
   static vtkMarchedVolumeReference* New();
-  vtkTypeMacro(vtkMarchedVolumeReference, vtkVolumeImageRenderer);
+  vtkTypeMacro(vtkMarchedVolumeReference, vtkVolumeRayCaster);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

@@ -2,7 +2,7 @@
 // and optionally that its boundary is exactly a given triangulated input boundary.
 //
 // Faces are matched by sorting (sorted id triple keys), so the result is deterministic and the cost
-// is one sort of 4 keys per tet (1M tets well under 2 s in an optimized build). Triangles are
+// is one sort of 4 keys per tet. Triangles are
 // compared by their vertex ids, not their geometry: a T-junction or a face split differently by two
 // neighbours is a crack even when no gap is visible. Orientation signs are exact (CGAL).
 #ifndef uvrTetMeshVerifier_h

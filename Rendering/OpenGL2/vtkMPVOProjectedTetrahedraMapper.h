@@ -234,7 +234,7 @@ public:
   /// in a frame where they changed (or the context did).
   vtkGetMacro(LastUploadBytes, vtkIdType);
 
-  /// Threads vtkSMPTools had for the last Render() (see vtkVolumeImageRenderer: every core by
+  /// Threads vtkSMPTools had for the last Render() (see vtkVolumeRayCaster: every core by
   /// default, the user's backend when one is chosen).
   vtkGetMacro(LastNumberOfThreads, int);
 

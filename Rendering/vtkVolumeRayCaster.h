@@ -1,27 +1,28 @@
 /**
- * @class   vtkVolumeImageRenderer
- * @brief   Base of UVR's CPU renderers: an image of an unstructured volume, no render window.
+ * @class   vtkVolumeRayCaster
+ * @brief   Base of UVR's CPU ray casters: an image algorithm that draws an unstructured volume
+ *          without a render window.
  *
- * Holds what every CPU renderer of UVR needs: the mesh, the volume property,
- * the camera, the image size, the background and the scalar array; Render()
- * checks them and calls the subclass. Output: a vtkImageData of Size with
- * point scalars "RGB" (float, composited over Background) and "Alpha" (the
- * volume's accumulated opacity); row 0 is the bottom row, as VTK reads back a
- * render window. No OpenGL and no X server are involved, so these renderers
- * run with no display at all.
+ * Input (port 0): any vtkDataSet with 3D cells (a subclass may ask for tetrahedra), by
+ * SetInputData or SetInputConnection. Output: a vtkImageData of Size with point scalars "RGB"
+ * (float, composited over Background) and "Alpha" (the volume's accumulated opacity); row 0 is
+ * the bottom row, as VTK reads back a render window. The volume property, the camera and the
+ * opaque distances are parameters, not inputs: a change of any of them (or of its transfer
+ * functions) makes the next Update draw again. Render() draws now, whatever changed. No OpenGL and
+ * no X server are involved, so these run with no display at all.
  *
- * Opaque geometry: SetOpaqueDistance gives per-pixel distances along each ray,
- * from its start on the near plane, at which an opaque surface stops it
- * (VTK_DOUBLE_MAX, +inf or NaN where there is none); the volume is integrated
- * exactly up to there, as a ray caster draws a volume around opaque props.
+ * Opaque geometry: SetOpaqueDistance gives per-pixel distances along each ray, from its start on
+ * the near plane, at which an opaque surface stops it (VTK_DOUBLE_MAX, +inf or NaN where there is
+ * none); the volume is integrated exactly up to there, as a ray caster draws a volume around
+ * opaque props.
  *
  * Subclasses: vtkMarchedVolumeReference (the slow oracle), vtkCellWalkRayCaster (exact, fast).
  */
-#ifndef vtkVolumeImageRenderer_h
-#define vtkVolumeImageRenderer_h
+#ifndef vtkVolumeRayCaster_h
+#define vtkVolumeRayCaster_h
 
 #include "uvrRenderingModule.h"
-#include "vtkObject.h"
+#include "vtkImageAlgorithm.h"
 #include "vtkSmartPointer.h"
 
 #include <functional>
@@ -34,15 +35,11 @@ class vtkDataSet;
 class vtkImageData;
 class vtkVolumeProperty;
 
-class UVRRENDERING_EXPORT vtkVolumeImageRenderer : public vtkObject
+class UVRRENDERING_EXPORT vtkVolumeRayCaster : public vtkImageAlgorithm
 {
 public:
-  vtkTypeMacro(vtkVolumeImageRenderer, vtkObject);
+  vtkTypeMacro(vtkVolumeRayCaster, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  /// The mesh: any vtkDataSet with 3D cells (a subclass may ask for tetrahedra).
-  void SetInputData(vtkDataSet* input);
-  vtkDataSet* GetInput();
 
   void SetVolumeProperty(vtkVolumeProperty* property);
   vtkVolumeProperty* GetVolumeProperty();
@@ -82,29 +79,29 @@ public:
   vtkImageData* GetOpaqueDistance();
   ///@}
 
-  /// Render the image. Returns false, with an error message, on unusable input. Invokes
-  /// StartEvent, ProgressEvent (call data: a double, the fraction of the image done, rising to
-  /// 1; GetProgress says the same) between bands of the image, and EndEvent, all from the
-  /// calling thread.
+  /// Draws the image now (Modified, then Update). Returns false, with an error message, on
+  /// unusable input. As every VTK algorithm it invokes StartEvent, ProgressEvent (call data: a
+  /// double, the fraction of the image done, rising to 1; GetProgress says the same) between
+  /// bands of the image, and EndEvent, all from the calling thread.
   bool Render();
 
-  /// The fraction of the image the current or last Render() has done.
-  vtkGetMacro(Progress, double);
+  /// Whether the last execution drew an image (false: an error message said why).
+  vtkGetMacro(LastRenderSucceeded, bool);
 
-  /// The image of the last successful Render().
-  vtkImageData* GetOutput();
+  /// Includes the volume property's, the camera's and the opaque distances' times.
+  vtkMTimeType GetMTime() override;
 
-  /// Seconds the last Render() took.
+  /// Seconds the last execution took.
   vtkGetMacro(LastRenderTime, double);
 
-  /// Threads vtkSMPTools had for the last Render(). UVR uses every core by default: on VTK's
+  /// Threads vtkSMPTools had for the last execution. UVR uses every core by default: on VTK's
   /// default Sequential backend, with VTK_SMP_BACKEND_IN_USE unset, it renders on STDThread in a
   /// local scope (uvrSMPScope.h); any backend the user chose is used as it is.
   vtkGetMacro(LastNumberOfThreads, int);
 
 protected:
-  vtkVolumeImageRenderer();
-  ~vtkVolumeImageRenderer() override;
+  vtkVolumeRayCaster();
+  ~vtkVolumeRayCaster() override;
 
   /// The subclass's work: fill rgb (3 floats a pixel) and alpha (1 a pixel) of the output.
   virtual bool RenderImage(vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha) = 0;
@@ -113,9 +110,6 @@ protected:
   /// items a thread if that is more), and reports the progress after each band.
   void ForInBands(vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body);
 
-  /// Sets Progress and invokes ProgressEvent.
-  void ReportProgress(double fraction);
-
   /// The OpaqueDistance values, checked against the image size; nullptr when none is set. False
   /// (with an error message) when one is set that does not hold one value per pixel.
   bool GetOpaqueDistanceValues(vtkDataArray*& values);
@@ -123,23 +117,30 @@ protected:
   /// A scalar value of the array at an id, honouring ArrayComponent.
   double ScalarValue(vtkDataArray* scalars, vtkIdType id) const;
 
-  vtkSmartPointer<vtkDataSet> Input;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  // The input and output of the execution in progress (null outside it), for the subclasses.
+  vtkDataSet* Input = nullptr;
+  vtkImageData* Output = nullptr;
   vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
   vtkSmartPointer<vtkCamera> Camera;
-  vtkSmartPointer<vtkImageData> Output;
   vtkSmartPointer<vtkImageData> OpaqueDistance;
   int Size[2] = { 128, 128 };
   double Background[3] = { 1.0, 1.0, 1.0 };
   std::string ArrayName;
   int ArrayComponent = 0;
   double LastRenderTime = 0.0;
-  double Progress = 0.0;
+  bool LastRenderSucceeded = false;
   int LastNumberOfThreads = 1;
 
 private:
   bool RenderOnCores();
-  vtkVolumeImageRenderer(const vtkVolumeImageRenderer&) = delete;
-  void operator=(const vtkVolumeImageRenderer&) = delete;
+  vtkVolumeRayCaster(const vtkVolumeRayCaster&) = delete;
+  void operator=(const vtkVolumeRayCaster&) = delete;
 };
 
 #endif

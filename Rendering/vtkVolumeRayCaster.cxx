@@ -1,4 +1,4 @@
-#include "vtkVolumeImageRenderer.h"
+#include "vtkVolumeRayCaster.h"
 
 #include "uvrSMPScope.h"
 #include "uvrVTKScalars.h"
@@ -10,46 +10,40 @@
 #include "vtkDataSet.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkSMPTools.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <cmath>
 
-vtkVolumeImageRenderer::vtkVolumeImageRenderer() = default;
-vtkVolumeImageRenderer::~vtkVolumeImageRenderer() = default;
+vtkVolumeRayCaster::vtkVolumeRayCaster() = default;
+vtkVolumeRayCaster::~vtkVolumeRayCaster() = default;
 
-void vtkVolumeImageRenderer::SetInputData(vtkDataSet* input)
-{
-  this->Input = input;
-  this->Modified();
-}
-vtkDataSet* vtkVolumeImageRenderer::GetInput()
-{
-  return this->Input;
-}
-void vtkVolumeImageRenderer::SetVolumeProperty(vtkVolumeProperty* property)
+void vtkVolumeRayCaster::SetVolumeProperty(vtkVolumeProperty* property)
 {
   this->VolumeProperty = property;
   this->Modified();
 }
-vtkVolumeProperty* vtkVolumeImageRenderer::GetVolumeProperty()
+vtkVolumeProperty* vtkVolumeRayCaster::GetVolumeProperty()
 {
   return this->VolumeProperty;
 }
-void vtkVolumeImageRenderer::SetCamera(vtkCamera* camera)
+void vtkVolumeRayCaster::SetCamera(vtkCamera* camera)
 {
   this->Camera = camera;
   this->Modified();
 }
-vtkCamera* vtkVolumeImageRenderer::GetCamera()
+vtkCamera* vtkVolumeRayCaster::GetCamera()
 {
   return this->Camera;
 }
-void vtkVolumeImageRenderer::SetOpaqueDistance(vtkImageData* distances)
+void vtkVolumeRayCaster::SetOpaqueDistance(vtkImageData* distances)
 {
   if (this->OpaqueDistance != distances)
   {
@@ -58,12 +52,12 @@ void vtkVolumeImageRenderer::SetOpaqueDistance(vtkImageData* distances)
   }
 }
 
-vtkImageData* vtkVolumeImageRenderer::GetOpaqueDistance()
+vtkImageData* vtkVolumeRayCaster::GetOpaqueDistance()
 {
   return this->OpaqueDistance;
 }
 
-bool vtkVolumeImageRenderer::GetOpaqueDistanceValues(vtkDataArray*& values)
+bool vtkVolumeRayCaster::GetOpaqueDistanceValues(vtkDataArray*& values)
 {
   values = nullptr;
   if (!this->OpaqueDistance)
@@ -82,24 +76,78 @@ bool vtkVolumeImageRenderer::GetOpaqueDistanceValues(vtkDataArray*& values)
   return true;
 }
 
-vtkImageData* vtkVolumeImageRenderer::GetOutput()
+vtkMTimeType vtkVolumeRayCaster::GetMTime()
 {
-  return this->Output;
+  vtkMTimeType time = this->Superclass::GetMTime();
+  for (vtkObject* parameter : { static_cast<vtkObject*>(this->VolumeProperty.Get()),
+         static_cast<vtkObject*>(this->Camera.Get()),
+         static_cast<vtkObject*>(this->OpaqueDistance.Get()) })
+  {
+    if (parameter)
+    {
+      time = std::max(time, parameter->GetMTime());
+    }
+  }
+  return time;
 }
 
-double vtkVolumeImageRenderer::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
+int vtkVolumeRayCaster::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  // Optional so that a missing input gets this class's own message.
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkVolumeRayCaster::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int extent[6] = { 0, std::max(this->Size[0], 1) - 1, 0, std::max(this->Size[1], 1) - 1, 0,
+    0 };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  const double origin[3] = { 0.0, 0.0, 0.0 }, spacing[3] = { 1.0, 1.0, 1.0 };
+  outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
+  outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
+  // Downstream imaging filters take their scalar type from here: "RGB", 3 floats a pixel.
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, 3);
+  return 1;
+}
+
+int vtkVolumeRayCaster::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  this->Input = vtkDataSet::GetData(inputVector[0], 0);
+  this->Output = vtkImageData::GetData(outputVector, 0);
+  this->Output->Initialize();
+  bool ok = false;
+  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { ok = this->RenderOnCores(); });
+  if (!ok)
+  {
+    this->Output->Initialize();
+  }
+  this->LastRenderSucceeded = ok;
+  this->Input = nullptr;
+  this->Output = nullptr;
+  // A failure has said why in one message and left the image empty; returning 0 would add the
+  // executive's dump of the request to it.
+  return 1;
+}
+
+double vtkVolumeRayCaster::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
 {
   return uvr::ScalarAt(scalars, id, this->ArrayComponent);
 }
 
-bool vtkVolumeImageRenderer::Render()
+bool vtkVolumeRayCaster::Render()
 {
-  bool ok = false;
-  this->LastNumberOfThreads = uvr::RunOnAllCores([&] { ok = this->RenderOnCores(); });
-  return ok;
+  this->LastRenderSucceeded = false;
+  this->Modified();
+  this->Update();
+  return this->LastRenderSucceeded;
 }
 
-bool vtkVolumeImageRenderer::RenderOnCores()
+bool vtkVolumeRayCaster::RenderOnCores()
 {
   if (!this->Input || this->Input->GetNumberOfCells() == 0)
   {
@@ -158,8 +206,8 @@ bool vtkVolumeImageRenderer::RenderOnCores()
 
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(this->Size[0], this->Size[1], 1);
+  vtkImageData* image = this->Output;
+  image->SetExtent(0, this->Size[0] - 1, 0, this->Size[1] - 1, 0, 0);
   const vtkIdType pixels = static_cast<vtkIdType>(this->Size[0]) * this->Size[1];
   vtkNew<vtkFloatArray> rgb;
   rgb->SetName("RGB");
@@ -170,27 +218,14 @@ bool vtkVolumeImageRenderer::RenderOnCores()
   alpha->SetNumberOfTuples(pixels);
   image->GetPointData()->SetScalars(rgb);
   image->GetPointData()->AddArray(alpha);
-  this->Output = image;
-  this->InvokeEvent(vtkCommand::StartEvent);
-  this->ReportProgress(0.0);
+  // The executive reports the progress of 0 before and 1 after, and StartEvent and EndEvent.
   const bool ok = this->RenderImage(scalars, cellScalars, rgb->GetPointer(0), alpha->GetPointer(0));
-  if (ok)
-  {
-    this->ReportProgress(1.0);
-  }
-  this->InvokeEvent(vtkCommand::EndEvent);
   timer->StopTimer();
   this->LastRenderTime = timer->GetElapsedTime();
   return ok;
 }
 
-void vtkVolumeImageRenderer::ReportProgress(double fraction)
-{
-  this->Progress = fraction;
-  this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
-}
-
-void vtkVolumeImageRenderer::ForInBands(
+void vtkVolumeRayCaster::ForInBands(
   vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
 {
   // Events only from this thread, between bands: up to 20 of them, each at least 8 items a
@@ -204,15 +239,14 @@ void vtkVolumeImageRenderer::ForInBands(
     vtkSMPTools::For(begin, end, 1, [&](vtkIdType b, vtkIdType e) { body(b, e); });
     if (end < count)
     {
-      this->ReportProgress(static_cast<double>(end) / static_cast<double>(count));
+      this->UpdateProgress(static_cast<double>(end) / static_cast<double>(count));
     }
   }
 }
 
-void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
+void vtkVolumeRayCaster::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Input: " << this->Input.Get() << "\n";
   os << indent << "VolumeProperty: " << this->VolumeProperty.Get() << "\n";
   os << indent << "Camera: " << this->Camera.Get() << "\n";
   os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
@@ -223,5 +257,5 @@ void vtkVolumeImageRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
-  os << indent << "Progress: " << this->Progress << "\n";
+  os << indent << "LastRenderSucceeded: " << this->LastRenderSucceeded << "\n";
 }
