@@ -68,6 +68,14 @@ if (UVR_ENABLE_OPENGL)
   list(APPEND uvr_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/OpenGL2/vtk.module")
   list(APPEND uvr_requested_modules UVR::RenderingOpenGL2)
 endif ()
+if (UVR_WRAP_PYTHON)
+  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
+  # The Python that sees the VTK we build against; on Debian that is /usr/bin/python3.
+  set(UVR_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "Python interpreter for the tools and tests")
+  set(UVR_PYTHON_DESTINATION "python")
+  list(APPEND uvr_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Python/vtk.module")
+  list(APPEND uvr_requested_modules UVR::PythonPackage)
+endif ()
 vtk_module_scan(
   MODULE_FILES      ${uvr_module_files}
   REQUEST_MODULES   ${uvr_requested_modules}
@@ -81,10 +89,6 @@ vtk_module_build(
   TEST_DIRECTORY_NAME NONE)
 
 if (UVR_WRAP_PYTHON)
-  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
-  # The Python that sees the VTK we build against; on Debian that is /usr/bin/python3.
-  set(UVR_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "Python interpreter for the tools and tests")
-  set(UVR_PYTHON_DESTINATION "python")
   vtk_module_wrap_python(
     MODULES             ${uvr_modules}
     TARGET              UVR::Python
@@ -93,7 +97,6 @@ if (UVR_WRAP_PYTHON)
     LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
     INSTALL_HEADERS     OFF
     BUILD_STATIC        OFF)
-  add_subdirectory(Python)
 endif ()
 
 if (UVR_WRAP_PYTHON)

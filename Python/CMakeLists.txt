@@ -1,4 +1,5 @@
-# The pure-Python part of the 'uvr' package, beside the wrapped modules in the build tree.
+# The pure-Python part of the 'uvr' package (module UVR::PythonPackage), beside the wrapped
+# modules.
 set(uvr_python_files
   __init__.py
   __main__.py
@@ -11,9 +12,12 @@ set(uvr_python_files
   tools/render.py
   tools/sort_bench.py
   tools/split_bench.py)
-set(uvr_python_dir "${CMAKE_BINARY_DIR}/${UVR_PYTHON_DESTINATION}/uvr")
-foreach (file IN LISTS uvr_python_files)
-  configure_file("${CMAKE_CURRENT_SOURCE_DIR}/uvr/${file}" "${uvr_python_dir}/${file}" COPYONLY)
-  get_filename_component(subdir "${file}" DIRECTORY)
-  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/uvr/${file}" DESTINATION "${UVR_PYTHON_DESTINATION}/uvr/${subdir}")
-endforeach ()
+# VTK's way for a pure-Python package: copied into the build's package folder at build time and
+# installed beside the wrapped modules.
+list(TRANSFORM uvr_python_files PREPEND "uvr/")
+vtk_module_add_python_package(UVR::PythonPackage
+  PACKAGE            uvr
+  FILES              ${uvr_python_files}
+  MODULE_DESTINATION "${UVR_PYTHON_DESTINATION}")
+vtk_module_add_python_module(UVR::PythonPackage
+  PACKAGES uvr)
