@@ -49,6 +49,20 @@ endif ()
 find_package(TetGen REQUIRED)
 find_package(CGAL REQUIRED)
 
+if (UVR_WRAP_PYTHON)
+  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
+  # The Python that sees the VTK we build against; on Debian that is /usr/bin/python3.
+  set(UVR_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "Python interpreter for the tools and tests")
+  set(UVR_PYTHON_DESTINATION "python")
+endif ()
+
+# Tests live beside what they test: each kernel layer's and each module's Testing folder (the
+# modules' through vtk_module_build), and Testing/ for the tools, the plugin and the build checks.
+if (BUILD_TESTING)
+  enable_testing()
+  include(uvrTesting)
+endif ()
+
 # Plain C++ kernels: no vtkObject, unit-tested on their own; the VTK modules link them privately.
 # Three layers, each a target that sees only its own headers and those of the layers it links, so
 # the build refuses a kernel that includes a VTK header, or a rendering kernel that includes a
@@ -69,10 +83,6 @@ if (UVR_ENABLE_OPENGL)
   list(APPEND uvr_requested_modules UVR::RenderingOpenGL2)
 endif ()
 if (UVR_WRAP_PYTHON)
-  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter Development)
-  # The Python that sees the VTK we build against; on Debian that is /usr/bin/python3.
-  set(UVR_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE FILEPATH "Python interpreter for the tools and tests")
-  set(UVR_PYTHON_DESTINATION "python")
   list(APPEND uvr_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Python/vtk.module")
   list(APPEND uvr_requested_modules UVR::PythonPackage)
 endif ()
@@ -80,13 +90,13 @@ vtk_module_scan(
   MODULE_FILES      ${uvr_module_files}
   REQUEST_MODULES   ${uvr_requested_modules}
   PROVIDES_MODULES  uvr_modules
-  ENABLE_TESTS      OFF)
+  ENABLE_TESTS      ${BUILD_TESTING})
 
 vtk_module_build(
   MODULES             ${uvr_modules}
   INSTALL_HEADERS     ON
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/uvr"
-  TEST_DIRECTORY_NAME NONE)
+  TEST_DIRECTORY_NAME Testing)
 
 if (UVR_WRAP_PYTHON)
   vtk_module_wrap_python(
@@ -120,6 +130,5 @@ if (UVR_USE_PARAVIEW AND UVR_ENABLE_OPENGL)
 endif ()
 
 if (BUILD_TESTING)
-  enable_testing()
   add_subdirectory(Testing)
 endif ()

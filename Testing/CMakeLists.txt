@@ -1,29 +1,6 @@
-# Unit tests of the plain C++ kernels: standalone programs, no VTK; each links its layer only (the
-# rendering kernels' tests without TetGen and CGAL).
-set(uvr_common_unit_tests
-  TestCoincidentFaces)
-set(uvr_filter_unit_tests
-  TestCellSplit
-  TestPolyhedronTetrahedralizer
-  TestTetMeshVerifier)
-set(uvr_rendering_unit_tests
-  TestCellWalkRayCaster
-  TestFaceAdjacency
-  TestMPVOSort
-  TestRayIntegration
-  TestTetProjection)
-foreach (test IN LISTS uvr_common_unit_tests uvr_filter_unit_tests uvr_rendering_unit_tests)
-  add_executable(${test} Cxx/Unit/${test}.cxx)
-  if (test IN_LIST uvr_common_unit_tests)
-    target_link_libraries(${test} PRIVATE uvrCommonKernels)
-  elseif (test IN_LIST uvr_filter_unit_tests)
-    target_link_libraries(${test} PRIVATE uvrFilterKernels)
-  else ()
-    target_link_libraries(${test} PRIVATE uvrRenderingKernels)
-  endif ()
-  add_test(NAME unit.${test} COMMAND ${test})
-  set_tests_properties(unit.${test} PROPERTIES LABELS "unit")
-endforeach ()
+# The tests of the tools, the examples, the ParaView plugin and the build itself. The kernels'
+# unit tests are in */Kernels/Testing, the VTK modules' in their Testing folders (cmake/uvrTesting.cmake
+# has the helpers all of them use).
 
 # The kernels' layering, checked by the build: each probe compiles with one kernel layer's own
 # settings and must fail on the header it names (a VTK header, or a tetrahedralization kernel seen
@@ -51,69 +28,19 @@ if (UVR_CLANG_FORMAT_EXECUTABLE)
   set_tests_properties(build.Format PROPERTIES LABELS "unit")
 endif ()
 
-# The VTK classes of UVR::Rendering without OpenGL or Python (also in the sanitizer build, which
-# is configured with UVR_ENABLE_OPENGL=OFF).
-add_executable(TestCPURenderers Cxx/VTK/TestCPURenderers.cxx)
-target_link_libraries(TestCPURenderers PRIVATE UVR::Rendering UVR::Filters)
-add_test(NAME vtk.TestCPURenderers COMMAND TestCPURenderers)
-set_tests_properties(vtk.TestCPURenderers PROPERTIES LABELS "unit")
 # UVR::Rendering links no OpenGL: its library needs neither VTK's OpenGL module nor GL itself.
 add_test(NAME build.RenderingWithoutOpenGL
   COMMAND "${CMAKE_COMMAND}" "-DLIBRARY=$<TARGET_FILE:UVR::Rendering>"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckNoOpenGL.cmake")
 set_tests_properties(build.RenderingWithoutOpenGL PROPERTIES LABELS "unit")
 
-# The Python tests drive the mapper as well: they need the OpenGL module.
-if (NOT UVR_WRAP_PYTHON OR NOT UVR_ENABLE_OPENGL)
+if (NOT UVR_PYTHON_TESTS)
   return ()
 endif ()
 
-# Python tests: /usr/bin/python3 with this build's uvr package. Tests that draw
-# with OpenGL run under a private Xvfb (with-xvfb.sh); the others need no display.
-set(uvr_python_env
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/${UVR_PYTHON_DESTINATION}:${CMAKE_CURRENT_SOURCE_DIR}/Python"
-  "UVR_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/Data"
-  "UVR_BINARY_DIR=${CMAKE_BINARY_DIR}"
-  "UVR_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/Output")
-# No VTK_SMP_BACKEND_IN_USE: the tests run UVR's default threading, every core without a setting.
-file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/Output")
-
-function (uvr_add_python_test name)
-  cmake_parse_arguments(arg "DISPLAY" "TIMEOUT" "" ${ARGN})
-  set(command "${UVR_PYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/${name}.py")
-  if (arg_DISPLAY)
-    list(PREPEND command "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh")
-  endif ()
-  add_test(NAME python.${name} COMMAND ${command})
-  if (NOT arg_TIMEOUT)
-    set(arg_TIMEOUT 600)
-  endif ()
-  set_tests_properties(python.${name} PROPERTIES
-    ENVIRONMENT "${uvr_python_env}" TIMEOUT ${arg_TIMEOUT} LABELS "python")
-endfunction ()
-
-uvr_add_python_test(TestTornadoSource)
-uvr_add_python_test(TestReferenceAnalytic)
-uvr_add_python_test(TestReferenceConvergence)
-uvr_add_python_test(TestVTKMappersFidelity DISPLAY)
-uvr_add_python_test(TestMPVOProjectedTetrahedraMapper DISPLAY TIMEOUT 1200)
-uvr_add_python_test(TestMPVOVisibilitySort DISPLAY)
-uvr_add_python_test(TestMPVOExactOrder)
-uvr_add_python_test(TestBaselineImages)
 uvr_add_python_test(TestRenderCommand)
-uvr_add_python_test(TestCrackFreeTetrahedralize)
-uvr_add_python_test(TestCellWalkRayCaster)
-uvr_add_python_test(TestCellWalkOpaqueDistance)
 uvr_add_python_test(TestHeadless)
 uvr_add_python_test(TestRenderExamples DISPLAY)
-uvr_add_python_test(TestOpaqueGeometry DISPLAY)
-uvr_add_python_test(TestMapperBackends DISPLAY TIMEOUT 1200)
-uvr_add_python_test(TestShirleyTuchmanFallback DISPLAY)
-uvr_add_python_test(TestMPVOMapperBracketHighOpacity DISPLAY)
-uvr_add_python_test(TestStressMeshes DISPLAY TIMEOUT 1200)
-uvr_add_python_test(TestThreading DISPLAY)
-uvr_add_python_test(TestInteractiveFrames DISPLAY)
-uvr_add_python_test(TestTimeSteps DISPLAY)
 
 # The command-line tools: the package entry point lists them, and a launcher runs one.
 add_test(NAME python.ToolsEntryPoint COMMAND "${UVR_PYTHON_EXECUTABLE}" -m uvr --help)

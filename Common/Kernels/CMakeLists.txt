@@ -4,3 +4,7 @@
 add_library(uvrCommonKernels INTERFACE)
 target_include_directories(uvrCommonKernels INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_features(uvrCommonKernels INTERFACE cxx_std_11)
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

@@ -7,3 +7,7 @@ add_library(uvrFilterKernels STATIC
   uvrTetMeshVerifier.cxx)
 target_include_directories(uvrFilterKernels PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(uvrFilterKernels PUBLIC uvrCommonKernels PRIVATE TetGen::TetGen CGAL::CGAL)
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

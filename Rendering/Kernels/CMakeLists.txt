@@ -18,3 +18,7 @@ target_link_libraries(uvrRenderingKernels PUBLIC uvrCommonKernels)
 add_library(uvrRenderingKernelHeaders INTERFACE)
 target_include_directories(uvrRenderingKernelHeaders INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(uvrRenderingKernelHeaders INTERFACE uvrCommonKernels)
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

@@ -16,8 +16,8 @@ import sys
 
 import uvrtesting as T
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-PROBE = os.path.join(HERE, "ThreadingProbe.py")
+# The probe is a helper beside uvrtesting (Testing/Python).
+PROBE = os.path.join(os.path.dirname(os.path.abspath(T.__file__)), "ThreadingProbe.py")
 CORES = os.cpu_count() or 1
 
 

@@ -1,0 +1,1 @@
+uvr_add_unit_test(TestCoincidentFaces uvrCommonKernels)
