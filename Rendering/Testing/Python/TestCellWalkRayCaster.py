@@ -44,6 +44,15 @@ def compare(label, grid, name, opacity, camera, size=(128, 128)):
                                                             caster.GetNumberOfGuardHits()))
 
 
+def extracted(grid, keep):
+    """The cells of `grid` listed in `keep` (a vtkIdList)."""
+    extract = vtkExtractCells()
+    extract.SetInputData(grid)
+    extract.SetCellList(keep)
+    extract.Update()
+    return extract.GetOutput()
+
+
 def holes(resolution=8):
     """The tornado mesh with cubes removed: cavities, tunnels and a notch make it non-convex."""
     source = uvr.vtkTornadoSource()
@@ -59,11 +68,7 @@ def holes(resolution=8):
         notch = i >= 6 and k >= 6                         # a step on the outside
         if not (tunnel or cavity or notch):
             keep.InsertNextId(c)
-    extract = vtkExtractCells()
-    extract.SetInputData(grid)
-    extract.SetCellList(keep)
-    extract.Update()
-    return extract.GetOutput()
+    return extracted(grid, keep)
 
 
 def two_blocks():
@@ -77,11 +82,7 @@ def two_blocks():
             center = [center[a] + p[a] / 4 for a in range(3)]
         if abs(center[2] - 0.5) > 0.2:  # two slabs with a gap between them
             keep.InsertNextId(c)
-    extract = vtkExtractCells()
-    extract.SetInputData(grid)
-    extract.SetCellList(keep)
-    extract.Update()
-    return extract.GetOutput()
+    return extracted(grid, keep)
 
 
 def compare_views(label, grid, name, axis_aligned=False):
