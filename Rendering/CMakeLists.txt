@@ -9,6 +9,7 @@ set(classes
 # walk's set-up, scalars, transfer functions, the mesh cache), shared with UVR::RenderingOpenGL2
 # in the build tree; not installed (they include the kernels' headers).
 set(adapters
+  uvrVTKBlend
   uvrVTKCellWalk
   uvrVTKScalars
   uvrVTKTetMesh

@@ -22,6 +22,17 @@ double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component)
   return std::sqrt(sum);
 }
 
+void FiniteScalarRange(vtkDataArray* scalars, int component, double range[2])
+{
+  const int components = scalars->GetNumberOfComponents();
+  scalars->GetFiniteRange(range, component < 0 && components == 1 ? 0 : component);
+  if (!(range[0] <= range[1]))
+  {
+    range[0] = 0.0;
+    range[1] = 1.0;
+  }
+}
+
 void ConvertScalars(vtkDataArray* scalars, vtkIdType count, int component, std::vector<double>& out)
 {
   out.resize(static_cast<std::size_t>(count));

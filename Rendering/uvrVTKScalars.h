@@ -17,6 +17,10 @@ namespace uvr
 /// mapping treats a one-component array in magnitude mode.
 double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component);
 
+/// The finite range of ScalarAt over the array's tuples (VTK's GetFiniteRange of that component,
+/// or of the magnitude); [0, 1] when no value is finite.
+void FiniteScalarRange(vtkDataArray* scalars, int component, double range[2]);
+
 /// ScalarAt for tuples [0, count), into `out` (resized).
 void ConvertScalars(
   vtkDataArray* scalars, vtkIdType count, int component, std::vector<double>& out);

@@ -195,6 +195,7 @@ bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int 
     return false;
   }
   ConvertScalars(scalars, n, component, this->Scalars);
+  FiniteScalarRange(scalars, component, this->ScalarRange);
   this->ScalarArray = scalars;
   this->ScalarTime = scalars->GetMTime();
   this->ScalarComponent = component;

@@ -44,6 +44,9 @@ public:
   const VTKTetMesh& GetMesh() const { return this->Mesh; }
   const std::vector<double>& GetScalars() const { return this->Scalars; }
   bool GetCellScalars() const { return this->CellScalars; }
+  /// The array's finite range (uvr::FiniteScalarRange): what the intensity blend modes normalise
+  /// by, as vtkVolumeRayCaster does.
+  const double* GetScalarRange() const { return this->ScalarRange; }
   /// Point scalars for the kernels (nullptr when the scalars are per cell), and cell scalars
   /// (nullptr when per point).
   const double* GetPointScalarValues() const
@@ -86,6 +89,7 @@ private:
   std::uint64_t MeshVersion = 0;
 
   std::vector<double> Scalars;
+  double ScalarRange[2] = { 0.0, 1.0 };
   vtkDataArray* ScalarArray = nullptr; ///< identity only, with ScalarTime (MTimes grow globally)
   vtkMTimeType ScalarTime = 0;
   int ScalarComponent = 0;

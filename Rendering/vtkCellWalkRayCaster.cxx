@@ -1,6 +1,7 @@
 #include "vtkCellWalkRayCaster.h"
 
 #include "uvrCellWalkRayCaster.h"
+#include "uvrVTKBlend.h"
 #include "uvrVTKCellWalk.h"
 #include "uvrVTKTransferFunction.h"
 #include "uvrVTKVolumeInput.h"
@@ -70,6 +71,15 @@ bool vtkCellWalkRayCaster::RenderImage(
                                                               : uvr::IntegrationMode::Exact);
   caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
   caster.SetTerminationAlpha(this->TerminationOpacity);
+  uvr::BlendSettings blend;
+  std::string error;
+  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
+        this->VolumeProperty->GetScalarOpacityUnitDistance(0), blend, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  caster.SetBlend(blend);
 
   const int width = this->Size[0], height = this->Size[1];
   std::string message;

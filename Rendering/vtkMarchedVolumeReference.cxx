@@ -35,6 +35,25 @@ vtkMarchedVolumeReference::~vtkMarchedVolumeReference() = default;
 
 namespace
 {
+struct MarchRows;
+
+// The order-independent blend modes from samples: each sample stands for `h` of the ray (the
+// midpoint rule); the extremes take every sample, also those of no length at the pieces' ends.
+struct SampledBlend
+{
+  explicit SampledBlend(const MarchRows& march)
+    : March(march)
+  {
+  }
+  void Sample(double scalar, double h);
+  void Result(double rgba[4]) const;
+  const MarchRows& March;
+  bool Hit = false;
+  double Extreme = 0.0;
+  double Sum = 0.0;
+  double Length = 0.0;
+};
+
 struct MarchRows
 {
   vtkDataSet* Mesh;
@@ -58,6 +77,9 @@ struct MarchRows
   float* Alpha;
   float* Coverage;
   vtkSMPThreadLocalObject<vtkGenericCell> Cells;
+  int BlendMode; // vtkVolumeRayCaster::BlendModes
+  double ScalarRange[2];
+  double AverageRange[2];
 
   std::function<double(vtkIdType)> ScalarOf;
 
@@ -102,6 +124,8 @@ struct MarchRows
 
   void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
   {
+    const bool compositing = this->BlendMode == vtkVolumeRayCaster::COMPOSITE_BLEND ||
+      this->BlendMode == vtkVolumeRayCaster::ABSORPTION_BLEND;
     vtkGenericCell* cell = this->Cells.Local();
     std::vector<double> weights(VTK_CELL_SIZE);
     std::vector<double> breakpoints;
@@ -134,6 +158,7 @@ struct MarchRows
         double color[3] = { 0, 0, 0 };
         double transmittance = 1.0;
         bool covered = false;
+        SampledBlend blend(*this);
         if (this->ClipToBounds(nearPoint, direction, t0, t1))
         {
           // Split the ray where it crosses the boundary surface, so that no step straddles
@@ -173,9 +198,15 @@ struct MarchRows
             }
             const int steps = static_cast<int>(std::ceil((end - begin) / this->Step));
             const double h = (end - begin) / steps;
-            for (int s = 0; s < steps && transmittance > 1e-6; ++s)
+            // The extreme modes also look just inside the ends of each piece, where the extreme
+            // often lies (the field rising towards the boundary).
+            const bool extreme = this->BlendMode == vtkVolumeRayCaster::MAXIMUM_INTENSITY_BLEND ||
+              this->BlendMode == vtkVolumeRayCaster::MINIMUM_INTENSITY_BLEND;
+            const int first = extreme ? -1 : 0, last = extreme ? steps + 1 : steps;
+            for (int s = first; s < last && transmittance > 1e-6; ++s)
             {
-              const double t = begin + (s + 0.5) * h;
+              const double t =
+                s < 0 ? begin + 1e-9 * h : (s == steps ? end - 1e-9 * h : begin + (s + 0.5) * h);
               double p[3] = { nearPoint[0] + t * direction[0], nearPoint[1] + t * direction[1],
                 nearPoint[2] + t * direction[2] };
               double pcoords[3], closest[3], dist2;
@@ -216,13 +247,21 @@ struct MarchRows
               {
                 continue; // NaN and infinite scalars are transparent
               }
+              if (!compositing)
+              {
+                blend.Sample(scalar, s < 0 || s == steps ? 0.0 : h);
+                continue;
+              }
               const double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
               if (tau <= 0)
               {
                 continue;
               }
-              double rgb[3];
-              this->Color->GetColor(scalar, rgb);
+              double rgb[3] = { 0.0, 0.0, 0.0 };
+              if (this->BlendMode != vtkVolumeRayCaster::ABSORPTION_BLEND)
+              {
+                this->Color->GetColor(scalar, rgb);
+              }
               const double alpha = 1.0 - std::exp(-tau * h);
               for (int c = 0; c < 3; ++c)
               {
@@ -231,6 +270,13 @@ struct MarchRows
               transmittance *= 1.0 - alpha;
             }
           }
+        }
+        if (!compositing)
+        {
+          double rgba[4];
+          blend.Result(rgba);
+          std::copy(rgba, rgba + 3, color);
+          transmittance = 1.0 - rgba[3];
         }
         for (int c = 0; c < 3; ++c)
         {
@@ -245,6 +291,73 @@ struct MarchRows
   void Initialize() {}
   void Reduce() {}
 };
+
+void SampledBlend::Sample(double scalar, double h)
+{
+  const MarchRows& m = this->March;
+  const int mode = m.BlendMode;
+  if (mode == vtkVolumeRayCaster::MAXIMUM_INTENSITY_BLEND ||
+    mode == vtkVolumeRayCaster::MINIMUM_INTENSITY_BLEND)
+  {
+    const bool larger = mode == vtkVolumeRayCaster::MAXIMUM_INTENSITY_BLEND;
+    if (!this->Hit || (larger ? scalar > this->Extreme : scalar < this->Extreme))
+    {
+      this->Extreme = scalar;
+    }
+    this->Hit = true;
+    return;
+  }
+  this->Hit = true;
+  const double width = m.ScalarRange[1] - m.ScalarRange[0];
+  const double normalised = width > 0.0 ? (scalar - m.ScalarRange[0]) / width : 0.0;
+  const double opacity = m.Opacity->GetValue(scalar);
+  if (mode == vtkVolumeRayCaster::AVERAGE_INTENSITY_BLEND)
+  {
+    const double lo = std::min(m.AverageRange[0], m.AverageRange[1]);
+    const double hi = std::max(m.AverageRange[0], m.AverageRange[1]);
+    if (scalar >= lo && scalar <= hi)
+    {
+      this->Sum += opacity * normalised * h;
+      this->Length += h;
+    }
+    return;
+  }
+  this->Sum += opacity / m.UnitDistance * normalised * h; // ADDITIVE_BLEND
+}
+
+void SampledBlend::Result(double rgba[4]) const
+{
+  const MarchRows& m = this->March;
+  std::fill(rgba, rgba + 4, 0.0);
+  if (!this->Hit)
+  {
+    return;
+  }
+  if (m.BlendMode == vtkVolumeRayCaster::MAXIMUM_INTENSITY_BLEND ||
+    m.BlendMode == vtkVolumeRayCaster::MINIMUM_INTENSITY_BLEND)
+  {
+    const double a = std::min(1.0, std::max(0.0, m.Opacity->GetValue(this->Extreme)));
+    m.Color->GetColor(this->Extreme, rgba);
+    for (int c = 0; c < 3; ++c)
+    {
+      rgba[c] *= a;
+    }
+    rgba[3] = a;
+    return;
+  }
+  double grey = this->Sum;
+  if (m.BlendMode == vtkVolumeRayCaster::AVERAGE_INTENSITY_BLEND)
+  {
+    if (!(this->Length > 0.0))
+    {
+      return;
+    }
+    grey /= this->Length;
+  }
+  grey = std::min(1.0, std::max(0.0, grey));
+  rgba[0] = rgba[1] = rgba[2] = grey;
+  rgba[3] = 1.0;
+}
 }
 
 bool vtkMarchedVolumeReference::RenderImage(
@@ -287,6 +400,9 @@ bool vtkMarchedVolumeReference::RenderImage(
   march.Color = this->VolumeProperty->GetRGBTransferFunction(0);
   march.Opacity = this->VolumeProperty->GetScalarOpacity(0);
   march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
+  march.BlendMode = this->BlendMode;
+  std::copy(this->DrawnScalarRange, this->DrawnScalarRange + 2, march.ScalarRange);
+  std::copy(this->AverageIPScalarRange, this->AverageIPScalarRange + 2, march.AverageRange);
   this->Input->GetBounds(march.Bounds);
   const double diagonal = std::sqrt(std::pow(march.Bounds[1] - march.Bounds[0], 2) +
     std::pow(march.Bounds[3] - march.Bounds[2], 2) +

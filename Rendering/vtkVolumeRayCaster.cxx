@@ -1,6 +1,7 @@
 #include "vtkVolumeRayCaster.h"
 
 #include "uvrSMPScope.h"
+#include "uvrVTKBlend.h"
 #include "uvrVTKScalars.h"
 
 #include "vtkCamera.h"
@@ -204,6 +205,16 @@ bool vtkVolumeRayCaster::RenderOnCores()
     return false;
   }
 
+  uvr::FiniteScalarRange(scalars, this->ArrayComponent, this->DrawnScalarRange);
+  uvr::BlendSettings blend;
+  std::string error;
+  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
+        this->VolumeProperty->GetScalarOpacityUnitDistance(0), blend, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   vtkImageData* image = this->Output;
@@ -254,6 +265,9 @@ void vtkVolumeRayCaster::PrintSelf(ostream& os, vtkIndent indent)
      << this->Background[2] << "\n";
   os << indent << "ArrayName: " << this->ArrayName << "\n";
   os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
+  os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << ", "
+     << this->AverageIPScalarRange[1] << "\n";
   os << indent << "OpaqueDistance: " << this->OpaqueDistance.Get() << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";

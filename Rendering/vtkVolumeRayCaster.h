@@ -72,6 +72,38 @@ public:
   vtkGetMacro(ArrayComponent, int);
   ///@}
 
+  /// How the segments along a ray make its pixel: vtkVolumeMapper's values (0 to 4) and UVR's
+  /// own absorption-only model. See uvrRayBlend.h for what each computes; all are exact on
+  /// linear tetrahedra (vtkMarchedVolumeReference samples them).
+  enum BlendModes
+  {
+    COMPOSITE_BLEND = 0,         ///< emission and absorption (the default)
+    MAXIMUM_INTENSITY_BLEND = 1, ///< colour and opacity of the largest scalar on the ray
+    MINIMUM_INTENSITY_BLEND = 2, ///< ... of the smallest
+    AVERAGE_INTENSITY_BLEND = 3, ///< grey: opacity-weighted mean of the normalised scalar
+    ADDITIVE_BLEND = 4,          ///< grey: integral of opacity times the normalised scalar
+    ABSORPTION_BLEND = 16        ///< black particles: attenuation only, an X-ray-like image
+  };
+
+  ///@{
+  /// The blend mode (BlendModes); an unknown value is refused by Render with a message.
+  vtkSetMacro(BlendMode, int);
+  vtkGetMacro(BlendMode, int);
+  void SetBlendModeToComposite() { this->SetBlendMode(COMPOSITE_BLEND); }
+  void SetBlendModeToMaximumIntensity() { this->SetBlendMode(MAXIMUM_INTENSITY_BLEND); }
+  void SetBlendModeToMinimumIntensity() { this->SetBlendMode(MINIMUM_INTENSITY_BLEND); }
+  void SetBlendModeToAverageIntensity() { this->SetBlendMode(AVERAGE_INTENSITY_BLEND); }
+  void SetBlendModeToAdditive() { this->SetBlendMode(ADDITIVE_BLEND); }
+  void SetBlendModeToAbsorption() { this->SetBlendMode(ABSORPTION_BLEND); }
+  ///@}
+
+  ///@{
+  /// AVERAGE_INTENSITY_BLEND counts only the scalars in this range (inclusive), as
+  /// vtkVolumeMapper's. Default: all of them.
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVectorMacro(AverageIPScalarRange, double, 2);
+  ///@}
+
   ///@{
   /// Per-pixel opaque distances (see the class comment): an image of Size with one-component point
   /// scalars, pixel (i, j) at tuple j * width + i. nullptr (the default): no opaque geometry.
@@ -133,6 +165,11 @@ protected:
   double Background[3] = { 1.0, 1.0, 1.0 };
   std::string ArrayName;
   int ArrayComponent = 0;
+  int BlendMode = COMPOSITE_BLEND;
+  double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
+  /// The finite range of the scalars being drawn (set before RenderImage): what the intensity
+  /// blend modes normalise by.
+  double DrawnScalarRange[2] = { 0.0, 1.0 };
   double LastRenderTime = 0.0;
   bool LastRenderSucceeded = false;
   int LastNumberOfThreads = 1;

@@ -178,10 +178,19 @@ def render_image(grid, mapper, prop, camera, array=None, association="point", si
     return image
 
 
-def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None):
+# Blend mode names (uvr-render --blend) and their values (vtkVolumeRayCaster::BlendModes, the
+# mapper's likewise: vtkVolumeMapper's and UVR's ABSORPTION_BLEND).
+BLEND_MODES = {"composite": 0, "maximum": 1, "minimum": 2, "average": 3, "additive": 4, "absorption": 16}
+
+
+def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None, blend="composite",
+              average_range=None):
     """The marched reference image (vtkMarchedVolumeReference) of the scene."""
     from uvr import vtkMarchedVolumeReference
     marcher = vtkMarchedVolumeReference()
+    marcher.SetBlendMode(BLEND_MODES[blend])
+    if average_range:
+        marcher.SetAverageIPScalarRange(*average_range)
     marcher.SetInputData(grid)
     marcher.SetVolumeProperty(prop)
     marcher.SetCamera(camera)
@@ -194,10 +203,14 @@ def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None):
     return marcher.GetOutput()
 
 
-def cellwalk(grid, prop, camera, size=(128, 128), array=None, mode="exact"):
+def cellwalk(grid, prop, camera, size=(128, 128), array=None, mode="exact", blend="composite",
+             average_range=None):
     """UVR's exact CPU ray caster (vtkCellWalkRayCaster): (image, seconds, caster)."""
     from uvr import vtkCellWalkRayCaster
     caster = vtkCellWalkRayCaster()
+    caster.SetBlendMode(BLEND_MODES[blend])
+    if average_range:
+        caster.SetAverageIPScalarRange(*average_range)
     caster.SetInputData(grid)
     caster.SetVolumeProperty(prop)
     caster.SetCamera(camera)

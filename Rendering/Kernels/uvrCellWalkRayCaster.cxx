@@ -765,13 +765,74 @@ bool CellWalkRayCaster::ClassifyEntry(
   return false;
 }
 
-RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const
+namespace
 {
-  ++stats.Rays;
-  RGBA acc;
+// Emission-absorption in depth order. Segments wait in a small batch and are integrated together:
+// the walk is one long chain of dependent steps, the integrations are independent of it and of
+// each other, so apart they overlap in the processor instead of queueing behind each step. They
+// are composited in order with the same termination test, so the image is the same; at most a
+// batch's worth of steps is walked past the termination.
+struct CompositeSink
+{
+  const TransferFunction& TF;
+  IntegrationMode Mode;
+  double TerminationAlpha;
+  RayCastStats& Stats;
+  RGBA Acc;
+  IntervalHint Interval; // the transfer-function interval of the last segment, along this ray
+  struct Segment
+  {
+    double SFront, SBack, Length;
+  };
+  static constexpr int kBatch = 16;
+  Segment Batch[kBatch];
+  int Pending = 0;
+  bool Terminated = false;
+
+  /// True once the ray's opacity reached the termination: the walk stops.
+  bool Add(double sFront, double sBack, double length)
+  {
+    this->Batch[this->Pending++] = Segment{ sFront, sBack, length };
+    return this->Pending == kBatch && this->Finish();
+  }
+  bool Finish()
+  {
+    for (int k = 0; k < this->Pending && !this->Terminated; ++k)
+    {
+      CompositeFrontToBack(this->Acc,
+        IntegrateSegment(this->TF, this->Batch[k].SFront, this->Batch[k].SBack,
+          this->Batch[k].Length, this->Mode, this->Interval));
+      if (this->Acc.A >= this->TerminationAlpha)
+      {
+        ++this->Stats.EarlyTerminations;
+        this->Terminated = true;
+      }
+    }
+    this->Pending = 0;
+    return this->Terminated;
+  }
+};
+
+// The order-independent blend modes: every segment of the ray counts.
+struct BlendSink
+{
+  RayBlend& Blend;
+  bool Add(double sFront, double sBack, double length)
+  {
+    this->Blend.Add(sFront, sBack, length);
+    return false;
+  }
+  bool Finish() { return false; }
+};
+}
+
+template <class Sink>
+void CellWalkRayCaster::Walk(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries,
+  Sink& sink, bool skipInvisible) const
+{
   if (this->Width <= 0 || this->BoundaryFaces.empty() || !(ray.TFar > ray.TNear))
   {
-    return acc;
+    return;
   }
   entries.clear();
   auto test = [&](std::int64_t f)
@@ -805,36 +866,6 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
 
   const std::int64_t maxSteps = static_cast<std::int64_t>(this->Tets.size()) + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
-  IntervalHint interval; // the transfer-function interval of the last segment, along this ray
-  // Segments wait in a small batch and are integrated together: the walk is one long chain of
-  // dependent steps, the integrations are independent of it and of each other, so apart they
-  // overlap in the processor instead of queueing behind each step. They are composited in
-  // order with the same termination test, so the image is the same; at most a batch's worth
-  // of steps is walked past the termination.
-  struct Segment
-  {
-    double SFront, SBack, Length;
-  };
-  constexpr int kBatch = 16;
-  Segment batch[kBatch];
-  int pending = 0;
-  bool terminated = false;
-  auto flush = [&]()
-  {
-    for (int k = 0; k < pending && !terminated; ++k)
-    {
-      CompositeFrontToBack(acc,
-        IntegrateSegment(
-          this->TF, batch[k].SFront, batch[k].SBack, batch[k].Length, this->Mode, interval));
-      if (acc.A >= this->TerminationAlpha)
-      {
-        ++stats.EarlyTerminations;
-        terminated = true;
-      }
-    }
-    pending = 0;
-    return terminated;
-  };
   // The walk carries the face it entered by: its three projected points (the ray crosses it with
   // orientation Sign: EdgeSign(F[i], F[i+1]) == Sign for each of its edges), their edge
   // determinants, and the tet's fourth point D. The ray leaves by one of the three faces that
@@ -877,8 +908,8 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       if (step > maxSteps)
       {
         ++stats.GuardHits;
-        flush();
-        return acc;
+        sink.Finish();
+        return;
       }
       const PackedTet& tet = this->Tets[static_cast<std::size_t>(cur)];
       Vertex d;
@@ -933,7 +964,7 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       t1 = std::max(t1, t0);
       const double a = std::max(t0, ray.TNear);
       const double b = std::min(t1, ray.TFar);
-      if (b > a && (!this->TetVisibility || this->TetVisibility[cur]))
+      if (b > a && (!skipInvisible || !this->TetVisibility || this->TetVisibility[cur]))
       {
         const double span = t1 - t0;
         double sa, sb;
@@ -952,17 +983,16 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
         // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
         if (std::isfinite(sa) && std::isfinite(sb))
         {
-          batch[pending++] = Segment{ sa, sb, b - a };
-          if (pending == kBatch && flush())
+          if (sink.Add(sa, sb, b - a))
           {
-            return acc;
+            return;
           }
         }
       }
       if (t1 >= ray.TFar)
       {
-        flush();
-        return acc;
+        sink.Finish();
+        return;
       }
       const std::int32_t across = tet.Neighbors[out];
       if (across < 0)
@@ -976,8 +1006,25 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
       s0 = s1;
     }
   }
-  flush();
-  return acc;
+  sink.Finish();
+}
+
+RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const
+{
+  ++stats.Rays;
+  if (IsCompositing(this->Blend.Mode))
+  {
+    const TransferFunction& tf =
+      this->Blend.Mode == BlendMode::Absorption ? this->AbsorptionTF : this->TF;
+    CompositeSink sink{ tf, this->Mode, this->TerminationAlpha, stats, {}, {}, {}, 0, false };
+    this->Walk(ray, stats, entries, sink, true);
+    return sink.Acc;
+  }
+  // Opacity does not select what these modes see: no tet is skipped.
+  RayBlend blend(this->TF, this->Blend);
+  BlendSink sink{ blend };
+  this->Walk(ray, stats, entries, sink, false);
+  return blend.Result();
 }
 
 RGBA CellWalkRayCaster::CastPixel(int i, int j, RayCastStats* stats) const

@@ -32,6 +32,7 @@
 #ifndef uvrCellWalkRayCaster_h
 #define uvrCellWalkRayCaster_h
 
+#include "uvrRayBlend.h"
 #include "uvrRayIntegration.h"
 #include "uvrSampleView.h"
 #include "uvrTetMesh.h"
@@ -86,7 +87,16 @@ public:
   /// transparent (zero attenuation over its scalar range), whose integration the walk then skips:
   /// the same image, for less work. nullptr (the default): every tet is integrated. Not copied.
   void SetTetVisibility(const unsigned char* visibleOrNull) { this->TetVisibility = visibleOrNull; }
-  void SetTransferFunction(const TransferFunction& tf) { this->TF = tf; }
+  void SetTransferFunction(const TransferFunction& tf)
+  {
+    this->TF = tf;
+    this->AbsorptionTF = AbsorptionOnly(tf);
+  }
+  /// How the segments along a ray make its pixel (uvrRayBlend.h); Composite by default. Modes
+  /// other than Composite and Absorption ignore SetTetVisibility (opacity does not select what
+  /// they see) and never terminate early.
+  void SetBlend(const BlendSettings& blend) { this->Blend = blend; }
+  const BlendSettings& GetBlend() const { return this->Blend; }
   void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
   void SetBackground(double r, double g, double b);
   /// A ray stops once its opacity reaches this (default 0.995).
@@ -143,6 +153,11 @@ private:
   void MakeClippedRay(int i, int j, Ray& ray) const;
   void MakeRay(int i, int j, Ray& ray) const;
   RGBA Cast(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries) const;
+  /// Walks the ray and hands each integrated segment (scalar at its ends, length) to the sink:
+  /// sink.Add returns true to stop the walk, sink.Finish ends it.
+  template <class Sink>
+  void Walk(const Ray& ray, RayCastStats& stats, std::vector<Entry>& entries, Sink& sink,
+    bool skipInvisible) const;
   void ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const;
   void ProjectTet(const Ray& ray, std::int64_t tet, Vertex* v) const;
   /// The points of local face `face` of `tet`, in kTetFaceVertices order.
@@ -180,6 +195,8 @@ private:
   const double* CellScalars = nullptr;
   const unsigned char* TetVisibility = nullptr;
   TransferFunction TF;
+  TransferFunction AbsorptionTF; ///< TF with its colours zero
+  BlendSettings Blend;
   IntegrationMode Mode = IntegrationMode::Exact;
   double Background[3] = { 0.0, 0.0, 0.0 };
   double TerminationAlpha = 0.995;

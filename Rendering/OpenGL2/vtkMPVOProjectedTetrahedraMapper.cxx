@@ -8,6 +8,7 @@
 #include "uvrOpenGLVolumeCompositor.h"
 #include "uvrOpenGLVolumeFrame.h"
 #include "uvrSMPScope.h"
+#include "uvrVTKBlend.h"
 #include "uvrVTKCellWalk.h"
 #include "uvrVTKTransferFunction.h"
 #include "uvrVTKVolumeInput.h"
@@ -42,6 +43,17 @@ static_assert(int(vtkMPVOProjectedTetrahedraMapper::MPVO) == int(uvr::MPVOSort::
       int(uvr::MPVOSort::MPVONCDeferBoundary) &&
     int(vtkMPVOProjectedTetrahedraMapper::IMAGE_SPACE_EXACT) == int(uvr::MPVOSort::ImageSpaceExact),
   "sort modes");
+static_assert(
+  int(vtkMPVOProjectedTetrahedraMapper::COMPOSITE_BLEND) == int(uvr::BlendMode::Composite) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MAXIMUM_INTENSITY_BLEND) ==
+      int(uvr::BlendMode::MaximumIntensity) &&
+    int(vtkMPVOProjectedTetrahedraMapper::MINIMUM_INTENSITY_BLEND) ==
+      int(uvr::BlendMode::MinimumIntensity) &&
+    int(vtkMPVOProjectedTetrahedraMapper::AVERAGE_INTENSITY_BLEND) ==
+      int(uvr::BlendMode::AverageIntensity) &&
+    int(vtkMPVOProjectedTetrahedraMapper::ADDITIVE_BLEND) == int(uvr::BlendMode::Additive) &&
+    int(vtkMPVOProjectedTetrahedraMapper::ABSORPTION_BLEND) == int(uvr::BlendMode::Absorption),
+  "blend modes");
 
 struct vtkMPVOProjectedTetrahedraMapper::Internals
 {
@@ -56,6 +68,8 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   std::string RendererString;
   bool WarnedTextureBuffer = false;
   bool WarnedDepth = false;
+  bool WarnedBlendBackend = false;
+  uvr::BlendSettings Blend; ///< this frame's
 
   void Release(vtkWindow* window)
   {
@@ -168,6 +182,17 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
     impl.RendererString = name ? reinterpret_cast<const char*>(name) : "";
     impl.SoftwareRenderer = IsSoftwareRenderer(impl.RendererString) ? 1 : 0;
   }
+  if (!uvr::IsCompositing(impl.Blend.Mode))
+  {
+    // The OpenGL backend composites in depth order; the other modes are the ray caster's.
+    if (this->Backend == OPENGL && !impl.WarnedBlendBackend)
+    {
+      vtkWarningMacro("The OpenGL backend draws COMPOSITE and ABSORPTION blending only: BlendMode "
+        << this->BlendMode << " is drawn by the CPU backend.");
+      impl.WarnedBlendBackend = true;
+    }
+    return CPU;
+  }
   if (this->Backend != AUTO)
   {
     return this->Backend;
@@ -218,11 +243,6 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   {
     return;
   }
-  if (this->BlendMode != COMPOSITE_BLEND)
-  {
-    vtkErrorMacro("Only composite blending is supported.");
-    return;
-  }
   if (!this->UpdateInput())
   {
     return;
@@ -237,6 +257,18 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   if (frame.TF.GetNumberOfNodes() == 0)
   {
     return;
+  }
+  std::string blendError;
+  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange,
+        impl.Input.GetScalarRange(), property->GetScalarOpacityUnitDistance(0), impl.Blend,
+        blendError))
+  {
+    vtkErrorMacro(<< blendError);
+    return;
+  }
+  if (impl.Blend.Mode == uvr::BlendMode::Absorption)
+  {
+    frame.TF = uvr::AbsorptionOnly(frame.TF); // both backends: attenuation, no emission
   }
   int originX = 0, originY = 0;
   renderer->GetTiledSizeAndOrigin(&frame.Width, &frame.Height, &originX, &originY);
@@ -365,6 +397,7 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   // The walk still crosses fully transparent tets but skips their integration.
   caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
   caster.SetTransferFunction(frame.TF);
+  caster.SetBlend(impl.Blend);
   caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
                                                               : uvr::IntegrationMode::Exact);
   caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
@@ -408,6 +441,9 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged")
      << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << ", "
+     << this->AverageIPScalarRange[1] << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";
   os << indent << "SortMode: " << vtkMPVOVisibilitySort::GetSortModeName(this->SortMode) << "\n";
   os << indent << "BatchSize: " << this->BatchSize << "\n";

@@ -47,7 +47,8 @@
  * Limits: the OpenGL order is exact for convex, acyclic meshes (MPVONC, the default, approximates
  * non-convex ones; see uvrMPVOSort.h); both backends take the camera's projection matrix, so
  * off-axis projections, window centres and view shears are drawn as VTK draws them;
- * composite blending only; shading is ignored. The depth buffer
+ * blend modes (SetBlendMode): all of vtkVolumeRayCaster's on the CPU backend, COMPOSITE and
+ * ABSORPTION on the OpenGL backend; shading is ignored. The depth buffer
  * is read back to the CPU every frame (a multisampled framebuffer cannot be read: opaque
  * geometry is then ignored, with a warning). The OpenGL backend needs geometry shaders and
  * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;
@@ -116,6 +117,29 @@ public:
   /// boundary-face raster per frame). The CPU backend needs no order and ignores this.
   vtkSetClampMacro(SortMode, int, MPVO, IMAGE_SPACE_EXACT);
   vtkGetMacro(SortMode, int);
+  ///@}
+
+  /// Blend modes beyond the superclass's COMPOSITE_BLEND and MAXIMUM_INTENSITY_BLEND, with
+  /// vtkVolumeMapper's values, and UVR's absorption-only model (see vtkVolumeRayCaster). The CPU
+  /// backend draws every one; the OpenGL backend draws COMPOSITE and ABSORPTION, and a frame of
+  /// another mode is drawn by the CPU backend (with a warning once when OPENGL was asked for).
+  enum MoreBlendModes
+  {
+    MINIMUM_INTENSITY_BLEND = 2,
+    AVERAGE_INTENSITY_BLEND = 3,
+    ADDITIVE_BLEND = 4,
+    ABSORPTION_BLEND = 16
+  };
+  void SetBlendModeToMinimumIntensity() { this->SetBlendMode(MINIMUM_INTENSITY_BLEND); }
+  void SetBlendModeToAverageIntensity() { this->SetBlendMode(AVERAGE_INTENSITY_BLEND); }
+  void SetBlendModeToAdditive() { this->SetBlendMode(ADDITIVE_BLEND); }
+  void SetBlendModeToAbsorption() { this->SetBlendMode(ABSORPTION_BLEND); }
+
+  ///@{
+  /// AVERAGE_INTENSITY_BLEND counts only the scalars in this range (inclusive), as
+  /// vtkVolumeMapper's. Default: all of them.
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVectorMacro(AverageIPScalarRange, double, 2);
   ///@}
 
   enum Backends
@@ -264,6 +288,7 @@ protected:
   int SortMode = MPVONC;
   int BatchSize = 65536;
   int Backend = AUTO;
+  double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   int ProjectionMethod = BACK_FACES;
   int LastProjectionMethod = BACK_FACES;
   int LastBackend = AUTO;
