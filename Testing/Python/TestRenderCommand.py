@@ -98,6 +98,30 @@ class TestRenderCommand(T.TestCase):
                 "no FILE renders the bundled tornado")
         T.check("render" in result.stdout and " s" in result.stdout, "it prints the time it took")
 
+    def test_blend(self):
+        # --blend reaches the renderer: the picture changes with the mode, and matches the caster's own.
+        from uvr import data, scene
+        scratch = tempfile.mkdtemp()
+        grid, name, _ = data.load(T.data("SPX.vtu"))
+        images = {}
+        for blend in ("composite", "maximum", "absorption"):
+            png = os.path.join(scratch, "%s.png" % blend)
+            result = run(T.data("SPX.vtu"), "--blend", blend, "--size", "96", "96", "-o", png)
+            T.check(result.returncode == 0 and ("blend %s" % blend) in result.stdout,
+                    "--blend %s renders (%s)" % (blend, (result.stdout + result.stderr).strip()[-160:]))
+            images[blend] = read_png(png)
+        for blend in ("maximum", "absorption"):
+            value = scene.psnr(images["composite"], images[blend], covered=False)
+            T.check(value < 30.0, "--blend %s changes the picture (%.1f dB against composite)" % (blend, value))
+        prop = scene.make_property(scene.scalar_range(grid, name), "two-point", "ramp",
+                                   scene.diagonal(grid.GetBounds()) / 50.0)
+        walk = scene.cellwalk(grid, prop, scene.standard_camera(grid.GetBounds()), (96, 96), array=name,
+                              blend="maximum")[0]
+        from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+        shown = numpy_to_vtk((vtk_to_numpy(walk.GetPointData().GetArray("Alpha")) > 0).astype("float32"))
+        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, images["maximum"], shown)
+        T.check(value >= 45.0, "--blend maximum is the caster's MIP (%.1f dB >= 45, 8-bit PNG)" % value)
+
     def test_broken_input(self):
         scratch = tempfile.mkdtemp()
         empty_vtu, surface_vtk, noscalar_vtu, text_file = write_broken_inputs(scratch)
@@ -108,7 +132,11 @@ class TestRenderCommand(T.TestCase):
                ("no 3D cells", [surface_vtk], "no 3D"),
                ("no scalar array", [noscalar_vtu], "no scalar array"),
                ("array that does not exist", [T.data("SPX.vtu"), "--array", "pressure"], "no array named 'pressure'"),
-               ("unknown mapper", [T.data("SPX.vtu"), "--mapper", "magic"], "mapper")]
+               ("unknown mapper", [T.data("SPX.vtu"), "--mapper", "magic"], "mapper"),
+               ("blend mode VTK's mapper lacks", [T.data("SPX.vtu"), "--mapper", "pt", "--blend", "maximum"],
+                "composite blending only"),
+               ("average range without average", [T.data("SPX.vtu"), "--average-range", "0", "1"],
+                "--average-range goes with --blend average")]
         for label, args, words in bad:
             result = run(*(args + ["-o", os.path.join(scratch, "bad.png")]))
             lines = [line for line in result.stderr.strip().splitlines() if line.strip()]
@@ -117,6 +145,14 @@ class TestRenderCommand(T.TestCase):
                     "%s: one clear line naming '%s' (got %r)" % (label, words, lines))
             T.check("Traceback" not in result.stderr, "%s: no traceback" % label)
             self.rows["broken input"].append((label, "error", lines[:1]))
+
+
+def read_png(path):
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    return reader.GetOutput()
 
 
 if __name__ == "__main__":

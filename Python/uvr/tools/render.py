@@ -34,6 +34,13 @@ def parse(argv):
     parser.add_argument("--color", default="ramp", choices=("ramp", "red"))
     parser.add_argument("--unit-distance", type=float,
                         help="ScalarOpacityUnitDistance (default: bounding-box diagonal / 50)")
+    parser.add_argument("--blend", default="composite",
+                        choices=("composite", "maximum", "minimum", "average", "additive", "absorption"),
+                        help="blend mode: composite (emission and absorption), maximum / minimum intensity "
+                             "projection, average intensity, additive, absorption (attenuation only, "
+                             "X-ray-like); the UVR mappers and the CPU renderers")
+    parser.add_argument("--average-range", nargs=2, type=float, metavar=("LO", "HI"),
+                        help="--blend average: count only the scalars in [LO, HI]")
     parser.add_argument("--steps", type=int, default=1000, help="reference: steps per bounding-box diagonal")
     parser.add_argument("--resolution", type=int, default=6, help="tornado: cubes along each axis")
     parser.add_argument("--merge-points", action="store_true",
@@ -99,26 +106,36 @@ def main(argv=None):
     size = tuple(args.size)
 
     mapper_name = args.mapper
+    if args.blend != "composite" and mapper_name in ("pt", "raycast", "zsweep"):
+        return fail("--blend %s: VTK's %s mapper draws composite blending only; use --mapper uvr, "
+                    "cellwalk or reference" % (args.blend, mapper_name))
+    if args.average_range and args.blend != "average":
+        return fail("--average-range goes with --blend average")
+    blend = {"blend": args.blend, "average_range": tuple(args.average_range) if args.average_range else None}
     if mapper_name == "uvr" and (not os.environ.get("DISPLAY") or association == "cell"):
         # The mapper's own CPU backend, without a render window (and the one that takes cell data).
         mapper_name = "cellwalk"
     if mapper_name == "reference":
-        image = scene.reference(grid, prop, camera, size, args.steps, array=name)
+        image = scene.reference(grid, prop, camera, size, args.steps, array=name, **blend)
     elif mapper_name == "cellwalk":
-        image = scene.cellwalk(grid, prop, camera, size, array=name)[0]
+        image = scene.cellwalk(grid, prop, camera, size, array=name, **blend)[0]
     else:
         if not os.environ.get("DISPLAY"):
             return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
                         "or use --mapper cellwalk)" % args.mapper)
         mapper = scene.make_mapper(mapper_name)
+        if hasattr(mapper, "SetAverageIPScalarRange"):  # UVR's mapper
+            mapper.SetBlendMode(scene.BLEND_MODES[args.blend])
+            if args.average_range:
+                mapper.SetAverageIPScalarRange(*args.average_range)
         window = scene.Window(grid, mapper, prop, size, array=name, association=association)
         window.render(camera)
         image = window.image()
         window.close()
     rendered = time.perf_counter()
     scene.write_png(image, args.output)
-    print("uvr-render: %s, array '%s' (%s data), %d cells, mapper %s, %dx%d: load %.2f s, render %.2f s -> %s"
-          % (label, name, association, grid.GetNumberOfCells(), mapper_name, size[0], size[1],
+    print("uvr-render: %s, array '%s' (%s data), %d cells, mapper %s, blend %s, %dx%d: load %.2f s, render %.2f s -> %s"
+          % (label, name, association, grid.GetNumberOfCells(), mapper_name, args.blend, size[0], size[1],
              loaded - start, rendered - loaded, os.path.abspath(args.output)))
     return 0
 
