@@ -209,7 +209,7 @@ vtkIdType VTKVolumeInput::GetNumberOfFiniteTets()
   if (this->FiniteTetsScalars != this->ScalarsVersion)
   {
     const TetMeshView mesh = this->Mesh.View();
-    vtkSMPThreadLocal<vtkIdType> counts;
+    vtkSMPThreadLocal<vtkIdType> counts(0); // the exemplar: a thread's count starts at 0
     vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.NumberOfTets), 16384,
       [&](vtkIdType begin, vtkIdType end)
       {
