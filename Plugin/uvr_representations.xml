@@ -69,6 +69,37 @@
           opacity maps with interior nodes. Not used by "MPVO sort + VTK PT".
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="BlendMode"
+                         command="SetBlendMode"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Composite" />
+          <Entry value="1" text="Maximum intensity" />
+          <Entry value="2" text="Minimum intensity" />
+          <Entry value="3" text="Average intensity" />
+          <Entry value="4" text="Additive" />
+          <Entry value="16" text="Absorption" />
+        </EnumerationDomain>
+        <Documentation>
+          How the MPVO mapper turns the segments along each ray into a pixel, exactly on linear
+          tetrahedra. Composite (default): emission and absorption. Maximum / Minimum intensity:
+          the colour and opacity of the largest / smallest value on the ray (MIP, MinIP).
+          Average intensity: grey, the opacity-weighted mean of the value (normalised by the
+          data range) over the ray's length in the Average range. Additive: grey, the integral
+          of opacity times the normalised value. Absorption: attenuation without emission (an
+          X-ray-like image). The OpenGL backend draws Composite and Absorption; the other modes
+          are drawn by the CPU backend. Not used by "MPVO sort + VTK PT".
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AverageIPScalarRange"
+                            command="SetAverageIPScalarRange"
+                            number_of_elements="2"
+                            default_values="-1e+299 1e+299">
+        <Documentation>
+          Average intensity counts only the values in this range (inclusive). Default: all.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="Backend"
                          command="SetBackend"
                          number_of_elements="1"
@@ -128,6 +159,8 @@
             <Property name="SelectMapper" exposed_name="MPVOMapper" />
             <Property name="SortMode" exposed_name="MPVOSortMode" />
             <Property name="IntegrationMode" exposed_name="MPVOIntegrationMode" />
+            <Property name="BlendMode" exposed_name="MPVOBlendMode" />
+            <Property name="AverageIPScalarRange" exposed_name="MPVOAverageRange" />
             <Property name="Backend" exposed_name="MPVOBackend" />
             <Property name="ProjectionMethod" exposed_name="MPVOProjectionMethod" />
             <Hints>

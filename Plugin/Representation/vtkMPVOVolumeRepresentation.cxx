@@ -118,6 +118,24 @@ int vtkMPVOVolumeRepresentation::GetIntegrationMode()
 }
 
 //------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetBlendMode(int mode)
+{
+  this->MPVOMapper->SetBlendMode(mode);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetBlendMode()
+{
+  return this->MPVOMapper->GetBlendMode();
+}
+
+//------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetAverageIPScalarRange(double lo, double hi)
+{
+  this->MPVOMapper->SetAverageIPScalarRange(lo, hi);
+}
+
+//------------------------------------------------------------------------------
 void vtkMPVOVolumeRepresentation::SetBackend(int backend)
 {
   this->MPVOMapper->SetBackend(backend);
@@ -175,6 +193,7 @@ void vtkMPVOVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ActiveVolumeMapper: " << (active ? active->GetClassName() : "(none)") << "\n";
   os << indent << "SortMode: " << this->GetSortMode() << "\n";
   os << indent << "IntegrationMode: " << this->GetIntegrationMode() << "\n";
+  os << indent << "BlendMode: " << this->GetBlendMode() << "\n";
   os << indent << "Backend: " << this->GetBackend() << "\n";
   os << indent << "ProjectionMethod: " << this->GetProjectionMethod() << "\n";
   os << indent << "PassesCellsThrough: " << this->PassesCellsThrough << "\n";

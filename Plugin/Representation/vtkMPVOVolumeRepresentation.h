@@ -17,7 +17,7 @@
  * SetActiveVolumeMapper picks one by name (the superclass's mappers, "Projected tetra",
  * "Bunyk ray cast", ..., stay available too; an unknown name gives VTK's PT mapper).
  *
- * SortMode, IntegrationMode, Backend and ProjectionMethod are forwarded to the mappers; they
+ * SortMode, IntegrationMode, BlendMode, AverageIPScalarRange, Backend and ProjectionMethod are forwarded to the mappers; they
  * change the next frame only
  * (no pipeline update).
  */
@@ -61,6 +61,15 @@ public:
    */
   void SetIntegrationMode(int mode);
   int GetIntegrationMode();
+
+  ///@{
+  /// The UVR mapper's blend mode (vtkMPVOProjectedTetrahedraMapper::SetBlendMode: composite,
+  /// maximum, minimum and average intensity, additive, absorption) and the scalar range the
+  /// average counts; ParaView's own unstructured "Volume" has neither.
+  void SetBlendMode(int mode);
+  int GetBlendMode();
+  void SetAverageIPScalarRange(double lo, double hi);
+  ///@}
   ///@}
 
   ///@{

@@ -6,7 +6,9 @@ Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py [Te
 
 - The plugin loads; "MPVO Volume" is a representation type of unstructured grids; its active
   mapper is vtkMPVOProjectedTetrahedraMapper; the Crack-Free Tetrahedralize filter exists;
-  MPVOSortMode / MPVOIntegrationMode reach the mapper, MPVOBackend "OpenGL" with
+  MPVOSortMode / MPVOIntegrationMode reach the mapper, MPVOBlendMode "Maximum intensity" and
+  "Absorption" reach it and give vtkCellWalkRayCaster's picture of that mode (40 dB over the
+  whole image), MPVOBackend "OpenGL" with
   MPVOProjectionMethod "Shirley-Tuchman" reaches it and renders 40 dB against the reference,
   MPVOMapper switches to VTK's PT.
 - SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
@@ -61,7 +63,12 @@ def compare(label, source, array, baseline_name=None):
     mpvo_png = os.path.join(OUT, baseline_name or "ParaViewMPVOVolume%s.png" % label)
     mpvo = P.screenshot(view, mpvo_png)
     T.figure("%s: MPVO tets drawn" % label, mapper.GetNumberOfTetsDrawn())
-    T.check(mapper.GetNumberOfTetsDrawn() > 0, "%s: the MPVO mapper drew tets" % label)
+    from paraview import servermanager
+    cells = servermanager.Fetch(source).GetNumberOfCells()
+    drawn = mapper.GetNumberOfTetsDrawn()
+    # Every tet of SPX has finite scalars; a split mesh (hexa.vtk) draws up to 6 tets a cell.
+    T.check(drawn == cells if label == "SPX" else 0 < drawn <= 6 * cells,
+            "%s: the MPVO mapper drew %d tets (%d cells)" % (label, drawn, cells))
     pv.Hide(source, view)
 
     display = P.show(source, view, array, "Volume", mapper="Bunyk ray cast")
@@ -112,6 +119,21 @@ def options(label, source, array, mpvo, reference):
     T.figure("%s: image-space exact order vs the marched reference, PSNR" % label, value, "dB")
     T.check(value >= 40.0, "%s: the image-space exact order renders (%.1f dB >= 40 against the reference)"
             % (label, value))
+    # Blend modes: the property reaches the mapper and gives the caster's picture of that mode.
+    from paraview import servermanager
+    grid = servermanager.Fetch(source)
+    prop = scene.standard_property(grid, "two-point", name=array)
+    camera = scene.standard_camera(P.bounds(source))
+    for text, blend in (("Maximum intensity", "maximum"), ("Absorption", "absorption")):
+        display.MPVOBlendMode = text
+        image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOBlend%s%s.png" % (blend, label)))
+        walk = scene.cellwalk(grid, prop, camera, SIZE, array=array, blend=blend)[0]
+        value = scene.psnr(walk, image, covered=False)
+        T.figure("%s: MPVOBlendMode '%s' vs vtkCellWalkRayCaster, PSNR" % (label, text), value, "dB")
+        T.check(mapper.GetBlendMode() == scene.BLEND_MODES[blend] and value >= 40.0,
+                "%s: MPVOBlendMode '%s' reaches the mapper (%d) and draws that mode (%.1f dB >= 40)"
+                % (label, text, mapper.GetBlendMode(), value))
+    display.MPVOBlendMode = "Composite"
     display.MPVOBackend = "OpenGL"
     display.MPVOProjectionMethod = "Shirley-Tuchman"
     image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOShirleyTuchman%s.png" % label))
