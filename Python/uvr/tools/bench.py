@@ -44,6 +44,10 @@ def parse(argv):
     parser.add_argument("--views", type=int, default=5)
     parser.add_argument("--reference-size", type=int, default=128)
     parser.add_argument("--no-psnr", action="store_true", help="skip the fidelity columns")
+    parser.add_argument("--blends", nargs="+", default=["composite"],
+                        choices=("composite", "maximum", "minimum", "average", "additive", "absorption"),
+                        help="blend modes to time: each beside composite in the same run (the modes other than "
+                             "composite on UVR's mappers and cellwalk only)")
     parser.add_argument("--opacity", default="two-point", choices=("uniform", "two-point", "five-point"))
     parser.add_argument("--data", default=default_data_dir(),
                         help="folder of UVR's datasets (default: $UVR_DATA, which the launchers set to the source tree's Testing/Data)")
@@ -83,9 +87,11 @@ def expand(keys, data_dir):
 class CPURenderer:
     """The cell-walk ray caster behind the same interface as scene.Window."""
 
-    def __init__(self, grid, prop, size, name):
+    def __init__(self, grid, prop, size, name, blend="composite"):
         import uvr
+        from uvr import scene
         self.caster = uvr.vtkCellWalkRayCaster()
+        self.caster.SetBlendMode(scene.BLEND_MODES[blend])
         self.caster.SetInputData(grid)
         self.caster.SetVolumeProperty(prop)
         self.caster.SetSize(size, size)
@@ -105,12 +111,14 @@ class CPURenderer:
         pass
 
 
-def make(mapper, grid, prop, size, name, association):
+def make(mapper, grid, prop, size, name, association, blend="composite"):
     from uvr import scene
     if mapper == "cellwalk":
-        return CPURenderer(grid, prop, size, name)
-    return scene.Window(grid, scene.make_mapper(mapper), prop, (size, size), array=name,
-                        association=association)
+        return CPURenderer(grid, prop, size, name, blend)
+    vtk_mapper = scene.make_mapper(mapper)
+    if blend != "composite":
+        vtk_mapper.SetBlendMode(scene.BLEND_MODES[blend])
+    return scene.Window(grid, vtk_mapper, prop, (size, size), array=name, association=association)
 
 
 def gl_info():
@@ -160,7 +168,7 @@ def main(argv=None):
         print("OpenGL: %s" % gl_info())
     print("window %dx%d, %d views, %s opacity, PSNR at %dx%d over the covered pixels"
           % (args.size, args.size, args.views, args.opacity, args.reference_size, args.reference_size))
-    header = "%-14s %9s %-10s %9s %9s %10s %10s %9s %9s %9s" % (
+    header = "%-14s %9s %-14s %9s %9s %10s %10s %9s %9s %9s" % (
         "dataset", "cells", "mapper", "first s", "median s", "16x16 s", "16x16 own", "PSNR ref", "PSNR VTKrc",
         "VTKrc %d" % args.size)
     print(header)
@@ -173,8 +181,9 @@ def main(argv=None):
         bounds = grid.GetBounds()
         views = [scene.standard_camera(bounds, 30.0 + k * 360.0 / args.views, 20.0) for k in range(args.views)]
         reference = rc_image = rc_full = full_mask = None
+        reference_blend = "composite"
+        small = (args.reference_size, args.reference_size)
         if not args.no_psnr:
-            small = (args.reference_size, args.reference_size)
             reference = scene.reference(grid, prop, views[0], small, array=name)
             if "raycast" in mappers:
                 window = make("raycast", grid, prop, args.reference_size, name, association)
@@ -189,19 +198,26 @@ def main(argv=None):
                     walker = make("cellwalk", grid, prop, args.size, name, association)
                     walker.render(views[0])
                     full_mask = walker.image().GetPointData().GetArray("Alpha")
-        for mapper in mappers:
+        runs = [(mapper, "composite") for mapper in mappers if "composite" in args.blends]
+        runs += [(mapper, blend) for blend in args.blends if blend != "composite"
+                 for mapper in mappers if mapper == "cellwalk" or mapper in scene.UVR_MAPPERS]
+        for mapper, blend in runs:
             if mapper == "zsweep" and cells > 50000 and args.mappers is None:
                 continue
-            renderer = make(mapper, grid, prop, args.size, name, association)
+            column = mapper if blend == "composite" else "%s:%s" % (mapper, blend[:3])
+            if blend != reference_blend and not args.no_psnr:
+                reference_blend = blend
+                reference = scene.reference(grid, prop, views[0], small, array=name, blend=blend)
+            renderer = make(mapper, grid, prop, args.size, name, association, blend)
             first = renderer.render(views[0])
             psnr_full = "-"
-            if rc_full is not None and mapper != "raycast":
+            if rc_full is not None and mapper != "raycast" and blend == "composite":
                 psnr_full = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(rc_full, renderer.image(), full_mask)
             times = [renderer.render(view) for view in views]
             renderer.close()
             tiny = own = "-"
             if mapper != "cellwalk":
-                renderer = make(mapper, grid, prop, 16, name, association)
+                renderer = make(mapper, grid, prop, 16, name, association, blend)
                 renderer.render(views[0])
                 walls, owns = [], []
                 for view in views:
@@ -215,16 +231,16 @@ def main(argv=None):
                 renderer.close()
             psnr_ref = psnr_rc = "-"
             if reference is not None:
-                renderer = make(mapper, grid, prop, args.reference_size, name, association)
+                renderer = make(mapper, grid, prop, args.reference_size, name, association, blend)
                 renderer.render(views[0])
                 image = renderer.image()
                 renderer.close()
                 psnr_ref = "%.1f" % scene.psnr(reference, image)
-                if rc_image is not None and mapper != "raycast":
+                if rc_image is not None and mapper != "raycast" and blend == "composite":
                     psnr_rc = "%.1f" % uvr.vtkVolumeImageComparison.ComputePSNR(
                         rc_image, image, scene.coverage(reference))
-            print("%-14s %9d %-10s %9.3f %9.3f %10s %10s %9s %9s %9s" % (
-                label, cells, mapper, first, statistics.median(times), tiny, own, psnr_ref, psnr_rc, psnr_full))
+            print("%-14s %9d %-14s %9.3f %9.3f %10s %10s %9s %9s %9s" % (
+                label, cells, column, first, statistics.median(times), tiny, own, psnr_ref, psnr_rc, psnr_full))
             sys.stdout.flush()
     return 0
 
