@@ -12,6 +12,7 @@ set(adapters
   uvrVTKBlend
   uvrVTKCellWalk
   uvrVTKScalars
+  uvrVTKShading
   uvrVTKTetMesh
   uvrVTKSampleView
   uvrVTKTransferFunction

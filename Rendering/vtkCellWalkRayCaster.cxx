@@ -3,6 +3,7 @@
 #include "uvrCellWalkRayCaster.h"
 #include "uvrVTKBlend.h"
 #include "uvrVTKCellWalk.h"
+#include "uvrVTKShading.h"
 #include "uvrVTKTransferFunction.h"
 #include "uvrVTKVolumeInput.h"
 
@@ -80,6 +81,8 @@ bool vtkCellWalkRayCaster::RenderImage(
     return false;
   }
   caster.SetBlend(blend);
+  // Lit by a headlight: there is no renderer with lights here.
+  caster.SetShading(uvr::ConvertShading(this->VolumeProperty, nullptr, this->Camera));
 
   const int width = this->Size[0], height = this->Size[1];
   std::string message;

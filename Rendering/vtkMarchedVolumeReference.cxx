@@ -1,5 +1,8 @@
 #include "vtkMarchedVolumeReference.h"
 
+#include "uvrShading.h"
+#include "uvrVTKShading.h"
+
 #include "vtkCamera.h"
 #include "vtkCell.h"
 #include "vtkCellData.h"
@@ -77,7 +80,8 @@ struct MarchRows
   float* Alpha;
   float* Coverage;
   vtkSMPThreadLocalObject<vtkGenericCell> Cells;
-  int BlendMode; // vtkVolumeRayCaster::BlendModes
+  int BlendMode;                       // vtkVolumeRayCaster::BlendModes
+  const uvr::ShadingSettings* Shading; // lighting and gradient opacity (composite modes)
   double ScalarRange[2];
   double AverageRange[2];
 
@@ -129,6 +133,7 @@ struct MarchRows
     vtkGenericCell* cell = this->Cells.Local();
     std::vector<double> weights(VTK_CELL_SIZE);
     std::vector<double> breakpoints;
+    std::vector<double> values;
     for (vtkIdType j = rowBegin; j < rowEnd; ++j)
     {
       for (int i = 0; i < this->Width; ++i)
@@ -252,7 +257,26 @@ struct MarchRows
                 blend.Sample(scalar, s < 0 || s == steps ? 0.0 : h);
                 continue;
               }
-              const double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
+              double tau = this->Opacity->GetValue(scalar) / this->UnitDistance;
+              double gradient[3] = { 0.0, 0.0, 0.0 };
+              const uvr::ShadingSettings& shading = *this->Shading;
+              if ((shading.Shade || shading.GradientOpacity) && !this->CellScalars)
+              {
+                // The cell's own derivatives at the sample (constant in a linear tet).
+                const vtkIdType n = cell->GetNumberOfPoints();
+                values.resize(static_cast<std::size_t>(n));
+                for (vtkIdType k = 0; k < n; ++k)
+                {
+                  values[static_cast<std::size_t>(k)] = this->ScalarOf(cell->GetPointId(k));
+                }
+                cell->Derivatives(subId, pcoords, values.data(), 1, gradient);
+              }
+              if (shading.GradientOpacity)
+              {
+                tau *=
+                  shading.GradientOpacityFunction.Evaluate(std::sqrt(gradient[0] * gradient[0] +
+                    gradient[1] * gradient[1] + gradient[2] * gradient[2]));
+              }
               if (tau <= 0)
               {
                 continue;
@@ -261,6 +285,15 @@ struct MarchRows
               if (this->BlendMode != vtkVolumeRayCaster::ABSORPTION_BLEND)
               {
                 this->Color->GetColor(scalar, rgb);
+              }
+              if (shading.Shade)
+              {
+                double a[3], b[3];
+                uvr::ShadingFactors(shading, gradient, direction, a, b);
+                for (int c = 0; c < 3; ++c)
+                {
+                  rgb[c] = a[c] * rgb[c] + b[c];
+                }
               }
               const double alpha = 1.0 - std::exp(-tau * h);
               for (int c = 0; c < 3; ++c)
@@ -401,6 +434,9 @@ bool vtkMarchedVolumeReference::RenderImage(
   march.Opacity = this->VolumeProperty->GetScalarOpacity(0);
   march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
   march.BlendMode = this->BlendMode;
+  const uvr::ShadingSettings shading =
+    uvr::ConvertShading(this->VolumeProperty, nullptr, this->Camera);
+  march.Shading = &shading;
   std::copy(this->DrawnScalarRange, this->DrawnScalarRange + 2, march.ScalarRange);
   std::copy(this->AverageIPScalarRange, this->AverageIPScalarRange + 2, march.AverageRange);
   this->Input->GetBounds(march.Bounds);

@@ -8,6 +8,7 @@ add_library(uvrRenderingKernels STATIC
   uvrRayBlend.cxx
   uvrRayIntegration.cxx
   uvrSampleView.cxx
+  uvrShading.cxx
   uvrTetProjection.cxx
   uvrTransferFunction.cxx
   uvrVisibilityOrderCheck.cxx)

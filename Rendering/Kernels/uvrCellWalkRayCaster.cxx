@@ -349,6 +349,7 @@ int FaceOpposite(const Index* tetIds, const std::int64_t ids[3])
 void CellWalkRayCaster::SetMesh(const TetMeshView& mesh, const std::vector<std::int64_t>& neighbors,
   const double* pointScalars, const std::int64_t* joinedTets)
 {
+  this->GradientsCurrent = false;
   this->BoundaryFaces.clear();
   this->Tets.clear();
   this->PointRecords.clear();
@@ -398,8 +399,41 @@ void CellWalkRayCaster::SetPointScalars(const double* pointScalars)
   }
 }
 
+void CellWalkRayCaster::SetShading(const ShadingSettings& shading)
+{
+  this->Shading = shading;
+  if (!(shading.Shade || shading.GradientOpacity))
+  {
+    return;
+  }
+  if (this->GradientsCurrent && this->Gradients.size() == 3 * this->Tets.size())
+  {
+    return;
+  }
+  // Per tet from its packed points and scalars; cell scalars are constant in a tet: no gradient.
+  this->Gradients.assign(3 * this->Tets.size(), 0.0);
+  if (!this->CellScalars)
+  {
+    for (std::size_t t = 0; t < this->Tets.size(); ++t)
+    {
+      const double* p[4];
+      double values[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        const PackedPoint& point =
+          this->PointRecords[static_cast<std::size_t>(this->Tets[t].Points[k])];
+        p[k] = point.X;
+        values[k] = point.S;
+      }
+      TetGradient(p, values, &this->Gradients[3 * t]);
+    }
+  }
+  this->GradientsCurrent = true;
+}
+
 void CellWalkRayCaster::CopyPointScalars(const double* pointScalars)
 {
+  this->GradientsCurrent = false;
   for (std::size_t p = 0; p < this->PointRecords.size(); ++p)
   {
     this->PointRecords[p].S = pointScalars ? pointScalars[p] : 0.0;
@@ -778,11 +812,17 @@ struct CompositeSink
   IntegrationMode Mode;
   double TerminationAlpha;
   RayCastStats& Stats;
+  /// Lighting and gradient opacity (nullptr: neither): the settings, the tets' gradients and the
+  /// ray's direction.
+  const ShadingSettings* Shading;
+  const double* Gradients;
+  const double* Direction;
   RGBA Acc;
   IntervalHint Interval; // the transfer-function interval of the last segment, along this ray
   struct Segment
   {
     double SFront, SBack, Length;
+    std::int64_t Tet;
   };
   static constexpr int kBatch = 16;
   Segment Batch[kBatch];
@@ -790,18 +830,26 @@ struct CompositeSink
   bool Terminated = false;
 
   /// True once the ray's opacity reached the termination: the walk stops.
-  bool Add(double sFront, double sBack, double length)
+  bool Add(double sFront, double sBack, double length, std::int64_t tet)
   {
-    this->Batch[this->Pending++] = Segment{ sFront, sBack, length };
+    this->Batch[this->Pending++] = Segment{ sFront, sBack, length, tet };
     return this->Pending == kBatch && this->Finish();
   }
   bool Finish()
   {
     for (int k = 0; k < this->Pending && !this->Terminated; ++k)
     {
-      CompositeFrontToBack(this->Acc,
-        IntegrateSegment(this->TF, this->Batch[k].SFront, this->Batch[k].SBack,
-          this->Batch[k].Length, this->Mode, this->Interval));
+      const Segment& segment = this->Batch[k];
+      if (this->Shading)
+      {
+        this->CompositeShaded(segment);
+      }
+      else
+      {
+        CompositeFrontToBack(this->Acc,
+          IntegrateSegment(
+            this->TF, segment.SFront, segment.SBack, segment.Length, this->Mode, this->Interval));
+      }
       if (this->Acc.A >= this->TerminationAlpha)
       {
         ++this->Stats.EarlyTerminations;
@@ -811,13 +859,31 @@ struct CompositeSink
     this->Pending = 0;
     return this->Terminated;
   }
+  void CompositeShaded(const Segment& segment)
+  {
+    const double* g = this->Gradients + 3 * segment.Tet;
+    double length = segment.Length;
+    if (this->Shading->GradientOpacity)
+    {
+      length *= this->Shading->GradientOpacityFunction.Evaluate(std::sqrt(Dot(g, g)));
+    }
+    RGBA rgba =
+      IntegrateSegment(this->TF, segment.SFront, segment.SBack, length, this->Mode, this->Interval);
+    if (this->Shading->Shade)
+    {
+      double a[3], b[3];
+      ShadingFactors(*this->Shading, g, this->Direction, a, b);
+      ApplyShading(rgba, a, b);
+    }
+    CompositeFrontToBack(this->Acc, rgba);
+  }
 };
 
 // The order-independent blend modes: every segment of the ray counts.
 struct BlendSink
 {
   RayBlend& Blend;
-  bool Add(double sFront, double sBack, double length)
+  bool Add(double sFront, double sBack, double length, std::int64_t)
   {
     this->Blend.Add(sFront, sBack, length);
     return false;
@@ -983,7 +1049,7 @@ void CellWalkRayCaster::Walk(const Ray& ray, RayCastStats& stats, std::vector<En
         // A tet with a non-finite scalar is transparent (every crossing of it has one at an end).
         if (std::isfinite(sa) && std::isfinite(sb))
         {
-          if (sink.Add(sa, sb, b - a))
+          if (sink.Add(sa, sb, b - a, cur))
           {
             return;
           }
@@ -1016,7 +1082,10 @@ RGBA CellWalkRayCaster::Cast(const Ray& ray, RayCastStats& stats, std::vector<En
   {
     const TransferFunction& tf =
       this->Blend.Mode == BlendMode::Absorption ? this->AbsorptionTF : this->TF;
-    CompositeSink sink{ tf, this->Mode, this->TerminationAlpha, stats, {}, {}, {}, 0, false };
+    const bool shaded = (this->Shading.Shade || this->Shading.GradientOpacity) &&
+      this->Gradients.size() == 3 * this->Tets.size();
+    CompositeSink sink{ tf, this->Mode, this->TerminationAlpha, stats,
+      shaded ? &this->Shading : nullptr, this->Gradients.data(), ray.D, {}, {}, {}, 0, false };
     this->Walk(ray, stats, entries, sink, true);
     return sink.Acc;
   }

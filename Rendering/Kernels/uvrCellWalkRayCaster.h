@@ -35,6 +35,7 @@
 #include "uvrRayBlend.h"
 #include "uvrRayIntegration.h"
 #include "uvrSampleView.h"
+#include "uvrShading.h"
 #include "uvrTetMesh.h"
 #include "uvrTransferFunction.h"
 
@@ -82,7 +83,11 @@ public:
   /// the scalars). Copied.
   void SetPointScalars(const double* pointScalars);
   /// One scalar per tet, constant inside it (cell data); overrides the point scalars. Not copied.
-  void SetCellScalars(const double* cellScalars) { this->CellScalars = cellScalars; }
+  void SetCellScalars(const double* cellScalars)
+  {
+    this->GradientsCurrent = this->GradientsCurrent && cellScalars == this->CellScalars;
+    this->CellScalars = cellScalars;
+  }
   /// Optional, one flag per tet: 0 marks a tet whose segments the transfer function makes fully
   /// transparent (zero attenuation over its scalar range), whose integration the walk then skips:
   /// the same image, for less work. nullptr (the default): every tet is integrated. Not copied.
@@ -96,6 +101,10 @@ public:
   /// other than Composite and Absorption ignore SetTetVisibility (opacity does not select what
   /// they see) and never terminate early.
   void SetBlend(const BlendSettings& blend) { this->Blend = blend; }
+  /// Lighting and gradient opacity for the composite modes (uvrShading.h); off by default. Set it
+  /// after the mesh and the scalars: the tets' gradients are computed here (O(tets)) when they
+  /// changed since. Cell scalars have no gradient inside a tet: ambient light only.
+  void SetShading(const ShadingSettings& shading);
   const BlendSettings& GetBlend() const { return this->Blend; }
   void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
   void SetBackground(double r, double g, double b);
@@ -197,6 +206,9 @@ private:
   TransferFunction TF;
   TransferFunction AbsorptionTF; ///< TF with its colours zero
   BlendSettings Blend;
+  ShadingSettings Shading;
+  std::vector<double> Gradients; ///< 3 per tet, when shading asked for them
+  bool GradientsCurrent = false;
   IntegrationMode Mode = IntegrationMode::Exact;
   double Background[3] = { 0.0, 0.0, 0.0 };
   double TerminationAlpha = 0.995;

@@ -10,6 +10,7 @@
 #include "uvrSMPScope.h"
 #include "uvrVTKBlend.h"
 #include "uvrVTKCellWalk.h"
+#include "uvrVTKShading.h"
 #include "uvrVTKTransferFunction.h"
 #include "uvrVTKVolumeInput.h"
 
@@ -69,7 +70,9 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   bool WarnedTextureBuffer = false;
   bool WarnedDepth = false;
   bool WarnedBlendBackend = false;
-  uvr::BlendSettings Blend; ///< this frame's
+  bool WarnedShadingBackend = false;
+  uvr::BlendSettings Blend;     ///< this frame's
+  uvr::ShadingSettings Shading; ///< this frame's
 
   void Release(vtkWindow* window)
   {
@@ -193,6 +196,16 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
     }
     return CPU;
   }
+  if (impl.Shading.Shade || impl.Shading.GradientOpacity)
+  {
+    if (this->Backend == OPENGL && !impl.WarnedShadingBackend)
+    {
+      vtkWarningMacro("The OpenGL backend does not shade or apply gradient opacity: the volume is "
+                      "drawn by the CPU backend.");
+      impl.WarnedShadingBackend = true;
+    }
+    return CPU;
+  }
   if (this->Backend != AUTO)
   {
     return this->Backend;
@@ -266,6 +279,7 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     vtkErrorMacro(<< blendError);
     return;
   }
+  impl.Shading = uvr::ConvertShading(property, renderer, renderer->GetActiveCamera());
   if (impl.Blend.Mode == uvr::BlendMode::Absorption)
   {
     frame.TF = uvr::AbsorptionOnly(frame.TF); // both backends: attenuation, no emission
@@ -398,6 +412,7 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
   caster.SetTransferFunction(frame.TF);
   caster.SetBlend(impl.Blend);
+  caster.SetShading(impl.Shading);
   caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
                                                               : uvr::IntegrationMode::Exact);
   caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume

@@ -48,7 +48,8 @@
  * non-convex ones; see uvrMPVOSort.h); both backends take the camera's projection matrix, so
  * off-axis projections, window centres and view shears are drawn as VTK draws them;
  * blend modes (SetBlendMode): all of vtkVolumeRayCaster's on the CPU backend, COMPOSITE and
- * ABSORPTION on the OpenGL backend; shading is ignored. The depth buffer
+ * ABSORPTION on the OpenGL backend; shading (vtkVolumeProperty ShadeOn, the renderer's lights) and
+ * gradient opacity on the CPU backend, which then draws the volume. The depth buffer
  * is read back to the CPU every frame (a multisampled framebuffer cannot be read: opaque
  * geometry is then ignored, with a warning). The OpenGL backend needs geometry shaders and
  * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;

@@ -1,0 +1,102 @@
+"""Shading (vtkVolumeProperty ShadeOn with Ambient, Diffuse, Specular, SpecularPower) and gradient
+opacity, exact on linear tets (the gradient, and so every lighting factor, is constant in a tet),
+against the marched reference computing the same model by sampling with the cells' own derivatives.
+
+1. vtkCellWalkRayCaster (lit by a headlight) on SPX, Blunt Fin, Combustor and a 20^3 wavelet,
+   perspective and parallel views, five-point opacity: shading, gradient opacity and both, 50 dB
+   over the covered pixels; each differs from the unshaded picture (under 40 dB against it).
+2. The mapper (its renderer's automatic headlight): the CPU backend gives vtkCellWalkRayCaster's
+   picture (50 dB), and a mapper asked for OPENGL hands a shaded volume to the CPU backend; a light
+   from another side changes the picture (the renderer's lights are used).
+"""
+import uvrtesting as T
+import uvr
+from uvr import data, scene
+from vtkmodules.vtkCommonCore import vtkObject
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+from vtkmodules.vtkRenderingCore import vtkLight
+
+vtkObject.GlobalWarningDisplayOff()
+BAR = 50.0
+M = uvr.vtkMPVOProjectedTetrahedraMapper
+
+
+def datasets():
+    for label, path in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
+        grid, name, _ = data.load(T.data(path))
+        yield label, grid, name
+    yield "wavelet", scene.wavelet(20), "RTData"
+
+
+def lit_property(grid, name, case):
+    prop = scene.standard_property(grid, "five-point", name=name)
+    if case in ("shade", "both"):
+        prop.ShadeOn()
+        prop.SetAmbient(0.3)
+        prop.SetDiffuse(0.7)
+        prop.SetSpecular(0.4)
+        prop.SetSpecularPower(20.0)
+    if case in ("gradient opacity", "both"):
+        lo, hi = grid.GetPointData().GetArray(name).GetRange()
+        ramp = vtkPiecewiseFunction()
+        ramp.AddPoint(0.0, 0.1)
+        ramp.AddPoint(10.0 * (hi - lo) / scene.diagonal(grid.GetBounds()), 1.0)
+        prop.SetGradientOpacity(ramp)
+    return prop
+
+
+class TestShading(T.TestCase):
+    def test_cell_walk(self):
+        for label, grid, name in datasets():
+            plain_prop = scene.standard_property(grid, "five-point", name=name)
+            for parallel in (False, True):
+                camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
+                view = "%s %s" % (label, "parallel" if parallel else "perspective")
+                plain = scene.cellwalk(grid, plain_prop, camera, array=name)[0]
+                for case in ("shade", "gradient opacity", "both"):
+                    prop = lit_property(grid, name, case)
+                    reference = scene.reference(grid, prop, camera, array=name)
+                    image = scene.cellwalk(grid, prop, camera, array=name)[0]
+                    value = scene.psnr(reference, image)
+                    T.figure("%s, %s: PSNR (dB)" % (view, case), value)
+                    T.check(value >= BAR, "%s, %s: %.1f dB >= %.0f" % (view, case, value, BAR))
+                    unshaded = scene.psnr(reference, plain)
+                    T.check(unshaded < 40.0, "%s, %s: differs from the unshaded picture (%.1f dB < 40)"
+                            % (view, case, unshaded))
+
+    def test_mapper(self):
+        grid, name, _ = data.load(T.data("SPX.vtu"))
+        camera = scene.standard_camera(grid.GetBounds())
+        prop = lit_property(grid, name, "both")
+        walk = scene.cellwalk(grid, prop, camera, array=name)[0]
+        covered = scene.coverage(scene.reference(grid, prop, camera, array=name, steps=200))
+        for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
+            mapper = M()
+            mapper.SetBackend(backend)
+            image = scene.render_image(grid, mapper, prop, camera, array=name)
+            T.check(mapper.GetLastBackend() == M.CPU, "mapper asked for %s: a shaded volume is drawn by the CPU "
+                    "backend (%d)" % (backend_name, mapper.GetLastBackend()))
+            value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
+            T.figure("mapper %s, shaded SPX against the cell walk: PSNR (dB)" % backend_name, value)
+            T.check(value >= BAR, "mapper %s, shaded SPX against the cell walk: %.1f dB >= %.0f"
+                    % (backend_name, value, BAR))
+        # A scene light from the side instead of the headlight.
+        mapper = M()
+        window = scene.Window(grid, mapper, prop, array=name)
+        light = vtkLight()
+        light.SetLightTypeToSceneLight()
+        bounds = grid.GetBounds()
+        centre = [0.5 * (bounds[2 * a] + bounds[2 * a + 1]) for a in range(3)]
+        light.SetFocalPoint(centre)
+        light.SetPosition(centre[0] + 10.0, centre[1] - 10.0, centre[2])
+        window.renderer.AddLight(light)
+        window.render(camera)
+        side = window.image()
+        window.close()
+        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, side, covered)
+        T.check(value < 40.0, "a light from the side changes the picture (%.1f dB < 40 against the headlight's)"
+                % value)
+
+
+if __name__ == "__main__":
+    T.main()
