@@ -1,6 +1,8 @@
 #include "uvrVTKScalars.h"
 
+#include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkVolumeProperty.h"
 
 #include <cmath>
 
@@ -20,6 +22,20 @@ double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component)
     sum += v * v;
   }
   return std::sqrt(sum);
+}
+
+int EffectiveComponent(int requested, vtkVolumeProperty* property)
+{
+  if (requested != kComponentFromTransferFunction)
+  {
+    return requested;
+  }
+  vtkColorTransferFunction* color = property ? property->GetRGBTransferFunction(0) : nullptr;
+  if (!color)
+  {
+    return 0;
+  }
+  return color->GetVectorMode() == vtkScalarsToColors::MAGNITUDE ? -1 : color->GetVectorComponent();
 }
 
 void FiniteScalarRange(vtkDataArray* scalars, int component, double range[2])

@@ -9,6 +9,7 @@
 #include <vector>
 
 class vtkDataArray;
+class vtkVolumeProperty;
 
 namespace uvr
 {
@@ -16,6 +17,15 @@ namespace uvr
 /// than one component. A one-component array gives its (signed) value for -1 too, as VTK's colour
 /// mapping treats a one-component array in magnitude mode.
 double ScalarAt(vtkDataArray* scalars, vtkIdType id, int component);
+
+/// The component value that follows the volume property's colour transfer function, as VTK's
+/// projected-tetrahedra mapper and ParaView's "Color By" choose it.
+constexpr int kComponentFromTransferFunction = -2;
+
+/// The component to render: `requested` when it is one (>= 0, or -1 for the magnitude); for
+/// kComponentFromTransferFunction the colour transfer function's choice (vtkScalarsToColors
+/// VectorMode MAGNITUDE: -1, else its VectorComponent; 0 without one).
+int EffectiveComponent(int requested, vtkVolumeProperty* property);
 
 /// The finite range of ScalarAt over the array's tuples (VTK's GetFiniteRange of that component,
 /// or of the magnitude); [0, 1] when no value is finite.

@@ -48,7 +48,7 @@ bool vtkCellWalkRayCaster::RenderImage(
   {
     vtkWarningMacro(<< impl.Input.GetWarnings());
   }
-  if (!impl.Input.UpdateScalars(scalars, cellScalars, this->ArrayComponent))
+  if (!impl.Input.UpdateScalars(scalars, cellScalars, this->DrawnComponent))
   {
     vtkErrorMacro(<< impl.Input.GetError());
     return false;

@@ -137,7 +137,7 @@ int vtkVolumeRayCaster::RequestData(
 
 double vtkVolumeRayCaster::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
 {
-  return uvr::ScalarAt(scalars, id, this->ArrayComponent);
+  return uvr::ScalarAt(scalars, id, this->DrawnComponent);
 }
 
 bool vtkVolumeRayCaster::Render()
@@ -198,14 +198,15 @@ bool vtkVolumeRayCaster::RenderOnCores()
       << (this->ArrayName.empty() ? "(no active scalars)" : this->ArrayName) << " on the input.");
     return false;
   }
-  if (this->ArrayComponent >= scalars->GetNumberOfComponents())
+  this->DrawnComponent = uvr::EffectiveComponent(this->ArrayComponent, this->VolumeProperty);
+  if (this->DrawnComponent >= scalars->GetNumberOfComponents())
   {
     vtkErrorMacro("Array '" << (scalars->GetName() ? scalars->GetName() : "")
-                            << "' has no component " << this->ArrayComponent << ".");
+                            << "' has no component " << this->DrawnComponent << ".");
     return false;
   }
 
-  uvr::FiniteScalarRange(scalars, this->ArrayComponent, this->DrawnScalarRange);
+  uvr::FiniteScalarRange(scalars, this->DrawnComponent, this->DrawnScalarRange);
   uvr::BlendSettings blend;
   std::string error;
   if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
@@ -265,6 +266,7 @@ void vtkVolumeRayCaster::PrintSelf(ostream& os, vtkIndent indent)
      << this->Background[2] << "\n";
   os << indent << "ArrayName: " << this->ArrayName << "\n";
   os << indent << "ArrayComponent: " << this->ArrayComponent << "\n";
+  os << indent << "DrawnComponent: " << this->DrawnComponent << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
   os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << ", "
      << this->AverageIPScalarRange[1] << "\n";

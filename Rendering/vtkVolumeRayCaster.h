@@ -67,8 +67,11 @@ public:
 
   ///@{
   /// Component of a multi-component array; -1 uses the magnitude (a one-component array its signed
-  /// value, as in vtkMPVOProjectedTetrahedraMapper). Default 0.
-  vtkSetMacro(ArrayComponent, int);
+  /// value, as in vtkMPVOProjectedTetrahedraMapper); COMPONENT_FROM_TRANSFER_FUNCTION (-2, the
+  /// default) follows the colour transfer function's VectorMode and VectorComponent, as VTK's
+  /// projected tetrahedra and ParaView's "Color By" do (component 0 unless told otherwise).
+  static constexpr int COMPONENT_FROM_TRANSFER_FUNCTION = -2;
+  vtkSetClampMacro(ArrayComponent, int, -2, VTK_INT_MAX);
   vtkGetMacro(ArrayComponent, int);
   ///@}
 
@@ -146,7 +149,7 @@ protected:
   /// (with an error message) when one is set that does not hold one value per pixel.
   bool GetOpaqueDistanceValues(vtkDataArray*& values);
 
-  /// A scalar value of the array at an id, honouring ArrayComponent.
+  /// A scalar value of the array at an id, of DrawnComponent.
   double ScalarValue(vtkDataArray* scalars, vtkIdType id) const;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
@@ -164,7 +167,9 @@ protected:
   int Size[2] = { 128, 128 };
   double Background[3] = { 1.0, 1.0, 1.0 };
   std::string ArrayName;
-  int ArrayComponent = 0;
+  int ArrayComponent = COMPONENT_FROM_TRANSFER_FUNCTION;
+  /// The component this execution draws (ArrayComponent resolved; set before RenderImage).
+  int DrawnComponent = 0;
   int BlendMode = COMPOSITE_BLEND;
   double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   /// The finite range of the scalars being drawn (set before RenderImage): what the intensity

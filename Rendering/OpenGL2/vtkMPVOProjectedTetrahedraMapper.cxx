@@ -10,6 +10,7 @@
 #include "uvrSMPScope.h"
 #include "uvrVTKBlend.h"
 #include "uvrVTKCellWalk.h"
+#include "uvrVTKScalars.h"
 #include "uvrVTKShading.h"
 #include "uvrVTKTransferFunction.h"
 #include "uvrVTKVolumeInput.h"
@@ -99,7 +100,7 @@ void vtkMPVOProjectedTetrahedraMapper::ReleaseGraphicsResources(vtkWindow* windo
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
-bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
+bool vtkMPVOProjectedTetrahedraMapper::UpdateInput(vtkVolumeProperty* property)
 {
   uvr::VTKVolumeInput& input = this->Impl->Input;
   auto* grid = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
@@ -145,13 +146,16 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput()
                                   << "' are field data; this mapper needs point or cell data.");
     return false;
   }
-  if (this->ScalarComponent >= scalars->GetNumberOfComponents())
+  const int component = uvr::EffectiveComponent(this->ScalarComponent, property);
+  this->LastScalarComponent = component;
+  if (component >= scalars->GetNumberOfComponents())
   {
-    vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
-                                     << scalars->GetNumberOfComponents() << " components.");
+    vtkErrorMacro("Component " << component << " does not exist: the array '"
+                               << (scalars->GetName() ? scalars->GetName() : "") << "' has "
+                               << scalars->GetNumberOfComponents() << " components.");
     return false;
   }
-  if (!input.UpdateScalars(scalars, cellFlag == 1, this->ScalarComponent))
+  if (!input.UpdateScalars(scalars, cellFlag == 1, component))
   {
     vtkErrorMacro(<< input.GetError());
     return false;
@@ -256,12 +260,12 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   {
     return;
   }
-  if (!this->UpdateInput())
+  vtkVolumeProperty* property = volume->GetProperty();
+  if (!this->UpdateInput(property))
   {
     return;
   }
   uvr::OpenGLVolumeFrame frame;
-  vtkVolumeProperty* property = volume->GetProperty();
   if (!property || !uvr::ConvertTransferFunction(property, frame.TF))
   {
     vtkErrorMacro("The volume property has no colour or no opacity transfer function.");
@@ -456,6 +460,7 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMode: " << (this->IntegrationMode == EXACT ? "Exact" : "Averaged")
      << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "LastScalarComponent: " << this->LastScalarComponent << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
   os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << ", "
      << this->AverageIPScalarRange[1] << "\n";

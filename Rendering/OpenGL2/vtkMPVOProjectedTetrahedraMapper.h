@@ -23,11 +23,11 @@
  * CPU backend's rays cross them without integrating them.
  *
  * Input: a vtkUnstructuredGrid with point or cell scalars, selected by the usual ScalarMode /
- * SelectScalarArray; component ScalarComponent of them, or their magnitude. Cells other than
- * tetrahedra (hexahedra, wedges, pyramids, prisms, polyhedra, quadratic cells) are split
- * crack-free by vtkCrackFreeTetrahedralize first, once, and again only when the input changes.
- * A tet with a NaN or infinite scalar is not drawn (transparent). Cell scalars are constant per
- * tet.
+ * SelectScalarArray; component ScalarComponent of them, or their magnitude (by default as the
+ * colour transfer function's VectorMode says). Cells other than tetrahedra (hexahedra, wedges,
+ * pyramids, prisms, polyhedra, quadratic cells) are split crack-free by vtkCrackFreeTetrahedralize
+ * first, once, and again only when the input changes. A tet with a NaN or infinite scalar is not
+ * drawn (transparent). Cell scalars are constant per tet.
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
  * image with UVR's exact cell-walk ray caster (uvr::CellWalkRayCaster, as vtkCellWalkRayCaster,
@@ -66,6 +66,7 @@
 #include <memory>
 
 class vtkTextureObject;
+class vtkVolumeProperty;
 #ifndef __VTK_WRAP__
 namespace uvr
 {
@@ -97,10 +98,16 @@ public:
 
   ///@{
   /// The component of the scalars rendered; -1 renders their magnitude (a one-component array its
-  /// signed value, as VTK's colour mapping does). Default 0. The same rule on every backend and in
-  /// vtkCellWalkRayCaster (uvrVTKScalars.h).
-  vtkSetClampMacro(ScalarComponent, int, -1, VTK_INT_MAX);
+  /// signed value, as VTK's colour mapping does); COMPONENT_FROM_TRANSFER_FUNCTION (-2, the
+  /// default) follows the volume property's colour transfer function (VectorMode MAGNITUDE: the
+  /// magnitude, else its VectorComponent), as VTK's projected tetrahedra and ParaView's "Color By"
+  /// with a component do. The same rule on every backend and in vtkCellWalkRayCaster
+  /// (uvrVTKScalars.h).
+  static constexpr int COMPONENT_FROM_TRANSFER_FUNCTION = -2;
+  vtkSetClampMacro(ScalarComponent, int, -2, VTK_INT_MAX);
   vtkGetMacro(ScalarComponent, int);
+  /// The component the last frame rendered (-1: the magnitude), ScalarComponent resolved.
+  vtkGetMacro(LastScalarComponent, int);
   ///@}
 
   enum SortModes
@@ -272,7 +279,7 @@ protected:
 
   /// The input's tetrahedra (split when needed) and the selected scalars; false, with an error
   /// message, on unusable input.
-  bool UpdateInput();
+  bool UpdateInput(vtkVolumeProperty* property);
   /// OPENGL or CPU for this frame (needs the current context).
   int ResolveBackend();
   void RenderFrame(vtkRenderer* renderer, vtkVolume* volume);
@@ -285,7 +292,8 @@ protected:
 #endif
 
   int IntegrationMode = EXACT;
-  int ScalarComponent = 0;
+  int ScalarComponent = COMPONENT_FROM_TRANSFER_FUNCTION;
+  int LastScalarComponent = 0;
   int SortMode = MPVONC;
   int BatchSize = 65536;
   int Backend = AUTO;

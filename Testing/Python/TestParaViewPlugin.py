@@ -10,7 +10,8 @@ Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py [Te
   "Absorption" reach it and give vtkCellWalkRayCaster's picture of that mode (40 dB over the
   whole image), MPVOBackend "OpenGL" with
   MPVOProjectionMethod "Shirley-Tuchman" reaches it and renders 40 dB against the reference,
-  MPVOMapper switches to VTK's PT.
+  MPVOMapper switches to VTK's PT; "Color By" a component or the magnitude of a 3- and a
+  6-component array reaches the mapper (GetLastScalarComponent) and draws.
 - SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
   standard scene (two-point opacity), 256 x 256: "MPVO Volume" against "Volume" with
   SelectMapper "Bunyk ray cast", PSNR over the pixels either covers >= 35 dB. (Bunyk is not
@@ -163,6 +164,42 @@ class TestParaViewPlugin(T.TestCase):
     def setUpClass(cls):
         # The filter's constructor, kept as a plain function (not a method of the test).
         cls.CrackFreeTetrahedralize = staticmethod(P.load_plugin())
+
+    def test_color_by_component(self):
+        # "Color By" a component or the magnitude reaches UVR's mapper through the colour map's
+        # VectorMode, also for a 6-component array (ParaView's own Volume crashes on one).
+        from uvr import scene
+        from vtkmodules.vtkCommonCore import vtkFloatArray
+        grid = scene.wavelet(10)
+        rt = grid.GetPointData().GetArray("RTData")
+        for name, components in (("three", 3), ("six", 6)):
+            values = vtkFloatArray()
+            values.SetName(name)
+            values.SetNumberOfComponents(components)
+            for i in range(grid.GetNumberOfPoints()):
+                x, y, z = grid.GetPoint(i)
+                values.InsertNextTuple((rt.GetValue(i), 20 * x, 20 * y, 20 * z, x * y, rt.GetValue(i) + z)[:components])
+            grid.GetPointData().AddArray(values)
+        source = pv.TrivialProducer()
+        source.GetClientSideObject().SetOutput(grid)
+        view = P.make_view((128, 128))
+        display = pv.Show(source, view)
+        display.SetRepresentationType("MPVO Volume")
+        P.set_standard_camera(view, grid.GetBounds())
+        mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
+        pictures = {}
+        for name, component, expected in (("three", "Magnitude", -1), ("three", "Y", 1), ("six", "Magnitude", -1),
+                                          ("six", "5", 5)):
+            pv.ColorBy(display, ("POINTS", name, component))
+            display.RescaleTransferFunctionToDataRange(False, True)
+            pv.Render(view)
+            pictures[(name, component)] = P.grab(view)
+            T.check(mapper.GetLastScalarComponent() == expected and mapper.GetNumberOfTetsDrawn() > 0,
+                    "Color By %s %s: the mapper renders component %d (want %d), %d tets"
+                    % (name, component, mapper.GetLastScalarComponent(), expected, mapper.GetNumberOfTetsDrawn()))
+        T.check(not (pictures[("three", "Magnitude")] == pictures[("three", "Y")]).all(),
+                "the component changes the picture")
+        pv.Delete(view)
 
     def test_plugin_filter(self):
         T.check(self.CrackFreeTetrahedralize is not None, "the plugin's filter Crack-Free Tetrahedralize exists")
