@@ -49,13 +49,19 @@ def _read_legacy(path):
     return output
 
 
-def _read_exodus(path):
+def _read_exodus(path, time_step=None):
     from vtkmodules.vtkIOExodus import vtkExodusIIReader
     reader = vtkExodusIIReader()
     if not reader.CanReadFile(path):
         raise LoadError("%s: not a readable Exodus II file" % path)
     reader.SetFileName(path)
     reader.UpdateInformation()
+    if time_step is not None:
+        steps = reader.GetNumberOfTimeSteps()
+        if not 0 <= time_step < max(steps, 1):
+            raise LoadError("%s: time step %d does not exist (the file has %d: 0 to %d)"
+                            % (path, time_step, steps, max(steps - 1, 0)))
+        reader.SetTimeStep(time_step)
     for kind in (vtkExodusIIReader.NODAL, vtkExodusIIReader.ELEM_BLOCK):
         for i in range(reader.GetNumberOfObjectArrays(kind)):
             reader.SetObjectArrayStatus(kind, i, 1)
@@ -180,7 +186,7 @@ def _to_unstructured(data, path):
     raise LoadError("%s: holds a %s, not a dataset" % (path, data.GetClassName()))
 
 
-def read(path, keep_structured=False):
+def read(path, keep_structured=False, time_step=None):
     """The file as VTK's readers give it, merged into one unstructured grid (all cell types).
 
     With keep_structured, a structured dataset (a PLOT3D grid) is returned as it is.
@@ -195,7 +201,7 @@ def read(path, keep_structured=False):
     elif lower.endswith(".vtk"):
         data = _read_legacy(path)
     elif lower.endswith((".ex2", ".exo", ".e", ".exii", ".g")):
-        data = _read_exodus(path)
+        data = _read_exodus(path, time_step)
     elif lower.endswith(("xyz.bin", "q.bin")):
         data = _read_plot3d(path)
     elif lower.endswith(".inp"):
@@ -203,6 +209,8 @@ def read(path, keep_structured=False):
     else:
         raise LoadError("%s: unknown format (expected .vtu, .pvtu, .vtk, .ex2/.exo, "
                         "PLOT3D *xyz.bin/*q.bin or .inp)" % path)
+    if time_step and not lower.endswith((".ex2", ".exo", ".e", ".exii", ".g")):
+        raise LoadError("%s: has no time steps (--time-step %d)" % (path, time_step))
     if keep_structured and data is not None and data.IsA("vtkDataSet") and \
             not data.IsA("vtkUnstructuredGrid") and not data.IsA("vtkPolyData"):
         return data
@@ -276,15 +284,16 @@ def pick_array(grid, name=None):
     raise LoadError("no scalar array to render")
 
 
-def load(path, array=None, merge_points=False, original=None):
+def load(path, array=None, merge_points=False, original=None, time_step=None):
     """(tetrahedral grid with the chosen array active, array name, association).
 
     The grid holds only tetrahedra; raises LoadError when the file has no 3D
     cells or no usable scalar array. merge_points merges coincident points
     before the split (closes duplicated seams). A list passed as original
-    receives the grid before the split, for vtkTetMeshVerifier.
+    receives the grid before the split, for vtkTetMeshVerifier. time_step (0, 1, ...) picks a step
+    of a file with time steps.
     """
-    grid = read(path, keep_structured=True)
+    grid = read(path, keep_structured=True, time_step=time_step)
     if original is not None:
         original.append(grid)
     if grid.GetNumberOfCells() == 0:

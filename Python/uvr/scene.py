@@ -184,10 +184,13 @@ BLEND_MODES = {"composite": 0, "maximum": 1, "minimum": 2, "average": 3, "additi
 
 
 def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None, blend="composite",
-              average_range=None):
-    """The marched reference image (vtkMarchedVolumeReference) of the scene."""
+              average_range=None, observe=None):
+    """The marched reference image (vtkMarchedVolumeReference) of the scene; observe(renderer), if
+    given, may add observers (progress)."""
     from uvr import vtkMarchedVolumeReference
     marcher = vtkMarchedVolumeReference()
+    if observe:
+        observe(marcher)
     marcher.SetBlendMode(BLEND_MODES[blend])
     if average_range:
         marcher.SetAverageIPScalarRange(*average_range)
@@ -204,10 +207,12 @@ def reference(grid, prop, camera, size=(128, 128), steps=1000, array=None, blend
 
 
 def cellwalk(grid, prop, camera, size=(128, 128), array=None, mode="exact", blend="composite",
-             average_range=None):
+             average_range=None, observe=None):
     """UVR's exact CPU ray caster (vtkCellWalkRayCaster): (image, seconds, caster)."""
     from uvr import vtkCellWalkRayCaster
     caster = vtkCellWalkRayCaster()
+    if observe:
+        observe(caster)
     caster.SetBlendMode(BLEND_MODES[blend])
     if average_range:
         caster.SetAverageIPScalarRange(*average_range)

@@ -122,6 +122,63 @@ class TestRenderCommand(T.TestCase):
         value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, images["maximum"], shown)
         T.check(value >= 45.0, "--blend maximum is the caster's MIP (%.1f dB >= 45, 8-bit PNG)" % value)
 
+    def test_shade_and_time_step(self):
+        from uvr import data, scene
+        scratch = tempfile.mkdtemp()
+        plain, lit = os.path.join(scratch, "plain.png"), os.path.join(scratch, "lit.png")
+        run(T.data("SPX.vtu"), "--size", "96", "96", "-o", plain)
+        result = run(T.data("SPX.vtu"), "--shade", "--size", "96", "96", "-o", lit)
+        T.check(result.returncode == 0, "--shade renders (%s)" % result.stderr.strip()[-160:])
+        value = scene.psnr(read_png(plain), read_png(lit), covered=False)
+        T.check(value < 35.0, "--shade lights the volume (%.1f dB against the unlit picture)" % value)
+        grid, name, _ = data.load(T.data("SPX.vtu"))
+        prop = scene.make_property(scene.scalar_range(grid, name), "two-point", "ramp",
+                                   scene.diagonal(grid.GetBounds()) / 50.0)
+        prop.ShadeOn()
+        prop.SetAmbient(0.3)
+        prop.SetDiffuse(0.7)
+        prop.SetSpecular(0.3)
+        prop.SetSpecularPower(20.0)
+        walk = scene.cellwalk(grid, prop, scene.standard_camera(grid.GetBounds()), (96, 96), array=name)[0]
+        value = scene.psnr(walk, read_png(lit), covered=False)
+        T.check(value >= 45.0, "--shade is the caster's shading (%.1f dB >= 45, 8-bit PNG)" % value)
+        step = os.path.join(scratch, "step.png")
+        result = run(T.data("disk_out_ref.ex2"), "--time-step", "0", "--size", "64", "64", "-o", step)
+        T.check(result.returncode == 0 and os.path.exists(step), "--time-step 0 of an Exodus file renders (%s)"
+                % result.stderr.strip()[-160:])
+
+    def test_progress_bar(self):
+        # A render over a second draws a bar on a terminal's stderr, ending at 100%; none with --quiet
+        # or when stderr is not a terminal.
+        import pty
+        scratch = tempfile.mkdtemp()
+        args = [T.data("SPX.vtu"), "--mapper", "reference", "--size", "192", "192", "-o",
+                os.path.join(scratch, "slow.png")]
+        for quiet in (False, True):
+            leader, follower = pty.openpty()
+            process = subprocess.Popen([BIN] + args + (["--quiet"] if quiet else []), stdout=subprocess.DEVNULL,
+                                       stderr=follower, env=env)
+            os.close(follower)
+            chunks = []
+            while True:
+                try:
+                    chunk = os.read(leader, 4096)
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                chunks.append(chunk)
+            process.wait(timeout=600)
+            os.close(leader)
+            text = b"".join(chunks).decode(errors="replace")
+            if quiet:
+                T.check("[" not in text, "--quiet: no bar (%r)" % text[-80:])
+            else:
+                T.check(process.returncode == 0 and "100%" in text and "#" * 40 in text,
+                        "on a terminal a slow render draws a bar to 100%% (%r)" % text[-80:])
+        result = run(*args)
+        T.check("%" not in result.stderr, "stderr not a terminal: no bar (%r)" % result.stderr[-80:])
+
     def test_broken_input(self):
         scratch = tempfile.mkdtemp()
         empty_vtu, surface_vtk, noscalar_vtu, text_file = write_broken_inputs(scratch)
@@ -136,9 +193,17 @@ class TestRenderCommand(T.TestCase):
                ("blend mode VTK's mapper lacks", [T.data("SPX.vtu"), "--mapper", "pt", "--blend", "maximum"],
                 "composite blending only"),
                ("average range without average", [T.data("SPX.vtu"), "--average-range", "0", "1"],
-                "--average-range goes with --blend average")]
-        for label, args, words in bad:
-            result = run(*(args + ["-o", os.path.join(scratch, "bad.png")]))
+                "--average-range goes with --blend average"),
+               ("time step of a file without time", [T.data("SPX.vtu"), "--time-step", "2"], "has no time steps"),
+               ("time step that does not exist", [T.data("disk_out_ref.ex2"), "--time-step", "3"],
+                "time step 3 does not exist"),
+               ("shading with VTK's mapper", [T.data("SPX.vtu"), "--mapper", "raycast", "--shade"], "does not shade")]
+        unwritable = ("unwritable output", [T.data("SPX.vtu"), "-o", os.path.join(scratch, "no", "such", "x.png")],
+                      "cannot write")
+        for label, args, words in bad + [unwritable]:
+            if "-o" not in args:
+                args = args + ["-o", os.path.join(scratch, "bad.png")]
+            result = run(*args)
             lines = [line for line in result.stderr.strip().splitlines() if line.strip()]
             T.check(result.returncode == 1, "%s: exit status 1 (got %d)" % (label, result.returncode))
             T.check(len(lines) == 1 and lines[0].startswith("uvr-render: error:") and words in lines[0],

@@ -41,6 +41,11 @@ def parse(argv):
                              "X-ray-like); the UVR mappers and the CPU renderers")
     parser.add_argument("--average-range", nargs=2, type=float, metavar=("LO", "HI"),
                         help="--blend average: count only the scalars in [LO, HI]")
+    parser.add_argument("--shade", action="store_true",
+                        help="lighting (ambient 0.3, diffuse 0.7, specular 0.3, power 20; a headlight), exact on tets")
+    parser.add_argument("--time-step", type=int, default=None, metavar="K",
+                        help="for a file with time steps (Exodus): render step K (0 = the first)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--steps", type=int, default=1000, help="reference: steps per bounding-box diagonal")
     parser.add_argument("--resolution", type=int, default=6, help="tornado: cubes along each axis")
     parser.add_argument("--merge-points", action="store_true",
@@ -60,7 +65,54 @@ def fail(message):
     return 1
 
 
+class ProgressBar:
+    """A bar on stderr for a renderer's ProgressEvent, drawn once a render has taken a second; off
+    when stderr is not a terminal or with --quiet."""
+
+    def __init__(self, enabled):
+        self.enabled = enabled and sys.stderr.isatty()
+        self.start = time.perf_counter()
+        self.drawn = False
+
+    def watch(self, obj):
+        if not self.enabled:
+            return
+        from vtkmodules.vtkCommonCore import vtkCommand
+        obj.AddObserver(vtkCommand.ProgressEvent, self.progress)
+        obj.AddObserver(vtkCommand.EndEvent, lambda *unused: self.done())
+
+    def progress(self, caller, event):
+        if time.perf_counter() - self.start < 1.0:
+            return
+        fraction = caller.GetProgress()
+        filled = int(40 * fraction)
+        sys.stderr.write("\ruvr-render: [%s%s] %3d%%" % ("#" * filled, "." * (40 - filled), 100 * fraction))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def done(self):
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
+def writable(path):
+    """Whether the PNG can be written there, checked before the render (an error after a long render is
+    wasted time)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    return os.path.isdir(folder) and os.access(folder, os.W_OK) and \
+        (not os.path.exists(path) or (os.path.isfile(path) and os.access(path, os.W_OK)))
+
+
 def main(argv=None):
+    try:
+        return run(argv)
+    except Exception as error:  # anything a renderer raises: still one line, no traceback
+        return fail("%s: %s" % (type(error).__name__, error))
+
+
+def run(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     from vtkmodules.vtkCommonCore import vtkObject
     import uvr
@@ -70,12 +122,15 @@ def main(argv=None):
         return fail("unknown mapper '%s' (one of %s)" % (args.mapper, ", ".join(MAPPERS)))
     if min(args.size) < 1 or max(args.size) > 16384:
         return fail("--size must be between 1 and 16384")
+    if not writable(args.output):
+        return fail("cannot write %s (no such folder, or not writable)" % args.output)
     start = time.perf_counter()
     if args.file:
         vtkObject.GlobalWarningDisplayOff()  # our one-line error says what went wrong
         original = []
         try:
-            grid, name, association = data.load(args.file, args.array, args.merge_points, original)
+            grid, name, association = data.load(args.file, args.array, args.merge_points, original,
+                                                time_step=args.time_step)
         except data.LoadError as error:
             return fail(str(error))
         except Exception as error:  # a reader's own failure: still one line, no traceback
@@ -102,6 +157,12 @@ def main(argv=None):
     value_range = tuple(args.range) if args.range else scene.scalar_range(grid, name)
     unit = args.unit_distance or scene.diagonal(grid.GetBounds()) / 50.0
     prop = scene.make_property(value_range, args.opacity, args.color, unit)
+    if args.shade:
+        prop.ShadeOn()
+        prop.SetAmbient(0.3)
+        prop.SetDiffuse(0.7)
+        prop.SetSpecular(0.3)
+        prop.SetSpecularPower(20.0)
     camera = scene.standard_camera(grid.GetBounds(), args.azimuth, args.elevation, args.parallel)
     size = tuple(args.size)
 
@@ -115,10 +176,13 @@ def main(argv=None):
     if mapper_name == "uvr" and (not os.environ.get("DISPLAY") or association == "cell"):
         # The mapper's own CPU backend, without a render window (and the one that takes cell data).
         mapper_name = "cellwalk"
+    if args.shade and mapper_name in ("pt", "raycast", "zsweep"):
+        return fail("--shade: VTK's %s mapper does not shade; use --mapper uvr, cellwalk or reference" % mapper_name)
+    bar = ProgressBar(not args.quiet)
     if mapper_name == "reference":
-        image = scene.reference(grid, prop, camera, size, args.steps, array=name, **blend)
+        image = scene.reference(grid, prop, camera, size, args.steps, array=name, observe=bar.watch, **blend)
     elif mapper_name == "cellwalk":
-        image = scene.cellwalk(grid, prop, camera, size, array=name, **blend)[0]
+        image = scene.cellwalk(grid, prop, camera, size, array=name, observe=bar.watch, **blend)[0]
     else:
         if not os.environ.get("DISPLAY"):
             return fail("--mapper %s draws with OpenGL and needs an X display (run it under xvfb-run, "
