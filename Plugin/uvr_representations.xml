@@ -170,6 +170,19 @@
                                        value="MPVO Volume" />
             </Hints>
           </PropertyGroup>
+          <!-- ParaView shows its own "Volume Rendering" group for "Volume" only: the opacity map and
+               unit distance again here, for "MPVO Volume" (shared with Volume's, so the Color Map
+               Editor and these edit the same). -->
+          <PropertyGroup label="Volume Rendering">
+            <Property name="ScalarOpacityFunction" exposed_name="MPVOScalarOpacityFunction" />
+            <Property name="ScalarOpacityUnitDistance" exposed_name="MPVOScalarOpacityUnitDistance" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator"
+                                       mode="visibility"
+                                       property="Representation"
+                                       value="MPVO Volume" />
+            </Hints>
+          </PropertyGroup>
         </ExposedProperties>
       </SubProxy>
     </Extension>

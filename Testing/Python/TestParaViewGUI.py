@@ -4,7 +4,9 @@
 
 with PV_PLUGIN_PATH naming the plugin's folder (the GUI loads it at start-up). It opens SPX.vtu,
 checks that "MPVO Volume" is offered for it, selects it (as the Representation combo box does),
-renders in the GUI's own render view, and compares a 256 x 256 screenshot of that view with
+renders in the GUI's own render view, checks that the Properties panel's groups show the opacity map
+and unit distance (which change the picture), the blend mode, backend and mapper under "MPVO Volume",
+and compares a 256 x 256 screenshot of that view with
 "Volume" / "Bunyk ray cast" in the same view (PSNR over covered pixels >= 35 dB). A drag (interactive
 renders driven from the script) keeps the volume on screen and the still render after it exact. Prints
 "UVR GUI TEST PASSED" at the end: ctest looks for it, because the GUI's exit status does not
@@ -55,6 +57,8 @@ class TestParaViewGUI(T.TestCase):
                 "GUI: the mapper ran on %d threads (cores: %d)" % (mapper.GetLastNumberOfThreads(), cores))
         T.check(vtkSMPTools.GetBackend() == os.environ.get("VTK_SMP_BACKEND_IN_USE", "Sequential"),
                 "GUI: the GUI's vtkSMPTools backend is still %s" % vtkSMPTools.GetBackend())
+        # The Properties panel's groups for MPVO Volume, as the GUI's pqProxyWidget reads them.
+        P.check_mpvo_panel(display, view, lambda ok, message: T.check(ok, "GUI: " + message))
         pv.Hide(spx, view)
 
         P.show(spx, view, "density", "Volume", mapper="Bunyk ray cast")

@@ -100,6 +100,7 @@ def options(label, source, array, mpvo, reference):
     P.set_standard_camera(view, P.bounds(source))
     display = P.show(source, view, array, "MPVO Volume")
     active = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
+    P.check_mpvo_panel(display, view, T.check)
     display.MPVOSortMode = "MPVONC, deferred boundary"
     display.MPVOIntegrationMode = "Averaged"
     image = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOOptions%s.png" % label))

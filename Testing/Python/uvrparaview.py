@@ -239,3 +239,44 @@ def mapper_gets_cells_unsplit(display):
     if grid is None:
         return False
     return any(grid.GetCellType(c) != 10 for c in range(min(grid.GetNumberOfCells(), 1000)))
+
+
+def panel_groups(display):
+    """The Properties panel's groups of a display: (label, exposed property names, the
+    Representation values its visibility decorators name), as pqProxyWidget reads them."""
+    proxy = display.SMProxy
+    groups = []
+    for i in range(proxy.GetNumberOfPropertyGroups()):
+        group = proxy.GetPropertyGroup(i)
+        names = [group.GetPropertyName(k) for k in range(group.GetNumberOfProperties())]
+        values = []
+        hints = group.GetHints()
+        stack = [hints] if hints else []
+        while stack:
+            element = stack.pop()
+            if element.GetName() == "PropertyWidgetDecorator" and element.GetAttribute("value"):
+                values.append(element.GetAttribute("value"))
+            stack.extend(element.GetNestedElement(k) for k in range(element.GetNumberOfNestedElements()))
+        groups.append((group.GetXMLLabel(), names, values))
+    return groups
+
+
+def check_mpvo_panel(display, view, check):
+    """Under "MPVO Volume" the panel shows the opacity map and unit distance (ParaView's own group
+    shows them for "Volume" only), and the unit distance there changes the picture."""
+    from paraview import simple as pv
+    shown = [names for label, names, values in panel_groups(display) if "MPVO Volume" in values]
+    flat = [name for names in shown for name in names]
+    for name in ("MPVOScalarOpacityFunction", "MPVOScalarOpacityUnitDistance", "MPVOBlendMode", "MPVOBackend",
+                 "MPVOMapper"):
+        check(name in flat, "the panel shows %s under MPVO Volume" % name)
+    unit = display.MPVOScalarOpacityUnitDistance
+    pv.Render(view)
+    before = grab(view).astype(float)
+    display.MPVOScalarOpacityUnitDistance = unit / 5.0
+    pv.Render(view)
+    after = grab(view).astype(float)
+    display.MPVOScalarOpacityUnitDistance = unit
+    check(abs(after - before).mean() > 1.0, "the panel's unit distance changes the picture (mean change %.2f)"
+          % abs(after - before).mean())
+
