@@ -17,9 +17,8 @@
  * SetActiveVolumeMapper picks one by name (the superclass's mappers, "Projected tetra",
  * "Bunyk ray cast", ..., stay available too; an unknown name gives VTK's PT mapper).
  *
- * SortMode, IntegrationMode, BlendMode, AverageIPScalarRange, Backend and ProjectionMethod are forwarded to the mappers; they
- * change the next frame only
- * (no pipeline update).
+ * SortMode, IntegrationMode, BlendMode, AverageIPScalarRange, Backend and ProjectionMethod are
+ * forwarded to the mappers; they change the next frame only (no pipeline update).
  */
 #ifndef vtkMPVOVolumeRepresentation_h
 #define vtkMPVOVolumeRepresentation_h
