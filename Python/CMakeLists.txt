@@ -11,7 +11,8 @@ set(uvr_python_files
   tools/interaction_bench.py
   tools/render.py
   tools/sort_bench.py
-  tools/split_bench.py)
+  tools/split_bench.py
+  pyvista.py)
 # VTK's way for a pure-Python package: copied into the build's package folder at build time and
 # installed beside the wrapped modules.
 list(TRANSFORM uvr_python_files PREPEND "uvr/")

@@ -21,6 +21,8 @@ PACKAGES=(
   libtet1.5-dev libcgal-dev libgmp-dev libmpfr-dev
   # headless OpenGL: Xvfb with Mesa's llvmpipe
   libosmesa6-dev libgl1-mesa-dri xvfb xauth
+  # pyvista's environment (uvr.pyvista): a venv over Debian's Python, with its matplotlib and Pillow
+  python3-venv python3-pip python3-matplotlib python3-pil
 )
 
 missing=()
@@ -41,6 +43,20 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_DIR=${UVR_BUILD_DIR:-build}
+# pyvista 0.44.2 over ParaView's vtkmodules, in a virtual environment that sees Debian's packages
+# (Debian's own Python is left as it is): what uvr.pyvista and its test run in. Without a package
+# index the rest of UVR still builds and tests; only python.TestPyVista is then not configured.
+PYVISTA_VENV="$BUILD_DIR/pyvista-venv"
+if [ ! -x "$PYVISTA_VENV/bin/python" ] || ! "$PYVISTA_VENV/bin/python" -c "import pyvista" 2>/dev/null; then
+  mkdir -p "$BUILD_DIR"
+  if /usr/bin/python3 -m venv --system-site-packages "$PYVISTA_VENV" &&
+     "$PYVISTA_VENV/bin/pip" install -q --no-deps pyvista==0.44.2 scooby pooch typing_extensions; then
+    echo "setup: pyvista installed in $PYVISTA_VENV"
+  else
+    echo "setup: warning: pyvista could not be installed (no package index?): python.TestPyVista is skipped" >&2
+    rm -rf "$PYVISTA_VENV"
+  fi
+fi
 # /usr/bin/python3 is the interpreter ParaView's VTK was built for; another python3 may come first on PATH.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 cmake --build "$BUILD_DIR"

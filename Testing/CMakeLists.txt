@@ -42,6 +42,18 @@ uvr_add_python_test(TestRenderCommand)
 uvr_add_python_test(TestHeadless)
 uvr_add_python_test(TestRenderExamples DISPLAY)
 
+# uvr.pyvista in the virtual environment Scripts/setup.sh makes (pyvista over ParaView's VTK).
+set(UVR_PYVISTA_PYTHON "${CMAKE_BINARY_DIR}/pyvista-venv/bin/python")
+if (EXISTS "${UVR_PYVISTA_PYTHON}")
+  add_test(NAME python.TestPyVista
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/with-xvfb.sh" "${UVR_PYVISTA_PYTHON}"
+            "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPyVista.py")
+  set_tests_properties(python.TestPyVista PROPERTIES
+    ENVIRONMENT "${uvr_python_env}" TIMEOUT 600 LABELS "python")
+else ()
+  message(STATUS "UVR: no ${UVR_PYVISTA_PYTHON} (Scripts/setup.sh makes it): python.TestPyVista not configured")
+endif ()
+
 # The command-line tools: the package entry point lists them, and a launcher runs one.
 add_test(NAME python.ToolsEntryPoint COMMAND "${UVR_PYTHON_EXECUTABLE}" -m uvr --help)
 set_tests_properties(python.ToolsEntryPoint PROPERTIES ENVIRONMENT "${uvr_python_env}"
