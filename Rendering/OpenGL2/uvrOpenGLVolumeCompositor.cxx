@@ -31,14 +31,25 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
   }
   frame.State->PushReadFramebufferBinding();
   frame.State->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
-  glReadPixels(
-    frame.Viewport[0], frame.Viewport[1], width, height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
-  const bool ok = glGetError() == GL_NO_ERROR;
+  // A multisampled framebuffer cannot be read: its depth is resolved first, by a blit into a
+  // single-sample depth buffer of the same format (pyvista's windows are multisampled by default).
+  GLint samples = 0;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  bool ok = false;
+  if (samples > 0)
+  {
+    ok = this->ResolveDepth(frame, drawBinding, raw);
+  }
+  else
+  {
+    glReadPixels(frame.Viewport[0], frame.Viewport[1], width, height, GL_DEPTH_COMPONENT, GL_FLOAT,
+      raw.data());
+    ok = glGetError() == GL_NO_ERROR;
+  }
   frame.State->PopReadFramebufferBinding();
   if (!ok)
   {
-    error =
-      "Cannot read the depth buffer (a multisampled framebuffer?): opaque geometry is ignored.";
+    error = "Cannot read the depth buffer: opaque geometry is ignored.";
     return false;
   }
   // Window depth to view depth through the projection's rows 2 and 3 (depth range [0, 1]).
@@ -63,6 +74,85 @@ bool OpenGLVolumeCompositor::ReadOpaqueDepth(OpenGLVolumeFrame& frame, std::stri
     frame.OpaqueDepth.swap(depth);
   }
   return true;
+}
+
+bool OpenGLVolumeCompositor::ResolveDepth(
+  OpenGLVolumeFrame& frame, unsigned int source, std::vector<float>& raw)
+{
+  const int width = frame.Width, height = frame.Height;
+  // The source's depth format, which a depth blit must match.
+  GLint depthBits = 24, stencilBits = 0, componentType = GL_UNSIGNED_NORMALIZED;
+  const GLenum attachment = source == 0 ? GL_DEPTH : GL_DEPTH_ATTACHMENT;
+  glGetFramebufferAttachmentParameteriv(
+    GL_READ_FRAMEBUFFER, attachment, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depthBits);
+  glGetFramebufferAttachmentParameteriv(
+    GL_READ_FRAMEBUFFER, attachment, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &componentType);
+  glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER,
+    source == 0 ? GL_STENCIL : GL_STENCIL_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE,
+    &stencilBits);
+  for (int guard = 0; guard < 16 && glGetError() != GL_NO_ERROR; ++guard)
+  {
+  }
+  GLenum format = GL_DEPTH_COMPONENT24;
+  if (componentType == GL_FLOAT)
+  {
+    format = stencilBits > 0 ? GL_DEPTH32F_STENCIL8 : GL_DEPTH_COMPONENT32F;
+  }
+  else if (depthBits == 16)
+  {
+    format = GL_DEPTH_COMPONENT16;
+  }
+  else if (depthBits == 32)
+  {
+    format = GL_DEPTH_COMPONENT32;
+  }
+  else if (stencilBits > 0)
+  {
+    format = GL_DEPTH24_STENCIL8;
+  }
+  const bool stencil = format == GL_DEPTH24_STENCIL8 || format == GL_DEPTH32F_STENCIL8;
+  if (!this->ResolveFramebuffer || this->ResolveWidth != width || this->ResolveHeight != height ||
+    this->ResolveFormat != format)
+  {
+    this->ReleaseResolve();
+    glGenFramebuffers(1, &this->ResolveFramebuffer);
+    glGenRenderbuffers(1, &this->ResolveRenderbuffer);
+    glBindRenderbuffer(GL_RENDERBUFFER, this->ResolveRenderbuffer);
+    glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    this->ResolveWidth = width;
+    this->ResolveHeight = height;
+    this->ResolveFormat = format;
+  }
+  frame.State->PushDrawFramebufferBinding();
+  frame.State->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, this->ResolveFramebuffer);
+  glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER,
+    stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+    this->ResolveRenderbuffer);
+  const int x = frame.Viewport[0], y = frame.Viewport[1];
+  glBlitFramebuffer(
+    x, y, x + width, y + height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  bool ok = glGetError() == GL_NO_ERROR;
+  frame.State->PopDrawFramebufferBinding();
+  if (ok)
+  {
+    frame.State->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, this->ResolveFramebuffer);
+    glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+    ok = glGetError() == GL_NO_ERROR;
+  }
+  return ok;
+}
+
+void OpenGLVolumeCompositor::ReleaseResolve()
+{
+  if (this->ResolveFramebuffer)
+  {
+    glDeleteFramebuffers(1, &this->ResolveFramebuffer);
+    glDeleteRenderbuffers(1, &this->ResolveRenderbuffer);
+  }
+  this->ResolveFramebuffer = this->ResolveRenderbuffer = 0;
+  this->ResolveWidth = this->ResolveHeight = 0;
+  this->ResolveFormat = 0;
 }
 
 vtkTextureObject* OpenGLVolumeCompositor::UploadImage(
@@ -133,5 +223,10 @@ void OpenGLVolumeCompositor::ReleaseGraphicsResources(vtkWindow* window)
   }
   this->CPUTexture = nullptr;
   this->Quad.reset();
+  // The context is current while VTK releases a window's resources.
+  if (window)
+  {
+    this->ReleaseResolve();
+  }
 }
 }

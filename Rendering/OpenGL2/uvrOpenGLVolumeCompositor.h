@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 class vtkOpenGLQuadHelper;
 class vtkTextureObject;
@@ -43,8 +44,18 @@ private:
   OpenGLVolumeCompositor(const OpenGLVolumeCompositor&) = delete;
   void operator=(const OpenGLVolumeCompositor&) = delete;
 
+  /// Blits the multisampled depth of framebuffer `source` (bound for reading) into a single-sample
+  /// one and reads it into raw; false when the blit or the read fails.
+  bool ResolveDepth(OpenGLVolumeFrame& frame, unsigned int source, std::vector<float>& raw);
+  void ReleaseResolve();
+
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
   vtkSmartPointer<vtkTextureObject> CPUTexture;
+  unsigned int ResolveFramebuffer = 0; ///< single-sample depth, for multisampled windows
+  unsigned int ResolveRenderbuffer = 0;
+  int ResolveWidth = 0;
+  int ResolveHeight = 0;
+  unsigned int ResolveFormat = 0;
 };
 }
 

@@ -50,8 +50,8 @@
  * blend modes (SetBlendMode): all of vtkVolumeRayCaster's on the CPU backend, COMPOSITE and
  * ABSORPTION on the OpenGL backend; shading (vtkVolumeProperty ShadeOn, the renderer's lights) and
  * gradient opacity on the CPU backend, which then draws the volume. The depth buffer
- * is read back to the CPU every frame (a multisampled framebuffer cannot be read: opaque
- * geometry is then ignored, with a warning). The OpenGL backend needs geometry shaders and
+ * is read back to the CPU every frame (a multisampled one, as pyvista's windows have, through a
+ * blit into a single-sample depth buffer). The OpenGL backend needs geometry shaders and
  * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;
  * it draws the order in batches of BatchSize tets. Transfer functions of up to 64 nodes go to
  * the shader as uniform arrays, larger ones as a texture. Optically thin pieces (depth < 0.02)

@@ -12,6 +12,8 @@ the ray hits the sphere and over white elsewhere. PSNR over the pixels the volum
   must reach 40 dB;
 - VTK's vtkProjectedTetrahedraMapper (depth test per tet) is stated for the record, and both
   backends must beat it by 5 dB;
+- the same in a window with 8 samples a pixel (pyvista's windows are multisampled): its depth is
+  resolved into a single-sample buffer and read;
 - the test can fail: the sphere must cover many pixels and take opacity off the reference's rays;
   the whole volume composited over the sphere (what a mapper that ignores the depth buffer
   draws, made from the reference without the sphere) must stay below the bar; each backend must
@@ -122,14 +124,20 @@ def over_sphere(reference, hits):
     return composite_reference(reference, hits)
 
 
-def render(grid, mapper, prop, camera, with_sphere=True):
+def render(grid, mapper, prop, camera, with_sphere=True, multisamples=0):
     window = scene.Window(grid, mapper, prop, size=SIZE)
+    window.window.SetMultiSamples(multisamples)
     if with_sphere:
         window.renderer.AddActor(sphere_actor())
     window.render(camera)
     image = window.image()
+    framebuffer = window.window.GetRenderFramebuffer()
+    SAMPLES[0] = framebuffer.GetMultiSamples() if framebuffer else 0
     window.close()
     return image
+
+
+SAMPLES = [0]  # the samples a pixel of the last render's framebuffer
 
 
 class TestOpaqueGeometry(T.TestCase):
@@ -179,13 +187,14 @@ class TestOpaqueGeometry(T.TestCase):
         if label in self.results:
             return self.results[label]
         mapper = scene.make_vtk_mapper("pt") if label == "VTK PT" else uvr.vtkMPVOProjectedTetrahedraMapper()
-        if label == "CPU backend":
+        if label.startswith("CPU backend"):
             mapper.SetBackendToCPU()
         elif label.startswith("OpenGL backend"):
             mapper.SetBackendToOpenGL()
             if label.endswith("Shirley-Tuchman"):
                 mapper.SetProjectionMethodToShirleyTuchman()
-        image = render(self.grid, mapper, self.prop, self.camera)
+        image = render(self.grid, mapper, self.prop, self.camera,
+                       multisamples=8 if label.endswith("multisampled") else 0)
         if OUT:
             scene.write_png(image, os.path.join(OUT, "OpaqueGeometry %s.png" % label))
         value = scene.psnr(self.reference, image)
@@ -213,6 +222,13 @@ class TestOpaqueGeometry(T.TestCase):
 
     def test_opengl_backend_shirley_tuchman(self):
         self.check_backend("OpenGL backend, Shirley-Tuchman")
+
+    def test_multisampled_window(self):
+        # A multisampled window (pyvista's default): its depth is resolved by a blit and read.
+        for label in ("CPU backend, multisampled", "OpenGL backend, multisampled"):
+            self.results.pop(label, None)
+            self.check_backend(label)
+            T.check(SAMPLES[0] > 1, "%s: the window's framebuffer has %d samples a pixel" % (label, SAMPLES[0]))
 
     def test_without_opaque_geometry(self):
         # Without opaque geometry nothing is read as opaque.
