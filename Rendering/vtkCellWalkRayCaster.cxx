@@ -73,11 +73,8 @@ bool vtkCellWalkRayCaster::RenderImage(
   caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
   caster.SetTerminationAlpha(this->TerminationOpacity);
   uvr::BlendSettings blend;
-  std::string error;
-  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
-        this->VolumeProperty->GetScalarOpacityUnitDistance(0), blend, error))
+  if (!this->GetBlendSettings(blend))
   {
-    vtkErrorMacro(<< error);
     return false;
   }
   caster.SetBlend(blend);

@@ -135,6 +135,18 @@ int vtkVolumeRayCaster::RequestData(
   return 1;
 }
 
+bool vtkVolumeRayCaster::GetBlendSettings(uvr::BlendSettings& out)
+{
+  std::string error;
+  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
+        this->VolumeProperty->GetScalarOpacityUnitDistance(0), out, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  return true;
+}
+
 double vtkVolumeRayCaster::ScalarValue(vtkDataArray* scalars, vtkIdType id) const
 {
   return uvr::ScalarAt(scalars, id, this->DrawnComponent);
@@ -208,11 +220,8 @@ bool vtkVolumeRayCaster::RenderOnCores()
 
   uvr::FiniteScalarRange(scalars, this->DrawnComponent, this->DrawnScalarRange);
   uvr::BlendSettings blend;
-  std::string error;
-  if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange, this->DrawnScalarRange,
-        this->VolumeProperty->GetScalarOpacityUnitDistance(0), blend, error))
+  if (!this->GetBlendSettings(blend))
   {
-    vtkErrorMacro(<< error);
     return false;
   }
 

@@ -34,6 +34,10 @@ class vtkDataArray;
 class vtkDataSet;
 class vtkImageData;
 class vtkVolumeProperty;
+namespace uvr
+{
+struct BlendSettings;
+}
 
 class UVRRENDERING_EXPORT vtkVolumeRayCaster : public vtkImageAlgorithm
 {
@@ -148,6 +152,10 @@ protected:
   /// The OpaqueDistance values, checked against the image size; nullptr when none is set. False
   /// (with an error message) when one is set that does not hold one value per pixel.
   bool GetOpaqueDistanceValues(vtkDataArray*& values);
+
+  /// The kernels' blend settings of this execution (BlendMode, AverageIPScalarRange,
+  /// DrawnScalarRange, the unit distance); false, with an error message, for a mode not drawn.
+  bool GetBlendSettings(uvr::BlendSettings& out);
 
   /// A scalar value of the array at an id, of DrawnComponent.
   double ScalarValue(vtkDataArray* scalars, vtkIdType id) const;

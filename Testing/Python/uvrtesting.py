@@ -40,6 +40,16 @@ class Messages:
         self.warnings.append(str(message))
 
 
+def standard_datasets():
+    """(label, tetrahedral grid, array) of SPX, Blunt Fin, Combustor and a 20^3 wavelet: the
+    datasets every mode and option is checked on."""
+    from uvr import data as uvrdata, scene
+    for label, path in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
+        grid, name, _ = uvrdata.load(data(path))
+        yield label, grid, name
+    yield "wavelet", scene.wavelet(20), "RTData"
+
+
 def figure(label, value, unit=""):
     print("FIGURE %-60s %10.4f %s" % (label, value, unit))
     sys.stdout.flush()

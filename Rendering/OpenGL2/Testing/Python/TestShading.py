@@ -22,10 +22,7 @@ M = uvr.vtkMPVOProjectedTetrahedraMapper
 
 
 def datasets():
-    for label, path in (("SPX", "SPX.vtu"), ("Blunt Fin", "bluntfinxyz.bin"), ("Combustor", "combxyz.bin")):
-        grid, name, _ = data.load(T.data(path))
-        yield label, grid, name
-    yield "wavelet", scene.wavelet(20), "RTData"
+    return T.standard_datasets()
 
 
 def lit_property(grid, name, case):
