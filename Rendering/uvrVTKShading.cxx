@@ -4,7 +4,6 @@
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkPiecewiseFunction.h"
-#include "vtkRenderer.h"
 #include "vtkVolumeProperty.h"
 
 #include <cmath>
@@ -12,7 +11,7 @@
 namespace uvr
 {
 ShadingSettings ConvertShading(
-  vtkVolumeProperty* property, vtkRenderer* renderer, vtkCamera* camera)
+  vtkVolumeProperty* property, vtkLightCollection* lights, vtkCamera* camera)
 {
   ShadingSettings out;
   if (!property)
@@ -60,9 +59,8 @@ ShadingSettings ConvertShading(
       out.Lights.push_back(light);
     }
   };
-  if (renderer)
+  if (lights)
   {
-    vtkLightCollection* lights = renderer->GetLights();
     vtkCollectionSimpleIterator it;
     lights->InitTraversal(it);
     while (vtkLight* light = lights->GetNextLight(it))

@@ -10,17 +10,17 @@
 #include "uvrShading.h"
 
 class vtkCamera;
-class vtkRenderer;
+class vtkLightCollection;
 class vtkVolumeProperty;
 
 namespace uvr
 {
-/// Component 0 of the property. Lights: the renderer's that are switched on, as directional
-/// lights in world coordinates (from the light's position towards its focal point), colour =
-/// diffuse colour times intensity; with no renderer, or none switched on, a white headlight
-/// along the camera's direction of projection.
+/// Component 0 of the property. Lights: those of the collection (a renderer's GetLights) that are
+/// switched on, as directional lights in world coordinates (from the light's position towards its
+/// focal point), colour = diffuse colour times intensity; with no collection, or none switched
+/// on, a white headlight along the camera's direction of projection.
 UVRRENDERING_EXPORT ShadingSettings ConvertShading(
-  vtkVolumeProperty* property, vtkRenderer* renderer, vtkCamera* camera);
+  vtkVolumeProperty* property, vtkLightCollection* lights, vtkCamera* camera);
 }
 
 #endif

@@ -10,6 +10,7 @@
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
+#include "vtkLightCollection.h"
 #include "vtkObjectFactory.h"
 #include "vtkVolumeProperty.h"
 
@@ -78,8 +79,7 @@ bool vtkCellWalkRayCaster::RenderImage(
     return false;
   }
   caster.SetBlend(blend);
-  // Lit by a headlight: there is no renderer with lights here.
-  caster.SetShading(uvr::ConvertShading(this->VolumeProperty, nullptr, this->Camera));
+  caster.SetShading(uvr::ConvertShading(this->VolumeProperty, this->Lights, this->Camera));
 
   const int width = this->Size[0], height = this->Size[1];
   std::string message;

@@ -14,6 +14,7 @@
 #include "vtkGeometryFilter.h"
 #include "vtkIdList.h"
 #include "vtkImageData.h"
+#include "vtkLightCollection.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -435,7 +436,7 @@ bool vtkMarchedVolumeReference::RenderImage(
   march.UnitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
   march.BlendMode = this->BlendMode;
   const uvr::ShadingSettings shading =
-    uvr::ConvertShading(this->VolumeProperty, nullptr, this->Camera);
+    uvr::ConvertShading(this->VolumeProperty, this->Lights, this->Camera);
   march.Shading = &shading;
   std::copy(this->DrawnScalarRange, this->DrawnScalarRange + 2, march.ScalarRange);
   std::copy(this->AverageIPScalarRange, this->AverageIPScalarRange + 2, march.AverageRange);

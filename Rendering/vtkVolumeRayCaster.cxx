@@ -13,6 +13,7 @@
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkLightCollection.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkSMPTools.h"
@@ -43,6 +44,15 @@ void vtkVolumeRayCaster::SetCamera(vtkCamera* camera)
 vtkCamera* vtkVolumeRayCaster::GetCamera()
 {
   return this->Camera;
+}
+void vtkVolumeRayCaster::SetLights(vtkLightCollection* lights)
+{
+  this->Lights = lights;
+  this->Modified();
+}
+vtkLightCollection* vtkVolumeRayCaster::GetLights()
+{
+  return this->Lights;
 }
 void vtkVolumeRayCaster::SetOpaqueDistance(vtkImageData* distances)
 {
@@ -81,7 +91,7 @@ vtkMTimeType vtkVolumeRayCaster::GetMTime()
 {
   vtkMTimeType time = this->Superclass::GetMTime();
   for (vtkObject* parameter : { static_cast<vtkObject*>(this->VolumeProperty.Get()),
-         static_cast<vtkObject*>(this->Camera.Get()),
+         static_cast<vtkObject*>(this->Camera.Get()), static_cast<vtkObject*>(this->Lights.Get()),
          static_cast<vtkObject*>(this->OpaqueDistance.Get()) })
   {
     if (parameter)
@@ -270,6 +280,7 @@ void vtkVolumeRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "VolumeProperty: " << this->VolumeProperty.Get() << "\n";
   os << indent << "Camera: " << this->Camera.Get() << "\n";
+  os << indent << "Lights: " << this->Lights.Get() << "\n";
   os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
   os << indent << "Background: " << this->Background[0] << ", " << this->Background[1] << ", "
      << this->Background[2] << "\n";

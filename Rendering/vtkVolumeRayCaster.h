@@ -33,6 +33,7 @@ class vtkCamera;
 class vtkDataArray;
 class vtkDataSet;
 class vtkImageData;
+class vtkLightCollection;
 class vtkVolumeProperty;
 namespace uvr
 {
@@ -50,6 +51,13 @@ public:
 
   void SetCamera(vtkCamera* camera);
   vtkCamera* GetCamera();
+
+  ///@{
+  /// The lights of a shaded volume (vtkVolumeProperty ShadeOn): those switched on, as directional
+  /// lights (a renderer's GetLights() can be given). nullptr (the default): a white headlight.
+  void SetLights(vtkLightCollection* lights);
+  vtkLightCollection* GetLights();
+  ///@}
 
   ///@{
   /// Image size in pixels. Default 128 x 128.
@@ -171,6 +179,7 @@ protected:
   vtkImageData* Output = nullptr;
   vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
   vtkSmartPointer<vtkCamera> Camera;
+  vtkSmartPointer<vtkLightCollection> Lights;
   vtkSmartPointer<vtkImageData> OpaqueDistance;
   int Size[2] = { 128, 128 };
   double Background[3] = { 1.0, 1.0, 1.0 };

@@ -283,7 +283,7 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     vtkErrorMacro(<< blendError);
     return;
   }
-  impl.Shading = uvr::ConvertShading(property, renderer, renderer->GetActiveCamera());
+  impl.Shading = uvr::ConvertShading(property, renderer->GetLights(), renderer->GetActiveCamera());
   if (impl.Blend.Mode == uvr::BlendMode::Absorption)
   {
     frame.TF = uvr::AbsorptionOnly(frame.TF); // both backends: attenuation, no emission

@@ -8,6 +8,9 @@ against the marched reference computing the same model by sampling with the cell
 2. The mapper (its renderer's automatic headlight): the CPU backend gives vtkCellWalkRayCaster's
    picture (50 dB), and a mapper asked for OPENGL hands a shaded volume to the CPU backend; a light
    from another side changes the picture (the renderer's lights are used).
+3. Lights given to the casters (SetLights, a light from the side): the cell walk against the
+   reference lit the same way (50 dB), unlike the headlight's picture (under 40 dB); the mapper in a
+   renderer holding that light gives the caster's picture (50 dB).
 """
 import uvrtesting as T
 import uvr
@@ -40,6 +43,17 @@ def lit_property(grid, name, case):
         ramp.AddPoint(10.0 * (hi - lo) / scene.diagonal(grid.GetBounds()), 1.0)
         prop.SetGradientOpacity(ramp)
     return prop
+
+
+def side_light(grid):
+    light = vtkLight()
+    light.SetLightTypeToSceneLight()
+    bounds = grid.GetBounds()
+    centre = [0.5 * (bounds[2 * a] + bounds[2 * a + 1]) for a in range(3)]
+    light.SetFocalPoint(centre)
+    light.SetPosition(centre[0] + 10.0, centre[1] - 10.0, centre[2])
+    light.SetIntensity(0.9)
+    return light
 
 
 class TestShading(T.TestCase):
@@ -80,18 +94,46 @@ class TestShading(T.TestCase):
         # A scene light from the side instead of the headlight.
         mapper = M()
         window = scene.Window(grid, mapper, prop, array=name)
-        light = vtkLight()
-        light.SetLightTypeToSceneLight()
-        bounds = grid.GetBounds()
-        centre = [0.5 * (bounds[2 * a] + bounds[2 * a + 1]) for a in range(3)]
-        light.SetFocalPoint(centre)
-        light.SetPosition(centre[0] + 10.0, centre[1] - 10.0, centre[2])
-        window.renderer.AddLight(light)
+        window.renderer.AddLight(side_light(grid))
         window.render(camera)
         side = window.image()
         window.close()
         value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, side, covered)
         T.check(value < 40.0, "a light from the side changes the picture (%.1f dB < 40 against the headlight's)"
+                % value)
+
+    def test_lights_given_to_the_casters(self):
+        from vtkmodules.vtkRenderingCore import vtkLightCollection
+        grid, name, _ = data.load(T.data("SPX.vtu"))
+        camera = scene.standard_camera(grid.GetBounds())
+        prop = lit_property(grid, name, "shade")
+        lights = vtkLightCollection()
+        lights.AddItem(side_light(grid))
+        marcher = uvr.vtkMarchedVolumeReference()
+        caster = uvr.vtkCellWalkRayCaster()
+        for renderer in (marcher, caster):
+            renderer.SetInputData(grid)
+            renderer.SetVolumeProperty(prop)
+            renderer.SetCamera(camera)
+            renderer.SetArrayName(name)
+            renderer.SetLights(lights)
+            T.check(renderer.Render(), "%s renders with its lights" % renderer.GetClassName())
+        reference, walk = marcher.GetOutput(), caster.GetOutput()
+        value = scene.psnr(reference, walk)
+        T.check(value >= BAR, "lights given to the casters: the walk against the reference, %.1f dB >= %.0f"
+                % (value, BAR))
+        headlit = scene.cellwalk(grid, prop, camera, array=name)[0]
+        value = scene.psnr(reference, headlit)
+        T.check(value < 40.0, "the side light's picture is not the headlight's (%.1f dB < 40)" % value)
+        mapper = M()
+        mapper.SetBackendToCPU()
+        window = scene.Window(grid, mapper, prop, array=name)
+        window.renderer.AddLight(side_light(grid))
+        window.render(camera)
+        image = window.image()
+        window.close()
+        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, scene.coverage(reference))
+        T.check(value >= BAR, "the mapper lit by its renderer's side light gives the caster's picture (%.1f dB)"
                 % value)
 
 
