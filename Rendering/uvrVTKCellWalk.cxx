@@ -111,6 +111,10 @@ void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWor
 bool VTKCellWalk::SetCamera(
   vtkCamera* camera, int width, int height, std::string& error, double aspect)
 {
+  if (!(aspect > 0.0) && height > 0)
+  {
+    aspect = static_cast<double>(width) / height;
+  }
   SampleView view;
   if (!ComputeSampleView(camera, nullptr, aspect, width, height, view, error))
   {
@@ -123,10 +127,6 @@ bool VTKCellWalk::SetCamera(
   {
     error = "Degenerate camera: its projection matrix is singular.";
     return false;
-  }
-  if (!(aspect > 0.0))
-  {
-    aspect = static_cast<double>(width) / height;
   }
   const double* projection = *camera->GetProjectionTransformMatrix(aspect, -1.0, 1.0)->Element;
   std::copy(projection + 8, projection + 16, this->DepthRows);

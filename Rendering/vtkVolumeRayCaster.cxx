@@ -24,6 +24,10 @@
 #include <algorithm>
 #include <cmath>
 
+static_assert(
+  vtkVolumeRayCaster::COMPONENT_FROM_TRANSFER_FUNCTION == uvr::kComponentFromTransferFunction,
+  "one value for 'the colour transfer function's component'");
+
 vtkVolumeRayCaster::vtkVolumeRayCaster() = default;
 vtkVolumeRayCaster::~vtkVolumeRayCaster() = default;
 

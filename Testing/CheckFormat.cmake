@@ -6,7 +6,6 @@ file(GLOB_RECURSE files
   "${SOURCE_DIR}/Rendering/*.h" "${SOURCE_DIR}/Rendering/*.cxx"
   "${SOURCE_DIR}/Plugin/*.h" "${SOURCE_DIR}/Plugin/*.cxx"
   "${SOURCE_DIR}/Testing/Cxx/*.h" "${SOURCE_DIR}/Testing/Cxx/*.cxx")
-list(FILTER files EXCLUDE REGEX "/Testing/Data/")
 execute_process(COMMAND "${CLANG_FORMAT}" --dry-run -Werror ${files}
   RESULT_VARIABLE result ERROR_VARIABLE messages)
 if (NOT result EQUAL 0)

@@ -56,6 +56,9 @@ static_assert(
     int(vtkMPVOProjectedTetrahedraMapper::ADDITIVE_BLEND) == int(uvr::BlendMode::Additive) &&
     int(vtkMPVOProjectedTetrahedraMapper::ABSORPTION_BLEND) == int(uvr::BlendMode::Absorption),
   "blend modes");
+static_assert(vtkMPVOProjectedTetrahedraMapper::COMPONENT_FROM_TRANSFER_FUNCTION ==
+    uvr::kComponentFromTransferFunction,
+  "one value for 'the colour transfer function's component'");
 
 struct vtkMPVOProjectedTetrahedraMapper::Internals
 {

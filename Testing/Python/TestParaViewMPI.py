@@ -22,7 +22,6 @@ transport is told not to use single-copy (CMA) transfers, which containers often
 """
 import functools
 import os
-import sys
 import tempfile
 
 import uvrparaview as P

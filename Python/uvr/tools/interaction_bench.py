@@ -14,7 +14,6 @@ on (their default), VTK's projected tetrahedra as they are (they have none).
 import argparse
 import statistics
 import sys
-import time
 
 from uvr.tools import default_data_dir
 

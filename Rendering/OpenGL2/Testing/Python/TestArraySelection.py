@@ -18,8 +18,7 @@ import uvrtesting as T
 import uvr
 from uvr import scene
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkFloatArray, vtkObject
-from vtkmodules.vtkRenderingCore import vtkColorTransferFunction
+from vtkmodules.vtkCommonCore import vtkFloatArray
 
 M = uvr.vtkMPVOProjectedTetrahedraMapper
 BAR = 50.0

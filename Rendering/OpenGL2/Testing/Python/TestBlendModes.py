@@ -22,7 +22,7 @@ UVR's ABSORPTION) against the marched reference computing the same model by samp
 import numpy as np
 import uvrtesting as T
 import uvr
-from uvr import data, scene
+from uvr import scene
 from vtkmodules.util.numpy_support import vtk_to_numpy, numpy_to_vtk
 from vtkmodules.vtkCommonCore import vtkObject
 
