@@ -88,8 +88,7 @@
           Average intensity: grey, the opacity-weighted mean of the value (normalised by the
           data range) over the ray's length in the Average range. Additive: grey, the integral
           of opacity times the normalised value. Absorption: attenuation without emission (an
-          X-ray-like image). The OpenGL backend draws Composite and Absorption; the other modes
-          are drawn by the CPU backend. Not used by "MPVO sort + VTK PT".
+          X-ray-like image). Both backends draw every mode. Not used by "MPVO sort + VTK PT".
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="AverageIPScalarRange"

@@ -27,18 +27,18 @@ void RayBlend::Add(double sFront, double sBack, double length)
   {
     const bool maximum = mode == BlendMode::MaximumIntensity;
     const double extreme = maximum ? std::max(sFront, sBack) : std::min(sFront, sBack);
-    if (!this->Hit || (maximum ? extreme > this->Extreme : extreme < this->Extreme))
+    if (!this->Acc.Hit || (maximum ? extreme > this->Acc.Extreme : extreme < this->Acc.Extreme))
     {
-      this->Extreme = extreme;
+      this->Acc.Extreme = extreme;
     }
-    this->Hit = true;
+    this->Acc.Hit = true;
     return;
   }
-  this->Hit = true;
+  this->Acc.Hit = true;
   double integral = 0.0, inRange = 0.0;
   this->Integrate(sFront, sBack, length, integral, inRange);
-  this->Integral += integral;
-  this->Length += inRange;
+  this->Acc.Integral += integral;
+  this->Acc.Length += inRange;
 }
 
 void RayBlend::Integrate(
@@ -112,18 +112,19 @@ void RayBlend::Integrate(
   }
 }
 
-RGBA RayBlend::Result() const
+RGBA ResolveBlend(
+  const TransferFunction& tf, const BlendSettings& settings, const BlendAccumulation& acc)
 {
   RGBA out;
-  const BlendMode mode = this->Settings->Mode;
-  if (!this->Hit)
+  const BlendMode mode = settings.Mode;
+  if (!acc.Hit)
   {
     return out;
   }
   if (mode == BlendMode::MaximumIntensity || mode == BlendMode::MinimumIntensity)
   {
-    const TFValue v = this->TF->Evaluate(this->Extreme);
-    const double a = std::min(1.0, std::max(0.0, v.Tau * this->Settings->OpacityUnitDistance));
+    const TFValue v = tf.Evaluate(acc.Extreme);
+    const double a = std::min(1.0, std::max(0.0, v.Tau * settings.OpacityUnitDistance));
     out.R = v.R * a;
     out.G = v.G * a;
     out.B = v.B * a;
@@ -133,15 +134,15 @@ RGBA RayBlend::Result() const
   double grey = 0.0;
   if (mode == BlendMode::AverageIntensity)
   {
-    if (!(this->Length > 0.0))
+    if (!(acc.Length > 0.0))
     {
       return out;
     }
-    grey = this->Integral / this->Length;
+    grey = acc.Integral / acc.Length;
   }
   else
   {
-    grey = this->Integral;
+    grey = acc.Integral;
   }
   grey = std::min(1.0, std::max(0.0, grey));
   out.R = out.G = out.B = grey;

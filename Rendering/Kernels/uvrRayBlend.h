@@ -56,6 +56,21 @@ inline bool IsCompositing(BlendMode mode)
 /// The transfer function with its colours set to zero: Absorption's.
 TransferFunction AbsorptionOnly(const TransferFunction& tf);
 
+/// What a ray of an order-independent mode keeps of its segments: whether it met the mesh, the
+/// extreme scalar (MaximumIntensity, MinimumIntensity), and the integral and the length in range
+/// (AverageIntensity, Additive). The OpenGL backend accumulates the same per pixel by blending.
+struct BlendAccumulation
+{
+  bool Hit = false;
+  double Extreme = 0.0;
+  double Integral = 0.0;
+  double Length = 0.0;
+};
+
+/// The pixel's premultiplied RGBA for an accumulation.
+RGBA ResolveBlend(
+  const TransferFunction& tf, const BlendSettings& settings, const BlendAccumulation& acc);
+
 /// One ray's accumulation for the order-independent modes (MaximumIntensity to Additive): Add each
 /// segment of the ray (in any order), then Result().
 class RayBlend
@@ -69,7 +84,7 @@ public:
   /// A segment of the given length along which the scalar goes linearly from sFront to sBack.
   void Add(double sFront, double sBack, double length);
   /// The pixel's premultiplied RGBA.
-  RGBA Result() const;
+  RGBA Result() const { return ResolveBlend(*this->TF, *this->Settings, this->Acc); }
 
 private:
   /// The integral of o(s) n(s) (Average) or tau(s) n(s) (Additive) over the segment, and the
@@ -79,10 +94,7 @@ private:
 
   const TransferFunction* TF;
   const BlendSettings* Settings;
-  bool Hit = false;
-  double Extreme = 0.0;
-  double Integral = 0.0;
-  double Length = 0.0;
+  BlendAccumulation Acc;
 };
 }
 

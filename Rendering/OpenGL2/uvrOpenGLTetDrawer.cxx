@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -273,7 +274,8 @@ bool OpenGLTetDrawer::BuildProgram(vtkWindow* window, bool withShirleyTuchman, b
   const std::string method = withShirleyTuchman ? "#define UVR_SHIRLEY_TUCHMAN\n" : "";
   std::string fs = uvrTetFS;
   fs.replace(0, dec.size(),
-    dec + method +
+    dec + method + "#define UVR_MAX_LIGHTS " + std::to_string(MaxLights) +
+      "\n#define UVR_MAX_GRADIENT_NODES " + std::to_string(MaxGradientOpacityNodes) + "\n" +
       (tfInTexture ? std::string("#define UVR_TF_IN_TEXTURE\n")
                    : "#define UVR_TF_UNIFORM_NODES " + std::to_string(kMaxUniformNodes) + "\n"));
   // The classification's exact orientation tests need doubles (core since OpenGL 4.0).
@@ -312,15 +314,29 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
   {
     return nullptr;
   }
-  this->Sort.SetMode(settings.SortMode);
-  SortBackToFront(input.GetMesh(), this->Sort, view, this->Order);
-  stats.CycleBreaks = this->Sort.GetNumberOfCycleBreaks();
+  const bool compositing = IsCompositing(settings.Blend.Mode);
+  this->Accumulated = false;
+  if (compositing)
+  {
+    this->Sort.SetMode(settings.SortMode);
+    SortBackToFront(input.GetMesh(), this->Sort, view, this->Order);
+    stats.CycleBreaks = this->Sort.GetNumberOfCycleBreaks();
+  }
+  else
+  {
+    // The order-independent modes need no order.
+    this->Order.resize(static_cast<std::size_t>(input.GetMesh().View().NumberOfTets));
+    std::iota(this->Order.begin(), this->Order.end(), std::int64_t(0));
+  }
   timer->StopTimer();
   stats.SortTime = timer->GetElapsedTime();
   timer->StartTimer();
 
-  // 2. The tets drawn, in order: transparent ones (and NaN scalars) filtered out.
-  const vtkIdType drawn = this->FilterDrawOrder(input.GetVisibility(tf));
+  // 2. The tets drawn, in order: transparent ones (and NaN scalars) filtered out. Opacity does not
+  // select what the order-independent modes see: only NaN scalars are left out for them.
+  TransferFunction opaque;
+  opaque.AddNode(0.0, 0.0, 0.0, 0.0, 1.0);
+  const vtkIdType drawn = this->FilterDrawOrder(input.GetVisibility(compositing ? tf : opaque));
   stats.TetsDrawn = drawn;
   if (drawn == 0)
   {
@@ -524,9 +540,10 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     program->SetUniform4fv("tfV", nodes, texels.data() + 4 * nodes);
   }
   program->SetUniformi("averaged", settings.Averaged ? 1 : 0);
-  const bool opaque = !frame.OpaqueDepth.empty();
-  program->SetUniformi("useOpaqueDepth", opaque ? 1 : 0);
-  if (opaque)
+  this->SetShadingUniforms(frame, settings);
+  const bool opaqueDepth = !frame.OpaqueDepth.empty();
+  program->SetUniformi("useOpaqueDepth", opaqueDepth ? 1 : 0);
+  if (opaqueDepth)
   {
     if (!this->OpaqueDepthTexture)
     {
@@ -555,7 +572,10 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     this->Framebuffer->ActivateDrawBuffer(0);
     state->vtkglViewport(0, 0, width, height);
     state->vtkglDisable(GL_SCISSOR_TEST);
-    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    const BlendMode mode = settings.Blend.Mode;
+    const bool extreme = mode == BlendMode::MaximumIntensity || mode == BlendMode::MinimumIntensity;
+    // The maximum's start: a float framebuffer's clear value is not clamped.
+    state->vtkglClearColor(extreme ? -3.0e38f : 0.0f, 0.0f, 0.0f, 0.0f);
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->vtkglDisable(GL_DEPTH_TEST);
     state->vtkglDepthMask(GL_FALSE);
@@ -563,11 +583,23 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     state->vtkglCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     state->vtkglEnable(GL_BLEND);
-    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (compositing)
+    {
+      state->vtkglBlendFuncSeparate(
+        GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    else if (extreme)
+    {
+      state->vtkglBlendEquation(GL_MAX);
+    }
+    else
+    {
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
+    }
 
     vtkTextureObject* textures[] = { this->PsiTexture, this->OrderTexture, this->TetTexture,
       this->PointTexture, this->CellScalarTexture,
-      opaque ? this->OpaqueDepthTexture.Get() : nullptr,
+      opaqueDepth ? this->OpaqueDepthTexture.Get() : nullptr,
       tfInTexture ? this->TFTexture.Get() : nullptr };
     const char* samplers[] = { "psiTexture", "orderTexture", "tetTexture", "pointTexture",
       "cellScalarTexture", "opaqueDepth", "tfTexture" };
@@ -599,7 +631,18 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
       }
     }
     state->vtkglDisable(GL_CULL_FACE);
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    if (!compositing)
+    {
+      this->Accumulation.resize(4 * static_cast<std::size_t>(width) * height);
+      glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, this->Accumulation.data());
+      this->Accumulated = true;
+    }
     state->PopFramebufferBindings();
+  }
+  if (!compositing)
+  {
+    return nullptr; // ResolveBlend makes the image
   }
   vtkTextureObject* image = this->Framebuffer->GetColorAttachmentAsTextureObject(0);
   if (!image)
@@ -607,6 +650,118 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     error = "The framebuffer has no colour texture.";
   }
   return image;
+}
+
+void OpenGLTetDrawer::SetShadingUniforms(OpenGLVolumeFrame& frame, const Settings& settings)
+{
+  vtkShaderProgram* program = this->Program;
+  const BlendSettings& blend = settings.Blend;
+  const bool compositing = IsCompositing(blend.Mode);
+  program->SetUniformi("blendMode", compositing ? 0 : static_cast<int>(blend.Mode));
+  const double width = blend.ScalarRange[1] - blend.ScalarRange[0];
+  const float normalisation[2] = { static_cast<float>(blend.ScalarRange[0]),
+    width > 0.0 ? static_cast<float>(1.0 / width) : 0.0f };
+  program->SetUniform2f("normalisation", normalisation);
+  const float big = 3.0e38f;
+  auto clampToFloat = [big](double v) { return static_cast<float>(std::max<double>(-big, std::min<double>(big, v))); };
+  const float averageRange[2] = { clampToFloat(std::min(blend.AverageRange[0], blend.AverageRange[1])),
+    clampToFloat(std::max(blend.AverageRange[0], blend.AverageRange[1])) };
+  program->SetUniform2f("averageRange", averageRange);
+  program->SetUniformf("unitDistance", static_cast<float>(blend.OpacityUnitDistance));
+
+  const ShadingSettings& shading = settings.Shading;
+  const bool shade = compositing && shading.Shade;
+  program->SetUniformi("shade", shade ? 1 : 0);
+  const float factors[3] = { static_cast<float>(shading.Ambient),
+    static_cast<float>(shading.Diffuse), static_cast<float>(shading.Specular) };
+  program->SetUniform3f("shadeFactors", factors);
+  program->SetUniformf("specularPower", static_cast<float>(shading.SpecularPower));
+  // The lights' directions turned into eye coordinates, where the program has the gradient (the
+  // view transform is a rotation and a translation: lengths and angles are the world's).
+  std::vector<float> directions(3 * MaxLights, 0.0f), colors(3 * MaxLights, 0.0f);
+  const int lights = shade ? std::min<int>(MaxLights, static_cast<int>(shading.Lights.size())) : 0;
+  vtkMatrix4x4* view = frame.Camera->GetViewTransformMatrix();
+  for (int k = 0; k < lights; ++k)
+  {
+    const Light& light = shading.Lights[static_cast<std::size_t>(k)];
+    double eye[3], norm = 0.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      eye[r] = 0.0;
+      for (int c = 0; c < 3; ++c)
+      {
+        eye[r] += view->GetElement(r, c) * light.Direction[c];
+      }
+      norm += eye[r] * eye[r];
+    }
+    norm = norm > 0.0 ? std::sqrt(norm) : 1.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      directions[3 * k + r] = static_cast<float>(eye[r] / norm);
+      colors[3 * k + r] = static_cast<float>(light.Color[r]);
+    }
+  }
+  program->SetUniformi("lightCount", lights);
+  program->SetUniform3fv("lightDirection", MaxLights,
+    reinterpret_cast<const float(*)[3]>(directions.data()));
+  program->SetUniform3fv("lightColor", MaxLights, reinterpret_cast<const float(*)[3]>(colors.data()));
+  const PiecewiseLinear& f = shading.GradientOpacityFunction;
+  const int nodes = compositing && shading.GradientOpacity
+    ? std::min<int>(MaxGradientOpacityNodes, static_cast<int>(f.X.size()))
+    : 0;
+  std::vector<float> xs(MaxGradientOpacityNodes, 0.0f), ys(MaxGradientOpacityNodes, 1.0f);
+  for (int i = 0; i < nodes; ++i)
+  {
+    xs[i] = static_cast<float>(f.X[static_cast<std::size_t>(i)]);
+    ys[i] = static_cast<float>(f.Y[static_cast<std::size_t>(i)]);
+  }
+  program->SetUniformi("gradientOpacityCount", nodes);
+  program->SetUniform1fv("gradientOpacityX", MaxGradientOpacityNodes, xs.data());
+  program->SetUniform1fv("gradientOpacityY", MaxGradientOpacityNodes, ys.data());
+}
+
+namespace
+{
+struct ResolvePixels
+{
+  const float* Accumulation;
+  const TransferFunction* TF;
+  const BlendSettings* Blend;
+  float* Out;
+  void operator()(vtkIdType begin, vtkIdType end) const
+  {
+    const bool minimum = this->Blend->Mode == BlendMode::MinimumIntensity;
+    for (vtkIdType p = begin; p < end; ++p)
+    {
+      const float* a = this->Accumulation + 4 * p;
+      BlendAccumulation acc;
+      acc.Hit = a[3] > 0.0f;
+      acc.Extreme = minimum ? -a[0] : a[0];
+      acc.Integral = a[0];
+      acc.Length = a[1];
+      const RGBA rgba = uvr::ResolveBlend(*this->TF, *this->Blend, acc);
+      float* o = this->Out + 4 * p;
+      o[0] = static_cast<float>(rgba.R);
+      o[1] = static_cast<float>(rgba.G);
+      o[2] = static_cast<float>(rgba.B);
+      o[3] = static_cast<float>(rgba.A);
+    }
+  }
+};
+}
+
+bool OpenGLTetDrawer::ResolveBlend(const OpenGLVolumeFrame& frame, const TransferFunction& tf,
+  const BlendSettings& blend, std::vector<float>& rgba)
+{
+  const std::size_t pixels = static_cast<std::size_t>(frame.Width) * frame.Height;
+  if (!this->Accumulated || this->Accumulation.size() != 4 * pixels)
+  {
+    return false;
+  }
+  rgba.resize(4 * pixels);
+  ResolvePixels resolve{ this->Accumulation.data(), &tf, &blend, rgba.data() };
+  vtkSMPTools::For(0, static_cast<vtkIdType>(pixels), 16384, resolve);
+  return true;
 }
 
 void OpenGLTetDrawer::ReleaseGraphicsResources(vtkWindow* window)

@@ -7,6 +7,8 @@
 #define uvrOpenGLTetDrawer_h
 
 #include "uvrMPVOSort.h"
+#include "uvrRayBlend.h"
+#include "uvrShading.h"
 #include "uvrTetMesh.h"
 
 #include "vtkSmartPointer.h"
@@ -37,7 +39,17 @@ public:
     bool ShirleyTuchman = false; ///< Shirley-Tuchman projection (else back faces)
     bool Averaged = false;       ///< averaged integration (else exact)
     vtkIdType BatchSize = 65536; ///< tets a draw call
+    BlendSettings Blend;         ///< Composite and Absorption are drawn in order, the rest not
+    ShadingSettings Shading;     ///< lights in world coordinates (compositing modes only)
   };
+  /// The most lights and gradient-opacity nodes the program takes (CanShade).
+  static constexpr int MaxLights = 8;
+  static constexpr int MaxGradientOpacityNodes = 16;
+  static bool CanShade(const ShadingSettings& shading)
+  {
+    return shading.Lights.size() <= static_cast<std::size_t>(MaxLights) &&
+      shading.GradientOpacityFunction.X.size() <= static_cast<std::size_t>(MaxGradientOpacityNodes);
+  }
   struct Stats
   {
     double SortTime = 0.0;
@@ -58,9 +70,17 @@ public:
 
   /// Draws the frame's volume. Returns the premultiplied image to composite, or nullptr: with
   /// `error` empty when no tet is visible, else why. `warning` is set once a context when
-  /// SHIRLEY_TUCHMAN falls back to back faces.
+  /// SHIRLEY_TUCHMAN falls back to back faces. For the order-independent blend modes the tets are
+  /// drawn unsorted and each pixel accumulates a uvr::BlendAccumulation by blending (the maximum
+  /// of the scalar, or the sums of the integral and the length): Draw then returns nullptr and
+  /// ResolveBlend gives the image.
   vtkTextureObject* Draw(OpenGLVolumeFrame& frame, VTKVolumeInput& input, const Settings& settings,
     Stats& stats, std::string& error, std::string& warning);
+
+  /// The premultiplied RGBA image (4 floats a pixel) of the accumulation the last Draw made, by
+  /// uvr::ResolveBlend, the ray caster's own resolution; false when nothing was accumulated.
+  bool ResolveBlend(const OpenGLVolumeFrame& frame, const TransferFunction& tf,
+    const BlendSettings& blend, std::vector<float>& rgba);
 
   void ReleaseGraphicsResources(vtkWindow* window);
 
@@ -73,12 +93,15 @@ private:
   /// The order's visible tets into DrawOrder; returns how many.
   vtkIdType FilterDrawOrder(const std::vector<unsigned char>& visible);
   bool BuildProgram(vtkWindow* window, bool shirleyTuchman, bool tfInTexture);
+  void SetShadingUniforms(OpenGLVolumeFrame& frame, const Settings& settings);
 
   MPVOSort Sort;
   std::vector<std::int64_t> Order;
   std::vector<std::int32_t> DrawOrder; ///< the visible tets of Order
   std::vector<vtkIdType> BlockOffsets;
   std::vector<float> TFTexels;
+  std::vector<float> Accumulation; ///< the read-back framebuffer of an order-independent mode
+  bool Accumulated = false;
 
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
   int FramebufferSize[2] = { 0, 0 };

@@ -73,7 +73,6 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   std::string RendererString;
   bool WarnedTextureBuffer = false;
   bool WarnedDepth = false;
-  bool WarnedBlendBackend = false;
   bool WarnedShadingBackend = false;
   uvr::BlendSettings Blend;     ///< this frame's
   uvr::ShadingSettings Shading; ///< this frame's
@@ -192,23 +191,15 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
     impl.RendererString = name ? reinterpret_cast<const char*>(name) : "";
     impl.SoftwareRenderer = IsSoftwareRenderer(impl.RendererString) ? 1 : 0;
   }
-  if (!uvr::IsCompositing(impl.Blend.Mode))
-  {
-    // The OpenGL backend composites in depth order; the other modes are the ray caster's.
-    if (this->Backend == OPENGL && !impl.WarnedBlendBackend)
-    {
-      vtkWarningMacro("The OpenGL backend draws COMPOSITE and ABSORPTION blending only: BlendMode "
-        << this->BlendMode << " is drawn by the CPU backend.");
-      impl.WarnedBlendBackend = true;
-    }
-    return CPU;
-  }
-  if (impl.Shading.Shade || impl.Shading.GradientOpacity)
+  if ((impl.Shading.Shade || impl.Shading.GradientOpacity) &&
+    !uvr::OpenGLTetDrawer::CanShade(impl.Shading))
   {
     if (this->Backend == OPENGL && !impl.WarnedShadingBackend)
     {
-      vtkWarningMacro("The OpenGL backend does not shade or apply gradient opacity: the volume is "
-                      "drawn by the CPU backend.");
+      vtkWarningMacro("The OpenGL backend takes at most "
+        << uvr::OpenGLTetDrawer::MaxLights << " lights and "
+        << uvr::OpenGLTetDrawer::MaxGradientOpacityNodes
+        << " gradient opacity nodes: the volume is drawn by the CPU backend.");
       impl.WarnedShadingBackend = true;
     }
     return CPU;
@@ -386,9 +377,16 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(uvr::OpenGLVolu
   settings.ShirleyTuchman = this->ProjectionMethod == SHIRLEY_TUCHMAN;
   settings.Averaged = this->IntegrationMode == AVERAGED;
   settings.BatchSize = this->BatchSize;
+  settings.Blend = impl.Blend;
+  settings.Shading = impl.Shading;
   uvr::OpenGLTetDrawer::Stats stats;
   std::string error, warning;
   vtkTextureObject* image = impl.Drawer.Draw(frame, impl.Input, settings, stats, error, warning);
+  if (error.empty() && !uvr::IsCompositing(impl.Blend.Mode) &&
+    impl.Drawer.ResolveBlend(frame, frame.TF, impl.Blend, impl.CPUImage))
+  {
+    image = impl.Compositor.UploadImage(frame, impl.CPUImage.data(), frame.Width, frame.Height);
+  }
   this->SortTime = stats.SortTime;
   this->SubmitTime = stats.SubmitTime;
   this->NumberOfCycleBreaks = stats.CycleBreaks;

@@ -47,9 +47,11 @@
  * Limits: the OpenGL order is exact for convex, acyclic meshes (MPVONC, the default, approximates
  * non-convex ones; see uvrMPVOSort.h); both backends take the camera's projection matrix, so
  * off-axis projections, window centres and view shears are drawn as VTK draws them;
- * blend modes (SetBlendMode): all of vtkVolumeRayCaster's on the CPU backend, COMPOSITE and
- * ABSORPTION on the OpenGL backend; shading (vtkVolumeProperty ShadeOn, the renderer's lights) and
- * gradient opacity on the CPU backend, which then draws the volume. The depth buffer
+ * blend modes (SetBlendMode): all of vtkVolumeRayCaster's on both backends (the OpenGL backend
+ * draws the order-independent ones unsorted, accumulating each pixel's maximum or sums by
+ * blending, and maps them to colour on the CPU as the ray caster does); shading
+ * (vtkVolumeProperty ShadeOn, the renderer's lights, up to 8 on the OpenGL backend) and gradient
+ * opacity (up to 16 nodes there) on both; beyond those limits the CPU backend draws. The depth buffer
  * is read back to the CPU every frame (a multisampled one, as pyvista's windows have, through a
  * blit into a single-sample depth buffer). The OpenGL backend needs geometry shaders and
  * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;
@@ -128,9 +130,8 @@ public:
   ///@}
 
   /// Blend modes beyond the superclass's COMPOSITE_BLEND and MAXIMUM_INTENSITY_BLEND, with
-  /// vtkVolumeMapper's values, and UVR's absorption-only model (see vtkVolumeRayCaster). The CPU
-  /// backend draws every one; the OpenGL backend draws COMPOSITE and ABSORPTION, and a frame of
-  /// another mode is drawn by the CPU backend (with a warning once when OPENGL was asked for).
+  /// vtkVolumeMapper's values, and UVR's absorption-only model (see vtkVolumeRayCaster). Both
+  /// backends draw every one; the OpenGL backend sorts only for COMPOSITE and ABSORPTION.
   enum MoreBlendModes
   {
     MINIMUM_INTENSITY_BLEND = 2,

@@ -1,6 +1,9 @@
 //VTK::System::Dec
 // Per fragment: the exact segment of the pixel's view ray in the tet, split at the transfer
-// function's nodes, each piece integrated in closed form (Moreland and Angel's Psi, from a table).
+// function's nodes, each piece integrated in closed form (Moreland and Angel's Psi, from a table),
+// shaded with the tet's constant gradient (uvrShading.h's model). For the order-independent blend
+// modes the fragment gives what uvr::BlendAccumulation keeps instead (uvrRayBlend.h), which the
+// blending sums or takes the maximum of in any order.
 //VTK::Output::Dec
 flat in vec4 lambda0;
 flat in vec4 lambda1;
@@ -23,6 +26,19 @@ uniform int tfCount;
 uniform int averaged;
 uniform int useOpaqueDepth;
 uniform sampler2D opaqueDepth; // view depth of the opaque surface per pixel of the viewport
+uniform int blendMode; // 0: composite; vtkVolumeMapper's 1 to 4 (MIP, MinIP, average, additive)
+uniform vec2 normalisation; // n(s) = (s - x) * y; y = 0 for an empty scalar range
+uniform vec2 averageRange;
+uniform float unitDistance;
+uniform int shade;
+uniform vec3 shadeFactors; // ambient, diffuse, specular
+uniform float specularPower;
+uniform int lightCount;
+uniform vec3 lightDirection[UVR_MAX_LIGHTS]; // eye coordinates, unit, towards the light
+uniform vec3 lightColor[UVR_MAX_LIGHTS];
+uniform int gradientOpacityCount; // 0: no gradient opacity
+uniform float gradientOpacityX[UVR_MAX_GRADIENT_NODES];
+uniform float gradientOpacityY[UVR_MAX_GRADIENT_NODES];
 
 // Small transfer functions live in uniform arrays (much cheaper than texel fetches on
 // software rasterizers), large ones (VTK's non-linear functions, resampled) in a texture.
@@ -94,6 +110,92 @@ void integratePiece(vec4 vf, vec4 vb, float len, inout vec3 color, inout float t
   }
   color += transmit * (vf.rgb * max(wf, 0.0) + vb.rgb * max(wb, 0.0));
   transmit *= zeta;
+}
+
+// The integral along the segment of o(s) n(s) (average, with o = tau times the unit distance) or
+// tau(s) n(s) (additive), and the length whose scalar lies in the average range: Simpson's rule on
+// each piece between the transfer function's nodes, exact for the quadratic (uvr::RayBlend).
+vec2 blendIntegral(float sF, float sB, float len)
+{
+  bool average = blendMode == 3;
+  float lo = average ? averageRange.x : -3.0e38;
+  float hi = average ? averageRange.y : 3.0e38;
+  float scale = average ? unitDistance : 1.0;
+  float a = min(sF, sB);
+  float b = max(sF, sB);
+  if (!(b > a))
+  {
+    if (a < lo || a > hi) { return vec2(0.0); }
+    return vec2(len * evalIn(upperBound(a) - 1, a).a * scale * (a - normalisation.x) * normalisation.y, len);
+  }
+  float perScalar = len / (b - a);
+  float s0 = max(a, lo);
+  float s1 = min(b, hi);
+  vec2 sum = vec2(0.0);
+  if (!(s1 > s0)) { return sum; }
+  int i = upperBound(s0);
+  float prev = s0;
+  for (int guard = 0; guard <= tfCount; ++guard)
+  {
+    bool last = !(i < tfCount && nodeX(i) < s1);
+    float s = last ? s1 : nodeX(i);
+    if (s > prev)
+    {
+      float m = 0.5 * (prev + s);
+      int k = upperBound(m) - 1;
+      float f0 = evalIn(k, prev).a * (prev - normalisation.x);
+      float fm = evalIn(k, m).a * (m - normalisation.x);
+      float f1 = evalIn(k, s).a * (s - normalisation.x);
+      float piece = (s - prev) * perScalar;
+      sum += vec2(piece / 6.0 * (f0 + 4.0 * fm + f1) * scale * normalisation.y, piece);
+    }
+    if (last) { break; }
+    prev = s;
+    while (i < tfCount && nodeX(i) <= s) { ++i; }
+  }
+  return sum;
+}
+
+float gradientOpacity(float g)
+{
+  if (g <= gradientOpacityX[0]) { return gradientOpacityY[0]; }
+  for (int i = 1; i < gradientOpacityCount; ++i)
+  {
+    if (g < gradientOpacityX[i])
+    {
+      float x0 = gradientOpacityX[i - 1];
+      float x1 = gradientOpacityX[i];
+      float w = x1 > x0 ? (g - x0) / (x1 - x0) : 1.0;
+      return mix(gradientOpacityY[i - 1], gradientOpacityY[i], w);
+    }
+  }
+  return gradientOpacityY[gradientOpacityCount - 1];
+}
+
+// uvr::ShadingFactors: the colour is multiplied by a and b times the opacity is added, for the
+// gradient g and the unit ray direction d (Phong, two-sided, directional lights).
+void shadingFactors(vec3 g, vec3 d, out vec3 a, out vec3 b)
+{
+  a = vec3(shadeFactors.x);
+  b = vec3(0.0);
+  float len = length(g);
+  if (!(len > 0.0)) { return; }
+  vec3 n = g / len;
+  for (int k = 0; k < lightCount; ++k)
+  {
+    vec3 l = lightDirection[k];
+    float ndotl = dot(n, l);
+    float side = ndotl < 0.0 ? -1.0 : 1.0;
+    ndotl *= side;
+    float specular = 0.0;
+    if (shadeFactors.z > 0.0)
+    {
+      float rdotv = dot(2.0 * ndotl * side * n - l, -d);
+      specular = rdotv > 0.0 ? pow(rdotv, specularPower) : 0.0;
+    }
+    a += shadeFactors.y * lightColor[k] * ndotl;
+    b += shadeFactors.z * lightColor[k] * specular;
+  }
 }
 
 // Narrows [tIn, tOut] of the ray origin + t dir to the half-space lambda >= 0.
@@ -183,18 +285,34 @@ void main()
   if (!inside || tfCount < 1) { discard; }
   float len = distance(frontEye, backEye);
   if (!(len > 0.0)) { discard; }
+  if (blendMode == 1 || blendMode == 2)
+  {
+    // Blended by maximum: MinIP keeps the largest negated scalar. Alpha marks the pixel hit.
+    gl_FragData[0] = vec4(blendMode == 1 ? max(sF, sB) : -min(sF, sB), 0.0, 0.0, 1.0);
+    return;
+  }
+  if (blendMode >= 3)
+  {
+    gl_FragData[0] = vec4(blendIntegral(sF, sB, len), 0.0, 1.0); // blended by sum
+    return;
+  }
+  if (gradientOpacityCount > 0)
+  {
+    // Constant in the tet: the same as integrating over f(|g|) times the length.
+    len *= gradientOpacity(length(scalarPlane.xyz));
+  }
   vec3 color = vec3(0.0);
   float transmit = 1.0;
+  float ds = sB - sF;
   if (averaged != 0)
   {
     vec4 vf = evalIn(upperBound(sF) - 1, sF);
     vec4 vb = evalIn(upperBound(sB) - 1, sB);
     float alpha = 1.0 - exp(-0.5 * (vf.a + vb.a) * len);
-    gl_FragData[0] = vec4(0.5 * (vf.rgb + vb.rgb) * alpha, alpha);
-    return;
+    color = 0.5 * (vf.rgb + vb.rgb) * alpha;
+    transmit = 1.0 - alpha;
   }
-  float ds = sB - sF;
-  if (ds == 0.0)
+  else if (ds == 0.0)
   {
     vec4 v = evalIn(upperBound(sF) - 1, sF);
     integratePiece(v, v, len, color, transmit);
@@ -236,6 +354,13 @@ void main()
       prevT = t;
       while (j >= 0 && nodeX(j) >= s) { --j; }
     }
+  }
+  if (shade != 0)
+  {
+    vec3 a;
+    vec3 b;
+    shadingFactors(scalarPlane.xyz, normalize(backEye - frontEye), a, b);
+    color = a * color + b * (1.0 - transmit);
   }
   gl_FragData[0] = vec4(color, 1.0 - transmit);
 }

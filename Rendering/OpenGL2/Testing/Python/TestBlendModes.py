@@ -9,11 +9,11 @@ UVR's ABSORPTION) against the marched reference computing the same model by samp
    that grazes the mesh's silhouette (or, for a range, the range's boundary) is all or nothing,
    where compositing gives it next to nothing: pixels where exactly one of the two shows the ray
    (opacity above 1e-6) are left out of the PSNR, and must be under 1% of the covered pixels.
-2. The mapper on SPX and the wavelet, 50 dB in every mode against vtkCellWalkRayCaster's float
+2. The mapper on SPX and the wavelet, perspective and parallel, 50 dB in every mode against vtkCellWalkRayCaster's float
    image (case 1 checks the caster against the reference on the same scenes; the mapper's 8-bit
-   picture carries no alpha to leave out the all-or-nothing pixels with): the CPU backend draws
-   every mode; the OpenGL backend draws ABSORPTION itself and hands the other modes to the CPU
-   backend (GetLastBackend says CPU).
+   picture carries no alpha to leave out the all-or-nothing pixels with), on both backends, each
+   drawing the mode itself (GetLastBackend says which): the OpenGL backend's order-independent
+   modes accumulate per pixel by blending, unsorted.
 3. The modes differ from COMPOSITE and from each other (each picture under 30 dB against the
    composite one), MIP's picture lies above MinIP's in the scalar's colour map (checked as MIP's
    mean opacity >= MinIP's on a field whose opacity ramps up), and a mode UVR does not draw
@@ -99,29 +99,32 @@ class TestBlendModes(T.TestCase):
         for label, grid, name in datasets():
             if label not in ("SPX", "wavelet"):
                 continue
-            camera = scene.standard_camera(grid.GetBounds())
-            # The pixels whose rays meet the mesh (the reference's coverage, the same in every mode).
-            covered = scene.coverage(scene.reference(grid, scene.standard_property(grid, name=name), camera,
-                                                     array=name, steps=200))
-            for mode in MODES:
-                prop = mode_property(grid, name, mode)
-                blend, average_range = blend_args(mode, grid, name)
-                walk = scene.cellwalk(grid, prop, camera, array=name, blend=blend, average_range=average_range)[0]
-                for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
-                    mapper = M()
-                    mapper.SetBackend(backend)
-                    mapper.SetBlendMode(scene.BLEND_MODES[blend])
-                    if average_range:
-                        mapper.SetAverageIPScalarRange(*average_range)
-                    image = scene.render_image(grid, mapper, prop, camera, array=name)
-                    drew = "OPENGL" if mapper.GetLastBackend() == M.OPENGL else "CPU"
-                    expected = "OPENGL" if backend == M.OPENGL and mode == "absorption" else "CPU"
-                    T.check(drew == expected, "mapper %s, %s asked for %s: drew with %s (expected %s)"
-                            % (label, mode, backend_name, drew, expected))
-                    value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
-                    T.figure("mapper %s, %s, %s against the cell walk: PSNR (dB)" % (label, backend_name, mode), value)
-                    T.check(value >= BAR, "mapper %s, %s, %s against the cell walk: %.1f dB >= %.0f"
-                            % (label, backend_name, mode, value, BAR))
+            for parallel in (False, True):
+                camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
+                view = "%s %s" % (label, "parallel" if parallel else "perspective")
+                # The pixels whose rays meet the mesh (the reference's coverage, the same in every mode).
+                covered = scene.coverage(scene.reference(grid, scene.standard_property(grid, name=name), camera,
+                                                         array=name, steps=200))
+                for mode in MODES:
+                    prop = mode_property(grid, name, mode)
+                    blend, average_range = blend_args(mode, grid, name)
+                    walk = scene.cellwalk(grid, prop, camera, array=name, blend=blend,
+                                          average_range=average_range)[0]
+                    for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
+                        mapper = M()
+                        mapper.SetBackend(backend)
+                        mapper.SetBlendMode(scene.BLEND_MODES[blend])
+                        if average_range:
+                            mapper.SetAverageIPScalarRange(*average_range)
+                        image = scene.render_image(grid, mapper, prop, camera, array=name)
+                        drew = "OPENGL" if mapper.GetLastBackend() == M.OPENGL else "CPU"
+                        T.check(drew == backend_name, "mapper %s, %s asked for %s: drew with %s"
+                                % (view, mode, backend_name, drew))
+                        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
+                        T.figure("mapper %s, %s, %s against the cell walk: PSNR (dB)" % (view, backend_name, mode),
+                                 value)
+                        T.check(value >= BAR, "mapper %s, %s, %s against the cell walk: %.1f dB >= %.0f"
+                                % (view, backend_name, mode, value, BAR))
 
     def test_modes_differ_and_refusal(self):
         grid = scene.wavelet(12)

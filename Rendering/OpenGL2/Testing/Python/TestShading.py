@@ -5,12 +5,14 @@ against the marched reference computing the same model by sampling with the cell
 1. vtkCellWalkRayCaster (lit by a headlight) on SPX, Blunt Fin, Combustor and a 20^3 wavelet,
    perspective and parallel views, five-point opacity: shading, gradient opacity and both, 50 dB
    over the covered pixels; each differs from the unshaded picture (under 40 dB against it).
-2. The mapper (its renderer's automatic headlight): the CPU backend gives vtkCellWalkRayCaster's
-   picture (50 dB), and a mapper asked for OPENGL hands a shaded volume to the CPU backend; a light
-   from another side changes the picture (the renderer's lights are used).
+2. The mapper (its renderer's automatic headlight) on SPX and the wavelet, perspective and parallel,
+   shading, gradient opacity and both: each backend draws the volume itself (GetLastBackend) and
+   gives vtkCellWalkRayCaster's picture (50 dB); a light from another side changes the picture (the
+   renderer's lights are used). A renderer with more lights than the OpenGL program takes (9) has
+   its volume drawn by the CPU backend, with a warning, and still gives the caster's picture.
 3. Lights given to the casters (SetLights, a light from the side): the cell walk against the
    reference lit the same way (50 dB), unlike the headlight's picture (under 40 dB); the mapper in a
-   renderer holding that light gives the caster's picture (50 dB).
+   renderer holding that light gives the caster's picture (50 dB) on both backends.
 """
 import uvrtesting as T
 import uvr
@@ -76,21 +78,35 @@ class TestShading(T.TestCase):
                             % (view, case, unshaded))
 
     def test_mapper(self):
+        for label, grid, name in datasets():
+            if label not in ("SPX", "wavelet"):
+                continue
+            for parallel in (False, True):
+                camera = scene.standard_camera(grid.GetBounds(), parallel=parallel)
+                view = "%s %s" % (label, "parallel" if parallel else "perspective")
+                covered = scene.coverage(scene.reference(grid, scene.standard_property(grid, name=name), camera,
+                                                         array=name, steps=200))
+                for case in ("shade", "gradient opacity", "both"):
+                    prop = lit_property(grid, name, case)
+                    walk = scene.cellwalk(grid, prop, camera, array=name)[0]
+                    for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
+                        mapper = M()
+                        mapper.SetBackend(backend)
+                        image = scene.render_image(grid, mapper, prop, camera, array=name)
+                        T.check(mapper.GetLastBackend() == backend, "mapper %s, %s asked for %s: drawn by it (%d)"
+                                % (view, case, backend_name, mapper.GetLastBackend()))
+                        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
+                        T.figure("mapper %s, %s, %s against the cell walk: PSNR (dB)" % (view, backend_name, case),
+                                 value)
+                        T.check(value >= BAR, "mapper %s, %s, %s against the cell walk: %.1f dB >= %.0f"
+                                % (view, backend_name, case, value, BAR))
+
+    def test_mapper_lights(self):
         grid, name, _ = data.load(T.data("SPX.vtu"))
         camera = scene.standard_camera(grid.GetBounds())
         prop = lit_property(grid, name, "both")
         walk = scene.cellwalk(grid, prop, camera, array=name)[0]
         covered = scene.coverage(scene.reference(grid, prop, camera, array=name, steps=200))
-        for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
-            mapper = M()
-            mapper.SetBackend(backend)
-            image = scene.render_image(grid, mapper, prop, camera, array=name)
-            T.check(mapper.GetLastBackend() == M.CPU, "mapper asked for %s: a shaded volume is drawn by the CPU "
-                    "backend (%d)" % (backend_name, mapper.GetLastBackend()))
-            value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
-            T.figure("mapper %s, shaded SPX against the cell walk: PSNR (dB)" % backend_name, value)
-            T.check(value >= BAR, "mapper %s, shaded SPX against the cell walk: %.1f dB >= %.0f"
-                    % (backend_name, value, BAR))
         # A scene light from the side instead of the headlight.
         mapper = M()
         window = scene.Window(grid, mapper, prop, array=name)
@@ -101,6 +117,27 @@ class TestShading(T.TestCase):
         value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, side, covered)
         T.check(value < 40.0, "a light from the side changes the picture (%.1f dB < 40 against the headlight's)"
                 % value)
+        # Nine headlights of a ninth of the intensity each light as one does.
+        mapper = M()
+        mapper.SetBackendToOpenGL()
+        window = scene.Window(grid, mapper, prop, array=name)
+        for _ in range(9):
+            light = vtkLight()
+            light.SetLightTypeToHeadlight()
+            light.SetIntensity(1.0 / 9.0)
+            window.renderer.AddLight(light)
+        messages = T.Messages(mapper)
+        vtkObject.GlobalWarningDisplayOn()  # messages are only sent while display is on
+        window.render(camera)
+        vtkObject.GlobalWarningDisplayOff()
+        image = window.image()
+        window.close()
+        T.check(mapper.GetLastBackend() == M.CPU, "nine lights: drawn by the CPU backend (%d)"
+                % mapper.GetLastBackend())
+        T.check(any("at most 8 lights" in m for m in messages.warnings),
+                "nine lights: a warning says why (%s)" % messages.warnings)
+        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, covered)
+        T.check(value >= BAR, "nine lights of a ninth: the headlight's picture, %.1f dB >= %.0f" % (value, BAR))
 
     def test_lights_given_to_the_casters(self):
         from vtkmodules.vtkRenderingCore import vtkLightCollection
@@ -125,16 +162,17 @@ class TestShading(T.TestCase):
         headlit = scene.cellwalk(grid, prop, camera, array=name)[0]
         value = scene.psnr(reference, headlit)
         T.check(value < 40.0, "the side light's picture is not the headlight's (%.1f dB < 40)" % value)
-        mapper = M()
-        mapper.SetBackendToCPU()
-        window = scene.Window(grid, mapper, prop, array=name)
-        window.renderer.AddLight(side_light(grid))
-        window.render(camera)
-        image = window.image()
-        window.close()
-        value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, scene.coverage(reference))
-        T.check(value >= BAR, "the mapper lit by its renderer's side light gives the caster's picture (%.1f dB)"
-                % value)
+        for backend, backend_name in ((M.CPU, "CPU"), (M.OPENGL, "OPENGL")):
+            mapper = M()
+            mapper.SetBackend(backend)
+            window = scene.Window(grid, mapper, prop, array=name)
+            window.renderer.AddLight(side_light(grid))
+            window.render(camera)
+            image = window.image()
+            window.close()
+            value = uvr.vtkVolumeImageComparison.ComputePSNR(walk, image, scene.coverage(reference))
+            T.check(value >= BAR, "the mapper (%s) lit by its renderer's side light gives the caster's picture "
+                    "(%.1f dB >= %.0f)" % (backend_name, value, BAR))
 
 
 if __name__ == "__main__":
