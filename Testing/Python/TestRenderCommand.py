@@ -37,6 +37,55 @@ def datasets():
 NO_ARRAYS = ("mesh_fs8.exo", "polyhedron2pieces.vtu")
 
 
+def write_time_steps(source, path, steps):
+    """An Exodus file of `steps` steps: the source's nodal Temp times 1, 2, ... (a temporal filter
+    in front of vtkExodusIIWriter, which takes the Exodus reader's block structure as it is)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.util.vtkAlgorithm import VTKPythonAlgorithmBase
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+    from vtkmodules.vtkIOExodus import vtkExodusIIReader, vtkExodusIIWriter
+
+    class ScaledSteps(VTKPythonAlgorithmBase):
+        def __init__(self):
+            super().__init__(nInputPorts=1, inputType="vtkMultiBlockDataSet", nOutputPorts=1,
+                             outputType="vtkMultiBlockDataSet")
+
+        def RequestInformation(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            info.Set(SDDP.TIME_STEPS(), [float(k) for k in range(steps)], steps)
+            info.Set(SDDP.TIME_RANGE(), [0.0, float(steps - 1)], 2)
+            return 1
+
+        def RequestData(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            t = info.Get(SDDP.UPDATE_TIME_STEP()) if info.Has(SDDP.UPDATE_TIME_STEP()) else 0.0
+            out = vtkMultiBlockDataSet.GetData(outInfo)
+            out.DeepCopy(vtkMultiBlockDataSet.GetData(inInfo[0]))
+            it = out.NewIterator()
+            it.InitTraversal()
+            while not it.IsDoneWithTraversal():
+                points = it.GetCurrentDataObject().GetPointData()
+                scaled = numpy_to_vtk(vtk_to_numpy(points.GetArray("Temp")) * (1.0 + t), deep=1)
+                scaled.SetName("Temp")
+                points.AddArray(scaled)
+                it.GoToNextItem()
+            out.GetInformation().Set(out.DATA_TIME_STEP(), t)
+            return 1
+
+    reader = vtkExodusIIReader()
+    reader.SetFileName(source)
+    reader.UpdateInformation()
+    reader.SetAllArrayStatus(reader.NODAL, 1)
+    scaled = ScaledSteps()
+    scaled.SetInputConnection(reader.GetOutputPort())
+    writer = vtkExodusIIWriter()
+    writer.SetFileName(path)
+    writer.SetInputConnection(scaled.GetOutputPort())
+    writer.WriteAllTimeStepsOn()
+    writer.Write()
+
+
 def write_broken_inputs(scratch):
     """The broken files test_broken_input feeds uvr-render: (empty .vtu, surface .vtk, no scalars .vtu, text)."""
     empty_vtu = os.path.join(scratch, "empty.vtu")
@@ -146,6 +195,39 @@ class TestRenderCommand(T.TestCase):
         result = run(T.data("disk_out_ref.ex2"), "--time-step", "0", "--size", "64", "64", "-o", step)
         T.check(result.returncode == 0 and os.path.exists(step), "--time-step 0 of an Exodus file renders (%s)"
                 % result.stderr.strip()[-160:])
+
+    def test_time_steps(self):
+        # An Exodus file of three steps (disk_out_ref's Temp times 1, 2 and 3, written here by VTK's
+        # writer): each step loads its own values, and --time-step K renders step K (the caster's
+        # picture of that step, not step 0's), over a fixed --range so that the steps look different.
+        from uvr import data, scene
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+        scratch = tempfile.mkdtemp()
+        path = os.path.join(scratch, "steps.ex2")
+        write_time_steps(T.data("disk_out_ref.ex2"), path, 3)
+        temps = [vtk_to_numpy(data.load(path, array="Temp", time_step=k)[0].GetPointData().GetArray("Temp"))
+                 for k in range(3)]
+        T.check(all(abs(temps[k] - (k + 1) * temps[0]).max() <= 1e-3 * abs(temps[0]).max() for k in range(3)),
+                "each of the three steps loads its own values (Temp times 1, 2, 3)")
+        lo, hi = float(temps[0].min()), float(3 * temps[0].max())
+        pictures = []
+        for k in range(3):
+            png = os.path.join(scratch, "step%d.png" % k)
+            result = run(path, "--array", "Temp", "--time-step", str(k), "--range", str(lo), str(hi),
+                         "--size", "96", "96", "-o", png)
+            T.check(result.returncode == 0 and os.path.exists(png), "--time-step %d renders (%s)"
+                    % (k, result.stderr.strip()[-160:]))
+            pictures.append(read_png(png))
+        grid, name, _ = data.load(path, array="Temp", time_step=2)
+        prop = scene.make_property((lo, hi), "two-point", "ramp", scene.diagonal(grid.GetBounds()) / 50.0)
+        walk = scene.cellwalk(grid, prop, scene.standard_camera(grid.GetBounds()), (96, 96), array=name)[0]
+        value = scene.psnr(walk, pictures[2], covered=False)
+        T.check(value >= 45.0, "--time-step 2 is the caster's picture of step 2 (%.1f dB >= 45, 8-bit PNG)" % value)
+        value = scene.psnr(pictures[0], pictures[2], covered=False)
+        T.check(value < 35.0, "step 2's picture is not step 0's (%.1f dB < 35)" % value)
+        result = run(path, "--time-step", "3", "-o", os.path.join(scratch, "none.png"))
+        T.check(result.returncode == 1 and "time step 3 does not exist (the file has 3: 0 to 2)" in result.stderr,
+                "--time-step 3 of a three-step file: a one-line error (%s)" % result.stderr.strip())
 
     def test_progress_bar(self):
         # A render over a second draws a bar on a terminal's stderr, ending at 100%; none with --quiet
