@@ -5,6 +5,7 @@ add_library(uvrRenderingKernels STATIC
   uvrFaceAdjacency.cxx
   uvrImageSpaceOrder.cxx
   uvrMPVOSort.cxx
+  uvrNativeCellWalk.cxx
   uvrRayBlend.cxx
   uvrRayIntegration.cxx
   uvrSampleView.cxx

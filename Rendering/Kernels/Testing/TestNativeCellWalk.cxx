@@ -1,0 +1,399 @@
+// The native cell walk (uvrNativeCellWalk) on meshes small enough to check by hand:
+// - the shape functions: 1 at their own corner and 0 at the others, a partition of unity, the
+//   derivatives those of central differences; the parametric coordinates of a point of a distorted
+//   hexahedron recovered by Newton's method;
+// - every cell type reproduces an affine field exactly (isoparametric elements do), so on a 4 x 1 x 1
+//   box made of two wedges, three pyramids, a hexahedron and six tetrahedra (with unmatched
+//   triangle-quadrilateral interfaces between them) each ray along x is one straight segment with
+//   a linear scalar: the walk's pixel equals IntegrateSegment of it;
+// - a 2 x 2 x 2 block of hexahedra whose centre point is moved (so the 12 quadrilaterals around
+//   it are non-planar): with a constant scalar every ray along an axis on a grid through the
+//   lattice's planes and lines (rays along shared faces and edges) crosses the box's length
+//   (alpha = 1 - exp(-2 tau)): no gap, no double counting, no dead end; the saddle's ray enters
+//   and leaves its cell exactly through edges;
+// - a trilinear saddle s = x y in one hexahedron seen along the diagonal: the scalar along the ray
+//   is u^2, not linear; the pixel matches a 20,000-piece integration of it to 1e-3, and is far from
+//   the linear chord's;
+// - the error bound of the piecewise-linear rule on a cubic (1.25 times the tolerance).
+#include "uvrNativeCellWalk.h"
+#include "uvrRayIntegration.h"
+#include "uvrTestCamera.h"
+#include "uvrUnitTest.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using uvrtest::Check;
+using uvrtest::CheckNear;
+
+namespace
+{
+struct Mesh
+{
+  std::vector<double> Points;
+  std::vector<double> Scalars;
+  std::vector<std::uint8_t> Types;
+  std::vector<std::int64_t> Offsets{ 0 };
+  std::vector<std::int64_t> Connectivity;
+
+  std::int64_t Point(double x, double y, double z, double s = 0.0)
+  {
+    this->Points.insert(this->Points.end(), { x, y, z });
+    this->Scalars.push_back(s);
+    return static_cast<std::int64_t>(this->Scalars.size()) - 1;
+  }
+  void Cell(uvr::NativeCellType type, std::initializer_list<std::int64_t> ids)
+  {
+    this->Types.push_back(static_cast<std::uint8_t>(type));
+    this->Connectivity.insert(this->Connectivity.end(), ids);
+    this->Offsets.push_back(static_cast<std::int64_t>(this->Connectivity.size()));
+  }
+  uvr::NativeMeshView View() const
+  {
+    uvr::NativeMeshView v;
+    v.NumberOfPoints = static_cast<std::int64_t>(this->Scalars.size());
+    v.Points = this->Points.data();
+    v.NumberOfCells = static_cast<std::int64_t>(this->Types.size());
+    v.Types = this->Types.data();
+    v.Offsets = this->Offsets.data();
+    v.Connectivity = this->Connectivity.data();
+    return v;
+  }
+};
+
+uvr::TransferFunction Ramp()
+{
+  uvr::TransferFunction tf;
+  tf.AddNode(0.0, 1.0, 0.0, 0.0, 0.2);
+  tf.AddNode(0.5, 0.0, 1.0, 0.0, 2.0);
+  tf.AddNode(1.0, 0.0, 0.0, 1.0, 0.6);
+  return tf;
+}
+
+void TestShapeFunctions()
+{
+  using T = uvr::NativeCellType;
+  // Parametric corners per type (VTK's).
+  const double tet[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  const double hex[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  const double wedge[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+    { 0, 1, 1 } };
+  const double pyramid[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  struct Case
+  {
+    T Type;
+    const double (*Corners)[3];
+    const char* Name;
+  };
+  const Case cases[] = { { T::Tetra, tet, "tetra" }, { T::Hexahedron, hex, "hexahedron" },
+    { T::Wedge, wedge, "wedge" }, { T::Pyramid, pyramid, "pyramid" } };
+  for (const Case& c : cases)
+  {
+    const int n = uvr::NativeCellSize(c.Type);
+    for (int k = 0; k < n; ++k)
+    {
+      double w[8];
+      uvr::NativeShapeFunctions(c.Type, c.Corners[k], w);
+      for (int m = 0; m < n; ++m)
+      {
+        CheckNear(w[m], m == k ? 1.0 : 0.0, 1e-15, std::string(c.Name) + ": 1 at its own corner, 0 at the others");
+      }
+    }
+    const double r[3] = { 0.21, 0.17, 0.33 };
+    double w[8], d[24];
+    uvr::NativeShapeFunctions(c.Type, r, w, d);
+    double sum = 0.0;
+    for (int m = 0; m < n; ++m)
+    {
+      sum += w[m];
+    }
+    CheckNear(sum, 1.0, 1e-15, std::string(c.Name) + ": a partition of unity");
+    for (int a = 0; a < 3; ++a)
+    {
+      double rp[3] = { r[0], r[1], r[2] }, rm[3] = { r[0], r[1], r[2] };
+      rp[a] += 1e-6;
+      rm[a] -= 1e-6;
+      double wp[8], wm[8];
+      uvr::NativeShapeFunctions(c.Type, rp, wp);
+      uvr::NativeShapeFunctions(c.Type, rm, wm);
+      for (int m = 0; m < n; ++m)
+      {
+        CheckNear(d[a * n + m], (wp[m] - wm[m]) / 2e-6, 1e-8, std::string(c.Name) + ": derivatives");
+      }
+    }
+  }
+  // Newton on a distorted hexahedron.
+  const double x[8][3] = { { 0, 0, 0 }, { 1.2, 0.1, 0 }, { 1.1, 1.3, 0.2 }, { -0.1, 0.9, 0 },
+    { 0.1, 0, 1 }, { 1, -0.1, 1.2 }, { 1.3, 1.2, 0.9 }, { 0, 1, 1.1 } };
+  const double* p[8];
+  for (int k = 0; k < 8; ++k)
+  {
+    p[k] = x[k];
+  }
+  const double want[3] = { 0.3, 0.8, 0.45 };
+  double w[8];
+  uvr::NativeShapeFunctions(T::Hexahedron, want, w);
+  double point[3] = { 0, 0, 0 };
+  for (int k = 0; k < 8; ++k)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      point[a] += w[k] * x[k][a];
+    }
+  }
+  double r[3] = { 0.5, 0.5, 0.5 };
+  Check(uvr::NativeParametricCoordinates(T::Hexahedron, p, point, r), "Newton converges");
+  for (int a = 0; a < 3; ++a)
+  {
+    CheckNear(r[a], want[a], 1e-10, "Newton recovers the parametric coordinates");
+  }
+}
+
+uvrtest::TestCamera AlongX(double y, double z, double scale)
+{
+  const double eye[3] = { 10.0, y, z }, focal[3] = { 0.0, y, z }, up[3] = { 0.0, 0.0, 1.0 };
+  return uvrtest::Parallel(eye, focal, up, scale);
+}
+
+// x + 2y + 3z, scaled into [0, 1] over the 4 x 1 x 1 box.
+double Affine(double x, double y, double z)
+{
+  return (x + 2.0 * y + 3.0 * z) / 9.0;
+}
+
+void TestMixedAffine()
+{
+  using T = uvr::NativeCellType;
+  Mesh m;
+  // The 5 x 2 x 2 lattice points of the 4 x 1 x 1 box.
+  std::int64_t id[5][2][2];
+  for (int i = 0; i < 5; ++i)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      for (int k = 0; k < 2; ++k)
+      {
+        id[i][j][k] = m.Point(i, j, k, Affine(i, j, k));
+      }
+    }
+  }
+  // Cube [0, 1]: two wedges split by the plane x + y = 1 (triangles at z = 0 and z = 1).
+  m.Cell(T::Wedge, { id[0][0][0], id[1][0][0], id[0][1][0], id[0][0][1], id[1][0][1], id[0][1][1] });
+  m.Cell(T::Wedge, { id[1][0][0], id[1][1][0], id[0][1][0], id[1][0][1], id[1][1][1], id[0][1][1] });
+  // Cube [1, 2]: three pyramids with apex (2, 1, 1), on the faces x = 1, y = 0 and z = 0.
+  const std::int64_t apex = id[2][1][1];
+  m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[1][1][1], id[1][0][1], apex });
+  m.Cell(T::Pyramid, { id[1][0][0], id[2][0][0], id[2][0][1], id[1][0][1], apex });
+  m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[2][1][0], id[2][0][0], apex });
+  // Cube [2, 3]: a hexahedron (its face x = 2 meets the pyramids' two triangles: not matched, a
+  // seam the walk crosses by re-entry); cube [3, 4]: six tetrahedra about its main diagonal.
+  m.Cell(T::Hexahedron, { id[2][0][0], id[3][0][0], id[3][1][0], id[2][1][0], id[2][0][1],
+                          id[3][0][1], id[3][1][1], id[2][1][1] });
+  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 } };
+  for (const auto& p : perms)
+  {
+    int c[3] = { 3, 0, 0 };
+    std::int64_t tet[4] = { id[3][0][0], 0, 0, 0 };
+    for (int s = 0; s < 3; ++s)
+    {
+      c[p[s]] += 1;
+      tet[s + 1] = id[c[0]][c[1]][c[2]];
+    }
+    m.Cell(T::Tetra, { tet[0], tet[1], tet[2], tet[3] });
+  }
+  uvr::NativeCellWalk walk;
+  Check(walk.SetMesh(m.View()).empty(), "the mixed mesh is taken");
+  walk.SetPointScalars(m.Scalars.data());
+  const uvr::TransferFunction tf = Ramp();
+  walk.SetTransferFunction(tf);
+  walk.SetTerminationAlpha(2.0);
+  // 9 x 9 rays along -x, pixel centres at y, z in {0.1, ..., 0.9} (the image's right is +y).
+  const int w = 9, h = 9;
+  walk.SetView(uvrtest::ViewOf(AlongX(0.5, 0.5, 0.45), w, h));
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      uvr::RayCastStats stats;
+      const uvr::RGBA got = walk.CastPixel(i, j, &stats);
+      const double y = 0.5 + 0.1 * (i - 4), z = 0.5 + 0.1 * (j - 4);
+      const uvr::RGBA want = uvr::IntegrateSegment(tf, Affine(4, y, z), Affine(0, y, z), 4.0);
+      CheckNear(got.A, want.A, 1e-9, "mixed cells, affine field: alpha of one straight segment");
+      CheckNear(got.R, want.R, 1e-9, "mixed cells, affine field: red");
+      CheckNear(got.G, want.G, 1e-9, "mixed cells, affine field: green");
+      Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "mixed cells: no dead end");
+    }
+  }
+}
+
+void TestTwistedBlock()
+{
+  // 2 x 2 x 2 unit hexahedra; the centre point (1, 1, 1) moved to (1.3, 1.2, 0.9).
+  using T = uvr::NativeCellType;
+  Mesh m;
+  std::int64_t id[3][3][3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const bool centre = i == 1 && j == 1 && k == 1;
+        id[i][j][k] = m.Point(centre ? 1.3 : i, centre ? 1.2 : j, centre ? 0.9 : k, 0.5);
+      }
+    }
+  }
+  for (int i = 0; i < 2; ++i)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      for (int k = 0; k < 2; ++k)
+      {
+        m.Cell(T::Hexahedron, { id[i][j][k], id[i + 1][j][k], id[i + 1][j + 1][k], id[i][j + 1][k],
+                                id[i][j][k + 1], id[i + 1][j][k + 1], id[i + 1][j + 1][k + 1],
+                                id[i][j + 1][k + 1] });
+      }
+    }
+  }
+  uvr::NativeCellWalk walk;
+  Check(walk.SetMesh(m.View()).empty(), "the block is taken");
+  Check(walk.GetNumberOfBoundaryFaces() == 24, "the block's boundary: 24 quadrilaterals");
+  walk.SetPointScalars(m.Scalars.data());
+  const double tau = 0.7;
+  uvr::TransferFunction tf;
+  tf.AddNode(0.0, 1.0, 1.0, 1.0, tau);
+  tf.AddNode(1.0, 1.0, 1.0, 1.0, tau);
+  walk.SetTransferFunction(tf);
+  walk.SetTerminationAlpha(2.0);
+  // Pixel centres at 0.25 k, k = 1 .. 7, over (0, 2): k = 4 lies in the planes between the cells.
+  const int n = 9;
+  const double along[3][3] = { { 10, 1, 1 }, { 1, 10, 1 }, { 1, 1, 10 } };
+  const double ups[3][3] = { { 0, 0, 1 }, { 0, 0, 1 }, { 0, 1, 0 } };
+  int checked = 0;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const double focal[3] = { along[axis][0] == 10 ? 0.0 : 1.0, along[axis][1] == 10 ? 0.0 : 1.0,
+      along[axis][2] == 10 ? 0.0 : 1.0 };
+    walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(along[axis], focal, ups[axis], 1.125), n, n));
+    for (int j = 1; j < n - 1; ++j)
+    {
+      for (int i = 1; i < n - 1; ++i)
+      {
+        uvr::RayCastStats stats;
+        const uvr::RGBA got = walk.CastPixel(i, j, &stats);
+        CheckNear(got.A, 1.0 - std::exp(-2.0 * tau), 1e-9,
+          "twisted block: every ray along axis " + std::to_string(axis) + " crosses a length of 2 (pixel " +
+            std::to_string(i) + ", " + std::to_string(j) + ")");
+        Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "twisted block: no dead end");
+        ++checked;
+      }
+    }
+  }
+  Check(checked == 3 * 49, "twisted block: 147 rays checked");
+}
+
+void TestSaddle()
+{
+  using T = uvr::NativeCellType;
+  Mesh m;
+  std::int64_t id[2][2][2];
+  for (int i = 0; i < 2; ++i)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      for (int k = 0; k < 2; ++k)
+      {
+        id[i][j][k] = m.Point(i, j, k, i * j);
+      }
+    }
+  }
+  m.Cell(T::Hexahedron, { id[0][0][0], id[1][0][0], id[1][1][0], id[0][1][0], id[0][0][1],
+                          id[1][0][1], id[1][1][1], id[0][1][1] });
+  uvr::NativeCellWalk walk;
+  Check(walk.SetMesh(m.View()).empty(), "the hexahedron is taken");
+  walk.SetPointScalars(m.Scalars.data());
+  const uvr::TransferFunction tf = Ramp();
+  walk.SetTransferFunction(tf);
+  walk.SetTerminationAlpha(2.0);
+  // Along the diagonal (-1, -1, 0) through (0.5, 0.5, 0.5): the centre pixel of an odd grid.
+  const double eye[3] = { 5.5, 5.5, 0.5 }, focal[3] = { 0.5, 0.5, 0.5 }, up[3] = { 0, 0, 1 };
+  walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(eye, focal, up, 2.0), 5, 5));
+  const uvr::RGBA got = walk.CastPixel(2, 2);
+  // The ray meets (u, u, 0.5) for u from 1 down to 0: s = u^2 over a length of sqrt(2).
+  uvr::RGBA want;
+  const int pieces = 20000;
+  const double length = std::sqrt(2.0);
+  for (int p = 0; p < pieces; ++p)
+  {
+    const double u0 = 1.0 - double(p) / pieces, u1 = 1.0 - double(p + 1) / pieces;
+    uvr::CompositeFrontToBack(want, uvr::IntegrateSegment(tf, u0 * u0, u1 * u1, length / pieces));
+  }
+  CheckNear(got.A, want.A, 1e-3, "saddle: alpha of s = u^2 along the diagonal");
+  CheckNear(got.R, want.R, 1e-3, "saddle: red");
+  CheckNear(got.G, want.G, 1e-3, "saddle: green");
+  CheckNear(got.B, want.B, 1e-3, "saddle: blue");
+  const uvr::RGBA chord = uvr::IntegrateSegment(tf, 1.0, 0.0, length);
+  Check(std::fabs(chord.G - want.G) > 0.02, "saddle: the linear chord's picture differs (the test can fail)",
+    std::fabs(chord.G - want.G), 0.02);
+}
+
+void TestCubicBound()
+{
+  // e(x) = x (1 - x) (a + b x), a cubic through both ends of its chord: with |e| <= 1 at x = 1/4,
+  // 1/2 and 3/4, |e| <= 1.25 everywhere on [0, 1] (its worst case over a grid of (a, b)).
+  double worst = 0.0;
+  for (int ia = -200; ia <= 200; ++ia)
+  {
+    for (int ib = -200; ib <= 200; ++ib)
+    {
+      const double a = ia * 0.1, b = ib * 0.1;
+      auto e = [a, b](double x) { return x * (1.0 - x) * (a + b * x); };
+      const double checked = std::max({ std::fabs(e(0.25)), std::fabs(e(0.5)), std::fabs(e(0.75)) });
+      if (!(checked > 0.0))
+      {
+        continue;
+      }
+      double peak = 0.0;
+      for (int k = 0; k <= 1000; ++k)
+      {
+        peak = std::max(peak, std::fabs(e(k / 1000.0)));
+      }
+      worst = std::max(worst, peak / checked);
+    }
+  }
+  Check(worst <= 1.25, "a cubic's distance from its chord is at most 1.25 times its largest checked one",
+    worst, 1.25);
+}
+
+void TestRefusals()
+{
+  Mesh m;
+  m.Point(0, 0, 0);
+  m.Point(1, 0, 0);
+  m.Point(0, 1, 0);
+  m.Types.push_back(5); // a triangle
+  m.Connectivity.insert(m.Connectivity.end(), { 0, 1, 2 });
+  m.Offsets.push_back(3);
+  uvr::NativeCellWalk walk;
+  const std::string error = walk.SetMesh(m.View());
+  Check(error.find("VTK cell type 5") != std::string::npos, "a triangle is refused with its type named");
+  Mesh bad;
+  bad.Point(0, 0, 0);
+  bad.Cell(uvr::NativeCellType::Tetra, { 0, 1, 2, 3 });
+  Check(walk.SetMesh(bad.View()).find("beyond the mesh") != std::string::npos,
+    "a point id out of range is refused");
+}
+}
+
+int main()
+{
+  TestShapeFunctions();
+  TestMixedAffine();
+  TestTwistedBlock();
+  TestSaddle();
+  TestCubicBound();
+  TestRefusals();
+  return uvrtest::Finish("TestNativeCellWalk");
+}

@@ -1,0 +1,176 @@
+// uvrNativeCellWalk: Garrity's ray caster through the mesh's own cells (tetrahedra, voxels,
+// hexahedra, wedges, pyramids, mixed), without splitting them into tetrahedra, with each cell's
+// own interpolation (VTK's isoparametric functions).
+//
+// Faces: triangles and quadrilaterals, matched between cells by their point ids (a quadrilateral
+// by its four). A quadrilateral is the bilinear patch through its corners, taken in a canonical
+// order (from its smallest point id, towards the smaller of that point's two neighbours), so that
+// the two cells that share it intersect a ray with the same arithmetic on the same numbers: a ray
+// leaves one cell and enters the next at the identical t, with no gap and no overlap.
+// The walk: boundary faces are binned in screen space; each ray takes the boundary crossings in
+// its bin that enter the mesh, in order, and walks from each: in a cell it takes, among its faces
+// other than the one it came in by, the nearest crossing beyond the entry (a crossing at the entry
+// itself only when the ray merely touches the cell, at an edge or a vertex it passes through, so
+// the walk turns about that edge into the cell the ray goes on in).
+// Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
+// ray (parametric coordinates by Newton's method on the isoparametric map). It is linear along the
+// ray in a tetrahedron; elsewhere it is replaced by a piecewise-linear function of the distance,
+// bisected until at the quarter, half and three-quarter points of every piece the interpolant lies
+// within Tolerance (times the scalar range) of the piece's chord; each linear piece is then
+// integrated exactly (uvrRayIntegration: split at the transfer function's nodes). In a cell whose
+// isoparametric map is affine (voxels, parallelepipeds, prisms with parallel triangles) the scalar
+// along a ray is a cubic, and three checked points bound its distance from the chord everywhere:
+// at most 1.25 Tolerance on each accepted piece (see TestNativeCellWalk).
+// Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
+// Memory: 8 point ids and 6 neighbour slots (4 bytes each) and the type per cell, coordinates and
+// scalar per point: about 60 bytes a cell and 32 a point.
+// Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
+// 2^31 - 1 points and 2^28 - 1 cells.
+#ifndef uvrNativeCellWalk_h
+#define uvrNativeCellWalk_h
+
+#include "uvrCellWalkRayCaster.h"
+#include "uvrRayBlend.h"
+#include "uvrRayIntegration.h"
+#include "uvrSampleView.h"
+#include "uvrTransferFunction.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace uvr
+{
+/// VTK's cell type numbers.
+enum class NativeCellType : std::uint8_t
+{
+  Tetra = 10,
+  Voxel = 11,
+  Hexahedron = 12,
+  Wedge = 13,
+  Pyramid = 14
+};
+
+/// Whether `vtkType` (a VTK cell type) is one the native walk takes.
+bool IsNativeCellType(int vtkType);
+
+/// Points of a cell type (4, 8, 8, 6, 5).
+int NativeCellSize(NativeCellType type);
+
+/// VTK's interpolation functions (vtkCell::InterpolateFunctions) of the type at parametric
+/// coordinates r; weights: NativeCellSize values. derivatives (optional): 3 x size, d/dr row, then
+/// d/ds, then d/dt.
+void NativeShapeFunctions(
+  NativeCellType type, const double r[3], double* weights, double* derivatives = nullptr);
+
+/// The parametric coordinates of x in the cell of the given points (NativeCellSize of them, 3
+/// doubles each, VTK's order): Newton's method from the guess in r. False when it does not
+/// converge (a degenerate cell); r then holds the last iterate.
+bool NativeParametricCoordinates(
+  NativeCellType type, const double* const* points, const double x[3], double r[3]);
+
+/// A borrowed mesh in VTK's layout: Types[c], and the point ids of cell c at
+/// Connectivity[Offsets[c]] .. Connectivity[Offsets[c + 1]).
+struct NativeMeshView
+{
+  std::int64_t NumberOfPoints = 0;
+  const double* Points = nullptr; ///< 3 per point
+  std::int64_t NumberOfCells = 0;
+  const std::uint8_t* Types = nullptr;
+  const std::int64_t* Offsets = nullptr; ///< NumberOfCells + 1
+  const std::int64_t* Connectivity = nullptr;
+};
+
+class NativeCellWalk
+{
+public:
+  /// Packs the mesh and matches its faces. Returns an error message (empty on success): a cell type
+  /// the walk does not take, a point id out of range, a mesh beyond the limits.
+  std::string SetMesh(const NativeMeshView& mesh);
+  /// One scalar per point, copied; nullptr: none (everything transparent).
+  void SetPointScalars(const double* scalars);
+  /// One scalar per cell, constant in it; overrides the point scalars. Copied.
+  void SetCellScalars(const double* scalars);
+  void SetTransferFunction(const TransferFunction& tf);
+  void SetBlend(const BlendSettings& blend) { this->Blend = blend; }
+  void SetIntegrationMode(IntegrationMode mode) { this->Mode = mode; }
+  void SetBackground(double r, double g, double b);
+  void SetTerminationAlpha(double a) { this->TerminationAlpha = a; }
+  /// The piecewise-linear replacement's tolerance, a fraction of the scalar range (default 1e-3).
+  void SetTolerance(double tolerance) { this->Tolerance = tolerance; }
+  /// Per-pixel far limits, as uvr::CellWalkRayCaster::SetPixelFarLimits. Not copied.
+  void SetPixelFarLimits(const float* distancesOrNull) { this->FarLimits = distancesOrNull; }
+  /// Once per frame: the rays and the boundary faces' bins. False for a singular view.
+  bool SetView(const SampleView& view);
+  /// As uvr::CellWalkRayCaster::DistanceOfDepth.
+  double DistanceOfDepth(int i, int j, double z) const;
+  int GetWidth() const { return this->Width; }
+  int GetHeight() const { return this->Height; }
+
+  /// Renders pixels i in [x0, x1), j in [y0, y1) (see uvr::CellWalkRayCaster::RenderRows for the
+  /// layout); changes no member, so threads may render disjoint tiles concurrently.
+  RayCastStats RenderTile(int x0, int x1, int y0, int y1, float* image) const;
+  /// One pixel's premultiplied volume RGBA.
+  RGBA CastPixel(int i, int j, RayCastStats* stats = nullptr) const;
+
+  std::int64_t GetNumberOfCells() const { return static_cast<std::int64_t>(this->Types.size()); }
+  std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
+  /// Faces shared by more than two cells (kept as boundary faces).
+  std::int64_t GetNumberOfNonManifoldFaces() const { return this->NonManifoldFaces; }
+  /// Bytes of the walk's state: packed cells, points, neighbours, boundary faces and bins.
+  std::size_t GetMemoryBytes() const;
+
+private:
+  struct WalkRay;
+  struct Hit;
+  /// Pixel (i, j)'s ray; false outside the view.
+  void MakeRay(int i, int j, WalkRay& ray) const;
+  template <class Sink>
+  void Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) const;
+  /// The crossings of the ray with local face `face` of `cell` (at most 2), in increasing t.
+  int IntersectFace(const WalkRay& ray, std::int64_t cell, int face, double t[2]) const;
+  /// Whether the ray enters `cell` at local face `face` where it crosses it at t.
+  bool Enters(const WalkRay& ray, std::int64_t cell, int face, double t) const;
+  /// The scalar at t of the ray in the cell; r carries the parametric guess and result.
+  double ScalarAt(const WalkRay& ray, std::int64_t cell, double t, double r[3]) const;
+  /// The segment [t0, t1] of the ray in the cell handed to the sink as linear pieces.
+  template <class Sink>
+  bool Integrate(const WalkRay& ray, std::int64_t cell, double t0, double t1, Sink& sink) const;
+  void UpdateVisibility();
+
+  std::vector<NativeCellType> Types;
+  std::vector<std::array<std::int32_t, 8>> CellPoints; ///< VTK's order (voxels as hexahedra)
+  std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
+  std::vector<double> Points;                          ///< 3 per point
+  std::vector<double> PointScalars;
+  std::vector<double> CellScalarValues;
+  std::vector<unsigned char> Visible; ///< per cell: some opacity over its scalar range
+  std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
+  std::int64_t NonManifoldFaces = 0;
+  double CoordinateScale = 0.0;
+  double ScalarSpan = 1.0; ///< of the scalars' finite range, for Tolerance
+
+  TransferFunction TF;
+  TransferFunction AbsorptionTF;
+  BlendSettings Blend;
+  IntegrationMode Mode = IntegrationMode::Exact;
+  double Background[3] = { 0.0, 0.0, 0.0 };
+  double TerminationAlpha = 0.995;
+  double Tolerance = 1e-3;
+  const float* FarLimits = nullptr;
+
+  std::optional<PixelRays> Rays;
+  int Width = 0;
+  int Height = 0;
+  int BinSize = 8;
+  int BinsX = 0;
+  int BinsY = 0;
+  std::vector<std::int64_t> BinStart;
+  std::vector<std::int64_t> BinFaces;      ///< indices into BoundaryFaces
+  std::vector<std::int64_t> EveryBinFaces; ///< faces reaching behind the eye
+};
+}
+
+#endif
