@@ -1,10 +1,17 @@
 #include "uvrVTKCellWalk.h"
 
 #include "uvrVTKSampleView.h"
+#include "uvrVTKScalars.h"
 #include "uvrVTKVolumeInput.h"
 
 #include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellType.h"
 #include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
+#include "vtkPoints.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
 #include "vtkMatrix4x4.h"
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
@@ -20,9 +27,10 @@ namespace
 // Square tiles: the rays of a tile walk mostly the same cells, which stay in cache between them.
 constexpr int kTileSize = 16;
 
+template <class Kernel>
 struct RenderTileRange
 {
-  const CellWalkRayCaster* Caster;
+  const Kernel* Caster;
   float* Image;
   int TilesX;
   vtkSMPThreadLocal<RayCastStats> Stats;
@@ -78,8 +86,108 @@ bool IsIdentity(const double* m)
 }
 }
 
+bool NativeWalkApplies(vtkDataSet* input)
+{
+  auto* grid = vtkUnstructuredGrid::SafeDownCast(input);
+  if (!grid || grid->GetNumberOfCells() == 0 || !grid->GetCellTypesArray())
+  {
+    return false;
+  }
+  bool other = false;
+  for (const auto type : vtk::DataArrayValueRange<1>(grid->GetCellTypesArray()))
+  {
+    if (!IsNativeCellType(type))
+    {
+      return false;
+    }
+    other = other || type != VTK_TETRA;
+  }
+  return other;
+}
+
+bool VTKCellWalk::SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalars,
+  bool cellScalars, int component, const double* modelToWorld, std::string& error)
+{
+  static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  const double* matrix = modelToWorld ? modelToWorld : identity;
+  vtkCellArray* cells = grid->GetCells();
+  const vtkMTimeType geometryTime = std::max({ grid->GetPoints()->GetMTime(),
+    cells->GetMTime(), grid->GetCellTypesArray()->GetMTime() });
+  const bool sameMesh = this->NativeGrid == grid && this->NativeGeometryTime == geometryTime &&
+    std::equal(matrix, matrix + 16, this->NativeMatrix);
+  if (!sameMesh)
+  {
+    this->NativeGrid = nullptr;
+    this->NativeScalars = nullptr;
+    const vtkIdType nPoints = grid->GetNumberOfPoints(), nCells = grid->GetNumberOfCells();
+    std::vector<double> points(3 * static_cast<std::size_t>(nPoints));
+    for (vtkIdType p = 0; p < nPoints; ++p)
+    {
+      grid->GetPoints()->GetPoint(p, &points[3 * p]);
+    }
+    if (!IsIdentity(matrix))
+    {
+      std::vector<double> world(points.size());
+      TransformToWorld transform{ points.data(), world.data(), matrix };
+      vtkSMPTools::For(0, nPoints, 16384, transform);
+      points.swap(world);
+    }
+    std::vector<std::int64_t> offsets(static_cast<std::size_t>(nCells) + 1);
+    std::vector<std::int64_t> connectivity(
+      static_cast<std::size_t>(cells->GetNumberOfConnectivityIds()));
+    const auto offsetRange = vtk::DataArrayValueRange<1>(cells->GetOffsetsArray());
+    std::copy(offsetRange.begin(), offsetRange.begin() + offsets.size(), offsets.begin());
+    const auto idRange = vtk::DataArrayValueRange<1>(cells->GetConnectivityArray());
+    std::copy(idRange.begin(), idRange.begin() + connectivity.size(), connectivity.begin());
+    NativeMeshView mesh;
+    mesh.NumberOfPoints = nPoints;
+    mesh.Points = points.data();
+    mesh.NumberOfCells = nCells;
+    mesh.Types = grid->GetCellTypesArray()->GetPointer(0);
+    mesh.Offsets = offsets.data();
+    mesh.Connectivity = connectivity.data();
+    error = this->NativeCaster.SetMesh(mesh);
+    if (!error.empty())
+    {
+      return false;
+    }
+    this->NativeGrid = grid;
+    this->NativeGeometryTime = geometryTime;
+    std::copy(matrix, matrix + 16, this->NativeMatrix);
+  }
+  if (this->NativeScalars != scalars || this->NativeScalarsTime != scalars->GetMTime() ||
+    this->NativeComponent != component || this->NativeCellScalars != cellScalars)
+  {
+    const vtkIdType n = cellScalars ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
+    if (scalars->GetNumberOfTuples() < n)
+    {
+      error = "The scalar array has " + std::to_string(scalars->GetNumberOfTuples()) +
+        " tuples for " + std::to_string(n) + (cellScalars ? " cells." : " points.");
+      return false;
+    }
+    std::vector<double> values;
+    ConvertScalars(scalars, n, component, values);
+    if (cellScalars)
+    {
+      this->NativeCaster.SetCellScalars(values.data());
+    }
+    else
+    {
+      this->NativeCaster.SetCellScalars(nullptr);
+      this->NativeCaster.SetPointScalars(values.data());
+    }
+    this->NativeScalars = scalars;
+    this->NativeScalarsTime = scalars->GetMTime();
+    this->NativeComponent = component;
+    this->NativeCellScalars = cellScalars;
+  }
+  this->Native = true;
+  return true;
+}
+
 void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWorld)
 {
+  this->Native = false;
   static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   const double* matrix = modelToWorld ? modelToWorld : identity;
   const VTKTetMesh& tets = input.GetMesh();
@@ -121,9 +229,10 @@ bool VTKCellWalk::SetCamera(
     SampleView none;
     none.Width = 0;
     this->Caster.SetView(none); // renders nothing until a camera is accepted
+    this->NativeCaster.SetView(none);
     return false;
   }
-  if (!this->Caster.SetView(view))
+  if (!(this->Native ? this->NativeCaster.SetView(view) : this->Caster.SetView(view)))
   {
     error = "Degenerate camera: its projection matrix is singular.";
     return false;
@@ -135,7 +244,8 @@ bool VTKCellWalk::SetCamera(
 
 void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel)
 {
-  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
+  const int width = this->Native ? this->NativeCaster.GetWidth() : this->Caster.GetWidth();
+  const int height = this->Native ? this->NativeCaster.GetHeight() : this->Caster.GetHeight();
   this->FarLimits.resize(static_cast<std::size_t>(width) * height);
   for (int j = 0; j < height; ++j)
   {
@@ -145,7 +255,8 @@ void VTKCellWalk::SetFarLimits(const std::function<float(int, int, std::size_t)>
       this->FarLimits[p] = limitOfPixel(i, j, p);
     }
   }
-  this->Caster.SetPixelFarLimits(this->FarLimits.data());
+  this->Caster.SetPixelFarLimits(this->Native ? nullptr : this->FarLimits.data());
+  this->NativeCaster.SetPixelFarLimits(this->Native ? this->FarLimits.data() : nullptr);
 }
 
 void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths, int depthWidth, int depthHeight)
@@ -153,9 +264,11 @@ void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths, int depthWidth
   if (!depths)
   {
     this->Caster.SetPixelFarLimits(nullptr);
+    this->NativeCaster.SetPixelFarLimits(nullptr);
     return;
   }
-  const int width = this->Caster.GetWidth(), height = this->Caster.GetHeight();
+  const int width = this->Native ? this->NativeCaster.GetWidth() : this->Caster.GetWidth();
+  const int height = this->Native ? this->NativeCaster.GetHeight() : this->Caster.GetHeight();
   if (depthWidth <= 0 || depthHeight <= 0)
   {
     depthWidth = width;
@@ -180,7 +293,8 @@ void VTKCellWalk::SetFarLimitsFromViewDepths(const float* depths, int depthWidth
       const double* r = this->DepthRows;
       const double z = -depths[p];
       const double ndc = (r[2] * z + r[3]) / (r[6] * z + r[7]);
-      return static_cast<float>(this->Caster.DistanceOfDepth(i, j, ndc));
+      return static_cast<float>(this->Native ? this->NativeCaster.DistanceOfDepth(i, j, ndc)
+                                             : this->Caster.DistanceOfDepth(i, j, ndc));
     });
 }
 
@@ -189,6 +303,7 @@ void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
   if (!distances)
   {
     this->Caster.SetPixelFarLimits(nullptr);
+    this->NativeCaster.SetPixelFarLimits(nullptr);
     return;
   }
   // The kernel's far limits are these distances already; NaN and +inf stay what they are: no
@@ -197,11 +312,14 @@ void VTKCellWalk::SetFarLimitsFromNearPlaneDistances(vtkDataArray* distances)
     { return static_cast<float>(distances->GetComponent(static_cast<vtkIdType>(p), 0)); });
 }
 
-RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const
+namespace
 {
-  const int tilesX = (this->Caster.GetWidth() + kTileSize - 1) / kTileSize;
-  const int tilesY = (this->Caster.GetHeight() + kTileSize - 1) / kTileSize;
-  RenderTileRange tiles{ &this->Caster, image, tilesX, {} };
+template <class Kernel>
+RayCastStats RenderTiles(const Kernel& caster, float* image, const VTKCellWalk::RangeRunner& runner)
+{
+  const int tilesX = (caster.GetWidth() + kTileSize - 1) / kTileSize;
+  const int tilesY = (caster.GetHeight() + kTileSize - 1) / kTileSize;
+  RenderTileRange<Kernel> tiles{ &caster, image, tilesX, {} };
   const vtkIdType count = static_cast<vtkIdType>(tilesX) * tilesY;
   if (runner)
   {
@@ -217,5 +335,12 @@ RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const
     total.Add(stats);
   }
   return total;
+}
+}
+
+RayCastStats VTKCellWalk::Render(float* image, const RangeRunner& runner) const
+{
+  return this->Native ? RenderTiles(this->NativeCaster, image, runner)
+                      : RenderTiles(this->Caster, image, runner);
 }
 }

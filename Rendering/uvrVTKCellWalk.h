@@ -1,13 +1,16 @@
-// uvrVTKCellWalk: the one set-up of the cell-walk ray caster (uvr::CellWalkRayCaster) from VTK's
-// objects, shared by vtkCellWalkRayCaster and the CPU backend of vtkMPVOProjectedTetrahedraMapper:
-// the mesh and scalars of a uvr::VTKVolumeInput (packed again only when they change), a vtkCamera,
-// per-pixel far limits, and the image rendered in tiles over vtkSMPTools. Private to UVR's modules.
+// uvrVTKCellWalk: the one set-up of the cell-walk ray casters from VTK's objects, shared by
+// vtkCellWalkRayCaster and the CPU backend of vtkMPVOProjectedTetrahedraMapper: the tetrahedral
+// walk (uvr::CellWalkRayCaster) over the mesh and scalars of a uvr::VTKVolumeInput, or the native
+// walk (uvr::NativeCellWalk) over an unstructured grid's own cells (each packed again only when it
+// changes); a vtkCamera, per-pixel far limits, and the image rendered in tiles over vtkSMPTools.
+// Private to UVR's modules.
 #ifndef uvrVTKCellWalk_h
 #define uvrVTKCellWalk_h
 
 #include "uvrRenderingModule.h"
 
 #include "uvrCellWalkRayCaster.h"
+#include "uvrNativeCellWalk.h"
 
 #include "vtkType.h"
 
@@ -18,10 +21,17 @@
 
 class vtkCamera;
 class vtkDataArray;
+class vtkDataSet;
+class vtkUnstructuredGrid;
 
 namespace uvr
 {
 class VTKVolumeInput;
+
+/// Whether the native walk takes the data set as it is: an unstructured grid of tetrahedra,
+/// voxels, hexahedra, wedges and pyramids with at least one cell that is not a tetrahedron (a
+/// mesh of tetrahedra only goes to the tetrahedral walk).
+UVRRENDERING_EXPORT bool NativeWalkApplies(vtkDataSet* input);
 
 class UVRRENDERING_EXPORT VTKCellWalk
 {
@@ -31,6 +41,22 @@ public:
   /// ScalarOpacityUnitDistance, are world lengths under any affine volume matrix. Only what changed
   /// since the last call is packed again. Cell scalars are read in place from `input`.
   void SetInput(const VTKVolumeInput& input, const double* modelToWorld = nullptr);
+
+  /// Hands the native walk the grid's own cells (NativeWalkApplies) and its scalars (per point, or
+  /// per cell; component by uvr::ScalarAt's rule); later frames use the native walk until
+  /// SetInput. Only what changed is packed again. False with `error` set for a mesh the walk
+  /// refuses or a short array.
+  bool SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalars, bool cellScalars,
+    int component, const double* modelToWorld, std::string& error);
+  bool IsNative() const { return this->Native; }
+  /// The native kernel, for the per-frame settings.
+  NativeCellWalk& GetNativeCaster() { return this->NativeCaster; }
+  /// Bytes of the walk's state in the kernel in use (the tetrahedral walk's own packing only;
+  /// add uvr::VTKVolumeInput::GetMemorySize for its mesh and adjacency).
+  std::size_t GetKernelMemorySize() const
+  {
+    return this->Native ? this->NativeCaster.GetMemoryBytes() : this->Caster.GetMemoryBytes();
+  }
 
   /// The kernel, for the per-frame settings (transfer function, integration, background...).
   CellWalkRayCaster& GetCaster() { return this->Caster; }
@@ -66,6 +92,16 @@ private:
   void SetFarLimits(const std::function<float(int, int, std::size_t)>& limitOfPixel);
 
   CellWalkRayCaster Caster;
+  NativeCellWalk NativeCaster;
+  bool Native = false;
+  // What the native kernel holds: the grid (identity only) and the times of its parts.
+  const vtkUnstructuredGrid* NativeGrid = nullptr;
+  vtkMTimeType NativeGeometryTime = 0;
+  double NativeMatrix[16] = {};
+  const vtkDataArray* NativeScalars = nullptr;
+  vtkMTimeType NativeScalarsTime = 0;
+  int NativeComponent = 0;
+  bool NativeCellScalars = false;
   std::uint64_t MeshVersion = 0; ///< of the input the kernel holds; 0: none
   std::uint64_t ScalarsVersion = 0;
   double Matrix[16] = {};

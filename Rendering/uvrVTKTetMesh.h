@@ -74,6 +74,12 @@ public:
   double GetAdjacencyBuildTime() const { return this->BuildTime; }
   /// Bytes held by the adjacency.
   std::size_t GetAdjacencyMemorySize() const;
+  /// Bytes held by the packed points and tets and the adjacency.
+  std::size_t GetMemorySize() const
+  {
+    return this->GetAdjacencyMemorySize() + this->PointCoordinates.capacity() * sizeof(double) +
+      this->Tets.capacity() * sizeof(std::int64_t);
+  }
   const std::string& Error() const { return this->Message; }
   /// What a user should hear about the mesh once per rebuild (non-manifold faces, unmerged
   /// duplicate points); empty when there is nothing to say.

@@ -204,6 +204,13 @@ bool VTKVolumeInput::UpdateScalars(vtkDataArray* scalars, bool cellScalars, int 
   return true;
 }
 
+std::size_t VTKVolumeInput::GetMemorySize() const
+{
+  return this->Mesh.GetMemorySize() +
+    (this->Split ? static_cast<std::size_t>(this->Split->GetActualMemorySize()) * 1024 : 0) +
+    this->Scalars.capacity() * sizeof(double) + this->Visibility.capacity();
+}
+
 vtkIdType VTKVolumeInput::GetNumberOfFiniteTets()
 {
   if (this->FiniteTetsScalars != this->ScalarsVersion)

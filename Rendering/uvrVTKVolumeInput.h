@@ -71,6 +71,9 @@ public:
 
   const std::string& GetError() const { return this->Error; }
   const std::string& GetWarnings() const { return this->Warnings; }
+  /// Bytes of what this holds for the walk: the tet mesh and its adjacency, the split (when the
+  /// input was split), the scalars and the visibility flags.
+  std::size_t GetMemorySize() const;
   /// Seconds the last UpdateMesh spent splitting (0 when the split was kept).
   double GetSplitTime() const { return this->SplitSeconds; }
   /// The split's report when the last UpdateMesh split the input (empty otherwise).

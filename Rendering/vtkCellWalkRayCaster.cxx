@@ -12,6 +12,7 @@
 #include "vtkDataSet.h"
 #include "vtkLightCollection.h"
 #include "vtkObjectFactory.h"
+#include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 
 #include <functional>
@@ -39,21 +40,6 @@ bool vtkCellWalkRayCaster::RenderImage(
   vtkDataArray* scalars, bool cellScalars, float* rgb, float* alpha)
 {
   Internals& impl = *this->Impl;
-  if (!impl.Input.UpdateMesh(this->Input, false))
-  {
-    vtkErrorMacro(<< impl.Input.GetError());
-    return false;
-  }
-  this->AdjacencyBuildTime = impl.Input.GetMesh().GetAdjacencyBuildTime();
-  if (!impl.Input.GetWarnings().empty())
-  {
-    vtkWarningMacro(<< impl.Input.GetWarnings());
-  }
-  if (!impl.Input.UpdateScalars(scalars, cellScalars, this->DrawnComponent))
-  {
-    vtkErrorMacro(<< impl.Input.GetError());
-    return false;
-  }
   uvr::TransferFunction tf;
   bool approximated = false;
   if (!uvr::ConvertTransferFunction(this->VolumeProperty, tf, &approximated))
@@ -65,21 +51,62 @@ bool vtkCellWalkRayCaster::RenderImage(
   {
     vtkDebugMacro("Non-linear transfer function (colour space, midpoint or sharpness): sampled.");
   }
-
-  impl.Walk.SetInput(impl.Input);
-  uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
-  caster.SetTransferFunction(tf);
-  caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
-                                                              : uvr::IntegrationMode::Exact);
-  caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
-  caster.SetTerminationAlpha(this->TerminationOpacity);
   uvr::BlendSettings blend;
   if (!this->GetBlendSettings(blend))
   {
     return false;
   }
-  caster.SetBlend(blend);
-  caster.SetShading(uvr::ConvertShading(this->VolumeProperty, this->Lights, this->Camera));
+  const uvr::ShadingSettings shading =
+    uvr::ConvertShading(this->VolumeProperty, this->Lights, this->Camera);
+  const bool native = !this->SplitCells && !shading.Shade && !shading.GradientOpacity &&
+    uvr::NativeWalkApplies(this->Input);
+  this->LastRenderNative = native;
+  this->AdjacencyBuildTime = 0.0;
+  if (native)
+  {
+    std::string error;
+    if (!impl.Walk.SetNativeInput(vtkUnstructuredGrid::SafeDownCast(this->Input), scalars,
+          cellScalars, this->DrawnComponent, nullptr, error))
+    {
+      vtkErrorMacro(<< error);
+      return false;
+    }
+    uvr::NativeCellWalk& caster = impl.Walk.GetNativeCaster();
+    caster.SetTransferFunction(tf);
+    caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
+                                                                : uvr::IntegrationMode::Exact);
+    caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
+    caster.SetTerminationAlpha(this->TerminationOpacity);
+    caster.SetTolerance(this->NativeTolerance);
+    caster.SetBlend(blend);
+  }
+  else
+  {
+    if (!impl.Input.UpdateMesh(this->Input, true))
+    {
+      vtkErrorMacro(<< impl.Input.GetError());
+      return false;
+    }
+    this->AdjacencyBuildTime = impl.Input.GetMesh().GetAdjacencyBuildTime();
+    if (!impl.Input.GetWarnings().empty())
+    {
+      vtkWarningMacro(<< impl.Input.GetWarnings());
+    }
+    if (!impl.Input.UpdateScalars(scalars, cellScalars, this->DrawnComponent))
+    {
+      vtkErrorMacro(<< impl.Input.GetError());
+      return false;
+    }
+    impl.Walk.SetInput(impl.Input);
+    uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
+    caster.SetTransferFunction(tf);
+    caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
+                                                                : uvr::IntegrationMode::Exact);
+    caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
+    caster.SetTerminationAlpha(this->TerminationOpacity);
+    caster.SetBlend(blend);
+    caster.SetShading(shading);
+  }
 
   const int width = this->Size[0], height = this->Size[1];
   std::string message;
@@ -99,6 +126,8 @@ bool vtkCellWalkRayCaster::RenderImage(
   const uvr::RayCastStats total = impl.Walk.Render(image.data(),
     [this](vtkIdType count, const std::function<void(vtkIdType, vtkIdType)>& body)
     { this->ForInBands(count, body); });
+  this->WalkMemorySize = static_cast<vtkIdType>(
+    impl.Walk.GetKernelMemorySize() + (native ? 0 : impl.Input.GetMemorySize()));
   this->NumberOfRays = total.Rays;
   this->NumberOfSteps = total.Steps;
   this->NumberOfDeadEnds = total.DeadEnds;
@@ -124,4 +153,8 @@ void vtkCellWalkRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfDeadEnds: " << this->NumberOfDeadEnds << "\n";
   os << indent << "NumberOfGuardHits: " << this->NumberOfGuardHits << "\n";
   os << indent << "AdjacencyBuildTime: " << this->AdjacencyBuildTime << "\n";
+  os << indent << "SplitCells: " << this->SplitCells << "\n";
+  os << indent << "NativeTolerance: " << this->NativeTolerance << "\n";
+  os << indent << "LastRenderNative: " << this->LastRenderNative << "\n";
+  os << indent << "WalkMemorySize: " << this->WalkMemorySize << "\n";
 }

@@ -14,9 +14,16 @@
  * (see vtkVolumeRayCaster) where opaque geometry stops them. Threads:
  * vtkSMPTools over 16x16 tiles. No OpenGL and no display.
  *
- * Input: a vtkUnstructuredGrid of tetrahedra (split other cells first) with
- * point scalars (linear in each tet) or cell scalars (constant in each tet). The face adjacency
- * is built once per mesh and kept until the input changes.
+ * Input: a vtkUnstructuredGrid with point scalars or cell scalars (constant in each cell).
+ * Tetrahedra are walked as above (the scalar is linear in each). Voxels, hexahedra, wedges and
+ * pyramids, mixed with tetrahedra or not, are walked as they are (uvrNativeCellWalk.h), with
+ * their own interpolation (VTK's isoparametric functions, trilinear in a hexahedron): quadrilateral
+ * faces are bilinear patches, and the scalar along each cell segment is followed piecewise
+ * linearly to within NativeTolerance of the scalar range before the exact integration. Other
+ * cells (polyhedra, higher-order cells), SplitCells, and shading or gradient opacity on such a
+ * mesh (the native walk does not shade) use the crack-free split into tetrahedra
+ * (vtkCrackFreeTetrahedralize), kept until the cells change. The face adjacency is built once per
+ * mesh and kept until the input changes.
  */
 #ifndef vtkCellWalkRayCaster_h
 #define vtkCellWalkRayCaster_h
@@ -63,6 +70,30 @@ public:
   /// Seconds the last Render() spent building the face adjacency (0 when it was cached).
   vtkGetMacro(AdjacencyBuildTime, double);
 
+  ///@{
+  /// Split every cell that is not a tetrahedron into tetrahedra (the crack-free split) instead of
+  /// walking voxels, hexahedra, wedges and pyramids as they are: the piecewise-linear
+  /// approximation of the field, for comparison. Default off.
+  vtkSetMacro(SplitCells, bool);
+  vtkGetMacro(SplitCells, bool);
+  vtkBooleanMacro(SplitCells, bool);
+  ///@}
+
+  ///@{
+  /// The native walk's tolerance: the scalar along a ray is followed piecewise linearly until at
+  /// the quarter points of each piece it lies within this fraction of the scalar range of the
+  /// cell's interpolant (see uvrNativeCellWalk.h for the bound). Default 1e-3.
+  vtkSetClampMacro(NativeTolerance, double, 1e-9, 1.0);
+  vtkGetMacro(NativeTolerance, double);
+  ///@}
+
+  /// Whether the last Render() walked the input's own cells (true) or tetrahedra.
+  vtkGetMacro(LastRenderNative, bool);
+  /// Bytes of the last Render()'s walk state: the native walk's packed cells, points, neighbours
+  /// and bins; or the tetrahedral walk's packed tets and points, its mesh, face adjacency and
+  /// bins, and the split when the input was split.
+  vtkGetMacro(WalkMemorySize, vtkIdType);
+
 protected:
   vtkCellWalkRayCaster();
   ~vtkCellWalkRayCaster() override;
@@ -76,6 +107,10 @@ protected:
   vtkIdType NumberOfDeadEnds = 0;
   vtkIdType NumberOfGuardHits = 0;
   double AdjacencyBuildTime = 0.0;
+  bool SplitCells = false;
+  double NativeTolerance = 1e-3;
+  bool LastRenderNative = false;
+  vtkIdType WalkMemorySize = 0;
 
 private:
   vtkCellWalkRayCaster(const vtkCellWalkRayCaster&) = delete;

@@ -1166,3 +1166,18 @@ RayCastStats CellWalkRayCaster::Render(std::vector<float>& image, std::vector<fl
   return this->RenderRows(0, this->Height, image.data(), volume ? volume->data() : nullptr);
 }
 }
+
+namespace uvr
+{
+std::size_t CellWalkRayCaster::GetMemoryBytes() const
+{
+  return this->Tets.capacity() * sizeof(PackedTet) +
+    this->PointRecords.capacity() * sizeof(PackedPoint) +
+    (this->OwnIds.capacity() + this->JoinedIds.capacity() + this->AdjacentTets.capacity()) *
+    sizeof(std::int64_t) +
+    this->Gradients.capacity() * sizeof(double) +
+    this->BoundaryFaces.capacity() * sizeof(BoundaryFace) +
+    (this->BinStart.capacity() + this->BinFaces.capacity() + this->EveryBinFaces.capacity()) *
+    sizeof(std::int64_t);
+}
+}

@@ -133,6 +133,8 @@ public:
   int GetWidth() const { return this->Width; }
   int GetHeight() const { return this->Height; }
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
+  /// Bytes of the packed mesh, the gradients, the boundary faces and their bins.
+  std::size_t GetMemoryBytes() const;
 
   /// Renders rows [rowBegin, rowEnd) (row 0 at the bottom). image: 4 floats per pixel, Width *
   /// Height pixels, RGB = volume composited over the background, A = volume opacity. volume (may be
