@@ -9,6 +9,7 @@ set(uvr_python_files
   tools/bench.py
   tools/cellwalk_scaling.py
   tools/interaction_bench.py
+  tools/native_bench.py
   tools/render.py
   tools/sort_bench.py
   tools/split_bench.py

@@ -87,6 +87,12 @@ bool vtkCellWalkRayCaster::RenderImage(
       vtkErrorMacro(<< impl.Input.GetError());
       return false;
     }
+    if (impl.Input.GetMesh().View().NumberOfTets == 0 && this->Input->GetNumberOfCells() > 0)
+    {
+      vtkErrorMacro("The input's " << this->Input->GetNumberOfCells()
+                                   << " cells include no 3D cell to render.");
+      return false;
+    }
     this->AdjacencyBuildTime = impl.Input.GetMesh().GetAdjacencyBuildTime();
     if (!impl.Input.GetWarnings().empty())
     {

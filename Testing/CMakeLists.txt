@@ -62,6 +62,12 @@ add_test(NAME python.ToolsLauncher COMMAND "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_
   --wavelet 4 --repeat 1)
 set_tests_properties(python.ToolsLauncher PROPERTIES
   PASS_REGULAR_EXPRESSION "wavelet 4\\^3 hexahedra +64 +384 .*\\(clean\\)" LABELS "python")
+# uvr-native-bench's table (the walks only: VTK's mappers need a display): the native walk on a
+# mixed mesh, with its PSNR.
+add_test(NAME python.NativeBench COMMAND "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/uvr-native-bench"
+  --datasets mixed4 --renderers native split --size 64 --psnr-size 48 --frames 1)
+set_tests_properties(python.NativeBench PROPERTIES
+  PASS_REGULAR_EXPRESSION "mixed4 +240 native +[0-9.]+ +[0-9.]+ +[0-9.]+ +([5-9][0-9]|[1-9][0-9][0-9])\\.[0-9]" LABELS "python")
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

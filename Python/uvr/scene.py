@@ -263,6 +263,87 @@ def wavelet(n, tetrahedralize=True):
     return append.GetOutput()
 
 
+def hexahedra(grid):
+    """The grid with its voxels renumbered as hexahedra (VTK_VOXEL's points 2, 3 and 6, 7 swap):
+    the unstructured hexahedral mesh a CFD or FEM code writes, from vtkAppendFilter's voxels."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkUnstructuredGrid
+    from vtkmodules.util.vtkConstants import VTK_HEXAHEDRON, VTK_VOXEL, VTK_ID_TYPE
+    types = vtk_to_numpy(grid.GetCellTypesArray()).copy()
+    offsets = vtk_to_numpy(grid.GetCells().GetOffsetsArray()).astype(np.int64)
+    ids = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).astype(np.int64).copy()
+    for c in np.nonzero(types == VTK_VOXEL)[0]:
+        start = offsets[c]
+        ids[start:start + 8] = ids[start:start + 8][[0, 1, 3, 2, 4, 5, 7, 6]]
+    types[types == VTK_VOXEL] = VTK_HEXAHEDRON
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtk(offsets, deep=1, array_type=VTK_ID_TYPE),
+                  numpy_to_vtk(ids, deep=1, array_type=VTK_ID_TYPE))
+    out = vtkUnstructuredGrid()
+    out.SetPoints(grid.GetPoints())
+    out.SetCells(numpy_to_vtk(types, deep=1), cells)
+    out.GetPointData().ShallowCopy(grid.GetPointData())
+    out.GetCellData().ShallowCopy(grid.GetCellData())
+    return out
+
+
+def mixed_cells(n=4):
+    """An n x n x n box of unit cubes in four kinds of cell by layer in z: six tetrahedra a cube,
+    two wedges (split by the plane x = y), a hexahedron, six pyramids about an added centre point
+    (the interfaces between the layers of triangles and of quadrilaterals do not match); the point
+    array 'field', smooth. Coordinates in [0, 1]."""
+    import math
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+    from vtkmodules.util.vtkConstants import VTK_HEXAHEDRON, VTK_PYRAMID, VTK_TETRA, VTK_WEDGE
+
+    def pid(i, j, k):
+        return i + (n + 1) * (j + (n + 1) * k)
+    points = [(i / n, j / n, k / n) for k in range(n + 1) for j in range(n + 1) for i in range(n + 1)]
+    cells = []
+    perms = ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0))
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                h = (pid(i, j, k), pid(i + 1, j, k), pid(i + 1, j + 1, k), pid(i, j + 1, k),
+                     pid(i, j, k + 1), pid(i + 1, j, k + 1), pid(i + 1, j + 1, k + 1), pid(i, j + 1, k + 1))
+                layer = k % 4
+                if layer == 0:
+                    for p in perms:
+                        c = [i, j, k]
+                        tet = [pid(*c)]
+                        for a in p:
+                            c[a] += 1
+                            tet.append(pid(*c))
+                        cells.append((VTK_TETRA, tet))
+                elif layer == 1:
+                    cells.append((VTK_WEDGE, (h[0], h[1], h[2], h[4], h[5], h[6])))
+                    cells.append((VTK_WEDGE, (h[0], h[2], h[3], h[4], h[6], h[7])))
+                elif layer == 2:
+                    cells.append((VTK_HEXAHEDRON, h))
+                else:
+                    points.append(((i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n))
+                    centre = len(points) - 1
+                    for face in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6),
+                                 (3, 0, 4, 7)):
+                        cells.append((VTK_PYRAMID, tuple(h[f] for f in face) + (centre,)))
+    grid = vtkUnstructuredGrid()
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.asarray(points, dtype=float), deep=1))
+    grid.SetPoints(pts)
+    grid.Allocate(len(cells))
+    for cell_type, ids in cells:
+        grid.InsertNextCell(cell_type, len(ids), list(ids))
+    field = numpy_to_vtk(np.asarray([math.sin(3.0 * x) * math.cos(2.0 * y) + 0.5 * z for x, y, z in points]),
+                         deep=1)
+    field.SetName("field")
+    grid.GetPointData().SetScalars(field)
+    return grid
+
+
 def wavelet_without(n, remove):
     """The n^3-cell wavelet grid without the cells (i, j, k) for which remove(i, j, k) is true, in
     tets: non-convex test meshes (a block with a tunnel, slabs with a gap)."""

@@ -60,6 +60,18 @@ static_assert(vtkMPVOProjectedTetrahedraMapper::COMPONENT_FROM_TRANSFER_FUNCTION
     uvr::kComponentFromTransferFunction,
   "one value for 'the colour transfer function's component'");
 
+namespace
+{
+bool IsSoftwareRendererName(const std::string& name)
+{
+  std::string lower = name;
+  std::transform(
+    lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower.find("llvmpipe") != std::string::npos ||
+    lower.find("softpipe") != std::string::npos || lower.find("swrast") != std::string::npos;
+}
+}
+
 struct vtkMPVOProjectedTetrahedraMapper::Internals
 {
   uvr::VTKVolumeInput Input;
@@ -76,6 +88,23 @@ struct vtkMPVOProjectedTetrahedraMapper::Internals
   bool WarnedShadingBackend = false;
   uvr::BlendSettings Blend;     ///< this frame's
   uvr::ShadingSettings Shading; ///< this frame's
+  // The native walk's frame (the CPU backend over the input's own cells): its scalars.
+  bool Native = false;
+  vtkDataArray* NativeScalars = nullptr;
+  bool NativeCellScalars = false;
+  int NativeComponent = 0;
+  double NativeRange[2] = { 0.0, 1.0 };
+
+  bool IsSoftwareRenderer()
+  {
+    if (this->SoftwareRenderer < 0)
+    {
+      const GLubyte* name = glGetString(GL_RENDERER);
+      this->RendererString = name ? reinterpret_cast<const char*>(name) : "";
+      this->SoftwareRenderer = IsSoftwareRendererName(this->RendererString) ? 1 : 0;
+    }
+    return this->SoftwareRenderer == 1;
+  }
 
   void Release(vtkWindow* window)
   {
@@ -112,6 +141,10 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput(vtkVolumeProperty* property)
       << (this->GetInput() ? this->GetInput()->GetClassName() : "null")
       << ", not a vtkUnstructuredGrid of tetrahedra.");
     return false;
+  }
+  if (this->Impl->Native)
+  {
+    return this->UpdateNativeInput(grid, property);
   }
   // Hexahedra, wedges, polyhedra...: split crack-free once, and again only when the input changes.
   const bool meshOk = input.UpdateMesh(grid, true);
@@ -165,16 +198,37 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput(vtkVolumeProperty* property)
   return true;
 }
 
-namespace
+
+bool vtkMPVOProjectedTetrahedraMapper::UpdateNativeInput(
+  vtkUnstructuredGrid* grid, vtkVolumeProperty* property)
 {
-bool IsSoftwareRenderer(const std::string& name)
-{
-  std::string lower = name;
-  std::transform(
-    lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  return lower.find("llvmpipe") != std::string::npos ||
-    lower.find("softpipe") != std::string::npos || lower.find("swrast") != std::string::npos;
-}
+  Internals& impl = *this->Impl;
+  this->AdjacencyBuildTime = 0.0;
+  this->SplitTime = 0.0;
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars || cellFlag == 2)
+  {
+    vtkErrorMacro("No point or cell scalars to render"
+      << (this->ArrayName ? std::string(" named '") + this->ArrayName + "'" : std::string())
+      << ".");
+    return false;
+  }
+  const int component = uvr::EffectiveComponent(this->ScalarComponent, property);
+  this->LastScalarComponent = component;
+  if (component >= scalars->GetNumberOfComponents())
+  {
+    vtkErrorMacro("Component " << component << " does not exist: the array '"
+                               << (scalars->GetName() ? scalars->GetName() : "") << "' has "
+                               << scalars->GetNumberOfComponents() << " components.");
+    return false;
+  }
+  impl.NativeScalars = scalars;
+  impl.NativeCellScalars = cellFlag == 1;
+  impl.NativeComponent = component;
+  uvr::FiniteScalarRange(scalars, component, impl.NativeRange);
+  return true;
 }
 
 const char* vtkMPVOProjectedTetrahedraMapper::GetOpenGLRenderer()
@@ -185,11 +239,10 @@ const char* vtkMPVOProjectedTetrahedraMapper::GetOpenGLRenderer()
 int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
 {
   Internals& impl = *this->Impl;
-  if (impl.SoftwareRenderer < 0)
+  const bool software = impl.IsSoftwareRenderer();
+  if (impl.Native)
   {
-    const GLubyte* name = glGetString(GL_RENDERER);
-    impl.RendererString = name ? reinterpret_cast<const char*>(name) : "";
-    impl.SoftwareRenderer = IsSoftwareRenderer(impl.RendererString) ? 1 : 0;
+    return CPU;
   }
   if ((impl.Shading.Shade || impl.Shading.GradientOpacity) &&
     !uvr::OpenGLTetDrawer::CanShade(impl.Shading))
@@ -209,7 +262,7 @@ int vtkMPVOProjectedTetrahedraMapper::ResolveBackend()
     return this->Backend;
   }
   // On a software OpenGL, rasterizing millions of fragments is slower than casting rays.
-  if (impl.SoftwareRenderer)
+  if (software)
   {
     return CPU;
   }
@@ -255,6 +308,18 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
     return;
   }
   vtkVolumeProperty* property = volume->GetProperty();
+  if (impl.Context && impl.Context != renWin)
+  {
+    impl.Release(impl.Context);
+  }
+  impl.Context = renWin;
+  // The CPU backend walks voxels, hexahedra, wedges and pyramids as they are (no split), unless
+  // asked to split or to shade (the native walk does not shade).
+  impl.Shading = uvr::ConvertShading(property, renderer->GetLights(), renderer->GetActiveCamera());
+  impl.Native = !this->SplitCells && !impl.Shading.Shade && !impl.Shading.GradientOpacity &&
+    (this->Backend == CPU || (this->Backend == AUTO && impl.IsSoftwareRenderer())) &&
+    uvr::NativeWalkApplies(this->GetInput());
+  this->LastRenderNative = impl.Native;
   if (!this->UpdateInput(property))
   {
     return;
@@ -271,13 +336,12 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   }
   std::string blendError;
   if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange,
-        impl.Input.GetScalarRange(), property->GetScalarOpacityUnitDistance(0), impl.Blend,
+        impl.Native ? impl.NativeRange : impl.Input.GetScalarRange(), property->GetScalarOpacityUnitDistance(0), impl.Blend,
         blendError))
   {
     vtkErrorMacro(<< blendError);
     return;
   }
-  impl.Shading = uvr::ConvertShading(property, renderer->GetLights(), renderer->GetActiveCamera());
   if (impl.Blend.Mode == uvr::BlendMode::Absorption)
   {
     frame.TF = uvr::AbsorptionOnly(frame.TF); // both backends: attenuation, no emission
@@ -288,11 +352,6 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   {
     return;
   }
-  if (impl.Context && impl.Context != renWin)
-  {
-    impl.Release(impl.Context);
-  }
-  impl.Context = renWin;
   const int backend = this->ResolveBackend();
   this->LastBackend = backend;
   this->LastImageSampleDistance = backend == CPU ? this->AdjustImageSampleDistance(volume) : 1.0f;
@@ -411,17 +470,40 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderOpenGL(uvr::OpenGLVolu
 vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeFrame& frame)
 {
   Internals& impl = *this->Impl;
-  impl.Walk.SetInput(impl.Input, frame.ModelToWorld->GetData());
-  uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
-  // The walk still crosses fully transparent tets but skips their integration.
-  caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
-  caster.SetTransferFunction(frame.TF);
-  caster.SetBlend(impl.Blend);
-  caster.SetShading(impl.Shading);
-  caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
-                                                              : uvr::IntegrationMode::Exact);
-  caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
-  caster.SetTerminationAlpha(0.999);
+  const uvr::IntegrationMode integration = this->IntegrationMode == AVERAGED
+    ? uvr::IntegrationMode::Averaged
+    : uvr::IntegrationMode::Exact;
+  if (impl.Native)
+  {
+    std::string error;
+    if (!impl.Walk.SetNativeInput(vtkUnstructuredGrid::SafeDownCast(this->GetInput()),
+          impl.NativeScalars, impl.NativeCellScalars, impl.NativeComponent,
+          frame.ModelToWorld->GetData(), error))
+    {
+      vtkErrorMacro(<< error);
+      return nullptr;
+    }
+    uvr::NativeCellWalk& caster = impl.Walk.GetNativeCaster();
+    caster.SetTransferFunction(frame.TF);
+    caster.SetBlend(impl.Blend);
+    caster.SetIntegrationMode(integration);
+    caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
+    caster.SetTerminationAlpha(0.999);
+    caster.SetTolerance(this->NativeTolerance);
+  }
+  else
+  {
+    impl.Walk.SetInput(impl.Input, frame.ModelToWorld->GetData());
+    uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
+    // The walk still crosses fully transparent tets but skips their integration.
+    caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
+    caster.SetTransferFunction(frame.TF);
+    caster.SetBlend(impl.Blend);
+    caster.SetShading(impl.Shading);
+    caster.SetIntegrationMode(integration);
+    caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
+    caster.SetTerminationAlpha(0.999);
+  }
   // One ray per pixel at distance 1 (the exact image); fewer at a larger distance, over the same
   // view (the window's aspect), composited with bilinear filtering.
   const float distance = this->LastImageSampleDistance;
@@ -446,7 +528,8 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
   rays->StopTimer();
   this->LastRayCastTime = rays->GetElapsedTime();
   impl.Walk.SetFarLimitsFromViewDepths(nullptr);
-  this->NumberOfTetsDrawn = impl.Input.GetNumberOfFiniteTets();
+  this->NumberOfTetsDrawn =
+    impl.Native ? this->GetInput()->GetNumberOfCells() : impl.Input.GetNumberOfFiniteTets();
   vtkTextureObject* image = impl.Compositor.UploadImage(frame, impl.CPUImage.data(), width, height);
   if (!image)
   {
@@ -463,6 +546,9 @@ void vtkMPVOProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "LastScalarComponent: " << this->LastScalarComponent << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "SplitCells: " << this->SplitCells << "\n";
+  os << indent << "NativeTolerance: " << this->NativeTolerance << "\n";
+  os << indent << "LastRenderNative: " << this->LastRenderNative << "\n";
   os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << ", "
      << this->AverageIPScalarRange[1] << "\n";
   os << indent << "LastNumberOfThreads: " << this->LastNumberOfThreads << "\n";

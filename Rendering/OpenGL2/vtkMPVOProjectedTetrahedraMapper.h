@@ -24,9 +24,12 @@
  *
  * Input: a vtkUnstructuredGrid with point or cell scalars, selected by the usual ScalarMode /
  * SelectScalarArray; component ScalarComponent of them, or their magnitude (by default as the
- * colour transfer function's VectorMode says). Cells other than tetrahedra (hexahedra, wedges,
- * pyramids, prisms, polyhedra, quadratic cells) are split crack-free by vtkCrackFreeTetrahedralize
- * first, once, and again only when the input changes. A tet with a NaN or infinite scalar is not
+ * colour transfer function's VectorMode says). The CPU backend walks voxels, hexahedra, wedges and
+ * pyramids as they are, with their own interpolation (see vtkCellWalkRayCaster; SplitCells turns
+ * this off). Otherwise cells other than tetrahedra (hexahedra, wedges, pyramids, prisms,
+ * polyhedra, quadratic cells) are split crack-free by vtkCrackFreeTetrahedralize first, once, and
+ * again only when the input changes: the OpenGL backend projects tetrahedra, and shading needs
+ * the split too. A tet with a NaN or infinite scalar is not
  * drawn (transparent). Cell scalars are constant per tet.
  *
  * Backends (SetBackend): OPENGL is the projected-tetrahedra path above; CPU renders the same
@@ -69,6 +72,7 @@
 
 class vtkTextureObject;
 class vtkVolumeProperty;
+class vtkUnstructuredGrid;
 #ifndef __VTK_WRAP__
 namespace uvr
 {
@@ -252,6 +256,19 @@ public:
   vtkGetMacro(NumberOfTetsDrawn, vtkIdType);
   ///@}
 
+  ///@{
+  /// The CPU backend's native walk: off by default, so that voxels, hexahedra, wedges and pyramids
+  /// are walked as they are; on splits them into tetrahedra (the piecewise-linear field), for
+  /// comparison. NativeTolerance as vtkCellWalkRayCaster's (default 1e-3).
+  vtkSetMacro(SplitCells, bool);
+  vtkGetMacro(SplitCells, bool);
+  vtkBooleanMacro(SplitCells, bool);
+  vtkSetClampMacro(NativeTolerance, double, 1e-9, 1.0);
+  vtkGetMacro(NativeTolerance, double);
+  ///@}
+  /// Whether the last Render() walked the input's own cells (CPU backend, no split).
+  vtkGetMacro(LastRenderNative, bool);
+
   /// Seconds the last Render() spent splitting cells other than tetrahedra (0 when the split was
   /// kept: it is redone only when the input's cells or points change, not for new point or cell
   /// data, a time step, which the kept split takes on).
@@ -281,6 +298,8 @@ protected:
   /// The input's tetrahedra (split when needed) and the selected scalars; false, with an error
   /// message, on unusable input.
   bool UpdateInput(vtkVolumeProperty* property);
+  /// UpdateInput for the native walk: the scalars of the input itself, no split.
+  bool UpdateNativeInput(vtkUnstructuredGrid* grid, vtkVolumeProperty* property);
   /// OPENGL or CPU for this frame (needs the current context).
   int ResolveBackend();
   void RenderFrame(vtkRenderer* renderer, vtkVolume* volume);
@@ -305,6 +324,9 @@ protected:
   bool LastFrameUsedOpaqueDepth = false;
   double AdjacencyBuildTime = 0.0;
   double SplitTime = 0.0;
+  bool SplitCells = false;
+  double NativeTolerance = 1e-3;
+  bool LastRenderNative = false;
   double SortTime = 0.0;
   double DrawTime = 0.0;
   double SubmitTime = 0.0;

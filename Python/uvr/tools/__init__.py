@@ -14,6 +14,7 @@ TOOLS = {
     "split-bench": ("uvr.tools.split_bench", "vtkCrackFreeTetrahedralize beside vtkDataSetTriangleFilter"),
     "cellwalk-scaling": ("uvr.tools.cellwalk_scaling", "the cell walk's frame time over mesh and window sizes"),
     "interaction-bench": ("uvr.tools.interaction_bench", "a moving camera, then still frames: UVR's mapper and VTK's"),
+    "native-bench": ("uvr.tools.native_bench", "the walk through hexahedra, wedges and pyramids beside their split and VTK's"),
 }
 
 
