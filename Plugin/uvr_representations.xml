@@ -131,6 +131,18 @@
           speed differs by GPU (under llvmpipe, Back faces is faster).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SplitCells"
+                         command="SetSplitCells"
+                         number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Off (default): the CPU backend walks hexahedra, voxels, wedges and pyramids as they
+          are, with their own interpolation (trilinear in a hexahedron), and needs no split
+          into tetrahedra (a fraction of the memory). On: they are split into tetrahedra first
+          (a piecewise-linear field), as the OpenGL backend always does: for comparison.
+        </Documentation>
+      </IntVectorProperty>
       <!-- end of MPVOVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -162,6 +174,7 @@
             <Property name="AverageIPScalarRange" exposed_name="MPVOAverageRange" />
             <Property name="Backend" exposed_name="MPVOBackend" />
             <Property name="ProjectionMethod" exposed_name="MPVOProjectionMethod" />
+            <Property name="SplitCells" exposed_name="MPVOSplitCells" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

@@ -9,12 +9,12 @@
 #include "vtkCellType.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
-#include "vtkPoints.h"
-#include "vtkUnsignedCharArray.h"
-#include "vtkUnstructuredGrid.h"
 #include "vtkMatrix4x4.h"
+#include "vtkPoints.h"
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -105,14 +105,14 @@ bool NativeWalkApplies(vtkDataSet* input)
   return other;
 }
 
-bool VTKCellWalk::SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalars,
-  bool cellScalars, int component, const double* modelToWorld, std::string& error)
+bool VTKCellWalk::SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalars, bool cellScalars,
+  int component, const double* modelToWorld, std::string& error)
 {
   static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   const double* matrix = modelToWorld ? modelToWorld : identity;
   vtkCellArray* cells = grid->GetCells();
-  const vtkMTimeType geometryTime = std::max({ grid->GetPoints()->GetMTime(),
-    cells->GetMTime(), grid->GetCellTypesArray()->GetMTime() });
+  const vtkMTimeType geometryTime = std::max(
+    { grid->GetPoints()->GetMTime(), cells->GetMTime(), grid->GetCellTypesArray()->GetMTime() });
   const bool sameMesh = this->NativeGrid == grid && this->NativeGeometryTime == geometryTime &&
     std::equal(matrix, matrix + 16, this->NativeMatrix);
   if (!sameMesh)

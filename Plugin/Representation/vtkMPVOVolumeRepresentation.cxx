@@ -148,6 +148,18 @@ int vtkMPVOVolumeRepresentation::GetBackend()
 }
 
 //------------------------------------------------------------------------------
+void vtkMPVOVolumeRepresentation::SetSplitCells(int split)
+{
+  this->MPVOMapper->SetSplitCells(split != 0);
+}
+
+//------------------------------------------------------------------------------
+int vtkMPVOVolumeRepresentation::GetSplitCells()
+{
+  return this->MPVOMapper->GetSplitCells() ? 1 : 0;
+}
+
+//------------------------------------------------------------------------------
 void vtkMPVOVolumeRepresentation::SetProjectionMethod(int method)
 {
   this->MPVOMapper->SetProjectionMethod(method);

@@ -90,6 +90,16 @@ public:
   int GetProjectionMethod();
   ///@}
 
+  ///@{
+  /**
+   * Whether the UVR mapper's CPU backend splits hexahedra, wedges and pyramids into tetrahedra
+   * (on) rather than walking them as they are with their own interpolation (off, default); see
+   * vtkMPVOProjectedTetrahedraMapper::SetSplitCells.
+   */
+  void SetSplitCells(int split);
+  int GetSplitCells();
+  ///@}
+
   /// Of the last frame of the UVR mapper: cycles broken by the sort, and tets drawn.
   vtkIdType GetNumberOfCycleBreaks();
   vtkIdType GetNumberOfTetsDrawn();

@@ -284,23 +284,38 @@ def pick_array(grid, name=None):
     raise LoadError("no scalar array to render")
 
 
-def load(path, array=None, merge_points=False, original=None, time_step=None):
-    """(tetrahedral grid with the chosen array active, array name, association).
+NATIVE_CELL_TYPES = (10, 11, 12, 13, 14)  # tetrahedron, voxel, hexahedron, wedge, pyramid
 
-    The grid holds only tetrahedra; raises LoadError when the file has no 3D
-    cells or no usable scalar array. merge_points merges coincident points
-    before the split (closes duplicated seams). A list passed as original
-    receives the grid before the split, for vtkTetMeshVerifier. time_step (0, 1, ...) picks a step
-    of a file with time steps.
+
+def only_native_cells(grid):
+    """Whether every cell is one UVR's cell walk takes as it is (NATIVE_CELL_TYPES)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy as np
+    types = grid.GetCellTypesArray() if grid.IsA("vtkUnstructuredGrid") else None
+    return types is not None and grid.GetNumberOfCells() > 0 and \
+        bool(np.isin(vtk_to_numpy(types), NATIVE_CELL_TYPES).all())
+
+
+def load(path, array=None, merge_points=False, original=None, time_step=None, split=True):
+    """(grid with the chosen array active, array name, association).
+
+    With split (the default) the grid holds only tetrahedra, as VTK's unstructured mappers need.
+    Without, a file of tetrahedra, voxels, hexahedra, wedges and pyramids keeps its cells as they
+    are (UVR's cell walk and reference take them, with their own interpolation); other cells are
+    split all the same. Raises LoadError when the file has no 3D cells or no usable scalar array.
+    merge_points merges coincident points before the split (closes duplicated seams). A list passed
+    as original receives the grid before the split, for vtkTetMeshVerifier. time_step (0, 1, ...)
+    picks a step of a file with time steps.
     """
-    grid = read(path, keep_structured=True, time_step=time_step)
+    grid = read(path, keep_structured=split, time_step=time_step)
     if original is not None:
         original.append(grid)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no cells" % path)
     # One split for every kind of input: structured grids take the splitter's fast path, and
     # 2D, 1D and 0D cells are dropped there.
-    grid = tetrahedralize(grid, merge_points)
+    if split or merge_points or not only_native_cells(grid):
+        grid = tetrahedralize(grid, merge_points)
     if grid.GetNumberOfCells() == 0:
         raise LoadError("%s: no 3D (volume) cells" % path)
     try:

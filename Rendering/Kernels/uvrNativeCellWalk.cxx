@@ -48,7 +48,8 @@ const int kHexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 
 
 // A face's global point ids in the canonical order: a triangle sorted, a quadrilateral from its
 // smallest id towards the smaller of that point's two neighbours. Returns the size.
-int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int face, std::int32_t out[4])
+int CanonicalFace(
+  const std::int32_t* cellPoints, const FaceTable& table, int face, std::int32_t out[4])
 {
   const int n = table.Size[face];
   std::int32_t ids[4];
@@ -120,8 +121,7 @@ int NativeCellSize(NativeCellType type)
   }
 }
 
-void NativeShapeFunctions(
-  NativeCellType type, const double r[3], double* w, double* d)
+void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
 {
   switch (type)
   {
@@ -167,7 +167,7 @@ void NativeShapeFunctions(
       if (d)
       {
         const double dd[15] = { -sm * tm, sm * tm, r[1] * tm, -r[1] * tm, 0.0, //
-          -rm * tm, -r[0] * tm, r[0] * tm, rm * tm, 0.0,                      //
+          -rm * tm, -r[0] * tm, r[0] * tm, rm * tm, 0.0,                       //
           -rm * sm, -r[0] * sm, -r[0] * r[1], -rm * r[1], 1.0 };
         std::copy(dd, dd + 15, d);
       }
@@ -314,7 +314,8 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     static const int kVoxelToHex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
     for (int k = 0; k < size; ++k)
     {
-      const std::int64_t id = mesh.Connectivity[begin + (t == NativeCellType::Voxel ? kVoxelToHex[k] : k)];
+      const std::int64_t id =
+        mesh.Connectivity[begin + (t == NativeCellType::Voxel ? kVoxelToHex[k] : k)];
       if (id < 0 || id >= mesh.NumberOfPoints)
       {
         this->Types.clear();
@@ -361,7 +362,8 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
   }
   std::sort(keys.begin(), keys.end(),
-    [](const FaceKey& a, const FaceKey& b) { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
+    [](const FaceKey& a, const FaceKey& b)
+    { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
   std::array<std::int32_t, 6> none;
   none.fill(-1);
   this->Neighbors.assign(nCells, none);
@@ -513,7 +515,8 @@ bool NativeCellWalk::SetView(const SampleView& view)
     bool bounded = true;
     for (int k = 0; k < table.Size[face] && bounded; ++k)
     {
-      const double* p = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][k]])];
+      const double* p =
+        &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][k]])];
       double x, y;
       bounded = this->Rays->Project(p, x, y);
       x0 = std::min(x0, x);
@@ -649,7 +652,8 @@ double NativeCellWalk::DistanceOfDepth(int i, int j, double z) const
   return Dot(q, d) / std::sqrt(Dot(d, d));
 }
 
-int NativeCellWalk::IntersectFace(const WalkRay& ray, std::int64_t cell, int face, double t[2]) const
+int NativeCellWalk::IntersectFace(
+  const WalkRay& ray, std::int64_t cell, int face, double t[2]) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   std::int32_t ids[4];
@@ -777,9 +781,10 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
   double normal[3] = { 0.0, 0.0, 0.0 }, faceCentre[3] = { 0.0, 0.0, 0.0 };
   for (int k = 0; k < n; ++k)
   {
-    const double* p = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][k]])];
-    const double* q =
-      &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][(k + 1) % n]])];
+    const double* p =
+      &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][k]])];
+    const double* q = &this->Points[3 *
+      static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][(k + 1) % n]])];
     normal[0] += (p[1] - q[1]) * (p[2] + q[2]);
     normal[1] += (p[2] - q[2]) * (p[0] + q[0]);
     normal[2] += (p[0] - q[0]) * (p[1] + q[1]);
@@ -837,7 +842,8 @@ struct NativeCompositeSink
   IntervalHint Interval;
   bool Add(double s0, double s1, double length)
   {
-    CompositeFrontToBack(this->Acc, IntegrateSegment(this->TF, s0, s1, length, this->Mode, this->Interval));
+    CompositeFrontToBack(
+      this->Acc, IntegrateSegment(this->TF, s0, s1, length, this->Mode, this->Interval));
     return this->Acc.A >= this->TerminationAlpha;
   }
 };
@@ -1091,7 +1097,8 @@ RGBA NativeCellWalk::CastPixel(int i, int j, RayCastStats* stats) const
     ++local.Rays;
     if (IsCompositing(this->Blend.Mode))
     {
-      NativeCompositeSink sink{ this->Blend.Mode == BlendMode::Absorption ? this->AbsorptionTF : this->TF,
+      NativeCompositeSink sink{ this->Blend.Mode == BlendMode::Absorption ? this->AbsorptionTF
+                                                                          : this->TF,
         this->Mode, this->TerminationAlpha, {}, {} };
       this->Walk(ray, local, sink);
       out = sink.Acc;

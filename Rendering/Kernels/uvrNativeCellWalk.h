@@ -146,7 +146,7 @@ private:
   std::vector<double> Points;                          ///< 3 per point
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
-  std::vector<unsigned char> Visible; ///< per cell: some opacity over its scalar range
+  std::vector<unsigned char> Visible;      ///< per cell: some opacity over its scalar range
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;

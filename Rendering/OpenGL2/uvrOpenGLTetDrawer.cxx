@@ -585,8 +585,7 @@ vtkTextureObject* OpenGLTetDrawer::Draw(OpenGLVolumeFrame& frame, VTKVolumeInput
     state->vtkglEnable(GL_BLEND);
     if (compositing)
     {
-      state->vtkglBlendFuncSeparate(
-        GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     }
     else if (extreme)
     {
@@ -663,8 +662,10 @@ void OpenGLTetDrawer::SetShadingUniforms(OpenGLVolumeFrame& frame, const Setting
     width > 0.0 ? static_cast<float>(1.0 / width) : 0.0f };
   program->SetUniform2f("normalisation", normalisation);
   const float big = 3.0e38f;
-  auto clampToFloat = [big](double v) { return static_cast<float>(std::max<double>(-big, std::min<double>(big, v))); };
-  const float averageRange[2] = { clampToFloat(std::min(blend.AverageRange[0], blend.AverageRange[1])),
+  auto clampToFloat = [big](double v)
+  { return static_cast<float>(std::max<double>(-big, std::min<double>(big, v))); };
+  const float averageRange[2] = { clampToFloat(
+                                    std::min(blend.AverageRange[0], blend.AverageRange[1])),
     clampToFloat(std::max(blend.AverageRange[0], blend.AverageRange[1])) };
   program->SetUniform2f("averageRange", averageRange);
   program->SetUniformf("unitDistance", static_cast<float>(blend.OpacityUnitDistance));
@@ -702,9 +703,10 @@ void OpenGLTetDrawer::SetShadingUniforms(OpenGLVolumeFrame& frame, const Setting
     }
   }
   program->SetUniformi("lightCount", lights);
-  program->SetUniform3fv("lightDirection", MaxLights,
-    reinterpret_cast<const float(*)[3]>(directions.data()));
-  program->SetUniform3fv("lightColor", MaxLights, reinterpret_cast<const float(*)[3]>(colors.data()));
+  program->SetUniform3fv(
+    "lightDirection", MaxLights, reinterpret_cast<const float(*)[3]>(directions.data()));
+  program->SetUniform3fv(
+    "lightColor", MaxLights, reinterpret_cast<const float(*)[3]>(colors.data()));
   const PiecewiseLinear& f = shading.GradientOpacityFunction;
   const int nodes = compositing && shading.GradientOpacity
     ? std::min<int>(MaxGradientOpacityNodes, static_cast<int>(f.X.size()))

@@ -198,7 +198,6 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput(vtkVolumeProperty* property)
   return true;
 }
 
-
 bool vtkMPVOProjectedTetrahedraMapper::UpdateNativeInput(
   vtkUnstructuredGrid* grid, vtkVolumeProperty* property)
 {
@@ -336,8 +335,8 @@ void vtkMPVOProjectedTetrahedraMapper::RenderFrame(vtkRenderer* renderer, vtkVol
   }
   std::string blendError;
   if (!uvr::ConvertBlendMode(this->BlendMode, this->AverageIPScalarRange,
-        impl.Native ? impl.NativeRange : impl.Input.GetScalarRange(), property->GetScalarOpacityUnitDistance(0), impl.Blend,
-        blendError))
+        impl.Native ? impl.NativeRange : impl.Input.GetScalarRange(),
+        property->GetScalarOpacityUnitDistance(0), impl.Blend, blendError))
   {
     vtkErrorMacro(<< blendError);
     return;

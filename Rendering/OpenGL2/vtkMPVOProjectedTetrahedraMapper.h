@@ -54,9 +54,9 @@
  * draws the order-independent ones unsorted, accumulating each pixel's maximum or sums by
  * blending, and maps them to colour on the CPU as the ray caster does); shading
  * (vtkVolumeProperty ShadeOn, the renderer's lights, up to 8 on the OpenGL backend) and gradient
- * opacity (up to 16 nodes there) on both; beyond those limits the CPU backend draws. The depth buffer
- * is read back to the CPU every frame (a multisampled one, as pyvista's windows have, through a
- * blit into a single-sample depth buffer). The OpenGL backend needs geometry shaders and
+ * opacity (up to 16 nodes there) on both; beyond those limits the CPU backend draws. The depth
+ * buffer is read back to the CPU every frame (a multisampled one, as pyvista's windows have,
+ * through a blit into a single-sample depth buffer). The OpenGL backend needs geometry shaders and
  * buffer textures (OpenGL 3.2) and a mesh within GL_MAX_TEXTURE_BUFFER_SIZE points and tets;
  * it draws the order in batches of BatchSize tets. Transfer functions of up to 64 nodes go to
  * the shader as uniform arrays, larger ones as a texture. Optically thin pieces (depth < 0.02)

@@ -13,11 +13,13 @@ wavelet with the LOD threshold at 0 (so every interactive render asks for the LO
 3. the interactive and still render times, read from the view's mapper, as figures.
 Time steps (ParaView's animation over a reader's file series: each step is read anew, so its
 points and cells are new arrays with the same values):
-4. hexahedra (hexa.vtk, split inside the mapper) and tetrahedra (a tetrahedralized wavelet), four
+4. hexahedra (hexa.vtk, split inside the mapper: MPVOSplitCells) and tetrahedra (a tetrahedralized wavelet), four
    steps of new point scalars each: after the first step no frame splits again or rebuilds the
    adjacency (the mapper's split and adjacency times are 0);
 5. every step's picture is the one a fresh reader of that step's file alone gives, bit for bit;
-6. a step whose points move (a deforming mesh) does split again.
+6. a step whose points move (a deforming mesh) does split again;
+7. without MPVOSplitCells the hexahedra are walked as they are at every step (never split), each
+   step's picture a fresh reader's, bit for bit.
 """
 import os
 import tempfile
@@ -81,29 +83,32 @@ class TestParaViewInteraction(T.TestCase):
             files.append(writer.GetFileName())
         return files
 
-    def render_series(self, files, name, value_range, camera_bounds):
-        """(images, split times, adjacency times), one per time step, in one view."""
+    def render_series(self, files, name, value_range, camera_bounds, split=True):
+        """(images, split times, adjacency times, native flags), one per time step, in one view."""
         from paraview import simple as pv
         reader = pv.XMLUnstructuredGridReader(FileName=files)
         view = P.make_view(TIME_SIZE)
         display = P.show(reader, view, name, value_range=value_range)
+        display.MPVOSplitCells = 1 if split else 0
         P.set_standard_camera(view, camera_bounds)
         mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
-        images, splits, adjacencies = [], [], []
+        images, splits, adjacencies, natives = [], [], [], []
         for t in reader.TimestepValues:
             view.ViewTime = t
             pv.Render(view)
             images.append(P.grab(view))
             splits.append(mapper.GetSplitTime())
             adjacencies.append(mapper.GetAdjacencyBuildTime())
+            natives.append(mapper.GetLastRenderNative())
         pv.Delete(view)
-        return images, splits, adjacencies
+        return images, splits, adjacencies, natives
 
-    def fresh_image(self, path, name, value_range, camera_bounds):
+    def fresh_image(self, path, name, value_range, camera_bounds, split=True):
         from paraview import simple as pv
         reader = pv.XMLUnstructuredGridReader(FileName=[path])
         view = P.make_view(TIME_SIZE)
-        P.show(reader, view, name, value_range=value_range)
+        display = P.show(reader, view, name, value_range=value_range)
+        display.MPVOSplitCells = 1 if split else 0
         P.set_standard_camera(view, camera_bounds)
         pv.Render(view)
         image = P.grab(view)
@@ -123,7 +128,7 @@ class TestParaViewInteraction(T.TestCase):
                 files = self.time_series(grid, name, folder)
                 lo, hi = grid.GetPointData().GetArray(name).GetRange()
                 value_range = (min(lo, 1.75 * lo), max(hi, 1.75 * hi))
-                images, splits, adjacencies = self.render_series(files, name, value_range, grid.GetBounds())
+                images, splits, adjacencies, _ = self.render_series(files, name, value_range, grid.GetBounds())
                 T.figure("%s: first step's split + adjacency (s)" % label, splits[0] + adjacencies[0], "s")
                 T.check(all(s == 0.0 for s in splits[1:]) and all(a == 0.0 for a in adjacencies[1:]),
                         "%s: steps 2-4 neither split again nor rebuild the adjacency (split %s, adjacency %s)"
@@ -133,9 +138,20 @@ class TestParaViewInteraction(T.TestCase):
                     fresh = self.fresh_image(path, name, value_range, grid.GetBounds())
                     T.check((images[step] == fresh).all(), "%s, step %d: the picture of a fresh reader of "
                             "that file, bit for bit" % (label, step + 1))
+                if label == "hexahedra":
+                    # The CPU backend's native walk (no MPVOSplitCells): no split at any step, and
+                    # each step's picture is a fresh reader's.
+                    images, splits, _, natives = self.render_series(files, name, value_range, grid.GetBounds(),
+                                                                    split=False)
+                    T.check(all(natives) and all(s == 0.0 for s in splits),
+                            "hexahedra, native: every step walked as it is (%s), never split" % natives)
+                    for step, path in enumerate(files):
+                        fresh = self.fresh_image(path, name, value_range, grid.GetBounds(), split=False)
+                        T.check((images[step] == fresh).all(), "hexahedra, native, step %d: the picture of a "
+                                "fresh reader of that file, bit for bit" % (step + 1))
             files = self.time_series(hexahedra, hex_name, folder, moved_step=2)
             lo, hi = hexahedra.GetPointData().GetArray(hex_name).GetRange()
-            _, splits, _ = self.render_series(files, hex_name, (lo, 1.75 * hi), hexahedra.GetBounds())
+            _, splits, _, _ = self.render_series(files, hex_name, (lo, 1.75 * hi), hexahedra.GetBounds())
             T.check(splits[2] > 0.0 and splits[1] == 0.0,
                     "moved points split again (split times %s)" % ["%.4f" % s for s in splits])
 

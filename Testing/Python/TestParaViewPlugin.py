@@ -12,6 +12,8 @@ Run: with-xvfb.sh pvpython --force-offscreen-rendering TestParaViewPlugin.py [Te
   MPVOProjectionMethod "Shirley-Tuchman" reaches it and renders 40 dB against the reference,
   MPVOMapper switches to VTK's PT; "Color By" a component or the magnitude of a 3- and a
   6-component array reaches the mapper (GetLastScalarComponent) and draws.
+- hexa.vtk straight into "MPVO Volume": the CPU backend walks the hexahedra unsplit
+  (GetLastRenderNative), 35 dB against the marched reference; MPVOSplitCells reaches the mapper.
 - SPX.vtu (12,936 tets) and hexa.vtk (10,648 hexahedra, through Crack-Free Tetrahedralize), the
   standard scene (two-point opacity), 256 x 256: "MPVO Volume" against "Volume" with
   SelectMapper "Bunyk ray cast", PSNR over the pixels either covers >= 35 dB. (Bunyk is not
@@ -219,6 +221,34 @@ class TestParaViewPlugin(T.TestCase):
         cells = tets.GetDataInformation().GetNumberOfCells()
         T.check(cells >= 5 * 10648, "hexa: Crack-Free Tetrahedralize gave %d tets from 10,648 hexahedra" % cells)
         compare("Hexa", tets, "scalars")
+
+    def test_hexa_native(self):
+        # hexa.vtk straight into "MPVO Volume": the CPU backend (Auto under llvmpipe) walks the
+        # hexahedra as they are, the picture is the native reference's; MPVOSplitCells splits.
+        from uvr import scene
+        from paraview import servermanager
+        hexa = pv.LegacyVTKReader(FileNames=[T.data("hexa.vtk")])
+        view = P.make_view(SIZE)
+        bounds = P.bounds(hexa)
+        P.set_standard_camera(view, bounds)
+        display = P.show(hexa, view, "scalars", "MPVO Volume")
+        mapper = display.SMProxy.GetClientSideObject().GetActiveRepresentation().GetActiveVolumeMapper()
+        native = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOHexaNative.png"))
+        T.check(mapper.GetLastBackend() == mapper.CPU and mapper.GetLastRenderNative(),
+                "hexa: the CPU backend walked the hexahedra as they are (backend %d, native %d)"
+                % (mapper.GetLastBackend(), mapper.GetLastRenderNative()))
+        T.check(mapper.GetNumberOfTetsDrawn() == 10648, "hexa: 10,648 cells drawn, none split (%d)"
+                % mapper.GetNumberOfTetsDrawn())
+        reference = reference_of(hexa, "scalars", bounds)
+        value = scene.psnr(reference, native)
+        T.figure("hexa: MPVO Volume, native cells vs the marched reference, PSNR", value, "dB")
+        T.check(value >= 35.0, "hexa: the native picture matches the reference (%.1f dB >= 35)" % value)
+        display.MPVOSplitCells = 1
+        split = P.screenshot(view, os.path.join(OUT, "ParaViewMPVOHexaSplit.png"))
+        T.check(mapper.GetSplitCells() and not mapper.GetLastRenderNative(),
+                "hexa: MPVOSplitCells reaches the mapper, which then splits")
+        T.figure("hexa: MPVO Volume, split vs the marched reference, PSNR", scene.psnr(reference, split), "dB")
+        pv.Delete(view)
 
 
 if __name__ == "__main__":

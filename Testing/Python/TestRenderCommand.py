@@ -196,6 +196,27 @@ class TestRenderCommand(T.TestCase):
         T.check(result.returncode == 0 and os.path.exists(step), "--time-step 0 of an Exodus file renders (%s)"
                 % result.stderr.strip()[-160:])
 
+    def test_native_cells(self):
+        # Hexahedra go to UVR's renderers as they are (the printed cell count is the file's), and
+        # --split-cells splits them; each picture is the caster's of that mesh.
+        from uvr import data, scene
+        scratch = tempfile.mkdtemp()
+        for split in (False, True):
+            png = os.path.join(scratch, "combustor%d.png" % split)
+            result = run(T.data("combxyz.bin"), "--mapper", "cellwalk", "--size", "96", "96", "-o", png,
+                         *(["--split-cells"] if split else []))
+            T.check(result.returncode == 0, "combustor, split %s: renders (%s)" % (split, result.stderr.strip()[-160:]))
+            grid, name, _ = data.load(T.data("combxyz.bin"), split=split)
+            cells = grid.GetNumberOfCells()
+            T.check(split == (cells > 43008) and (" %d cells" % cells) in result.stdout,
+                    "combustor, split %s: %d cells rendered (%s)" % (split, cells, result.stdout.strip()))
+            prop = scene.make_property(scene.scalar_range(grid, name), "two-point", "ramp",
+                                       scene.diagonal(grid.GetBounds()) / 50.0)
+            walk = scene.cellwalk(grid, prop, scene.standard_camera(grid.GetBounds()), (96, 96), array=name)[0]
+            value = scene.psnr(walk, read_png(png), covered=False)
+            T.check(value >= 45.0, "combustor, split %s: the caster's picture of that mesh (%.1f dB >= 45)"
+                    % (split, value))
+
     def test_time_steps(self):
         # An Exodus file of three steps (disk_out_ref's Temp times 1, 2 and 3, written here by VTK's
         # writer): each step loads its own values, and --time-step K renders step K (the caster's
@@ -218,7 +239,7 @@ class TestRenderCommand(T.TestCase):
             T.check(result.returncode == 0 and os.path.exists(png), "--time-step %d renders (%s)"
                     % (k, result.stderr.strip()[-160:]))
             pictures.append(read_png(png))
-        grid, name, _ = data.load(path, array="Temp", time_step=2)
+        grid, name, _ = data.load(path, array="Temp", time_step=2, split=False)
         prop = scene.make_property((lo, hi), "two-point", "ramp", scene.diagonal(grid.GetBounds()) / 50.0)
         walk = scene.cellwalk(grid, prop, scene.standard_camera(grid.GetBounds()), (96, 96), array=name)[0]
         value = scene.psnr(walk, pictures[2], covered=False)

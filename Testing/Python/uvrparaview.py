@@ -268,7 +268,7 @@ def check_mpvo_panel(display, view, check):
     shown = [names for label, names, values in panel_groups(display) if "MPVO Volume" in values]
     flat = [name for names in shown for name in names]
     for name in ("MPVOScalarOpacityFunction", "MPVOScalarOpacityUnitDistance", "MPVOBlendMode", "MPVOBackend",
-                 "MPVOMapper"):
+                 "MPVOMapper", "MPVOSplitCells"):
         check(name in flat, "the panel shows %s under MPVO Volume" % name)
     unit = display.MPVOScalarOpacityUnitDistance
     pv.Render(view)

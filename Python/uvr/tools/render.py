@@ -45,6 +45,10 @@ def parse(argv):
                         help="lighting (ambient 0.3, diffuse 0.7, specular 0.3, power 20; a headlight), exact on tets")
     parser.add_argument("--time-step", type=int, default=None, metavar="K",
                         help="for a file with time steps (Exodus): render step K (0 = the first)")
+    parser.add_argument("--split-cells", action="store_true",
+                        help="split hexahedra, wedges and pyramids into tetrahedra (UVR's renderers "
+                             "otherwise take them as they are, with their own interpolation; VTK's "
+                             "mappers always need the split)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--steps", type=int, default=1000, help="reference: steps per bounding-box diagonal")
     parser.add_argument("--resolution", type=int, default=6, help="tornado: cubes along each axis")
@@ -129,8 +133,13 @@ def run(argv=None):
         vtkObject.GlobalWarningDisplayOff()  # our one-line error says what went wrong
         original = []
         try:
+            # UVR's renderers take voxels, hexahedra, wedges and pyramids as they are (and split
+            # them themselves where they must: the OpenGL backend, shading); VTK's mappers and
+            # --verify need tetrahedra.
+            native = args.mapper in ("uvr", "cellwalk", "reference") and not args.split_cells and \
+                not args.verify
             grid, name, association = data.load(args.file, args.array, args.merge_points, original,
-                                                time_step=args.time_step)
+                                                time_step=args.time_step, split=not native)
         except data.LoadError as error:
             return fail(str(error))
         except Exception as error:  # a reader's own failure: still one line, no traceback

@@ -25,8 +25,8 @@
 
 namespace
 {
-using uvrtest::Check;
 using uvrtest::CameraFrame;
+using uvrtest::Check;
 using uvrtest::Parallel;
 using uvrtest::TestCamera;
 using uvrtest::ViewOf;

@@ -2,7 +2,8 @@
 // - the shape functions: 1 at their own corner and 0 at the others, a partition of unity, the
 //   derivatives those of central differences; the parametric coordinates of a point of a distorted
 //   hexahedron recovered by Newton's method;
-// - every cell type reproduces an affine field exactly (isoparametric elements do), so on a 4 x 1 x 1
+// - every cell type reproduces an affine field exactly (isoparametric elements do), so on a 4 x 1 x
+// 1
 //   box made of two wedges, three pyramids, a hexahedron and six tetrahedra (with unmatched
 //   triangle-quadrilateral interfaces between them) each ray along x is one straight segment with
 //   a linear scalar: the walk's pixel equals IntegrateSegment of it;
@@ -98,7 +99,8 @@ void TestShapeFunctions()
       uvr::NativeShapeFunctions(c.Type, c.Corners[k], w);
       for (int m = 0; m < n; ++m)
       {
-        CheckNear(w[m], m == k ? 1.0 : 0.0, 1e-15, std::string(c.Name) + ": 1 at its own corner, 0 at the others");
+        CheckNear(w[m], m == k ? 1.0 : 0.0, 1e-15,
+          std::string(c.Name) + ": 1 at its own corner, 0 at the others");
       }
     }
     const double r[3] = { 0.21, 0.17, 0.33 };
@@ -120,7 +122,8 @@ void TestShapeFunctions()
       uvr::NativeShapeFunctions(c.Type, rm, wm);
       for (int m = 0; m < n; ++m)
       {
-        CheckNear(d[a * n + m], (wp[m] - wm[m]) / 2e-6, 1e-8, std::string(c.Name) + ": derivatives");
+        CheckNear(
+          d[a * n + m], (wp[m] - wm[m]) / 2e-6, 1e-8, std::string(c.Name) + ": derivatives");
       }
     }
   }
@@ -180,8 +183,10 @@ void TestMixedAffine()
     }
   }
   // Cube [0, 1]: two wedges split by the plane x + y = 1 (triangles at z = 0 and z = 1).
-  m.Cell(T::Wedge, { id[0][0][0], id[1][0][0], id[0][1][0], id[0][0][1], id[1][0][1], id[0][1][1] });
-  m.Cell(T::Wedge, { id[1][0][0], id[1][1][0], id[0][1][0], id[1][0][1], id[1][1][1], id[0][1][1] });
+  m.Cell(
+    T::Wedge, { id[0][0][0], id[1][0][0], id[0][1][0], id[0][0][1], id[1][0][1], id[0][1][1] });
+  m.Cell(
+    T::Wedge, { id[1][0][0], id[1][1][0], id[0][1][0], id[1][0][1], id[1][1][1], id[0][1][1] });
   // Cube [1, 2]: three pyramids with apex (2, 1, 1), on the faces x = 1, y = 0 and z = 0.
   const std::int64_t apex = id[2][1][1];
   m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[1][1][1], id[1][0][1], apex });
@@ -189,9 +194,11 @@ void TestMixedAffine()
   m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[2][1][0], id[2][0][0], apex });
   // Cube [2, 3]: a hexahedron (its face x = 2 meets the pyramids' two triangles: not matched, a
   // seam the walk crosses by re-entry); cube [3, 4]: six tetrahedra about its main diagonal.
-  m.Cell(T::Hexahedron, { id[2][0][0], id[3][0][0], id[3][1][0], id[2][1][0], id[2][0][1],
-                          id[3][0][1], id[3][1][1], id[2][1][1] });
-  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 } };
+  m.Cell(T::Hexahedron,
+    { id[2][0][0], id[3][0][0], id[3][1][0], id[2][1][0], id[2][0][1], id[3][0][1], id[3][1][1],
+      id[2][1][1] });
+  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
   for (const auto& p : perms)
   {
     int c[3] = { 3, 0, 0 };
@@ -251,9 +258,9 @@ void TestTwistedBlock()
     {
       for (int k = 0; k < 2; ++k)
       {
-        m.Cell(T::Hexahedron, { id[i][j][k], id[i + 1][j][k], id[i + 1][j + 1][k], id[i][j + 1][k],
-                                id[i][j][k + 1], id[i + 1][j][k + 1], id[i + 1][j + 1][k + 1],
-                                id[i][j + 1][k + 1] });
+        m.Cell(T::Hexahedron,
+          { id[i][j][k], id[i + 1][j][k], id[i + 1][j + 1][k], id[i][j + 1][k], id[i][j][k + 1],
+            id[i + 1][j][k + 1], id[i + 1][j + 1][k + 1], id[i][j + 1][k + 1] });
       }
     }
   }
@@ -284,8 +291,8 @@ void TestTwistedBlock()
         uvr::RayCastStats stats;
         const uvr::RGBA got = walk.CastPixel(i, j, &stats);
         CheckNear(got.A, 1.0 - std::exp(-2.0 * tau), 1e-9,
-          "twisted block: every ray along axis " + std::to_string(axis) + " crosses a length of 2 (pixel " +
-            std::to_string(i) + ", " + std::to_string(j) + ")");
+          "twisted block: every ray along axis " + std::to_string(axis) +
+            " crosses a length of 2 (pixel " + std::to_string(i) + ", " + std::to_string(j) + ")");
         Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "twisted block: no dead end");
         ++checked;
       }
@@ -309,8 +316,9 @@ void TestSaddle()
       }
     }
   }
-  m.Cell(T::Hexahedron, { id[0][0][0], id[1][0][0], id[1][1][0], id[0][1][0], id[0][0][1],
-                          id[1][0][1], id[1][1][1], id[0][1][1] });
+  m.Cell(T::Hexahedron,
+    { id[0][0][0], id[1][0][0], id[1][1][0], id[0][1][0], id[0][0][1], id[1][0][1], id[1][1][1],
+      id[0][1][1] });
   uvr::NativeCellWalk walk;
   Check(walk.SetMesh(m.View()).empty(), "the hexahedron is taken");
   walk.SetPointScalars(m.Scalars.data());
@@ -335,8 +343,9 @@ void TestSaddle()
   CheckNear(got.G, want.G, 1e-3, "saddle: green");
   CheckNear(got.B, want.B, 1e-3, "saddle: blue");
   const uvr::RGBA chord = uvr::IntegrateSegment(tf, 1.0, 0.0, length);
-  Check(std::fabs(chord.G - want.G) > 0.02, "saddle: the linear chord's picture differs (the test can fail)",
-    std::fabs(chord.G - want.G), 0.02);
+  Check(std::fabs(chord.G - want.G) > 0.02,
+    "saddle: the linear chord's picture differs (the test can fail)", std::fabs(chord.G - want.G),
+    0.02);
 }
 
 void TestCubicBound()
@@ -350,7 +359,8 @@ void TestCubicBound()
     {
       const double a = ia * 0.1, b = ib * 0.1;
       auto e = [a, b](double x) { return x * (1.0 - x) * (a + b * x); };
-      const double checked = std::max({ std::fabs(e(0.25)), std::fabs(e(0.5)), std::fabs(e(0.75)) });
+      const double checked =
+        std::max({ std::fabs(e(0.25)), std::fabs(e(0.5)), std::fabs(e(0.75)) });
       if (!(checked > 0.0))
       {
         continue;
@@ -363,8 +373,8 @@ void TestCubicBound()
       worst = std::max(worst, peak / checked);
     }
   }
-  Check(worst <= 1.25, "a cubic's distance from its chord is at most 1.25 times its largest checked one",
-    worst, 1.25);
+  Check(worst <= 1.25,
+    "a cubic's distance from its chord is at most 1.25 times its largest checked one", worst, 1.25);
 }
 
 void TestRefusals()
@@ -378,7 +388,8 @@ void TestRefusals()
   m.Offsets.push_back(3);
   uvr::NativeCellWalk walk;
   const std::string error = walk.SetMesh(m.View());
-  Check(error.find("VTK cell type 5") != std::string::npos, "a triangle is refused with its type named");
+  Check(error.find("VTK cell type 5") != std::string::npos,
+    "a triangle is refused with its type named");
   Mesh bad;
   bad.Point(0, 0, 0);
   bad.Cell(uvr::NativeCellType::Tetra, { 0, 1, 2, 3 });

@@ -1,5 +1,6 @@
 // UVR::Rendering without OpenGL: the cell walk against the marched reference on the tornado,
-// a scalar-only change picked up by the cached walk, and bad input refused with a message.
+// a scalar-only change picked up by the cached walk, a hexahedron walked as it is (against the
+// reference, and the split further from it), and bad input refused with a message.
 // Links UVR::Rendering and UVR::Filters only, so it also runs in a build with
 // UVR_ENABLE_OPENGL=OFF.
 #include "vtkCellWalkRayCaster.h"
@@ -142,21 +143,80 @@ int main()
     hexahedron->SetPoints(points);
     const vtkIdType ids[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
     hexahedron->InsertNextCell(VTK_HEXAHEDRON, 8, ids);
+    // v = 4 x y + z: bilinear, which the hexahedron's trilinear interpolation holds exactly and
+    // its split into tetrahedra does not.
     vtkNew<vtkFloatArray> values;
     values->SetName("v");
     for (int k = 0; k < 8; ++k)
     {
-      values->InsertNextValue(static_cast<float>(k));
+      values->InsertNextValue(static_cast<float>(4 * (k & 1) * ((k >> 1) & 1) + ((k >> 2) & 1)));
     }
     hexahedron->GetPointData()->SetScalars(values);
+    vtkNew<vtkColorTransferFunction> colors;
+    colors->AddRGBPoint(0.0, 0.1, 0.2, 0.9);
+    colors->AddRGBPoint(5.0, 0.9, 0.3, 0.1);
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(0.0, 0.1);
+    opacity->AddPoint(2.5, 2.0);
+    opacity->AddPoint(5.0, 0.3);
+    vtkNew<vtkVolumeProperty> cubeProperty;
+    cubeProperty->SetColor(colors);
+    cubeProperty->SetScalarOpacity(opacity);
+    vtkNew<vtkCamera> cubeCamera;
+    cubeCamera->SetFocalPoint(0.5, 0.5, 0.5);
+    cubeCamera->SetPosition(3.0, 2.0, 4.0);
+    cubeCamera->SetViewUp(0.0, 1.0, 0.0);
+    cubeCamera->SetClippingRange(0.5, 20.0);
+    vtkNew<vtkMarchedVolumeReference> cubeReference;
+    vtkNew<vtkCellWalkRayCaster> native;
+    vtkNew<vtkCellWalkRayCaster> split;
+    split->SplitCellsOn();
+    for (vtkVolumeRayCaster* r : { static_cast<vtkVolumeRayCaster*>(cubeReference.Get()),
+           static_cast<vtkVolumeRayCaster*>(native.Get()),
+           static_cast<vtkVolumeRayCaster*>(split.Get()) })
+    {
+      r->SetInputData(hexahedron);
+      r->SetVolumeProperty(cubeProperty);
+      r->SetCamera(cubeCamera);
+      r->SetSize(64, 64);
+      Check(r->Render(), std::string(r->GetClassName()) + " renders a hexahedron");
+    }
+    Check(native->GetLastRenderNative() && !split->GetLastRenderNative(),
+      "the hexahedron is walked as it is, or split with SplitCells");
+    const double nativeDB = vtkVolumeImageComparison::ComputePSNR(
+      cubeReference->GetOutput(), native->GetOutput(), nullptr);
+    const double splitDB = vtkVolumeImageComparison::ComputePSNR(
+      cubeReference->GetOutput(), split->GetOutput(), nullptr);
+    std::printf(
+      "hexahedron: native %.1f dB, split %.1f dB against the reference\n", nativeDB, splitDB);
+    Check(nativeDB >= 50.0, "the native walk matches the reference's trilinear field");
+    Check(splitDB < nativeDB - 10.0, "the split's piecewise-linear field is further from it");
+  }
+  {
+    // A grid without 3D cells.
+    vtkNew<vtkPoints> points;
+    points->InsertNextPoint(0, 0, 0);
+    points->InsertNextPoint(1, 0, 0);
+    points->InsertNextPoint(0, 1, 0);
+    vtkNew<vtkUnstructuredGrid> triangle;
+    triangle->SetPoints(points);
+    const vtkIdType ids[3] = { 0, 1, 2 };
+    triangle->InsertNextCell(VTK_TRIANGLE, 3, ids);
+    vtkNew<vtkFloatArray> values;
+    values->SetName("v");
+    for (int k = 0; k < 3; ++k)
+    {
+      values->InsertNextValue(static_cast<float>(k));
+    }
+    triangle->GetPointData()->SetScalars(values);
     vtkNew<vtkCellWalkRayCaster> caster;
     ErrorLog log(caster);
-    caster->SetInputData(hexahedron);
+    caster->SetInputData(triangle);
     caster->SetVolumeProperty(property);
     caster->SetCamera(camera);
     const bool rendered = caster->Render();
-    Check(!rendered && log.Messages.find("not a tetrahedron") != std::string::npos,
-      "a hexahedron is refused: " + log.Messages);
+    Check(!rendered && log.Messages.find("no 3D cell") != std::string::npos,
+      "a grid of triangles is refused: " + log.Messages);
   }
   std::printf("%d failure(s)\n", failures);
   return failures == 0 ? 0 : 1;

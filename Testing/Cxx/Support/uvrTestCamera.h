@@ -108,7 +108,8 @@ inline uvr::SampleView ViewOf(const TestCamera& c, int w, int h)
   return sv;
 }
 
-inline TestCamera Parallel(const double eye[3], const double focal[3], const double up[3], double scale)
+inline TestCamera Parallel(
+  const double eye[3], const double focal[3], const double up[3], double scale)
 {
   TestCamera c;
   for (int k = 0; k < 3; ++k)

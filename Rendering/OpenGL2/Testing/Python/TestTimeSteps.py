@@ -1,6 +1,7 @@
 """Time steps: new scalars on the same cells reuse the mesh, its adjacency and its split.
 
-UVR's mapper on hexahedra (split crack-free inside the mapper), CPU backend:
+UVR's mapper on hexahedra (split crack-free inside the mapper: SplitCells, as the OpenGL backend
+always does), CPU backend:
 1. new point scalars (a new array of the same name, as a reader's next step gives; and the same
    array changed in place) render without splitting again or rebuilding the adjacency, and give the
    image a fresh mapper gives for the new values, bit for bit;
@@ -10,7 +11,9 @@ UVR's mapper on hexahedra (split crack-free inside the mapper), CPU backend:
    values) with new scalars keeps the split and the adjacency, for hexahedra and for tetrahedra,
    and gives the fresh mapper's image; the same copies with one point moved split again;
 5. a mesh whose split adds points (a polyhedron's centre) splits again on a time step, since those
-   points' values come from the split, and still gives the fresh mapper's image.
+   points' values come from the split, and still gives the fresh mapper's image;
+6. without SplitCells (the native walk through the hexahedra), new point and cell scalars give the
+   fresh mapper's image bit for bit, with no split at any step.
 """
 import uvrtesting as T
 from uvr import data, scene
@@ -20,6 +23,7 @@ from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 SIZE = (120, 100)
+SPLIT = [True]  # the mappers' SplitCells: the split path, except in test_native
 
 
 def image(window, camera, times=None):
@@ -36,6 +40,7 @@ def fresh_image(grid, name, association, prop, camera):
     copy.DeepCopy(grid)
     mapper = scene.make_mapper("uvr")
     mapper.SetBackendToCPU()
+    mapper.SetSplitCells(SPLIT[0])
     window = scene.Window(copy, mapper, prop, size=SIZE, array=name, association=association)
     result = image(window, camera)
     window.close()
@@ -63,10 +68,15 @@ class TestTimeSteps(T.TestCase):
         camera = scene.standard_camera(grid.GetBounds())
         mapper = scene.make_mapper("uvr")
         mapper.SetBackendToCPU()
+        mapper.SetSplitCells(SPLIT[0])
         window = scene.Window(grid, mapper, prop, size=SIZE, array=name, association=association)
         times = []
         first = image(window, camera, times)
-        T.check(times[0] > 0 and times[1] > 0, "%s: the first frame splits and builds the adjacency" % label)
+        if not SPLIT[0]:
+            expect_kept_split = False
+            T.check(times == [0.0, 0.0] and mapper.GetLastRenderNative(), "%s: native, no split" % label)
+        else:
+            T.check(times[0] > 0 and times[1] > 0, "%s: the first frame splits and builds the adjacency" % label)
         for step, in_place in ((1, False), (2, True)):
             new_values(grid, name, association, 0.8, 0.1 * step * (prop.GetScalarOpacity().GetRange()[1] or 1.0),
                        in_place)
@@ -76,6 +86,9 @@ class TestTimeSteps(T.TestCase):
             if expect_kept_split:
                 T.check(kept, "%s, step %d (%s): split and adjacency kept (split %.3f s, adjacency %.3f s)"
                         % (label, step, what, times[0], times[1]))
+            if not SPLIT[0]:
+                T.check(times == [0.0, 0.0] and mapper.GetLastRenderNative(), "%s, step %d: native, no split"
+                        % (label, step))
             T.check(not (frame == first).all(), "%s, step %d: the new values change the picture" % (label, step))
             T.check((frame == fresh_image(grid, name, association, prop, camera)).all(),
                     "%s, step %d (%s): the fresh mapper's image, bit for bit" % (label, step, what))
@@ -84,6 +97,20 @@ class TestTimeSteps(T.TestCase):
 
     def test_point_scalars(self):
         self.run_steps(scene.wavelet(14, tetrahedralize=False), "RTData", "point", "hexahedra, point data")
+
+    def test_native(self):
+        SPLIT[0] = False
+        try:
+            self.run_steps(scene.wavelet(14, tetrahedralize=False), "RTData", "point", "native, point data")
+            grid = scene.wavelet(14, tetrahedralize=False)
+            values = vtkFloatArray()
+            values.SetName("cellvalue")
+            for c in range(grid.GetNumberOfCells()):
+                values.InsertNextValue(float(c % 97))
+            grid.GetCellData().AddArray(values)
+            self.run_steps(grid, "cellvalue", "cell", "native, cell data")
+        finally:
+            SPLIT[0] = True
 
     def test_cell_scalars(self):
         grid = scene.wavelet(14, tetrahedralize=False)
@@ -100,6 +127,7 @@ class TestTimeSteps(T.TestCase):
         camera = scene.standard_camera(grid.GetBounds())
         mapper = scene.make_mapper("uvr")
         mapper.SetBackendToCPU()
+        mapper.SplitCellsOn()
         window = scene.Window(grid, mapper, prop, size=SIZE, array="RTData")
         times = []
         image(window, camera)
@@ -118,6 +146,7 @@ class TestTimeSteps(T.TestCase):
             camera = scene.standard_camera(grid.GetBounds())
             mapper = scene.make_mapper("uvr")
             mapper.SetBackendToCPU()
+            mapper.SplitCellsOn()
             window = scene.Window(grid, mapper, prop, size=SIZE, array="RTData")
             image(window, camera)
             for moved in (False, True):
