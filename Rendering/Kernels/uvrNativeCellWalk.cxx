@@ -47,36 +47,106 @@ const int kHexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 
   { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
 
 // A face's global point ids in the canonical order: a triangle sorted, a quadrilateral from its
-// smallest id towards the smaller of that point's two neighbours. Returns the size.
-int CanonicalFace(
-  const std::int32_t* cellPoints, const FaceTable& table, int face, std::int32_t out[4])
+// smallest id towards the smaller of that point's two neighbours; `local` gets the cell's own
+// vertex numbers in that order. Returns the size.
+int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int face,
+  std::int32_t out[4], int local[4])
 {
   const int n = table.Size[face];
-  std::int32_t ids[4];
-  for (int k = 0; k < n; ++k)
-  {
-    ids[k] = cellPoints[table.Vertex[face][k]];
-  }
+  const int* vertex = table.Vertex[face];
   if (n == 3)
   {
-    std::copy(ids, ids + 3, out);
-    std::sort(out, out + 3);
+    int order[3] = { vertex[0], vertex[1], vertex[2] };
+    std::sort(
+      order, order + 3, [cellPoints](int a, int b) { return cellPoints[a] < cellPoints[b]; });
+    for (int k = 0; k < 3; ++k)
+    {
+      local[k] = order[k];
+      out[k] = cellPoints[order[k]];
+    }
     return 3;
   }
   int first = 0;
   for (int k = 1; k < 4; ++k)
   {
-    if (ids[k] < ids[first])
+    if (cellPoints[vertex[k]] < cellPoints[vertex[first]])
     {
       first = k;
     }
   }
-  const int step = ids[(first + 1) % 4] < ids[(first + 3) % 4] ? 1 : 3;
+  const int step =
+    cellPoints[vertex[(first + 1) % 4]] < cellPoints[vertex[(first + 3) % 4]] ? 1 : 3;
   for (int k = 0; k < 4; ++k)
   {
-    out[k] = ids[(first + step * k) % 4];
+    local[k] = vertex[(first + step * k) % 4];
+    out[k] = cellPoints[local[k]];
   }
   return 4;
+}
+
+// Parametric corners, VTK's, per type (voxels renumbered as hexahedra).
+const double kTetraCorner[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+const double kWedgeCorner[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+  { 0, 1, 1 } };
+const double kPyramidCorner[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
+  { 0, 0, 1 } };
+
+const double* Corner(NativeCellType type, int k)
+{
+  static const double hex[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  switch (type)
+  {
+    case NativeCellType::Tetra:
+      return kTetraCorner[k];
+    case NativeCellType::Wedge:
+      return kWedgeCorner[k];
+    case NativeCellType::Pyramid:
+      return kPyramidCorner[k];
+    default:
+      return hex[k];
+  }
+}
+
+// Whether the cell's isoparametric map is affine: a tetrahedron; a hexahedron that is a
+// parallelepiped; a wedge whose top triangle is a translate of its bottom one (to rounding).
+bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points)
+{
+  auto x = [&](int k, int a) { return points[3 * static_cast<std::size_t>(ids[k]) + a]; };
+  if (type == NativeCellType::Tetra)
+  {
+    return true;
+  }
+  if (type == NativeCellType::Pyramid)
+  {
+    return false;
+  }
+  double size = 0.0;
+  const int n = type == NativeCellType::Wedge ? 6 : 8;
+  for (int k = 1; k < n; ++k)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      size = std::max(size, std::fabs(x(k, a) - x(0, a)));
+    }
+  }
+  const double tolerance = 1e-12 * size;
+  // Differences that vanish for an affine map: (i, j, k, l) means x_i - x_j - x_k + x_l.
+  static const int hex[4][4] = { { 2, 1, 3, 0 }, { 5, 1, 4, 0 }, { 7, 3, 4, 0 }, { 6, 2, 5, 1 } };
+  static const int wedge[2][4] = { { 4, 1, 3, 0 }, { 5, 2, 3, 0 } };
+  const int count = type == NativeCellType::Wedge ? 2 : 4;
+  for (int q = 0; q < count; ++q)
+  {
+    const int* i = type == NativeCellType::Wedge ? wedge[q] : hex[q];
+    for (int a = 0; a < 3; ++a)
+    {
+      if (std::fabs(x(i[0], a) - x(i[1], a) - x(i[2], a) + x(i[3], a)) > tolerance)
+      {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 bool HasOpacity(const TransferFunction& tf, double lo, double hi)
@@ -106,22 +176,9 @@ bool IsNativeCellType(int vtkType)
   return vtkType >= 10 && vtkType <= 14;
 }
 
-int NativeCellSize(NativeCellType type)
+namespace
 {
-  switch (type)
-  {
-    case NativeCellType::Tetra:
-      return 4;
-    case NativeCellType::Wedge:
-      return 6;
-    case NativeCellType::Pyramid:
-      return 5;
-    default:
-      return 8;
-  }
-}
-
-void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
+void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
 {
   switch (type)
   {
@@ -194,21 +251,50 @@ void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, dou
   }
 }
 
+}
+
+void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
+{
+  ShapeFunctions(type, r, w, d);
+}
+
 bool NativeParametricCoordinates(
   NativeCellType type, const double* const* points, const double x[3], double r[3])
 {
   const int n = NativeCellSize(type);
+  // Converged when the residual is at rounding level of the cell's size: a guess that is already
+  // right (an affine cell's interpolated guess) costs one evaluation of the weights.
+  double extent = 0.0;
+  for (int k = 1; k < n; ++k)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      extent = std::max(extent, std::fabs(points[k][i] - points[0][i]));
+    }
+  }
+  const double tolerance = 1e-13 * (extent + std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
   double w[8], d[24];
   for (int iteration = 0; iteration < 20; ++iteration)
   {
-    NativeShapeFunctions(type, r, w, d);
+    ShapeFunctions(type, r, w, nullptr);
     double f[3] = { -x[0], -x[1], -x[2] };
-    double j[3][3] = {}; // j[i][a] = d x_i / d r_a
     for (int k = 0; k < n; ++k)
     {
       for (int i = 0; i < 3; ++i)
       {
         f[i] += w[k] * points[k][i];
+      }
+    }
+    if (std::max({ std::fabs(f[0]), std::fabs(f[1]), std::fabs(f[2]) }) <= tolerance)
+    {
+      return true;
+    }
+    ShapeFunctions(type, r, w, d);
+    double j[3][3] = {}; // j[i][a] = d x_i / d r_a
+    for (int k = 0; k < n; ++k)
+    {
+      for (int i = 0; i < 3; ++i)
+      {
         for (int a = 0; a < 3; ++a)
         {
           j[i][a] += d[a * n + k] * points[k][i];
@@ -223,7 +309,7 @@ bool NativeParametricCoordinates(
     {
       return false;
     }
-    double delta[3];
+    double change = 0.0;
     for (int a = 0; a < 3; ++a)
     {
       double m[3][3];
@@ -234,18 +320,14 @@ bool NativeParametricCoordinates(
           m[i][b] = b == a ? -f[i] : j[i][b];
         }
       }
-      delta[a] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                   m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                   m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) /
+      const double delta = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                             m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) /
         det;
+      r[a] += delta;
+      change = std::max(change, std::fabs(delta));
     }
-    double change = 0.0;
-    for (int a = 0; a < 3; ++a)
-    {
-      r[a] += delta[a];
-      change = std::max(change, std::fabs(delta[a]));
-    }
-    if (change < 1e-11)
+    if (change < 1e-14)
     {
       return true;
     }
@@ -266,7 +348,7 @@ struct NativeCellWalk::WalkRay
 
 struct NativeCellWalk::Hit
 {
-  double T;
+  FaceHit At;
   std::int64_t Cell;
   int Face;
 };
@@ -329,6 +411,28 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     this->CellPoints[c] = ids;
   }
   this->Points.assign(mesh.Points, mesh.Points + 3 * mesh.NumberOfPoints);
+  // Per face the canonical order of its corners (3 bits each); per cell whether its
+  // isoparametric map is affine (the parametric coordinates are then linear along a ray).
+  this->FaceOrders.assign(6 * nCells, 0);
+  this->Affine.assign(nCells, 0);
+  for (std::size_t c = 0; c < nCells; ++c)
+  {
+    const FaceTable& table = Faces(this->Types[c]);
+    for (int f = 0; f < table.Count; ++f)
+    {
+      std::int32_t ids[4];
+      int local[4];
+      const int n = CanonicalFace(this->CellPoints[c].data(), table, f, ids, local);
+      std::uint16_t order = 0;
+      for (int k = 0; k < n; ++k)
+      {
+        order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
+      }
+      this->FaceOrders[6 * c + static_cast<std::size_t>(f)] = order;
+    }
+    this->Affine[c] =
+      IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data()) ? 1 : 0;
+  }
   this->CoordinateScale = 0.0;
   for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
   {
@@ -652,58 +756,90 @@ double NativeCellWalk::DistanceOfDepth(int i, int j, double z) const
   return Dot(q, d) / std::sqrt(Dot(d, d));
 }
 
-int NativeCellWalk::IntersectFace(
-  const WalkRay& ray, std::int64_t cell, int face, double t[2]) const
+void NativeCellWalk::ProjectCorner(
+  const WalkRay& ray, std::int64_t cell, int k, CellProjection& projection) const
 {
-  const std::size_t c = static_cast<std::size_t>(cell);
-  std::int32_t ids[4];
-  const int n = CanonicalFace(this->CellPoints[c].data(), Faces(this->Types[c]), face, ids);
-  const double* p[4];
+  const double* p =
+    &this
+       ->Points[3 * static_cast<std::size_t>(this->CellPoints[static_cast<std::size_t>(cell)][k])];
+  const double d[3] = { p[0] - ray.O[0], p[1] - ray.O[1], p[2] - ray.O[2] };
+  projection.Q[k][0] = Dot(d, ray.E1);
+  projection.Q[k][1] = Dot(d, ray.E2);
+  projection.Q[k][2] = Dot(d, ray.D);
+}
+
+void NativeCellWalk::ProjectCell(
+  const WalkRay& ray, std::int64_t cell, CellProjection& projection) const
+{
+  const int n = NativeCellSize(this->Types[static_cast<std::size_t>(cell)]);
   for (int k = 0; k < n; ++k)
   {
-    p[k] = &this->Points[3 * static_cast<std::size_t>(ids[k])];
+    this->ProjectCorner(ray, cell, k, projection);
+  }
+}
+
+int NativeCellWalk::IntersectFace(
+  const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const
+{
+  // Every corner was projected once for the ray (the same numbers from every cell that has it):
+  // its two coordinates across the ray and its distance along it. The face's corners in the
+  // canonical order make the same arithmetic from both cells that share it.
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+  const int n = Faces(this->Types[c]).Size[face];
+  const double* q[4];
+  for (int k = 0; k < n; ++k)
+  {
+    q[k] = projection.Q[(order >> (3 * k)) & 7];
+  }
+  // The ray is the origin of the projection. A box test first rejects most faces.
+  double lo0 = q[0][0], hi0 = q[0][0], lo1 = q[0][1], hi1 = q[0][1];
+  for (int k = 1; k < n; ++k)
+  {
+    lo0 = std::min(lo0, q[k][0]);
+    hi0 = std::max(hi0, q[k][0]);
+    lo1 = std::min(lo1, q[k][1]);
+    hi1 = std::max(hi1, q[k][1]);
+  }
+  const double margin = 1e-9 * (hi0 - lo0 + hi1 - lo1);
+  if (lo0 > margin || hi0 < -margin || lo1 > margin || hi1 < -margin)
+  {
+    return 0;
   }
   // Inclusive tests with a margin of 1e-9 in the face's own coordinates: a ray through an edge
   // crosses both faces that share it rather than neither.
   const double eps = 1e-9;
   if (n == 3)
   {
-    double e1[3], e2[3], s[3], h[3], q[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      e1[k] = p[1][k] - p[0][k];
-      e2[k] = p[2][k] - p[0][k];
-      s[k] = ray.O[k] - p[0][k];
-    }
-    Cross(ray.D, e2, h);
-    const double det = Dot(e1, h);
+    // Solve q0 + u (q1 - q0) + v (q2 - q0) = 0 in the plane across the ray.
+    const double e1x = q[1][0] - q[0][0], e1y = q[1][1] - q[0][1];
+    const double e2x = q[2][0] - q[0][0], e2y = q[2][1] - q[0][1];
+    const double det = e1x * e2y - e1y * e2x;
     if (!(std::fabs(det) > 0.0))
     {
       return 0;
     }
-    const double u = Dot(s, h) / det;
-    Cross(s, e1, q);
-    const double v = Dot(ray.D, q) / det;
+    const double u = (-q[0][0] * e2y + q[0][1] * e2x) / det;
+    const double v = (-e1x * q[0][1] + e1y * q[0][0]) / det;
     if (u < -eps || v < -eps || u + v > 1.0 + eps)
     {
       return 0;
     }
-    t[0] = Dot(e2, q) / det;
+    hits[0] = FaceHit{ q[0][2] + u * (q[1][2] - q[0][2]) + v * (q[2][2] - q[0][2]), u, v };
     return 1;
   }
-  // The bilinear patch P(u, v) = p0 + u b + v c + u v a through p0 (0,0), p1 (1,0), p2 (1,1),
-  // p3 (0,1): both components of P - O orthogonal to the ray vanish, two bilinear equations
-  // whose elimination leaves a quadratic in u.
-  double a[3], b[3], cc[3], e[3];
+  // The bilinear patch P(u, v) = q0 + u b + v c + u v a through q0 (0,0), q1 (1,0), q2 (1,1),
+  // q3 (0,1): both coordinates across the ray vanish, two bilinear equations whose elimination
+  // leaves a quadratic in u; the distance along the ray is the same bilinear form.
+  double a[3], b[3], cc[3];
   for (int k = 0; k < 3; ++k)
   {
-    a[k] = p[2][k] - p[1][k] - p[3][k] + p[0][k];
-    b[k] = p[1][k] - p[0][k];
-    cc[k] = p[3][k] - p[0][k];
-    e[k] = p[0][k] - ray.O[k];
+    a[k] = q[2][k] - q[1][k] - q[3][k] + q[0][k];
+    b[k] = q[1][k] - q[0][k];
+    cc[k] = q[3][k] - q[0][k];
   }
-  const double A1 = Dot(a, ray.E1), B1 = Dot(b, ray.E1), C1 = Dot(cc, ray.E1), D1 = Dot(e, ray.E1);
-  const double A2 = Dot(a, ray.E2), B2 = Dot(b, ray.E2), C2 = Dot(cc, ray.E2), D2 = Dot(e, ray.E2);
+  const double A1 = a[0], B1 = b[0], C1 = cc[0], D1 = q[0][0];
+  const double A2 = a[1], B2 = b[1], C2 = cc[1], D2 = q[0][1];
   const double qa = A1 * B2 - A2 * B1;
   const double qb = A1 * D2 - A2 * D1 + B2 * C1 - B1 * C2;
   const double qc = C1 * D2 - C2 * D1;
@@ -725,14 +861,14 @@ int NativeCellWalk::IntersectFace(
       return 0;
     }
     const double sq = std::sqrt(disc);
-    const double q = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
-    roots[nRoots++] = q / qa;
-    if (q != 0.0)
+    const double root = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
+    roots[nRoots++] = root / qa;
+    if (root != 0.0)
     {
-      roots[nRoots++] = qc / q;
+      roots[nRoots++] = qc / root;
     }
   }
-  int hits = 0;
+  int count = 0;
   for (int r = 0; r < nRoots; ++r)
   {
     const double u = roots[r];
@@ -758,18 +894,13 @@ int NativeCellWalk::IntersectFace(
     {
       continue;
     }
-    double point[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      point[k] = e[k] + u * b[k] + v * cc[k] + u * v * a[k];
-    }
-    t[hits++] = Dot(point, ray.D);
+    hits[count++] = FaceHit{ q[0][2] + u * b[2] + v * cc[2] + u * v * a[2], u, v };
   }
-  if (hits == 2 && t[1] < t[0])
+  if (count == 2 && hits[1].T < hits[0].T)
   {
-    std::swap(t[0], t[1]);
+    std::swap(hits[0], hits[1]);
   }
-  return hits;
+  return count;
 }
 
 bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, double) const
@@ -808,20 +939,53 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
   return side * Dot(normal, ray.D) < 0.0;
 }
 
-double NativeCellWalk::ScalarAt(const WalkRay& ray, std::int64_t cell, double t, double r[3]) const
+bool NativeCellWalk::FaceParametric(
+  std::int64_t cell, int face, double u, double v, double r[3]) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const NativeCellType type = this->Types[c];
+  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+  const int n = Faces(type).Size[face];
+  int local[4];
+  for (int k = 0; k < n; ++k)
+  {
+    local[k] = (order >> (3 * k)) & 7;
+  }
+  const double w3[3] = { 1.0 - u - v, u, v };
+  const double w4[4] = { (1.0 - u) * (1.0 - v), u * (1.0 - v), u * v, (1.0 - u) * v };
+  const double* w = n == 3 ? w3 : w4;
+  for (int a = 0; a < 3; ++a)
+  {
+    r[a] = 0.0;
+    for (int k = 0; k < n; ++k)
+    {
+      r[a] += w[k] * Corner(type, local[k])[a];
+    }
+  }
+  // The isoparametric map on a face is the face's own bilinear (or linear) map of its corners,
+  // except on a pyramid's triangles, which meet at the apex: there r is only a guess.
+  return !(type == NativeCellType::Pyramid && n == 3);
+}
+
+double NativeCellWalk::ScalarAt(
+  const WalkRay& ray, std::int64_t cell, double t, double r[3], bool exact) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   const NativeCellType type = this->Types[c];
   const int n = NativeCellSize(type);
-  const double* p[8];
-  for (int k = 0; k < n; ++k)
+  if (!exact)
   {
-    p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
+    const double* p[8];
+    for (int k = 0; k < n; ++k)
+    {
+      p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
+    }
+    const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
+      ray.O[2] + t * ray.D[2] };
+    NativeParametricCoordinates(type, p, x, r);
   }
-  const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1], ray.O[2] + t * ray.D[2] };
-  NativeParametricCoordinates(type, p, x, r);
   double w[8];
-  NativeShapeFunctions(type, r, w);
+  ShapeFunctions(type, r, w, nullptr);
   double s = 0.0;
   for (int k = 0; k < n; ++k)
   {
@@ -859,10 +1023,11 @@ struct NativeBlendSink
 }
 
 template <class Sink>
-bool NativeCellWalk::Integrate(
-  const WalkRay& ray, std::int64_t cell, double t0, double t1, Sink& sink) const
+bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
+  const SegmentEnd& back, Sink& sink) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
+  const double t0 = front.T, t1 = back.T;
   if (!(t1 > t0))
   {
     return false;
@@ -873,14 +1038,15 @@ bool NativeCellWalk::Integrate(
     return sink.Add(s, s, t1 - t0);
   }
   const NativeCellType type = this->Types[c];
-  double r0[3] = { 0.25, 0.25, 0.25 }, r1[3];
-  const double s0 = this->ScalarAt(ray, cell, t0, r0);
-  std::copy(r0, r0 + 3, r1);
-  const double s1 = this->ScalarAt(ray, cell, t1, r1);
+  double r0[3] = { front.R[0], front.R[1], front.R[2] };
+  double r1[3] = { back.R[0], back.R[1], back.R[2] };
+  const double s0 = this->ScalarAt(ray, cell, t0, r0, front.Exact);
+  const double s1 = this->ScalarAt(ray, cell, t1, r1, back.Exact);
   if (type == NativeCellType::Tetra)
   {
     return sink.Add(s0, s1, t1 - t0);
   }
+  const bool affine = this->Affine[c] != 0;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // Bisection, front piece first (the order compositing needs), depth at most 8.
   struct Piece
@@ -909,10 +1075,19 @@ bool NativeCellWalk::Integrate(
       {
         rs[k][a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
       }
-      ss[k] = this->ScalarAt(ray, cell, ts[k], rs[k]);
+      ss[k] = this->ScalarAt(ray, cell, ts[k], rs[k], affine);
       linear = linear && std::fabs(ss[k] - (piece.S0 + f * (piece.S1 - piece.S0))) <= tolerance;
     }
-    if (linear || piece.Depth >= 7)
+    if (linear)
+    {
+      // Within the tolerance at the checked points: the chord (see the header for the bound).
+      if (sink.Add(piece.S0, piece.S1, piece.T1 - piece.T0))
+      {
+        return true;
+      }
+      continue;
+    }
+    if (piece.Depth >= 7)
     {
       for (int k = 0; k < 4; ++k)
       {
@@ -947,13 +1122,22 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
   auto test = [&](std::int64_t f)
   {
     const std::int64_t slot = this->BoundaryFaces[static_cast<std::size_t>(f)];
-    double t[2];
-    const int n = this->IntersectFace(ray, slot / 8, static_cast<int>(slot % 8), t);
+    const std::size_t c = static_cast<std::size_t>(slot / 8);
+    const int face = static_cast<int>(slot % 8);
+    CellProjection projection;
+    const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+    for (int k = 0; k < Faces(this->Types[c]).Size[face]; ++k)
+    {
+      this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
+    }
+    FaceHit hits[2];
+    const int n = this->IntersectFace(projection, slot / 8, face, hits);
     for (int k = 0; k < n; ++k)
     {
-      if (t[k] < ray.TFar && this->Enters(ray, slot / 8, static_cast<int>(slot % 8), t[k]))
+      if (hits[k].T < ray.TFar &&
+        this->Enters(ray, slot / 8, static_cast<int>(slot % 8), hits[k].T))
       {
-        entries.push_back(Hit{ t[k], slot / 8, static_cast<int>(slot % 8) });
+        entries.push_back(Hit{ hits[k], slot / 8, static_cast<int>(slot % 8) });
       }
     }
   };
@@ -965,25 +1149,26 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
   {
     test(f);
   }
-  std::sort(entries.begin(), entries.end(), [](const Hit& a, const Hit& b) { return a.T < b.T; });
+  std::sort(
+    entries.begin(), entries.end(), [](const Hit& a, const Hit& b) { return a.At.T < b.At.T; });
 
   const double slack = 1e-10 * (this->CoordinateScale + std::fabs(ray.TFar));
   const std::int64_t maxSteps = static_cast<std::int64_t>(this->Types.size()) + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
   for (const Hit& entry : entries)
   {
-    if (entry.T < lastExit - slack)
+    if (entry.At.T < lastExit - slack)
     {
       continue; // inside a part of the line already walked (or the twin of a seam's face)
     }
-    if (entry.T >= ray.TFar)
+    if (entry.At.T >= ray.TFar)
     {
       break;
     }
     ++stats.Entries;
     std::int64_t cell = entry.Cell;
     int face = entry.Face;
-    double tIn = entry.T;
+    FaceHit in = entry.At;
     std::int64_t touchChain[32];
     int touches = 0;
     std::int64_t steps = 0;
@@ -997,33 +1182,37 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       ++stats.Steps;
       const std::size_t c = static_cast<std::size_t>(cell);
       const FaceTable& table = Faces(this->Types[c]);
+      const double tIn = in.T;
+      CellProjection projection;
+      this->ProjectCell(ray, cell, projection);
       // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge or
       // a vertex), a crossing at the entry into a cell not yet in this touch chain.
-      double bestT = std::numeric_limits<double>::infinity();
+      FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
       int bestFace = -1;
       double touchGap = std::numeric_limits<double>::infinity();
+      FaceHit touch = in;
       int touchFace = -1;
-      double touchT = tIn;
       for (int f = 0; f < table.Count; ++f)
       {
         if (f == face)
         {
           continue;
         }
-        double t[2];
-        const int n = this->IntersectFace(ray, cell, f, t);
+        FaceHit hits[2];
+        const int n = this->IntersectFace(projection, cell, f, hits);
         for (int k = 0; k < n; ++k)
         {
-          if (t[k] > tIn + slack)
+          const double t = hits[k].T;
+          if (t > tIn + slack)
           {
-            if (t[k] < bestT)
+            if (t < best.T)
             {
-              bestT = t[k];
+              best = hits[k];
               bestFace = f;
             }
             break;
           }
-          if (t[k] >= tIn - slack && std::fabs(t[k] - tIn) < touchGap)
+          if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
           {
             const std::int32_t across = this->Neighbors[c][f];
             bool seen = false;
@@ -1033,24 +1222,25 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
             }
             if (!seen)
             {
-              touchGap = std::fabs(t[k] - tIn);
+              touchGap = std::fabs(t - tIn);
+              touch = hits[k];
               touchFace = f;
-              touchT = t[k];
             }
           }
         }
       }
-      double tOut;
+      FaceHit out;
       int exitFace;
       if (bestFace >= 0)
       {
-        tOut = bestT;
+        out = best;
         exitFace = bestFace;
         touches = 0;
       }
       else if (touchFace >= 0 && touches < 32)
       {
-        tOut = std::max(tIn, touchT);
+        out = touch;
+        out.T = std::max(tIn, touch.T);
         exitFace = touchFace;
         touchChain[touches++] = cell;
       }
@@ -1060,28 +1250,37 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         lastExit = tIn;
         break;
       }
-      const double a = std::max(tIn, ray.TNear), b = std::min(tOut, ray.TFar);
+      const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
       if (b > a && (!compositing || this->Visible[c] == 1) && this->Visible[c] != 0)
       {
-        if (this->Integrate(ray, cell, a, b, sink))
+        // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles);
+        // an end cut by the near plane or a far limit is found by Newton's method.
+        SegmentEnd front, back;
+        front.T = a;
+        back.T = b;
+        const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
+        const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
+        front.Exact = inExact && a == tIn;
+        back.Exact = outExact && b == out.T;
+        if (this->Integrate(ray, cell, front, back, sink))
         {
           ++stats.EarlyTerminations;
           return;
         }
       }
-      if (tOut >= ray.TFar)
+      if (out.T >= ray.TFar)
       {
         return;
       }
       const std::int32_t across = this->Neighbors[c][exitFace];
       if (across < 0)
       {
-        lastExit = tOut;
+        lastExit = out.T;
         break;
       }
       cell = across / 8;
       face = across % 8;
-      tIn = tOut;
+      in = out;
     }
   }
 }
@@ -1146,6 +1345,7 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
   return this->Types.capacity() * sizeof(NativeCellType) +
     this->CellPoints.capacity() * sizeof(this->CellPoints[0]) +
     this->Neighbors.capacity() * sizeof(this->Neighbors[0]) +
+    this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) + this->Visible.capacity() +
     (this->BoundaryFaces.capacity() + this->BinStart.capacity() + this->BinFaces.capacity() +

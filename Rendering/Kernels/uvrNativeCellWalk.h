@@ -22,8 +22,12 @@
 // along a ray is a cubic, and three checked points bound its distance from the chord everywhere:
 // at most 1.25 Tolerance on each accepted piece (see TestNativeCellWalk).
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
-// Memory: 8 point ids and 6 neighbour slots (4 bytes each) and the type per cell, coordinates and
-// scalar per point: about 60 bytes a cell and 32 a point.
+// Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each) and two
+// flags per cell, coordinates and scalar per point: about 75 bytes a cell and 32 a point.
+// Speed: per step the cell's corners are projected once onto the ray's frame, so that each face
+// test is two-dimensional (a box test rejects most); in a cell whose map is affine (voxels,
+// parallelepipeds) the parametric coordinates are linear along the ray and need no Newton step,
+// and the ends' ones come from the face crossings.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h
@@ -57,7 +61,20 @@ enum class NativeCellType : std::uint8_t
 bool IsNativeCellType(int vtkType);
 
 /// Points of a cell type (4, 8, 8, 6, 5).
-int NativeCellSize(NativeCellType type);
+inline int NativeCellSize(NativeCellType type)
+{
+  switch (type)
+  {
+    case NativeCellType::Tetra:
+      return 4;
+    case NativeCellType::Wedge:
+      return 6;
+    case NativeCellType::Pyramid:
+      return 5;
+    default:
+      return 8;
+  }
+}
 
 /// VTK's interpolation functions (vtkCell::InterpolateFunctions) of the type at parametric
 /// coordinates r; weights: NativeCellSize values. derivatives (optional): 3 x size, d/dr row, then
@@ -129,21 +146,55 @@ private:
   void MakeRay(int i, int j, WalkRay& ray) const;
   template <class Sink>
   void Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) const;
-  /// The crossings of the ray with local face `face` of `cell` (at most 2), in increasing t.
-  int IntersectFace(const WalkRay& ray, std::int64_t cell, int face, double t[2]) const;
+  /// A crossing of a face: the ray's t and the face's own coordinates there, in its canonical
+  /// order (the same from both cells that share it).
+  struct FaceHit
+  {
+    double T;
+    double U;
+    double V;
+  };
+  /// One end of a cell segment: t, the parametric coordinates (a guess unless Exact).
+  struct SegmentEnd
+  {
+    double T = 0.0;
+    double R[3] = { 0.0, 0.0, 0.0 };
+    bool Exact = false;
+  };
+  /// A cell's corners seen from the ray: per local corner its two coordinates across the ray and
+  /// its distance along it.
+  struct CellProjection
+  {
+    double Q[8][3];
+  };
+  void ProjectCorner(
+    const WalkRay& ray, std::int64_t cell, int k, CellProjection& projection) const;
+  void ProjectCell(const WalkRay& ray, std::int64_t cell, CellProjection& projection) const;
+  /// The crossings of the ray with local face `face` of `cell` (at most 2), in increasing t, from
+  /// the projection of (at least) the face's corners.
+  int IntersectFace(
+    const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const;
+  /// The cell's parametric coordinates of the face point (u, v); false where that is only a guess
+  /// (a pyramid's triangles).
+  bool FaceParametric(std::int64_t cell, int face, double u, double v, double r[3]) const;
   /// Whether the ray enters `cell` at local face `face` where it crosses it at t.
   bool Enters(const WalkRay& ray, std::int64_t cell, int face, double t) const;
-  /// The scalar at t of the ray in the cell; r carries the parametric guess and result.
-  double ScalarAt(const WalkRay& ray, std::int64_t cell, double t, double r[3]) const;
-  /// The segment [t0, t1] of the ray in the cell handed to the sink as linear pieces.
+  /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
+  /// it is when exact).
+  double ScalarAt(
+    const WalkRay& ray, std::int64_t cell, double t, double r[3], bool exact = false) const;
+  /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
-  bool Integrate(const WalkRay& ray, std::int64_t cell, double t0, double t1, Sink& sink) const;
+  bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
+    const SegmentEnd& back, Sink& sink) const;
   void UpdateVisibility();
 
   std::vector<NativeCellType> Types;
   std::vector<std::array<std::int32_t, 8>> CellPoints; ///< VTK's order (voxels as hexahedra)
   std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
-  std::vector<double> Points;                          ///< 3 per point
+  std::vector<std::uint16_t> FaceOrders; ///< 6 per cell: the canonical corner order, 3 bits each
+  std::vector<unsigned char> Affine;     ///< per cell: its isoparametric map is affine
+  std::vector<double> Points;            ///< 3 per point
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
   std::vector<unsigned char> Visible;      ///< per cell: some opacity over its scalar range
