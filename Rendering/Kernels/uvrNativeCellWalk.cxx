@@ -272,7 +272,10 @@ bool NativeParametricCoordinates(
       extent = std::max(extent, std::fabs(points[k][i] - points[0][i]));
     }
   }
-  const double tolerance = 1e-13 * (extent + std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
+  // A residual of 1e-11 of the cell's size moves the scalar by as little of the cell's range,
+  // far below the walk's tolerance; the second term is the rounding of coordinates far from 0.
+  const double tolerance =
+    1e-11 * extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
   double w[8], d[24];
   for (int iteration = 0; iteration < 20; ++iteration)
   {
@@ -327,7 +330,7 @@ bool NativeParametricCoordinates(
       r[a] += delta;
       change = std::max(change, std::fabs(delta));
     }
-    if (change < 1e-14)
+    if (change < 1e-12)
     {
       return true;
     }
@@ -994,6 +997,115 @@ double NativeCellWalk::ScalarAt(
   return s;
 }
 
+void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  samples.Type = this->Types[c];
+  samples.N = NativeCellSize(samples.Type);
+  samples.Extent = 0.0;
+  samples.HasInverse = false;
+  for (int k = 0; k < samples.N; ++k)
+  {
+    const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
+    samples.P[k] = &this->Points[3 * id];
+    samples.S[k] = this->PointScalars[id];
+    for (int i = 0; i < 3; ++i)
+    {
+      samples.Extent = std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+    }
+  }
+}
+
+void NativeCellWalk::FixJacobian(CellSamples& samples, const double r[3]) const
+{
+  double w[8], d[24], j[3][3] = {};
+  ShapeFunctions(samples.Type, r, w, d);
+  for (int k = 0; k < samples.N; ++k)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        j[i][a] += d[a * samples.N + k] * samples.P[k][i];
+      }
+    }
+  }
+  double inverse[3][3];
+  inverse[0][0] = j[1][1] * j[2][2] - j[1][2] * j[2][1];
+  inverse[0][1] = j[0][2] * j[2][1] - j[0][1] * j[2][2];
+  inverse[0][2] = j[0][1] * j[1][2] - j[0][2] * j[1][1];
+  inverse[1][0] = j[1][2] * j[2][0] - j[1][0] * j[2][2];
+  inverse[1][1] = j[0][0] * j[2][2] - j[0][2] * j[2][0];
+  inverse[1][2] = j[0][2] * j[1][0] - j[0][0] * j[1][2];
+  inverse[2][0] = j[1][0] * j[2][1] - j[1][1] * j[2][0];
+  inverse[2][1] = j[0][1] * j[2][0] - j[0][0] * j[2][1];
+  inverse[2][2] = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+  const double det = j[0][0] * inverse[0][0] + j[0][1] * inverse[1][0] + j[0][2] * inverse[2][0];
+  if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+  {
+    return;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      samples.Inverse[a][b] = inverse[a][b] / det;
+    }
+  }
+  samples.HasInverse = true;
+}
+
+double NativeCellWalk::SampleScalar(
+  const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const
+{
+  double w[8];
+  if (!exact)
+  {
+    const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
+      ray.O[2] + t * ray.D[2] };
+    bool converged = false;
+    if (samples.HasInverse)
+    {
+      // Newton's method with the Jacobian of the segment's middle: within one cell it barely
+      // changes, and each step then costs the weights alone.
+      const double tolerance =
+        1e-11 * samples.Extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
+      for (int iteration = 0; iteration < 8 && !converged; ++iteration)
+      {
+        ShapeFunctions(samples.Type, r, w, nullptr);
+        double f[3] = { -x[0], -x[1], -x[2] };
+        for (int k = 0; k < samples.N; ++k)
+        {
+          for (int i = 0; i < 3; ++i)
+          {
+            f[i] += w[k] * samples.P[k][i];
+          }
+        }
+        converged = std::max({ std::fabs(f[0]), std::fabs(f[1]), std::fabs(f[2]) }) <= tolerance;
+        if (!converged)
+        {
+          for (int a = 0; a < 3; ++a)
+          {
+            r[a] -= samples.Inverse[a][0] * f[0] + samples.Inverse[a][1] * f[1] +
+              samples.Inverse[a][2] * f[2];
+          }
+        }
+      }
+    }
+    if (!converged)
+    {
+      NativeParametricCoordinates(samples.Type, samples.P, x, r);
+    }
+  }
+  ShapeFunctions(samples.Type, r, w, nullptr);
+  double s = 0.0;
+  for (int k = 0; k < samples.N; ++k)
+  {
+    s += w[k] * samples.S[k];
+  }
+  return s;
+}
+
 namespace
 {
 // What the walk hands its pieces to: compositing, or the order-independent accumulation.
@@ -1038,15 +1150,23 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     return sink.Add(s, s, t1 - t0);
   }
   const NativeCellType type = this->Types[c];
+  CellSamples samples;
+  this->PrepareSamples(cell, samples);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
-  const double s0 = this->ScalarAt(ray, cell, t0, r0, front.Exact);
-  const double s1 = this->ScalarAt(ray, cell, t1, r1, back.Exact);
+  const bool affine = this->Affine[c] != 0;
+  if (!affine && type != NativeCellType::Tetra)
+  {
+    const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),
+      0.5 * (r0[2] + r1[2]) };
+    this->FixJacobian(samples, middle);
+  }
+  const double s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
+  const double s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
   if (type == NativeCellType::Tetra)
   {
     return sink.Add(s0, s1, t1 - t0);
   }
-  const bool affine = this->Affine[c] != 0;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // Bisection, front piece first (the order compositing needs), depth at most 8.
   struct Piece
@@ -1067,15 +1187,27 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     ss[0] = piece.S0;
     ss[4] = piece.S1;
     bool linear = true;
+    // In a curved cell the parametric coordinates bow away from the chord about like f (1 - f):
+    // each sample's guess adds the last sample's bow, scaled, so Newton starts close.
+    double bow[3] = { 0.0, 0.0, 0.0 };
+    double lastBubble = 0.0;
     for (int k = 1; k < 4; ++k)
     {
       const double f = 0.25 * k;
+      const double bubble = f * (1.0 - f);
       ts[k] = piece.T0 + f * (piece.T1 - piece.T0);
+      double lerp[3];
       for (int a = 0; a < 3; ++a)
       {
-        rs[k][a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
+        lerp[a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
+        rs[k][a] = lerp[a] + (lastBubble > 0.0 ? bow[a] * bubble / lastBubble : 0.0);
       }
-      ss[k] = this->ScalarAt(ray, cell, ts[k], rs[k], affine);
+      ss[k] = this->SampleScalar(samples, ray, ts[k], rs[k], affine);
+      for (int a = 0; a < 3; ++a)
+      {
+        bow[a] = rs[k][a] - lerp[a];
+      }
+      lastBubble = bubble;
       linear = linear && std::fabs(ss[k] - (piece.S0 + f * (piece.S1 - piece.S0))) <= tolerance;
     }
     if (linear)

@@ -183,6 +183,24 @@ private:
   /// it is when exact).
   double ScalarAt(
     const WalkRay& ray, std::int64_t cell, double t, double r[3], bool exact = false) const;
+  /// A cell's corners and corner scalars gathered for its samples, and optionally a fixed inverse
+  /// Jacobian for Newton's method.
+  struct CellSamples
+  {
+    NativeCellType Type;
+    int N;
+    const double* P[8];
+    double S[8];
+    double Extent;
+    bool HasInverse;
+    double Inverse[3][3];
+  };
+  void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
+  /// Fixes the Jacobian at parametric point r for the samples' Newton steps.
+  void FixJacobian(CellSamples& samples, const double r[3]) const;
+  /// As ScalarAt, from the gathered cell.
+  double SampleScalar(
+    const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
   /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
   bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
