@@ -171,6 +171,42 @@ bool HasOpacity(const TransferFunction& tf, double lo, double hi)
 }
 }
 
+double CubicChordDeviation(double e1, double e2)
+{
+  // e(x) = x (1 - x) (alpha + beta x), through e(1/3) = e1 and e(2/3) = e2.
+  const double beta = 13.5 * (e2 - e1);
+  const double alpha = 4.5 * (2.0 * e1 - e2);
+  auto e = [alpha, beta](double x) { return std::fabs(x * (1.0 - x) * (alpha + beta * x)); };
+  // Its extremes: e' = alpha + 2 (beta - alpha) x - 3 beta x^2 = 0.
+  double worst = std::max(std::fabs(e1), std::fabs(e2));
+  const double qa = -3.0 * beta, qb = 2.0 * (beta - alpha), qc = alpha;
+  if (std::fabs(qa) <= 1e-14 * (std::fabs(qb) + std::fabs(qc)))
+  {
+    if (qb != 0.0)
+    {
+      const double x = -qc / qb;
+      if (x > 0.0 && x < 1.0)
+      {
+        worst = std::max(worst, e(x));
+      }
+    }
+    return worst;
+  }
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (disc >= 0.0)
+  {
+    const double sq = std::sqrt(disc);
+    for (const double x : { (-qb + sq) / (2.0 * qa), (-qb - sq) / (2.0 * qa) })
+    {
+      if (x > 0.0 && x < 1.0)
+      {
+        worst = std::max(worst, e(x));
+      }
+    }
+  }
+  return worst;
+}
+
 bool IsNativeCellType(int vtkType)
 {
   return vtkType >= 10 && vtkType <= 14;
@@ -1168,7 +1204,7 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     return sink.Add(s0, s1, t1 - t0);
   }
   const double tolerance = this->Tolerance * this->ScalarSpan;
-  // Bisection, front piece first (the order compositing needs), depth at most 8.
+  // Pieces split in thirds, front first (the order compositing needs), depth at most 6.
   struct Piece
   {
     double T0, T1, S0, S1;
@@ -1181,47 +1217,47 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   while (top > 0)
   {
     const Piece piece = stack[--top];
-    double ts[5], ss[5], rs[5][3];
+    double ts[4], ss[4], rs[4][3];
     ts[0] = piece.T0;
-    ts[4] = piece.T1;
+    ts[3] = piece.T1;
     ss[0] = piece.S0;
-    ss[4] = piece.S1;
-    bool linear = true;
-    // In a curved cell the parametric coordinates bow away from the chord about like f (1 - f):
-    // each sample's guess adds the last sample's bow, scaled, so Newton starts close.
+    ss[3] = piece.S1;
+    std::copy(piece.R0, piece.R0 + 3, rs[0]);
+    std::copy(piece.R1, piece.R1 + 3, rs[3]);
+    // In a curved cell the parametric coordinates bow away from the chord about like f (1 - f)
+    // (the same at 1/3 and 2/3): the second sample's guess adds the first one's bow.
     double bow[3] = { 0.0, 0.0, 0.0 };
-    double lastBubble = 0.0;
-    for (int k = 1; k < 4; ++k)
+    double deviation[2];
+    for (int k = 1; k < 3; ++k)
     {
-      const double f = 0.25 * k;
-      const double bubble = f * (1.0 - f);
+      const double f = k / 3.0;
       ts[k] = piece.T0 + f * (piece.T1 - piece.T0);
       double lerp[3];
       for (int a = 0; a < 3; ++a)
       {
         lerp[a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
-        rs[k][a] = lerp[a] + (lastBubble > 0.0 ? bow[a] * bubble / lastBubble : 0.0);
+        rs[k][a] = lerp[a] + bow[a];
       }
       ss[k] = this->SampleScalar(samples, ray, ts[k], rs[k], affine);
       for (int a = 0; a < 3; ++a)
       {
         bow[a] = rs[k][a] - lerp[a];
       }
-      lastBubble = bubble;
-      linear = linear && std::fabs(ss[k] - (piece.S0 + f * (piece.S1 - piece.S0))) <= tolerance;
+      deviation[k - 1] = ss[k] - (piece.S0 + f * (piece.S1 - piece.S0));
     }
-    if (linear)
+    if (CubicChordDeviation(deviation[0], deviation[1]) <= tolerance)
     {
-      // Within the tolerance at the checked points: the chord (see the header for the bound).
+      // The cubic through the four values stays within the tolerance of the chord (the bound
+      // in the header): the piece is its chord.
       if (sink.Add(piece.S0, piece.S1, piece.T1 - piece.T0))
       {
         return true;
       }
       continue;
     }
-    if (piece.Depth >= 7)
+    if (piece.Depth >= 6)
     {
-      for (int k = 0; k < 4; ++k)
+      for (int k = 0; k < 3; ++k)
       {
         if (sink.Add(ss[k], ss[k + 1], ts[k + 1] - ts[k]))
         {
@@ -1230,13 +1266,11 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
       }
       continue;
     }
-    // The back half first onto the stack, so that the front half is taken next.
-    Piece back{ ts[2], piece.T1, ss[2], piece.S1, { rs[2][0], rs[2][1], rs[2][2] },
-      { piece.R1[0], piece.R1[1], piece.R1[2] }, piece.Depth + 1 };
-    Piece front{ piece.T0, ts[2], piece.S0, ss[2], { piece.R0[0], piece.R0[1], piece.R0[2] },
-      { rs[2][0], rs[2][1], rs[2][2] }, piece.Depth + 1 };
-    stack[top++] = back;
-    stack[top++] = front;
+    for (int k = 2; k >= 0; --k)
+    {
+      stack[top++] = Piece{ ts[k], ts[k + 1], ss[k], ss[k + 1], { rs[k][0], rs[k][1], rs[k][2] },
+        { rs[k + 1][0], rs[k + 1][1], rs[k + 1][2] }, piece.Depth + 1 };
+    }
   }
   return false;
 }

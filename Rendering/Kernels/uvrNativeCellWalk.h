@@ -14,13 +14,16 @@
 // the walk turns about that edge into the cell the ray goes on in).
 // Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
 // ray (parametric coordinates by Newton's method on the isoparametric map). It is linear along the
-// ray in a tetrahedron; elsewhere it is replaced by a piecewise-linear function of the distance,
-// bisected until at the quarter, half and three-quarter points of every piece the interpolant lies
-// within Tolerance (times the scalar range) of the piece's chord; each linear piece is then
-// integrated exactly (uvrRayIntegration: split at the transfer function's nodes). In a cell whose
-// isoparametric map is affine (voxels, parallelepipeds, prisms with parallel triangles) the scalar
-// along a ray is a cubic, and three checked points bound its distance from the chord everywhere:
-// at most 1.25 Tolerance on each accepted piece (see TestNativeCellWalk).
+// ray in a tetrahedron; elsewhere it is replaced by a piecewise-linear function of the distance:
+// a piece is sampled at its thirds, and the cubic through its four values is compared with its
+// chord (CubicChordDeviation); a piece within Tolerance (times the scalar range) is its chord, any
+// other is split in thirds (to a depth of 6, then its three chords). Each linear piece is then
+// integrated exactly (uvrRayIntegration: split at the transfer function's nodes). The bound: in a
+// cell whose isoparametric map is affine (voxels, parallelepipeds, prisms with parallel triangles)
+// the parametric coordinates are linear along a ray, so the scalar there is a cubic, that cubic:
+// every accepted piece's chord is within Tolerance of the interpolant everywhere along it. In a
+// curved cell the cubic through the samples stands in for the interpolant (the difference is of
+// the order of the cell's curvature times the scalar's third derivative).
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
 // Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each) and two
 // flags per cell, coordinates and scalar per point: about 75 bytes a cell and 32 a point.
@@ -56,6 +59,10 @@ enum class NativeCellType : std::uint8_t
   Wedge = 13,
   Pyramid = 14
 };
+
+/// The largest distance on [0, 1] of a cubic from its chord, from its distances e1 at 1/3 and e2
+/// at 2/3 (a cubic through both ends of its chord is x (1 - x) (a + b x), which those fix).
+double CubicChordDeviation(double e1, double e2);
 
 /// Whether `vtkType` (a VTK cell type) is one the native walk takes.
 bool IsNativeCellType(int vtkType);

@@ -15,7 +15,8 @@
 // - a trilinear saddle s = x y in one hexahedron seen along the diagonal: the scalar along the ray
 //   is u^2, not linear; the pixel matches a 20,000-piece integration of it to 1e-3, and is far from
 //   the linear chord's;
-// - the error bound of the piecewise-linear rule on a cubic (1.25 times the tolerance).
+// - the piecewise-linear rule's bound: the largest distance of a cubic from its chord, from its
+//   values at the thirds, against a brute-force maximum.
 #include "uvrNativeCellWalk.h"
 #include "uvrRayIntegration.h"
 #include "uvrTestCamera.h"
@@ -350,31 +351,26 @@ void TestSaddle()
 
 void TestCubicBound()
 {
-  // e(x) = x (1 - x) (a + b x), a cubic through both ends of its chord: with |e| <= 1 at x = 1/4,
-  // 1/2 and 3/4, |e| <= 1.25 everywhere on [0, 1] (its worst case over a grid of (a, b)).
+  // CubicChordDeviation against a brute-force maximum of x (1 - x) (a + b x) over a grid of (a, b).
   double worst = 0.0;
-  for (int ia = -200; ia <= 200; ++ia)
+  for (int ia = -50; ia <= 50; ++ia)
   {
-    for (int ib = -200; ib <= 200; ++ib)
+    for (int ib = -50; ib <= 50; ++ib)
     {
-      const double a = ia * 0.1, b = ib * 0.1;
+      const double a = ia * 0.37, b = ib * 0.41;
       auto e = [a, b](double x) { return x * (1.0 - x) * (a + b * x); };
-      const double checked =
-        std::max({ std::fabs(e(0.25)), std::fabs(e(0.5)), std::fabs(e(0.75)) });
-      if (!(checked > 0.0))
-      {
-        continue;
-      }
       double peak = 0.0;
-      for (int k = 0; k <= 1000; ++k)
+      for (int k = 0; k <= 20000; ++k)
       {
-        peak = std::max(peak, std::fabs(e(k / 1000.0)));
+        peak = std::max(peak, std::fabs(e(k / 20000.0)));
       }
-      worst = std::max(worst, peak / checked);
+      const double got = uvr::CubicChordDeviation(e(1.0 / 3.0), e(2.0 / 3.0));
+      worst = std::max(worst, std::fabs(got - peak) / std::max(peak, 1e-12));
+      Check(
+        got >= peak - 1e-9 * (1.0 + peak), "CubicChordDeviation is the cubic's maximum", got, peak);
     }
   }
-  Check(worst <= 1.25,
-    "a cubic's distance from its chord is at most 1.25 times its largest checked one", worst, 1.25);
+  Check(worst < 1e-6, "CubicChordDeviation matches the brute-force maximum", worst, 1e-6);
 }
 
 void TestRefusals()
