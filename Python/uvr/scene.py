@@ -294,10 +294,6 @@ def mixed_cells(n=4):
     (the interfaces between the layers of triangles and of quadrilaterals do not match); the point
     array 'field', smooth. Coordinates in [0, 1]."""
     import math
-    import numpy as np
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
     from vtkmodules.util.vtkConstants import VTK_HEXAHEDRON, VTK_PYRAMID, VTK_TETRA, VTK_WEDGE
 
     def pid(i, j, k):
@@ -330,6 +326,16 @@ def mixed_cells(n=4):
                     for face in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6),
                                  (3, 0, 4, 7)):
                         cells.append((VTK_PYRAMID, tuple(h[f] for f in face) + (centre,)))
+    return grid_of(points, cells, [math.sin(3.0 * x) * math.cos(2.0 * y) + 0.5 * z for x, y, z in points])
+
+
+def grid_of(points, cells, field, name="field"):
+    """An unstructured grid of (VTK cell type, point ids) cells over the points, with the point
+    array `name` (the active scalars) of the values `field`."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
     grid = vtkUnstructuredGrid()
     pts = vtkPoints()
     pts.SetData(numpy_to_vtk(np.asarray(points, dtype=float), deep=1))
@@ -337,10 +343,9 @@ def mixed_cells(n=4):
     grid.Allocate(len(cells))
     for cell_type, ids in cells:
         grid.InsertNextCell(cell_type, len(ids), list(ids))
-    field = numpy_to_vtk(np.asarray([math.sin(3.0 * x) * math.cos(2.0 * y) + 0.5 * z for x, y, z in points]),
-                         deep=1)
-    field.SetName("field")
-    grid.GetPointData().SetScalars(field)
+    array = numpy_to_vtk(np.asarray(field, dtype=float), deep=1)
+    array.SetName(name)
+    grid.GetPointData().SetScalars(array)
     return grid
 
 

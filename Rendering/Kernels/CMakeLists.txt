@@ -9,6 +9,7 @@ add_library(uvrRenderingKernels STATIC
   uvrRayBlend.cxx
   uvrRayIntegration.cxx
   uvrSampleView.cxx
+  uvrScreenBins.cxx
   uvrShading.cxx
   uvrTetProjection.cxx
   uvrTransferFunction.cxx

@@ -537,9 +537,7 @@ bool CellWalkRayCaster::SetView(const SampleView& view)
 {
   this->Width = 0;
   this->Height = 0;
-  this->BinStart.clear();
-  this->BinFaces.clear();
-  this->EveryBinFaces.clear();
+  this->Bins.Clear();
   this->Rays.reset();
   if (view.Width <= 0 || view.Height <= 0)
   {
@@ -573,8 +571,7 @@ bool CellWalkRayCaster::SetView(const SampleView& view)
   // and every ray tests those.
   const std::size_t nFaces = this->BoundaryFaces.size();
   std::vector<PixelBox> boxes(nFaces); // X0 > X1 marks "not binned"
-  double sideSum = 0.0;
-  std::int64_t sideCount = 0;
+  std::vector<std::int64_t> unbounded;
   for (std::size_t f = 0; f < nFaces; ++f)
   {
     const BoundaryFace& bf = this->BoundaryFaces[f];
@@ -587,79 +584,23 @@ bool CellWalkRayCaster::SetView(const SampleView& view)
     }
     PixelBox& box = boxes[f];
     const Footprint footprint = this->Rays->TriangleFootprint(corners, box);
-    if (footprint == Footprint::Unbounded)
+    if (footprint != Footprint::Box)
     {
-      this->EveryBinFaces.push_back(static_cast<std::int64_t>(f));
       box = PixelBox();
     }
-    else if (footprint == Footprint::Box)
+    if (footprint == Footprint::Unbounded)
     {
-      sideSum += 0.5 * (box.X1 - box.X0 + box.Y1 - box.Y0 + 2);
-      ++sideCount;
+      unbounded.push_back(static_cast<std::int64_t>(f));
     }
   }
-  // Bins about as large as a typical face footprint: fewer duplicates, still few candidates per
-  // ray.
-  const double meanSide = sideCount ? sideSum / sideCount : 1.0;
-  this->BinSize = std::max(1, std::min(16, static_cast<int>(meanSide)));
-  this->BinsX = (width + this->BinSize - 1) / this->BinSize;
-  this->BinsY = (height + this->BinSize - 1) / this->BinSize;
-  const std::size_t nBins = static_cast<std::size_t>(this->BinsX) * this->BinsY;
-  this->BinStart.assign(nBins + 1, 0);
-  for (int pass = 0; pass < 2; ++pass)
-  {
-    std::vector<std::int64_t> cursor;
-    if (pass == 1)
-    {
-      for (std::size_t b = 0; b < nBins; ++b)
-      {
-        this->BinStart[b + 1] += this->BinStart[b];
-      }
-      this->BinFaces.resize(static_cast<std::size_t>(this->BinStart[nBins]));
-      cursor.assign(this->BinStart.begin(), this->BinStart.end() - 1);
-    }
-    for (std::size_t f = 0; f < nFaces; ++f)
-    {
-      const PixelBox& box = boxes[f];
-      if (box.X0 > box.X1)
-      {
-        continue;
-      }
-      for (int by = box.Y0 / this->BinSize; by <= box.Y1 / this->BinSize; ++by)
-      {
-        for (int bx = box.X0 / this->BinSize; bx <= box.X1 / this->BinSize; ++bx)
-        {
-          const std::size_t bin = static_cast<std::size_t>(by) * this->BinsX + bx;
-          if (pass == 0)
-          {
-            ++this->BinStart[bin + 1];
-          }
-          else
-          {
-            this->BinFaces[static_cast<std::size_t>(cursor[bin]++)] = static_cast<std::int64_t>(f);
-          }
-        }
-      }
-    }
-  }
+  this->Bins.Build(width, height, boxes, std::move(unbounded));
   return true;
 }
 
 void CellWalkRayCaster::MakeClippedRay(int i, int j, Ray& ray) const
 {
-  double farPoint[3];
-  this->Rays->Segment(i + 0.5, j + 0.5, ray.O, farPoint);
-  for (int k = 0; k < 3; ++k)
-  {
-    ray.D[k] = farPoint[k] - ray.O[k];
-  }
-  const double length = std::sqrt(Dot(ray.D, ray.D));
-  for (double& c : ray.D)
-  {
-    c /= length;
-  }
+  this->Rays->UnitRay(i + 0.5, j + 0.5, ray.O, ray.D, ray.TFar);
   ray.TNear = 0.0;
-  ray.TFar = length;
 }
 
 void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
@@ -674,7 +615,7 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
       ray.TFar = limit;
     }
   }
-  ray.Bin = static_cast<std::size_t>(j / this->BinSize) * this->BinsX + i / this->BinSize;
+  ray.Bin = this->Bins.BinOf(i, j);
   const double rd = Dot(this->Right, ray.D);
   for (int k = 0; k < 3; ++k)
   {
@@ -690,12 +631,7 @@ double CellWalkRayCaster::DistanceOfDepth(int i, int j, double z) const
   {
     return 0.0;
   }
-  Ray ray;
-  this->MakeClippedRay(i, j, ray);
-  double p[3];
-  this->Rays->Unproject(i + 0.5, j + 0.5, z, p);
-  const double q[3] = { p[0] - ray.O[0], p[1] - ray.O[1], p[2] - ray.O[2] };
-  return Dot(q, ray.D);
+  return this->Rays->DistanceOfDepth(i + 0.5, j + 0.5, z);
 }
 
 inline void CellWalkRayCaster::ProjectPoint(const Ray& ray, std::int32_t id, Vertex& v) const
@@ -919,14 +855,7 @@ void CellWalkRayCaster::Walk(const Ray& ray, RayCastStats& stats, std::vector<En
       entries.push_back(Entry{ t, s, bf.Tet, bf.Face, sign });
     }
   };
-  for (std::int64_t k = this->BinStart[ray.Bin]; k < this->BinStart[ray.Bin + 1]; ++k)
-  {
-    test(this->BinFaces[static_cast<std::size_t>(k)]);
-  }
-  for (std::int64_t f : this->EveryBinFaces)
-  {
-    test(f);
-  }
+  this->Bins.ForFaces(ray.Bin, test);
   std::sort(
     entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
 
@@ -1176,8 +1105,6 @@ std::size_t CellWalkRayCaster::GetMemoryBytes() const
     (this->OwnIds.capacity() + this->JoinedIds.capacity() + this->AdjacentTets.capacity()) *
     sizeof(std::int64_t) +
     this->Gradients.capacity() * sizeof(double) +
-    this->BoundaryFaces.capacity() * sizeof(BoundaryFace) +
-    (this->BinStart.capacity() + this->BinFaces.capacity() + this->EveryBinFaces.capacity()) *
-    sizeof(std::int64_t);
+    this->BoundaryFaces.capacity() * sizeof(BoundaryFace) + this->Bins.GetMemoryBytes();
 }
 }

@@ -35,6 +35,7 @@
 #include "uvrRayBlend.h"
 #include "uvrRayIntegration.h"
 #include "uvrSampleView.h"
+#include "uvrScreenBins.h"
 #include "uvrShading.h"
 #include "uvrTetMesh.h"
 #include "uvrTransferFunction.h"
@@ -222,13 +223,8 @@ private:
   int Height = 0;
   std::optional<PixelRays> Rays;
   double Right[3] = { 1, 0,
-    0 }; ///< the view's horizontal direction: the rays' frames start from it
-  int BinSize = 8;
-  int BinsX = 0;
-  int BinsY = 0;
-  std::vector<std::int64_t> BinStart;      ///< CSR over bins into BinFaces
-  std::vector<std::int64_t> BinFaces;      ///< indices into BoundaryFaces
-  std::vector<std::int64_t> EveryBinFaces; ///< faces cut by the eye plane: tested by every ray
+    0 };           ///< the view's horizontal direction: the rays' frames start from it
+  ScreenBins Bins; ///< the boundary faces by pixel footprint
 };
 }
 

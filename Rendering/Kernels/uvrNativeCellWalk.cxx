@@ -625,9 +625,7 @@ void NativeCellWalk::UpdateVisibility()
 bool NativeCellWalk::SetView(const SampleView& view)
 {
   this->Width = this->Height = 0;
-  this->BinStart.clear();
-  this->BinFaces.clear();
-  this->EveryBinFaces.clear();
+  this->Bins.Clear();
   this->Rays.reset();
   if (view.Width <= 0 || view.Height <= 0)
   {
@@ -645,9 +643,8 @@ bool NativeCellWalk::SetView(const SampleView& view)
   this->Width = width;
   this->Height = height;
   const std::size_t nFaces = this->BoundaryFaces.size();
-  std::vector<PixelBox> boxes(nFaces);
-  double sideSum = 0.0;
-  std::int64_t sideCount = 0;
+  std::vector<PixelBox> boxes(nFaces); // X0 > X1 marks "not binned"
+  std::vector<std::int64_t> unbounded;
   for (std::size_t f = 0; f < nFaces; ++f)
   {
     const std::int64_t slot = this->BoundaryFaces[f];
@@ -670,7 +667,7 @@ bool NativeCellWalk::SetView(const SampleView& view)
     PixelBox& box = boxes[f];
     if (!bounded)
     {
-      this->EveryBinFaces.push_back(static_cast<std::int64_t>(f));
+      unbounded.push_back(static_cast<std::int64_t>(f));
       continue;
     }
     // Pixel i's centre is i + 0.5; a patch lies in the hull of its corners.
@@ -685,69 +682,15 @@ bool NativeCellWalk::SetView(const SampleView& view)
     box.X1 = static_cast<int>(std::min<double>(width - 1, bx1));
     box.Y0 = static_cast<int>(std::max(0.0, by0));
     box.Y1 = static_cast<int>(std::min<double>(height - 1, by1));
-    sideSum += 0.5 * (box.X1 - box.X0 + box.Y1 - box.Y0 + 2);
-    ++sideCount;
   }
-  const double meanSide = sideCount ? sideSum / sideCount : 1.0;
-  this->BinSize = std::max(1, std::min(16, static_cast<int>(meanSide)));
-  this->BinsX = (width + this->BinSize - 1) / this->BinSize;
-  this->BinsY = (height + this->BinSize - 1) / this->BinSize;
-  const std::size_t nBins = static_cast<std::size_t>(this->BinsX) * this->BinsY;
-  this->BinStart.assign(nBins + 1, 0);
-  for (int pass = 0; pass < 2; ++pass)
-  {
-    std::vector<std::int64_t> cursor;
-    if (pass == 1)
-    {
-      for (std::size_t b = 0; b < nBins; ++b)
-      {
-        this->BinStart[b + 1] += this->BinStart[b];
-      }
-      this->BinFaces.resize(static_cast<std::size_t>(this->BinStart[nBins]));
-      cursor.assign(this->BinStart.begin(), this->BinStart.end() - 1);
-    }
-    for (std::size_t f = 0; f < nFaces; ++f)
-    {
-      const PixelBox& box = boxes[f];
-      if (box.X0 > box.X1)
-      {
-        continue;
-      }
-      for (int by = box.Y0 / this->BinSize; by <= box.Y1 / this->BinSize; ++by)
-      {
-        for (int bx = box.X0 / this->BinSize; bx <= box.X1 / this->BinSize; ++bx)
-        {
-          const std::size_t bin = static_cast<std::size_t>(by) * this->BinsX + bx;
-          if (pass == 0)
-          {
-            ++this->BinStart[bin + 1];
-          }
-          else
-          {
-            this->BinFaces[static_cast<std::size_t>(cursor[bin]++)] = static_cast<std::int64_t>(f);
-          }
-        }
-      }
-    }
-  }
+  this->Bins.Build(width, height, boxes, std::move(unbounded));
   return true;
 }
 
 void NativeCellWalk::MakeRay(int i, int j, WalkRay& ray) const
 {
-  double farPoint[3];
-  this->Rays->Segment(i + 0.5, j + 0.5, ray.O, farPoint);
-  for (int k = 0; k < 3; ++k)
-  {
-    ray.D[k] = farPoint[k] - ray.O[k];
-  }
-  const double length = std::sqrt(Dot(ray.D, ray.D));
-  for (double& c : ray.D)
-  {
-    c /= length;
-  }
+  this->Rays->UnitRay(i + 0.5, j + 0.5, ray.O, ray.D, ray.TFar);
   ray.TNear = 0.0;
-  ray.TFar = length;
   if (this->FarLimits)
   {
     const double limit = this->FarLimits[static_cast<std::size_t>(j) * this->Width + i];
@@ -756,7 +699,7 @@ void NativeCellWalk::MakeRay(int i, int j, WalkRay& ray) const
       ray.TFar = limit;
     }
   }
-  ray.Bin = static_cast<std::size_t>(j / this->BinSize) * this->BinsX + i / this->BinSize;
+  ray.Bin = this->Bins.BinOf(i, j);
   // E1 orthogonal to D, from the axis D is least along.
   int axis = 0;
   for (int k = 1; k < 3; ++k)
@@ -783,16 +726,7 @@ double NativeCellWalk::DistanceOfDepth(int i, int j, double z) const
   {
     return 0.0;
   }
-  double nearPoint[3], farPoint[3], p[3];
-  this->Rays->Segment(i + 0.5, j + 0.5, nearPoint, farPoint);
-  this->Rays->Unproject(i + 0.5, j + 0.5, z, p);
-  double d[3], q[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    d[k] = farPoint[k] - nearPoint[k];
-    q[k] = p[k] - nearPoint[k];
-  }
-  return Dot(q, d) / std::sqrt(Dot(d, d));
+  return this->Rays->DistanceOfDepth(i + 0.5, j + 0.5, z);
 }
 
 void NativeCellWalk::ProjectCorner(
@@ -1307,14 +1241,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       }
     }
   };
-  for (std::int64_t k = this->BinStart[ray.Bin]; k < this->BinStart[ray.Bin + 1]; ++k)
-  {
-    test(this->BinFaces[static_cast<std::size_t>(k)]);
-  }
-  for (std::int64_t f : this->EveryBinFaces)
-  {
-    test(f);
-  }
+  this->Bins.ForFaces(ray.Bin, test);
   std::sort(
     entries.begin(), entries.end(), [](const Hit& a, const Hit& b) { return a.At.T < b.At.T; });
 
@@ -1514,8 +1441,6 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
     this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) + this->Visible.capacity() +
-    (this->BoundaryFaces.capacity() + this->BinStart.capacity() + this->BinFaces.capacity() +
-      this->EveryBinFaces.capacity()) *
-    sizeof(std::int64_t);
+    this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->Bins.GetMemoryBytes();
 }
 }

@@ -40,6 +40,7 @@
 #include "uvrRayBlend.h"
 #include "uvrRayIntegration.h"
 #include "uvrSampleView.h"
+#include "uvrScreenBins.h"
 #include "uvrTransferFunction.h"
 
 #include <array>
@@ -240,12 +241,7 @@ private:
   std::optional<PixelRays> Rays;
   int Width = 0;
   int Height = 0;
-  int BinSize = 8;
-  int BinsX = 0;
-  int BinsY = 0;
-  std::vector<std::int64_t> BinStart;
-  std::vector<std::int64_t> BinFaces;      ///< indices into BoundaryFaces
-  std::vector<std::int64_t> EveryBinFaces; ///< faces reaching behind the eye
+  ScreenBins Bins; ///< the boundary faces by pixel footprint
 };
 }
 

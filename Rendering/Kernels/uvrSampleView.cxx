@@ -129,6 +129,32 @@ void PixelRays::Segment(double x, double y, double nearPoint[3], double farPoint
   this->Unproject(x, y, 1.0, farPoint);
 }
 
+void PixelRays::UnitRay(
+  double x, double y, double origin[3], double direction[3], double& length) const
+{
+  double farPoint[3];
+  this->Segment(x, y, origin, farPoint);
+  for (int k = 0; k < 3; ++k)
+  {
+    direction[k] = farPoint[k] - origin[k];
+  }
+  length = std::sqrt(
+    direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  for (int k = 0; k < 3; ++k)
+  {
+    direction[k] /= length;
+  }
+}
+
+double PixelRays::DistanceOfDepth(double x, double y, double z) const
+{
+  double origin[3], direction[3], length, p[3];
+  this->UnitRay(x, y, origin, direction, length);
+  this->Unproject(x, y, z, p);
+  return (p[0] - origin[0]) * direction[0] + (p[1] - origin[1]) * direction[1] +
+    (p[2] - origin[2]) * direction[2];
+}
+
 Footprint PixelRays::TriangleFootprint(const double* const corners[3], PixelBox& box) const
 {
   const double* m = this->Samples.ModelToNDC;

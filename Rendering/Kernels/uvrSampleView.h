@@ -62,6 +62,11 @@ public:
   /// The points where the line of pixel coordinates (x, y) meets the near (NDC z = -1) and far
   /// (z = +1) planes.
   void Segment(double x, double y, double nearPoint[3], double farPoint[3]) const;
+  /// The line of pixel coordinates (x, y) as the walks take it: from the near plane (origin) along
+  /// the unit direction, `length` to the far plane.
+  void UnitRay(double x, double y, double origin[3], double direction[3], double& length) const;
+  /// The distance along that line from the near plane to NDC depth z (a depth buffer's far limit).
+  double DistanceOfDepth(double x, double y, double z) const;
   /// The point of pixel coordinates (x, y) at NDC depth z.
   void Unproject(double x, double y, double z, double point[3]) const;
   /// Pixel coordinates of a model point; false when it lies on or behind the eye plane.

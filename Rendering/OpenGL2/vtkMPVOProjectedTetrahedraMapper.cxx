@@ -164,38 +164,53 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateInput(vtkVolumeProperty* property)
     vtkWarningMacro(<< input.GetWarnings());
   }
 
+  bool cellScalars = false;
+  int component = 0;
+  vtkDataArray* scalars =
+    this->SelectScalars(input.GetTetrahedra(), property, cellScalars, component);
+  if (!scalars)
+  {
+    return false;
+  }
+  if (!input.UpdateScalars(scalars, cellScalars, component))
+  {
+    vtkErrorMacro(<< input.GetError());
+    return false;
+  }
+  return true;
+}
+
+vtkDataArray* vtkMPVOProjectedTetrahedraMapper::SelectScalars(
+  vtkDataSet* data, vtkVolumeProperty* property, bool& cellScalars, int& component)
+{
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input.GetTetrahedra(), this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    data, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
     vtkErrorMacro("No scalars to render: the input has no scalars"
       << (this->ArrayName ? std::string(" and no array named '") + this->ArrayName + "'"
                           : std::string())
       << ".");
-    return false;
+    return nullptr;
   }
   if (cellFlag == 2)
   {
     vtkErrorMacro("The scalars '" << (scalars->GetName() ? scalars->GetName() : "")
                                   << "' are field data; this mapper needs point or cell data.");
-    return false;
+    return nullptr;
   }
-  const int component = uvr::EffectiveComponent(this->ScalarComponent, property);
+  component = uvr::EffectiveComponent(this->ScalarComponent, property);
   this->LastScalarComponent = component;
   if (component >= scalars->GetNumberOfComponents())
   {
     vtkErrorMacro("Component " << component << " does not exist: the array '"
                                << (scalars->GetName() ? scalars->GetName() : "") << "' has "
                                << scalars->GetNumberOfComponents() << " components.");
-    return false;
+    return nullptr;
   }
-  if (!input.UpdateScalars(scalars, cellFlag == 1, component))
-  {
-    vtkErrorMacro(<< input.GetError());
-    return false;
-  }
-  return true;
+  cellScalars = cellFlag == 1;
+  return scalars;
 }
 
 bool vtkMPVOProjectedTetrahedraMapper::UpdateNativeInput(
@@ -204,29 +219,14 @@ bool vtkMPVOProjectedTetrahedraMapper::UpdateNativeInput(
   Internals& impl = *this->Impl;
   this->AdjacencyBuildTime = 0.0;
   this->SplitTime = 0.0;
-  int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
-    grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-  if (!scalars || cellFlag == 2)
+  vtkDataArray* scalars =
+    this->SelectScalars(grid, property, impl.NativeCellScalars, impl.NativeComponent);
+  if (!scalars)
   {
-    vtkErrorMacro("No point or cell scalars to render"
-      << (this->ArrayName ? std::string(" named '") + this->ArrayName + "'" : std::string())
-      << ".");
-    return false;
-  }
-  const int component = uvr::EffectiveComponent(this->ScalarComponent, property);
-  this->LastScalarComponent = component;
-  if (component >= scalars->GetNumberOfComponents())
-  {
-    vtkErrorMacro("Component " << component << " does not exist: the array '"
-                               << (scalars->GetName() ? scalars->GetName() : "") << "' has "
-                               << scalars->GetNumberOfComponents() << " components.");
     return false;
   }
   impl.NativeScalars = scalars;
-  impl.NativeCellScalars = cellFlag == 1;
-  impl.NativeComponent = component;
-  uvr::FiniteScalarRange(scalars, component, impl.NativeRange);
+  uvr::FiniteScalarRange(scalars, impl.NativeComponent, impl.NativeRange);
   return true;
 }
 

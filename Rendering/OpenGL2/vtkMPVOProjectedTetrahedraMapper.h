@@ -70,6 +70,7 @@
 
 #include <memory>
 
+class vtkDataSet;
 class vtkTextureObject;
 class vtkVolumeProperty;
 class vtkUnstructuredGrid;
@@ -257,9 +258,7 @@ public:
   ///@}
 
   ///@{
-  /// The CPU backend's native walk: off by default, so that voxels, hexahedra, wedges and pyramids
-  /// are walked as they are; on splits them into tetrahedra (the piecewise-linear field), for
-  /// comparison. NativeTolerance as vtkCellWalkRayCaster's (default 1e-3).
+  /// SplitCells and NativeTolerance of the CPU backend: see vtkCellWalkRayCaster.
   vtkSetMacro(SplitCells, bool);
   vtkGetMacro(SplitCells, bool);
   vtkBooleanMacro(SplitCells, bool);
@@ -298,6 +297,10 @@ protected:
   /// The input's tetrahedra (split when needed) and the selected scalars; false, with an error
   /// message, on unusable input.
   bool UpdateInput(vtkVolumeProperty* property);
+  /// The scalars to render of `data` (ScalarMode, array, component): nullptr, with the error
+  /// reported, when there are none or the component does not exist.
+  vtkDataArray* SelectScalars(
+    vtkDataSet* data, vtkVolumeProperty* property, bool& cellScalars, int& component);
   /// UpdateInput for the native walk: the scalars of the input itself, no split.
   bool UpdateNativeInput(vtkUnstructuredGrid* grid, vtkVolumeProperty* property);
   /// OPENGL or CPU for this frame (needs the current context).

@@ -32,7 +32,7 @@ import uvrtesting as T
 import uvr
 from uvr import data, scene
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkObject, vtkPoints
+from vtkmodules.vtkCommonCore import vtkObject
 from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.util.vtkConstants import VTK_HEXAHEDRON, VTK_TRIANGLE
@@ -50,18 +50,7 @@ def unstructured(dataset):
 
 
 def grid_of(points, cells, field):
-    """An unstructured grid of (type, ids) cells over points, with the point array 'field'."""
-    grid = vtkUnstructuredGrid()
-    pts = vtkPoints()
-    pts.SetData(numpy_to_vtk(np.asarray(points, dtype=float), deep=1))
-    grid.SetPoints(pts)
-    grid.Allocate(len(cells))
-    for cell_type, ids in cells:
-        grid.InsertNextCell(cell_type, len(ids), list(ids))
-    array = numpy_to_vtk(np.asarray(field, dtype=float), deep=1)
-    array.SetName("field")
-    grid.GetPointData().SetScalars(array)
-    return grid
+    return scene.grid_of(points, cells, field)
 
 
 def lattice(n):

@@ -62,6 +62,17 @@ def new_values(grid, name, association, scale, offset, in_place):
         attributes.AddArray(target)
 
 
+def cell_data_wavelet():
+    """The 14^3 wavelet's voxels with the cell array 'cellvalue'."""
+    grid = scene.wavelet(14, tetrahedralize=False)
+    values = vtkFloatArray()
+    values.SetName("cellvalue")
+    for c in range(grid.GetNumberOfCells()):
+        values.InsertNextValue(float(c % 97))
+    grid.GetCellData().AddArray(values)
+    return grid
+
+
 class TestTimeSteps(T.TestCase):
     def run_steps(self, grid, name, association, label, expect_kept_split=True):
         prop = scene.standard_property(grid, name=name)
@@ -102,24 +113,12 @@ class TestTimeSteps(T.TestCase):
         SPLIT[0] = False
         try:
             self.run_steps(scene.wavelet(14, tetrahedralize=False), "RTData", "point", "native, point data")
-            grid = scene.wavelet(14, tetrahedralize=False)
-            values = vtkFloatArray()
-            values.SetName("cellvalue")
-            for c in range(grid.GetNumberOfCells()):
-                values.InsertNextValue(float(c % 97))
-            grid.GetCellData().AddArray(values)
-            self.run_steps(grid, "cellvalue", "cell", "native, cell data")
+            self.run_steps(cell_data_wavelet(), "cellvalue", "cell", "native, cell data")
         finally:
             SPLIT[0] = True
 
     def test_cell_scalars(self):
-        grid = scene.wavelet(14, tetrahedralize=False)
-        values = vtkFloatArray()
-        values.SetName("cellvalue")
-        for c in range(grid.GetNumberOfCells()):
-            values.InsertNextValue(float(c % 97))
-        grid.GetCellData().AddArray(values)
-        self.run_steps(grid, "cellvalue", "cell", "hexahedra, cell data")
+        self.run_steps(cell_data_wavelet(), "cellvalue", "cell", "hexahedra, cell data")
 
     def test_moved_points_split_again(self):
         grid = scene.wavelet(10, tetrahedralize=False)
