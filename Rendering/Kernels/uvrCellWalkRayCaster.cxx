@@ -538,16 +538,7 @@ bool CellWalkRayCaster::SetView(const SampleView& view)
   this->Width = 0;
   this->Height = 0;
   this->Bins.Clear();
-  this->Rays.reset();
-  if (view.Width <= 0 || view.Height <= 0)
-  {
-    return false;
-  }
-  try
-  {
-    this->Rays.emplace(view);
-  }
-  catch (const std::invalid_argument&)
+  if (!PixelRays::Make(view, this->Rays))
   {
     return false;
   }

@@ -624,18 +624,10 @@ void NativeCellWalk::UpdateVisibility()
 
 bool NativeCellWalk::SetView(const SampleView& view)
 {
-  this->Width = this->Height = 0;
+  this->Width = 0;
+  this->Height = 0;
   this->Bins.Clear();
-  this->Rays.reset();
-  if (view.Width <= 0 || view.Height <= 0)
-  {
-    return false;
-  }
-  try
-  {
-    this->Rays.emplace(view);
-  }
-  catch (const std::invalid_argument&)
+  if (!PixelRays::Make(view, this->Rays))
   {
     return false;
   }

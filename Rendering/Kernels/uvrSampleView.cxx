@@ -129,6 +129,24 @@ void PixelRays::Segment(double x, double y, double nearPoint[3], double farPoint
   this->Unproject(x, y, 1.0, farPoint);
 }
 
+bool PixelRays::Make(const SampleView& view, std::optional<PixelRays>& rays)
+{
+  rays.reset();
+  if (view.Width <= 0 || view.Height <= 0)
+  {
+    return false;
+  }
+  try
+  {
+    rays.emplace(view);
+  }
+  catch (const std::invalid_argument&)
+  {
+    return false;
+  }
+  return true;
+}
+
 void PixelRays::UnitRay(
   double x, double y, double origin[3], double direction[3], double& length) const
 {

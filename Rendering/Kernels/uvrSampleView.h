@@ -7,6 +7,8 @@
 #ifndef uvrSampleView_h
 #define uvrSampleView_h
 
+#include <optional>
+
 namespace uvr
 {
 /// ModelToNDC maps model coordinates to normalized device coordinates: row-major, column
@@ -76,6 +78,9 @@ public:
   /// the rounding of the projection, clipped to the grid. The exact ray test then decides.
   Footprint TriangleFootprint(const double* const corners[3], PixelBox& box) const;
   const SampleView& View() const { return this->Samples; }
+  /// The rays of the view into `rays`; false (and `rays` empty) for an empty grid or a view the
+  /// constructor refuses.
+  static bool Make(const SampleView& view, std::optional<PixelRays>& rays);
 
 private:
   SampleView Samples;
