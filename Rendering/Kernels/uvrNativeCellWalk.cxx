@@ -585,6 +585,7 @@ void NativeCellWalk::UpdateVisibility()
   // combinations of the corners inside the cell).
   const std::size_t nCells = this->Types.size();
   this->Visible.assign(nCells, 0);
+  this->CellRanges.assign(nCells, 0.0f);
   const bool cellScalars = !this->CellScalarValues.empty();
   if (!cellScalars && this->PointScalars.size() != this->Points.size() / 3)
   {
@@ -616,6 +617,7 @@ void NativeCellWalk::UpdateVisibility()
     }
     lo = std::min(lo, cLo);
     hi = std::max(hi, cHi);
+    this->CellRanges[c] = static_cast<float>(cHi - cLo);
     this->Visible[c] = this->TF.GetNumberOfNodes() > 0 && HasOpacity(this->TF, cLo, cHi) ? 1 : 2;
   }
   // 1: integrated in every mode; 2: finite but transparent (skipped when compositing).
@@ -1125,11 +1127,13 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   }
   const double s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
   const double s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
-  if (type == NativeCellType::Tetra)
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  // The interpolant and any chord lie within the corners' range: a cell whose range is within
+  // the tolerance needs no samples.
+  if (type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance)
   {
     return sink.Add(s0, s1, t1 - t0);
   }
-  const double tolerance = this->Tolerance * this->ScalarSpan;
   // Pieces split in thirds, front first (the order compositing needs), depth at most 6.
   struct Piece
   {
@@ -1433,6 +1437,7 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
     this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) + this->Visible.capacity() +
+    this->CellRanges.capacity() * sizeof(float) +
     this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->Bins.GetMemoryBytes();
 }
 }

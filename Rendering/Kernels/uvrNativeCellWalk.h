@@ -224,6 +224,7 @@ private:
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
   std::vector<unsigned char> Visible;      ///< per cell: some opacity over its scalar range
+  std::vector<float> CellRanges;           ///< per cell: the spread of its corners' scalars
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;

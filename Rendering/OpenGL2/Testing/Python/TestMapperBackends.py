@@ -8,8 +8,10 @@ caster, composited as a texture) and AUTO.
    50 dB against the marched reference, over the covered pixels.
 3. A volume matrix (rotation, translation, non-uniform scale) on SPX: both backends against the
    reference of the mesh transformed by the same matrix, 50 dB.
-4. Hexahedra given to the mapper as they are (hexa.vtk, not split): the mapper splits them with
-   vtkCrackFreeTetrahedralize itself; both backends against the reference of the split, 50 dB.
+4. Hexahedra given to the mapper as they are (hexa.vtk, not split): with SplitCells the mapper
+   splits them with vtkCrackFreeTetrahedralize itself (the OpenGL backend always does); both
+   backends against the reference of the split, 50 dB; without, the CPU backend walks them as they
+   are, against the reference of the hexahedra, 50 dB.
 5. The camera inside a 20^3 wavelet (60 degree view angle, near plane 0.5, two-point and
    five-point opacity): both backends against the marched reference (rays start at the near
    plane), 40 dB. The scene can fail a mapper that culls: the reference of the mesh without the
@@ -164,7 +166,7 @@ class TestMapperBackends(T.TestCase):
             T.check(value >= BAR, "SPX with a volume matrix, %s: %.1f dB >= %.0f" % (variant, value, BAR))
 
     def test_hexahedra_split_by_mapper(self):
-        # 4. Non-tetrahedral input, split by the mapper.
+        # 4. Non-tetrahedral input, split by the mapper (SplitCells; the OpenGL backend always splits).
         hexahedra = data.read(T.data("hexa.vtk"))
         T.check(hexahedra.GetCellType(0) == 12, "hexa.vtk's cells are hexahedra (type %d)" % hexahedra.GetCellType(0))
         hex_name, hex_association = data.pick_array(hexahedra)
@@ -174,6 +176,7 @@ class TestMapperBackends(T.TestCase):
         reference = scene.reference(tets, hex_prop, hex_camera, array=hex_name)
         for variant in VARIANTS:
             mapper = make(variant)
+            mapper.SplitCellsOn()  # the CPU backend's split path too (by default it walks them as they are)
             window = scene.Window(hexahedra, mapper, hex_prop, array=hex_name, association=hex_association)
             window.render(hex_camera)
             image = window.image()
@@ -181,6 +184,16 @@ class TestMapperBackends(T.TestCase):
             value = scene.psnr(reference, image)
             T.figure("hexa.vtk as hexahedra, %s: PSNR (dB)" % variant, value)
             T.check(value >= BAR, "hexa.vtk as hexahedra, %s: %.1f dB >= %.0f" % (variant, value, BAR))
+        # Without SplitCells the CPU backend walks the hexahedra themselves: the native field's reference.
+        native_reference = scene.reference(hexahedra, hex_prop, hex_camera, array=hex_name)
+        mapper = M()
+        mapper.SetBackendToCPU()
+        window = scene.Window(hexahedra, mapper, hex_prop, array=hex_name, association=hex_association)
+        window.render(hex_camera)
+        value = scene.psnr(native_reference, window.image())
+        window.close()
+        T.check(mapper.GetLastRenderNative() and value >= BAR,
+                "hexa.vtk as hexahedra, CPU backend, native: %.1f dB >= %.0f" % (value, BAR))
 
     def test_camera_inside(self):
         # 5. The camera inside the volume.

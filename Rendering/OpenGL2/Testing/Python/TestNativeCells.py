@@ -13,7 +13,8 @@ has; case 1 checks it is not the split's field.
    seams), a mixed mesh (a layer each of tetrahedra, wedges, hexahedra and pyramids about cube
    centres, with unmatched triangle-quadrilateral interfaces), and the stress corpus (a pole of
    collapsed cells, aspect ratio 1000, offsets of 1e6, scales of 1e-6 and 1e-9, glued blocks, an
-   O-grid seam): 50 dB against the reference, the native walk used, no dead ends; and the blend
+   O-grid seam): 50 dB against the reference, the native walk used, no dead ends; the camera inside
+   the wavelet's hexahedra (two opacities), 50 dB; and the blend
    modes MIP and average on Blunt Fin, the mixed mesh and the voxels. (Combustor's MIP is not
    among them: the reference's samples miss its maxima, 36.5 dB at 1000 steps a diagonal, 47.9 dB
    at 4000, converging on the walk's picture, which the split walk's matches to 56 dB.)
@@ -154,6 +155,26 @@ class TestNativeCells(T.TestCase):
                 value = scene.psnr(reference, image)
                 T.figure("%s: native walk against the reference (dB)" % view, value)
                 T.check(value >= BAR, "%s: %.1f dB >= %.0f" % (view, value, BAR))
+
+    def test_camera_inside(self):
+        # The eye inside the hexahedra (as TestMapperBackends' case 5): rays start at the near plane
+        # in the cell that holds it, found by walking the line from its boundary entry behind the eye.
+        from vtkmodules.vtkRenderingCore import vtkCamera
+        grid, name = with_scalars(scene.hexahedra(scene.wavelet(20, tetrahedralize=False)))
+        camera = vtkCamera()
+        camera.SetPosition(3.0, -2.0, 1.5)
+        camera.SetFocalPoint(-6.0, 5.0, -2.0)
+        camera.SetViewUp(0.0, 0.0, 1.0)
+        camera.SetViewAngle(60.0)
+        camera.SetClippingRange(0.5, 60.0)
+        for opacity in ("two-point", "five-point"):
+            prop = scene.standard_property(grid, opacity, name=name)
+            reference = scene.reference(grid, prop, camera, array=name)
+            image, caster = caster_image(grid, prop, camera, name=name)
+            value = scene.psnr(reference, image)
+            T.figure("camera inside the hexahedra, %s (dB)" % opacity, value)
+            T.check(caster.GetLastRenderNative() and caster.GetNumberOfDeadEnds() == 0 and value >= BAR,
+                    "camera inside the hexahedra, %s: native, %.1f dB >= %.0f" % (opacity, value, BAR))
 
     def test_blend_modes(self):
         for label, grid in (("Blunt Fin", unstructured(data.read(T.data("bluntfinxyz.bin"), keep_structured=True))),
