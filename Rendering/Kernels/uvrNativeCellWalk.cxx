@@ -1281,11 +1281,21 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       double touchGap = std::numeric_limits<double>::infinity();
       FaceHit touch = in;
       int touchFace = -1;
-      for (int f = 0; f < table.Count; ++f)
+      // A convex cell (an affine one: planar faces) is left through the first face crossed
+      // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is tried
+      // first and the search stops there when the ray crosses it.
+      const bool convex = this->Affine[c] != 0;
+      const bool opposed = table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
+      for (int q = 0; q < table.Count; ++q)
       {
+        const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
         if (f == face)
         {
           continue;
+        }
+        if (convex && bestFace >= 0)
+        {
+          break;
         }
         FaceHit hits[2];
         const int n = this->IntersectFace(projection, cell, f, hits);
