@@ -1098,6 +1098,111 @@ struct NativeBlendSink
 };
 }
 
+bool NativeCellWalk::SegmentCubic(
+  std::int64_t cell, const double r0[3], const double r1[3], double cubic[4]) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const NativeCellType type = this->Types[c];
+  double v[8];
+  const int n = NativeCellSize(type);
+  for (int k = 0; k < n; ++k)
+  {
+    v[k] = this->PointScalars[static_cast<std::size_t>(this->CellPoints[c][k])];
+  }
+  // The interpolant as c0 + c1 r + c2 s + c3 t + c4 rs + c5 rt + c6 st + c7 rst.
+  double k[8];
+  if (type == NativeCellType::Hexahedron)
+  {
+    k[0] = v[0];
+    k[1] = v[1] - v[0];
+    k[2] = v[3] - v[0];
+    k[3] = v[4] - v[0];
+    k[4] = v[0] - v[1] + v[2] - v[3];
+    k[5] = v[0] - v[1] + v[5] - v[4];
+    k[6] = v[0] - v[3] + v[7] - v[4];
+    k[7] = -v[0] + v[1] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
+  }
+  else
+  {
+    k[0] = v[0];
+    k[1] = v[1] - v[0];
+    k[2] = v[2] - v[0];
+    k[3] = v[3] - v[0];
+    k[4] = 0.0;
+    k[5] = v[4] - v[3] - v[1] + v[0];
+    k[6] = v[5] - v[3] - v[2] + v[0];
+    k[7] = 0.0;
+  }
+  // r = a + b x along the segment.
+  const double a0 = r0[0], a1 = r0[1], a2 = r0[2];
+  const double b0 = r1[0] - r0[0], b1 = r1[1] - r0[1], b2 = r1[2] - r0[2];
+  const double rs[3] = { a0 * a1, a0 * b1 + b0 * a1, b0 * b1 };
+  const double rt[3] = { a0 * a2, a0 * b2 + b0 * a2, b0 * b2 };
+  const double st[3] = { a1 * a2, a1 * b2 + b1 * a2, b1 * b2 };
+  cubic[0] = k[0] + k[1] * a0 + k[2] * a1 + k[3] * a2 + k[4] * rs[0] + k[5] * rt[0] + k[6] * st[0] +
+    k[7] * rs[0] * a2;
+  cubic[1] = k[1] * b0 + k[2] * b1 + k[3] * b2 + k[4] * rs[1] + k[5] * rt[1] + k[6] * st[1] +
+    k[7] * (rs[0] * b2 + rs[1] * a2);
+  cubic[2] = k[4] * rs[2] + k[5] * rt[2] + k[6] * st[2] + k[7] * (rs[1] * b2 + rs[2] * a2);
+  cubic[3] = k[7] * rs[2] * b2;
+  return std::isfinite(cubic[0] + cubic[1] + cubic[2] + cubic[3]);
+}
+
+template <class Sink>
+bool NativeCellWalk::IntegrateCubic(const double cubic[4], double t0, double t1, Sink& sink) const
+{
+  auto at = [cubic](double x) { return cubic[0] + x * (cubic[1] + x * (cubic[2] + x * cubic[3])); };
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  const double length = t1 - t0;
+  // Pieces [x0, x1] of the segment, split in thirds, front first; the test is exact: the piece is
+  // a cubic.
+  struct Piece
+  {
+    double X0, X1;
+    int Depth;
+  };
+  Piece stack[16];
+  int top = 0;
+  stack[top++] = Piece{ 0.0, 1.0, 0 };
+  while (top > 0)
+  {
+    const Piece piece = stack[--top];
+    const double w = piece.X1 - piece.X0;
+    const double xs[4] = { piece.X0, piece.X0 + w / 3.0, piece.X0 + 2.0 * w / 3.0, piece.X1 };
+    double ss[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      ss[k] = at(xs[k]);
+    }
+    const double e1 = ss[1] - (ss[0] + (ss[3] - ss[0]) / 3.0);
+    const double e2 = ss[2] - (ss[0] + 2.0 * (ss[3] - ss[0]) / 3.0);
+    if (CubicChordDeviation(e1, e2) <= tolerance || piece.Depth >= 6)
+    {
+      if (piece.Depth >= 6 && CubicChordDeviation(e1, e2) > tolerance)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          if (sink.Add(ss[k], ss[k + 1], length * (xs[k + 1] - xs[k])))
+          {
+            return true;
+          }
+        }
+        continue;
+      }
+      if (sink.Add(ss[0], ss[3], length * w))
+      {
+        return true;
+      }
+      continue;
+    }
+    for (int k = 2; k >= 0; --k)
+    {
+      stack[top++] = Piece{ xs[k], xs[k + 1], piece.Depth + 1 };
+    }
+  }
+  return false;
+}
+
 template <class Sink>
 bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
   const SegmentEnd& back, Sink& sink) const
@@ -1114,11 +1219,22 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     return sink.Add(s, s, t1 - t0);
   }
   const NativeCellType type = this->Types[c];
+  const bool affine = this->Affine[c] != 0;
+  // An affine hexahedron or wedge whose ends lie on its faces: the scalar along the segment is a
+  // cubic in the fraction x of it, made once from the interpolant's coefficients, and every
+  // sample is that cubic's value.
+  double cubic[4];
+  const bool polynomial = affine && front.Exact && back.Exact &&
+    (type == NativeCellType::Hexahedron || type == NativeCellType::Wedge) &&
+    this->SegmentCubic(cell, front.R, back.R, cubic);
+  if (polynomial)
+  {
+    return this->IntegrateCubic(cubic, t0, t1, sink);
+  }
   CellSamples samples;
   this->PrepareSamples(cell, samples);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
-  const bool affine = this->Affine[c] != 0;
   if (!affine && type != NativeCellType::Tetra)
   {
     const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),

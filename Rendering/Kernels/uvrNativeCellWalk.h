@@ -209,6 +209,13 @@ private:
   /// As ScalarAt, from the gathered cell.
   double SampleScalar(
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
+  /// The scalar along the segment from parametric point r0 to r1 of an affine hexahedron or wedge,
+  /// as the cubic cubic[0] + cubic[1] x + ... in the fraction x; false when not finite.
+  bool SegmentCubic(
+    std::int64_t cell, const double r0[3], const double r1[3], double cubic[4]) const;
+  /// The segment from t0 to t1 along which the scalar is that cubic, as linear pieces.
+  template <class Sink>
+  bool IntegrateCubic(const double cubic[4], double t0, double t1, Sink& sink) const;
   /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
   bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
