@@ -28,9 +28,12 @@
 // Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each) and two
 // flags per cell, coordinates and scalar per point: about 75 bytes a cell and 32 a point.
 // Speed: per step the cell's corners are projected once onto the ray's frame, so that each face
-// test is two-dimensional (a box test rejects most); in a cell whose map is affine (voxels,
-// parallelepipeds) the parametric coordinates are linear along the ray and need no Newton step,
-// and the ends' ones come from the face crossings.
+// test is two-dimensional (a box test rejects most), and a convex (affine) cell is left by the
+// first face crossed beyond the entry; the ends' parametric coordinates come from the face
+// crossings; in an affine hexahedron or wedge the scalar along the segment is the cubic of the
+// interpolant's coefficients, tested and split without a sample; in other affine cells the
+// parametric coordinates are linear along the ray (no Newton step); in curved ones Newton's
+// method keeps the Jacobian of the segment's middle.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h
