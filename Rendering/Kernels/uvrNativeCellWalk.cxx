@@ -42,9 +42,14 @@ const FaceTable& Faces(NativeCellType type)
   }
 }
 
-// Parametric corners of the hexahedron, VTK's order.
-const int kHexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+// Parametric corners, VTK's, per type (voxels renumbered as hexahedra).
+const double kHexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
   { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+const double kTetraCorner[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+const double kWedgeCorner[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+  { 0, 1, 1 } };
+const double kPyramidCorner[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
+  { 0, 0, 1 } };
 
 // A face's global point ids in the canonical order: a triangle sorted, a quadrilateral from its
 // smallest id towards the smaller of that point's two neighbours; `local` gets the cell's own
@@ -84,17 +89,8 @@ int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int fa
   return 4;
 }
 
-// Parametric corners, VTK's, per type (voxels renumbered as hexahedra).
-const double kTetraCorner[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
-const double kWedgeCorner[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
-  { 0, 1, 1 } };
-const double kPyramidCorner[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
-  { 0, 0, 1 } };
-
 const double* Corner(NativeCellType type, int k)
 {
-  static const double hex[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
-    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
   switch (type)
   {
     case NativeCellType::Tetra:
@@ -104,7 +100,7 @@ const double* Corner(NativeCellType type, int k)
     case NativeCellType::Pyramid:
       return kPyramidCorner[k];
     default:
-      return hex[k];
+      return kHexCorner[k];
   }
 }
 
@@ -272,8 +268,8 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
         double f[3], df[3];
         for (int a = 0; a < 3; ++a)
         {
-          f[a] = kHexCorner[k][a] ? r[a] : 1.0 - r[a];
-          df[a] = kHexCorner[k][a] ? 1.0 : -1.0;
+          f[a] = kHexCorner[k][a] != 0.0 ? r[a] : 1.0 - r[a];
+          df[a] = kHexCorner[k][a] != 0.0 ? 1.0 : -1.0;
         }
         w[k] = f[0] * f[1] * f[2];
         if (d)
@@ -287,6 +283,56 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
   }
 }
 
+}
+
+namespace
+{
+// j[i][a] = d x_i / d r_a of the isoparametric map of the cell's n points at r.
+void Jacobian(NativeCellType type, const double* const* points, const double r[3], double j[3][3])
+{
+  const int n = NativeCellSize(type);
+  double w[8], d[24];
+  ShapeFunctions(type, r, w, d);
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      j[i][a] = 0.0;
+      for (int k = 0; k < n; ++k)
+      {
+        j[i][a] += d[a * n + k] * points[k][i];
+      }
+    }
+  }
+}
+
+// The inverse of j by its adjugate; false for a singular or non-finite j.
+bool Invert(const double j[3][3], double inverse[3][3])
+{
+  double adjugate[3][3];
+  adjugate[0][0] = j[1][1] * j[2][2] - j[1][2] * j[2][1];
+  adjugate[0][1] = j[0][2] * j[2][1] - j[0][1] * j[2][2];
+  adjugate[0][2] = j[0][1] * j[1][2] - j[0][2] * j[1][1];
+  adjugate[1][0] = j[1][2] * j[2][0] - j[1][0] * j[2][2];
+  adjugate[1][1] = j[0][0] * j[2][2] - j[0][2] * j[2][0];
+  adjugate[1][2] = j[0][2] * j[1][0] - j[0][0] * j[1][2];
+  adjugate[2][0] = j[1][0] * j[2][1] - j[1][1] * j[2][0];
+  adjugate[2][1] = j[0][1] * j[2][0] - j[0][0] * j[2][1];
+  adjugate[2][2] = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+  const double det = j[0][0] * adjugate[0][0] + j[0][1] * adjugate[1][0] + j[0][2] * adjugate[2][0];
+  if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+  {
+    return false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      inverse[a][b] = adjugate[a][b] / det;
+    }
+  }
+  return true;
+}
 }
 
 void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
@@ -312,7 +358,7 @@ bool NativeParametricCoordinates(
   // far below the walk's tolerance; the second term is the rounding of coordinates far from 0.
   const double tolerance =
     1e-11 * extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
-  double w[8], d[24];
+  double w[8];
   for (int iteration = 0; iteration < 20; ++iteration)
   {
     ShapeFunctions(type, r, w, nullptr);
@@ -328,41 +374,16 @@ bool NativeParametricCoordinates(
     {
       return true;
     }
-    ShapeFunctions(type, r, w, d);
-    double j[3][3] = {}; // j[i][a] = d x_i / d r_a
-    for (int k = 0; k < n; ++k)
-    {
-      for (int i = 0; i < 3; ++i)
-      {
-        for (int a = 0; a < 3; ++a)
-        {
-          j[i][a] += d[a * n + k] * points[k][i];
-        }
-      }
-    }
-    // Solve j delta = -f by Cramer's rule.
-    const double c0[3] = { j[1][1] * j[2][2] - j[1][2] * j[2][1],
-      j[1][2] * j[2][0] - j[1][0] * j[2][2], j[1][0] * j[2][1] - j[1][1] * j[2][0] };
-    const double det = j[0][0] * c0[0] + j[0][1] * c0[1] + j[0][2] * c0[2];
-    if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+    double j[3][3], inverse[3][3];
+    Jacobian(type, points, r, j);
+    if (!Invert(j, inverse))
     {
       return false;
     }
     double change = 0.0;
     for (int a = 0; a < 3; ++a)
     {
-      double m[3][3];
-      for (int i = 0; i < 3; ++i)
-      {
-        for (int b = 0; b < 3; ++b)
-        {
-          m[i][b] = b == a ? -f[i] : j[i][b];
-        }
-      }
-      const double delta = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                             m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) /
-        det;
+      const double delta = -(inverse[a][0] * f[0] + inverse[a][1] * f[1] + inverse[a][2] * f[2]);
       r[a] += delta;
       change = std::max(change, std::fabs(delta));
     }
@@ -534,6 +555,10 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     i = j;
   }
   std::sort(this->BoundaryFaces.begin(), this->BoundaryFaces.end());
+  // The old mesh's scalars do not fit this one: nothing is visible until SetPointScalars or
+  // SetCellScalars.
+  this->PointScalars.clear();
+  this->CellScalarValues.clear();
   this->UpdateVisibility();
   return std::string();
 }
@@ -982,41 +1007,9 @@ void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) con
 
 void NativeCellWalk::FixJacobian(CellSamples& samples, const double r[3]) const
 {
-  double w[8], d[24], j[3][3] = {};
-  ShapeFunctions(samples.Type, r, w, d);
-  for (int k = 0; k < samples.N; ++k)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      for (int a = 0; a < 3; ++a)
-      {
-        j[i][a] += d[a * samples.N + k] * samples.P[k][i];
-      }
-    }
-  }
-  double inverse[3][3];
-  inverse[0][0] = j[1][1] * j[2][2] - j[1][2] * j[2][1];
-  inverse[0][1] = j[0][2] * j[2][1] - j[0][1] * j[2][2];
-  inverse[0][2] = j[0][1] * j[1][2] - j[0][2] * j[1][1];
-  inverse[1][0] = j[1][2] * j[2][0] - j[1][0] * j[2][2];
-  inverse[1][1] = j[0][0] * j[2][2] - j[0][2] * j[2][0];
-  inverse[1][2] = j[0][2] * j[1][0] - j[0][0] * j[1][2];
-  inverse[2][0] = j[1][0] * j[2][1] - j[1][1] * j[2][0];
-  inverse[2][1] = j[0][1] * j[2][0] - j[0][0] * j[2][1];
-  inverse[2][2] = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-  const double det = j[0][0] * inverse[0][0] + j[0][1] * inverse[1][0] + j[0][2] * inverse[2][0];
-  if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
-  {
-    return;
-  }
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int b = 0; b < 3; ++b)
-    {
-      samples.Inverse[a][b] = inverse[a][b] / det;
-    }
-  }
-  samples.HasInverse = true;
+  double j[3][3];
+  Jacobian(samples.Type, samples.P, r, j);
+  samples.HasInverse = Invert(j, samples.Inverse);
 }
 
 double NativeCellWalk::SampleScalar(
@@ -1148,109 +1141,17 @@ bool NativeCellWalk::SegmentCubic(
   return std::isfinite(cubic[0] + cubic[1] + cubic[2] + cubic[3]);
 }
 
-template <class Sink>
-bool NativeCellWalk::IntegrateCubic(const double cubic[4], double t0, double t1, Sink& sink) const
+namespace
 {
-  auto at = [cubic](double x) { return cubic[0] + x * (cubic[1] + x * (cubic[2] + x * cubic[3])); };
-  const double tolerance = this->Tolerance * this->ScalarSpan;
-  const double length = t1 - t0;
-  // Pieces [x0, x1] of the segment, split in thirds, front first; the test is exact: the piece is
-  // a cubic.
-  struct Piece
-  {
-    double X0, X1;
-    int Depth;
-  };
-  Piece stack[16];
-  int top = 0;
-  stack[top++] = Piece{ 0.0, 1.0, 0 };
-  while (top > 0)
-  {
-    const Piece piece = stack[--top];
-    const double w = piece.X1 - piece.X0;
-    const double xs[4] = { piece.X0, piece.X0 + w / 3.0, piece.X0 + 2.0 * w / 3.0, piece.X1 };
-    double ss[4];
-    for (int k = 0; k < 4; ++k)
-    {
-      ss[k] = at(xs[k]);
-    }
-    const double e1 = ss[1] - (ss[0] + (ss[3] - ss[0]) / 3.0);
-    const double e2 = ss[2] - (ss[0] + 2.0 * (ss[3] - ss[0]) / 3.0);
-    if (CubicChordDeviation(e1, e2) <= tolerance || piece.Depth >= 6)
-    {
-      if (piece.Depth >= 6 && CubicChordDeviation(e1, e2) > tolerance)
-      {
-        for (int k = 0; k < 3; ++k)
-        {
-          if (sink.Add(ss[k], ss[k + 1], length * (xs[k + 1] - xs[k])))
-          {
-            return true;
-          }
-        }
-        continue;
-      }
-      if (sink.Add(ss[0], ss[3], length * w))
-      {
-        return true;
-      }
-      continue;
-    }
-    for (int k = 2; k >= 0; --k)
-    {
-      stack[top++] = Piece{ xs[k], xs[k + 1], piece.Depth + 1 };
-    }
-  }
-  return false;
-}
-
-template <class Sink>
-bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
-  const SegmentEnd& back, Sink& sink) const
+// The segment [t0, t1] of scalar s0 to s1 (parametric ends r0, r1) as linear pieces for the sink:
+// a piece is sampled at its thirds (sample(t, r): r in, a guess; out, the point's parametric
+// coordinates) and is its chord when the cubic through its four values stays within the
+// tolerance of it; otherwise it is split in thirds, front first (the order compositing needs),
+// to a depth of 6, then its three chords. True when the sink stops the ray.
+template <class Sampler, class Sink>
+bool PiecewiseChords(double t0, double t1, double s0, double s1, const double r0[3],
+  const double r1[3], double tolerance, const Sampler& sample, Sink& sink)
 {
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const double t0 = front.T, t1 = back.T;
-  if (!(t1 > t0))
-  {
-    return false;
-  }
-  if (!this->CellScalarValues.empty())
-  {
-    const double s = this->CellScalarValues[c];
-    return sink.Add(s, s, t1 - t0);
-  }
-  const NativeCellType type = this->Types[c];
-  const bool affine = this->Affine[c] != 0;
-  // An affine hexahedron or wedge whose ends lie on its faces: the scalar along the segment is a
-  // cubic in the fraction x of it, made once from the interpolant's coefficients, and every
-  // sample is that cubic's value.
-  double cubic[4];
-  const bool polynomial = affine && front.Exact && back.Exact &&
-    (type == NativeCellType::Hexahedron || type == NativeCellType::Wedge) &&
-    this->SegmentCubic(cell, front.R, back.R, cubic);
-  if (polynomial)
-  {
-    return this->IntegrateCubic(cubic, t0, t1, sink);
-  }
-  CellSamples samples;
-  this->PrepareSamples(cell, samples);
-  double r0[3] = { front.R[0], front.R[1], front.R[2] };
-  double r1[3] = { back.R[0], back.R[1], back.R[2] };
-  if (!affine && type != NativeCellType::Tetra)
-  {
-    const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),
-      0.5 * (r0[2] + r1[2]) };
-    this->FixJacobian(samples, middle);
-  }
-  const double s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
-  const double s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
-  const double tolerance = this->Tolerance * this->ScalarSpan;
-  // The interpolant and any chord lie within the corners' range: a cell whose range is within
-  // the tolerance needs no samples.
-  if (type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance)
-  {
-    return sink.Add(s0, s1, t1 - t0);
-  }
-  // Pieces split in thirds, front first (the order compositing needs), depth at most 6.
   struct Piece
   {
     double T0, T1, S0, S1;
@@ -1284,7 +1185,7 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
         lerp[a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
         rs[k][a] = lerp[a] + bow[a];
       }
-      ss[k] = this->SampleScalar(samples, ray, ts[k], rs[k], affine);
+      ss[k] = sample(ts[k], rs[k]);
       for (int a = 0; a < 3; ++a)
       {
         bow[a] = rs[k][a] - lerp[a];
@@ -1319,6 +1220,66 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     }
   }
   return false;
+}
+}
+
+template <class Sink>
+bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
+  const SegmentEnd& back, Sink& sink) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const double t0 = front.T, t1 = back.T;
+  if (!(t1 > t0))
+  {
+    return false;
+  }
+  if (!this->CellScalarValues.empty())
+  {
+    const double s = this->CellScalarValues[c];
+    return sink.Add(s, s, t1 - t0);
+  }
+  const NativeCellType type = this->Types[c];
+  const bool affine = this->Affine[c] != 0;
+  // An affine hexahedron or wedge whose ends lie on its faces: the scalar along the segment is a
+  // cubic in the fraction x of it, made once from the interpolant's coefficients, and every
+  // sample is that cubic's value.
+  double cubic[4];
+  const bool polynomial = affine && front.Exact && back.Exact &&
+    (type == NativeCellType::Hexahedron || type == NativeCellType::Wedge) &&
+    this->SegmentCubic(cell, front.R, back.R, cubic);
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  if (polynomial)
+  {
+    auto at = [&](double t)
+    {
+      const double x = (t - t0) / (t1 - t0);
+      return cubic[0] + x * (cubic[1] + x * (cubic[2] + x * cubic[3]));
+    };
+    return PiecewiseChords(
+      t0, t1, cubic[0], at(t1), front.R, back.R, tolerance,
+      [&](double t, double*) { return at(t); }, sink);
+  }
+  CellSamples samples;
+  this->PrepareSamples(cell, samples);
+  double r0[3] = { front.R[0], front.R[1], front.R[2] };
+  double r1[3] = { back.R[0], back.R[1], back.R[2] };
+  if (!affine && type != NativeCellType::Tetra)
+  {
+    const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),
+      0.5 * (r0[2] + r1[2]) };
+    this->FixJacobian(samples, middle);
+  }
+  const double s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
+  const double s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
+  // The interpolant and any chord lie within the corners' range: a cell whose range is within
+  // the tolerance needs no samples.
+  if (type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance)
+  {
+    return sink.Add(s0, s1, t1 - t0);
+  }
+  return PiecewiseChords(
+    t0, t1, s0, s1, r0, r1, tolerance,
+    [&](double t, double r[3]) { return this->SampleScalar(samples, ray, t, r, affine); }, sink);
 }
 
 template <class Sink>

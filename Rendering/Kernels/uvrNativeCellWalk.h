@@ -114,7 +114,8 @@ struct NativeMeshView
 class NativeCellWalk
 {
 public:
-  /// Packs the mesh and matches its faces. Returns an error message (empty on success): a cell type
+  /// Packs the mesh and matches its faces, and forgets the scalars (set them next). Returns an
+  /// error message (empty on success): a cell type
   /// the walk does not take, a point id out of range, a mesh beyond the limits.
   std::string SetMesh(const NativeMeshView& mesh);
   /// One scalar per point, copied; nullptr: none (everything transparent).
@@ -216,9 +217,6 @@ private:
   /// as the cubic cubic[0] + cubic[1] x + ... in the fraction x; false when not finite.
   bool SegmentCubic(
     std::int64_t cell, const double r0[3], const double r1[3], double cubic[4]) const;
-  /// The segment from t0 to t1 along which the scalar is that cubic, as linear pieces.
-  template <class Sink>
-  bool IntegrateCubic(const double cubic[4], double t0, double t1, Sink& sink) const;
   /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
   bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
