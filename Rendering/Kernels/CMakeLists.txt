@@ -16,6 +16,12 @@ add_library(uvrRenderingKernels STATIC
   uvrVisibilityOrderCheck.cxx)
 target_include_directories(uvrRenderingKernels PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(uvrRenderingKernels PUBLIC uvrCommonKernels)
+# The kernels end up in a shared library; without this, every call between their functions goes
+# through the PLT (so that another library could interpose them), which the walks' inner loops
+# pay for on each step.
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(uvrRenderingKernels PRIVATE -fno-semantic-interposition)
+endif ()
 
 # The rendering kernels' headers without their code, for UVR::RenderingOpenGL2: it links
 # UVR::Rendering, which holds (and exports) the kernels, so linking them again would copy them.

@@ -167,40 +167,112 @@ bool HasOpacity(const TransferFunction& tf, double lo, double hi)
 }
 }
 
-double CubicChordDeviation(double e1, double e2)
+namespace
 {
-  // e(x) = x (1 - x) (alpha + beta x), through e(1/3) = e1 and e(2/3) = e2.
-  const double beta = 13.5 * (e2 - e1);
-  const double alpha = 4.5 * (2.0 * e1 - e2);
-  auto e = [alpha, beta](double x) { return std::fabs(x * (1.0 - x) * (alpha + beta * x)); };
-  // Its extremes: e' = alpha + 2 (beta - alpha) x - 3 beta x^2 = 0.
-  double worst = std::max(std::fabs(e1), std::fabs(e2));
-  const double qa = -3.0 * beta, qb = 2.0 * (beta - alpha), qc = alpha;
-  if (std::fabs(qa) <= 1e-14 * (std::fabs(qb) + std::fabs(qc)))
+// p *= q for polynomials of degrees dp, dq (coefficients from degree 0); p holds dp + dq + 1.
+void MultiplyPolynomial(double* p, int dp, const double* q, int dq)
+{
+  double product[7] = { 0, 0, 0, 0, 0, 0, 0 };
+  for (int i = 0; i <= dp; ++i)
   {
-    if (qb != 0.0)
+    for (int j = 0; j <= dq; ++j)
     {
-      const double x = -qc / qb;
-      if (x > 0.0 && x < 1.0)
-      {
-        worst = std::max(worst, e(x));
-      }
-    }
-    return worst;
-  }
-  const double disc = qb * qb - 4.0 * qa * qc;
-  if (disc >= 0.0)
-  {
-    const double sq = std::sqrt(disc);
-    for (const double x : { (-qb + sq) / (2.0 * qa), (-qb - sq) / (2.0 * qa) })
-    {
-      if (x > 0.0 && x < 1.0)
-      {
-        worst = std::max(worst, e(x));
-      }
+      product[i + j] += p[i] * q[j];
     }
   }
-  return worst;
+  std::copy(product, product + dp + dq + 1, p);
+}
+}
+
+void NativeScalarAlongPath(
+  NativeCellType type, const double* v, const double path[3][3], double poly[7])
+{
+  // The interpolant as k0 + k1 r + k2 s + k3 t + k4 rs + k5 rt + k6 st + k7 rst (every type's
+  // shape functions lie in that span).
+  double k[8] = { v[0], 0, 0, 0, 0, 0, 0, 0 };
+  switch (type)
+  {
+    case NativeCellType::Tetra:
+      k[1] = v[1] - v[0];
+      k[2] = v[2] - v[0];
+      k[3] = v[3] - v[0];
+      break;
+    case NativeCellType::Wedge:
+      k[1] = v[1] - v[0];
+      k[2] = v[2] - v[0];
+      k[3] = v[3] - v[0];
+      k[5] = v[4] - v[3] - v[1] + v[0];
+      k[6] = v[5] - v[3] - v[2] + v[0];
+      break;
+    case NativeCellType::Pyramid:
+      // (1 - t) B(r, s) + v4 t, B the base's bilinear interpolant.
+      k[1] = v[1] - v[0];
+      k[2] = v[3] - v[0];
+      k[3] = v[4] - v[0];
+      k[4] = v[0] - v[1] + v[2] - v[3];
+      k[5] = -k[1];
+      k[6] = -k[2];
+      k[7] = -k[4];
+      break;
+    default:
+      k[1] = v[1] - v[0];
+      k[2] = v[3] - v[0];
+      k[3] = v[4] - v[0];
+      k[4] = v[0] - v[1] + v[2] - v[3];
+      k[5] = v[0] - v[1] + v[5] - v[4];
+      k[6] = v[0] - v[3] + v[7] - v[4];
+      k[7] = -v[0] + v[1] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
+      break;
+  }
+  if (path[0][2] == 0.0 && path[1][2] == 0.0 && path[2][2] == 0.0)
+  {
+    // A straight path r = a + b x (an affine cell's): a cubic.
+    const double a0 = path[0][0], a1 = path[1][0], a2 = path[2][0];
+    const double b0 = path[0][1], b1 = path[1][1], b2 = path[2][1];
+    const double rs1 = a0 * b1 + b0 * a1, rs2 = b0 * b1, rs0 = a0 * a1;
+    poly[0] = k[0] + k[1] * a0 + k[2] * a1 + k[3] * a2 + k[4] * rs0 + k[5] * a0 * a2 +
+      k[6] * a1 * a2 + k[7] * rs0 * a2;
+    poly[1] = k[1] * b0 + k[2] * b1 + k[3] * b2 + k[4] * rs1 + k[5] * (a0 * b2 + b0 * a2) +
+      k[6] * (a1 * b2 + b1 * a2) + k[7] * (rs0 * b2 + rs1 * a2);
+    poly[2] = k[4] * rs2 + k[5] * b0 * b2 + k[6] * b1 * b2 + k[7] * (rs1 * b2 + rs2 * a2);
+    poly[3] = k[7] * rs2 * b2;
+    poly[4] = poly[5] = poly[6] = 0.0;
+    return;
+  }
+  double rs[7], rt[7], st[7], rst[7];
+  std::copy(path[0], path[0] + 3, rs);
+  MultiplyPolynomial(rs, 2, path[1], 2);
+  std::copy(path[0], path[0] + 3, rt);
+  MultiplyPolynomial(rt, 2, path[2], 2);
+  std::copy(path[1], path[1] + 3, st);
+  MultiplyPolynomial(st, 2, path[2], 2);
+  std::copy(rs, rs + 5, rst);
+  MultiplyPolynomial(rst, 4, path[2], 2);
+  for (int d = 0; d < 7; ++d)
+  {
+    double c = k[7] * rst[d];
+    if (d < 5)
+    {
+      c += k[4] * rs[d] + k[5] * rt[d] + k[6] * st[d];
+    }
+    if (d < 3)
+    {
+      c += k[1] * path[0][d] + k[2] * path[1][d] + k[3] * path[2][d];
+    }
+    poly[d] = d == 0 ? c + k[0] : c;
+  }
+}
+
+double SecondDerivativeBound(const double poly[7])
+{
+  // p'' = 2 p2 + 6 p3 x + sum over d >= 4 of d (d - 1) p_d x^(d - 2): the linear part is largest
+  // at an end, each further term at most |d (d - 1) p_d|.
+  double bound = std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
+  for (int d = 4; d < 7; ++d)
+  {
+    bound += d * (d - 1) * std::fabs(poly[d]);
+  }
+  return bound;
 }
 
 bool IsNativeCellType(int vtkType)
@@ -998,15 +1070,18 @@ void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) con
     const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
     samples.P[k] = &this->Points[3 * id];
     samples.S[k] = this->PointScalars[id];
-    for (int i = 0; i < 3; ++i)
-    {
-      samples.Extent = std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
-    }
   }
 }
 
 void NativeCellWalk::FixJacobian(CellSamples& samples, const double r[3]) const
 {
+  for (int k = 1; k < samples.N; ++k)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      samples.Extent = std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+    }
+  }
   double j[3][3];
   Jacobian(samples.Type, samples.P, r, j);
   samples.HasInverse = Invert(j, samples.Inverse);
@@ -1091,136 +1166,89 @@ struct NativeBlendSink
 };
 }
 
-bool NativeCellWalk::SegmentCubic(
-  std::int64_t cell, const double r0[3], const double r1[3], double cubic[4]) const
+template <class Sink>
+bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0,
+  double t1, const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const
 {
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const NativeCellType type = this->Types[c];
-  double v[8];
-  const int n = NativeCellSize(type);
-  for (int k = 0; k < n; ++k)
+  double path[3][3];
+  for (int a = 0; a < 3; ++a)
   {
-    v[k] = this->PointScalars[static_cast<std::size_t>(this->CellPoints[c][k])];
+    path[a][0] = r0[a];
+    path[a][1] = r1[a] - r0[a];
+    path[a][2] = 0.0;
   }
-  // The interpolant as c0 + c1 r + c2 s + c3 t + c4 rs + c5 rt + c6 st + c7 rst.
-  double k[8];
-  if (type == NativeCellType::Hexahedron)
+  if (!affine)
   {
-    k[0] = v[0];
-    k[1] = v[1] - v[0];
-    k[2] = v[3] - v[0];
-    k[3] = v[4] - v[0];
-    k[4] = v[0] - v[1] + v[2] - v[3];
-    k[5] = v[0] - v[1] + v[5] - v[4];
-    k[6] = v[0] - v[3] + v[7] - v[4];
-    k[7] = -v[0] + v[1] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
-  }
-  else
-  {
-    k[0] = v[0];
-    k[1] = v[1] - v[0];
-    k[2] = v[2] - v[0];
-    k[3] = v[3] - v[0];
-    k[4] = 0.0;
-    k[5] = v[4] - v[3] - v[1] + v[0];
-    k[6] = v[5] - v[3] - v[2] + v[0];
-    k[7] = 0.0;
-  }
-  // r = a + b x along the segment.
-  const double a0 = r0[0], a1 = r0[1], a2 = r0[2];
-  const double b0 = r1[0] - r0[0], b1 = r1[1] - r0[1], b2 = r1[2] - r0[2];
-  const double rs[3] = { a0 * a1, a0 * b1 + b0 * a1, b0 * b1 };
-  const double rt[3] = { a0 * a2, a0 * b2 + b0 * a2, b0 * b2 };
-  const double st[3] = { a1 * a2, a1 * b2 + b1 * a2, b1 * b2 };
-  cubic[0] = k[0] + k[1] * a0 + k[2] * a1 + k[3] * a2 + k[4] * rs[0] + k[5] * rt[0] + k[6] * st[0] +
-    k[7] * rs[0] * a2;
-  cubic[1] = k[1] * b0 + k[2] * b1 + k[3] * b2 + k[4] * rs[1] + k[5] * rt[1] + k[6] * st[1] +
-    k[7] * (rs[0] * b2 + rs[1] * a2);
-  cubic[2] = k[4] * rs[2] + k[5] * rt[2] + k[6] * st[2] + k[7] * (rs[1] * b2 + rs[2] * a2);
-  cubic[3] = k[7] * rs[2] * b2;
-  return std::isfinite(cubic[0] + cubic[1] + cubic[2] + cubic[3]);
-}
-
-namespace
-{
-// The segment [t0, t1] of scalar s0 to s1 (parametric ends r0, r1) as linear pieces for the sink:
-// a piece is sampled at its thirds (sample(t, r): r in, a guess; out, the point's parametric
-// coordinates) and is its chord when the cubic through its four values stays within the
-// tolerance of it; otherwise it is split in thirds, front first (the order compositing needs),
-// to a depth of 6, then its three chords. True when the sink stops the ray.
-template <class Sampler, class Sink>
-bool PiecewiseChords(double t0, double t1, double s0, double s1, const double r0[3],
-  const double r1[3], double tolerance, const Sampler& sample, Sink& sink)
-{
-  struct Piece
-  {
-    double T0, T1, S0, S1;
-    double R0[3], R1[3];
-    int Depth;
-  };
-  Piece stack[16];
-  int top = 0;
-  stack[top++] = Piece{ t0, t1, s0, s1, { r0[0], r0[1], r0[2] }, { r1[0], r1[1], r1[2] }, 0 };
-  while (top > 0)
-  {
-    const Piece piece = stack[--top];
-    double ts[4], ss[4], rs[4][3];
-    ts[0] = piece.T0;
-    ts[3] = piece.T1;
-    ss[0] = piece.S0;
-    ss[3] = piece.S1;
-    std::copy(piece.R0, piece.R0 + 3, rs[0]);
-    std::copy(piece.R1, piece.R1 + 3, rs[3]);
-    // In a curved cell the parametric coordinates bow away from the chord about like f (1 - f)
-    // (the same at 1/3 and 2/3): the second sample's guess adds the first one's bow.
-    double bow[3] = { 0.0, 0.0, 0.0 };
-    double deviation[2];
-    for (int k = 1; k < 3; ++k)
+    // The middle's parametric coordinates by Newton's method, from the straight line's.
+    const double tm = 0.5 * (t0 + t1);
+    double rm[3], bow[3];
+    for (int a = 0; a < 3; ++a)
     {
-      const double f = k / 3.0;
-      ts[k] = piece.T0 + f * (piece.T1 - piece.T0);
-      double lerp[3];
+      rm[a] = 0.5 * (r0[a] + r1[a]);
+    }
+    this->SampleScalar(samples, ray, tm, rm, false);
+    double worst = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      bow[a] = rm[a] - 0.5 * (r0[a] + r1[a]);
+      worst = std::max(worst, std::fabs(bow[a]));
+    }
+    if (worst > kBowLimit && depth < 4)
+    {
+      return this->IntegratePath(samples, ray, t0, tm, r0, rm, false, depth + 1, sink) ||
+        this->IntegratePath(samples, ray, tm, t1, rm, r1, false, depth + 1, sink);
+    }
+    // The parabola through r0, rm and r1.
+    for (int a = 0; a < 3; ++a)
+    {
+      path[a][1] += 4.0 * bow[a];
+      path[a][2] = -4.0 * bow[a];
+    }
+  }
+  double poly[7];
+  NativeScalarAlongPath(samples.Type, samples.S, path, poly);
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  // A chord of a piece of length h is within h^2 / 8 max |p''| of p.
+  const double curvature = SecondDerivativeBound(poly);
+  if (!std::isfinite(curvature))
+  {
+    return false;
+  }
+  int n = 1;
+  if (curvature > 8.0 * tolerance)
+  {
+    n = static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
+  }
+  auto at = [&poly](double x)
+  { return poly[0] + x * (poly[1] + x * (poly[2] + x * (poly[3] + x * (poly[4] + x * (poly[5] + x * poly[6]))))); };
+  double previous = poly[0];
+  const double length = (t1 - t0) / n;
+  for (int k = 1; k <= n; ++k)
+  {
+    const double x = static_cast<double>(k) / n;
+    double s;
+    if (affine || k == n)
+    {
+      s = at(x);
+    }
+    else
+    {
+      // A curved cell's inner nodes are the interpolant's at the ray's points (Newton's method
+      // from the parabola's point): the parabola only chose n.
+      double r[3];
       for (int a = 0; a < 3; ++a)
       {
-        lerp[a] = piece.R0[a] + f * (piece.R1[a] - piece.R0[a]);
-        rs[k][a] = lerp[a] + bow[a];
+        r[a] = path[a][0] + x * (path[a][1] + x * path[a][2]);
       }
-      ss[k] = sample(ts[k], rs[k]);
-      for (int a = 0; a < 3; ++a)
-      {
-        bow[a] = rs[k][a] - lerp[a];
-      }
-      deviation[k - 1] = ss[k] - (piece.S0 + f * (piece.S1 - piece.S0));
+      s = this->SampleScalar(samples, ray, t0 + x * (t1 - t0), r, false);
     }
-    if (CubicChordDeviation(deviation[0], deviation[1]) <= tolerance)
+    if (sink.Add(previous, s, length))
     {
-      // The cubic through the four values stays within the tolerance of the chord (the bound
-      // in the header): the piece is its chord.
-      if (sink.Add(piece.S0, piece.S1, piece.T1 - piece.T0))
-      {
-        return true;
-      }
-      continue;
+      return true;
     }
-    if (piece.Depth >= 6)
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        if (sink.Add(ss[k], ss[k + 1], ts[k + 1] - ts[k]))
-        {
-          return true;
-        }
-      }
-      continue;
-    }
-    for (int k = 2; k >= 0; --k)
-    {
-      stack[top++] = Piece{ ts[k], ts[k + 1], ss[k], ss[k + 1], { rs[k][0], rs[k][1], rs[k][2] },
-        { rs[k + 1][0], rs[k + 1][1], rs[k + 1][2] }, piece.Depth + 1 };
-    }
+    previous = s;
   }
   return false;
-}
 }
 
 template <class Sink>
@@ -1240,46 +1268,35 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   }
   const NativeCellType type = this->Types[c];
   const bool affine = this->Affine[c] != 0;
-  // An affine hexahedron or wedge whose ends lie on its faces: the scalar along the segment is a
-  // cubic in the fraction x of it, made once from the interpolant's coefficients, and every
-  // sample is that cubic's value.
-  double cubic[4];
-  const bool polynomial = affine && front.Exact && back.Exact &&
-    (type == NativeCellType::Hexahedron || type == NativeCellType::Wedge) &&
-    this->SegmentCubic(cell, front.R, back.R, cubic);
   const double tolerance = this->Tolerance * this->ScalarSpan;
-  if (polynomial)
-  {
-    auto at = [&](double t)
-    {
-      const double x = (t - t0) / (t1 - t0);
-      return cubic[0] + x * (cubic[1] + x * (cubic[2] + x * cubic[3]));
-    };
-    return PiecewiseChords(
-      t0, t1, cubic[0], at(t1), front.R, back.R, tolerance,
-      [&](double t, double*) { return at(t); }, sink);
-  }
+  // The interpolant and any chord lie within the corners' range: a cell whose range is within
+  // the tolerance is its chord.
+  const bool chord = type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance;
   CellSamples samples;
   this->PrepareSamples(cell, samples);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
-  if (!affine && type != NativeCellType::Tetra)
+  if (!affine && !(chord && front.Exact && back.Exact))
   {
     const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),
       0.5 * (r0[2] + r1[2]) };
     this->FixJacobian(samples, middle);
   }
-  const double s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
-  const double s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
-  // The interpolant and any chord lie within the corners' range: a cell whose range is within
-  // the tolerance needs no samples.
-  if (type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance)
+  // Ends cut by the near plane or a far limit, or on a pyramid's triangles, by Newton's method.
+  double s0 = 0.0, s1 = 0.0;
+  if (chord || !front.Exact)
+  {
+    s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
+  }
+  if (chord || !back.Exact)
+  {
+    s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
+  }
+  if (chord)
   {
     return sink.Add(s0, s1, t1 - t0);
   }
-  return PiecewiseChords(
-    t0, t1, s0, s1, r0, r1, tolerance,
-    [&](double t, double r[3]) { return this->SampleScalar(samples, ray, t, r, affine); }, sink);
+  return this->IntegratePath(samples, ray, t0, t1, r0, r1, affine, 0, sink);
 }
 
 template <class Sink>
@@ -1338,6 +1355,12 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     std::int64_t touchChain[32];
     int touches = 0;
     std::int64_t steps = 0;
+    // The previous cell's projection and the face the walk left it by: that face's corners are
+    // the next cell's entry face's, in the same canonical order.
+    CellProjection projections[2];
+    int current = 0;
+    std::int64_t previousCell = -1;
+    int previousExit = -1;
     for (;;)
     {
       if (++steps > maxSteps)
@@ -1349,8 +1372,32 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       const std::size_t c = static_cast<std::size_t>(cell);
       const FaceTable& table = Faces(this->Types[c]);
       const double tIn = in.T;
-      CellProjection projection;
-      this->ProjectCell(ray, cell, projection);
+      CellProjection& projection = projections[current];
+      if (previousCell >= 0)
+      {
+        const CellProjection& before = projections[current ^ 1];
+        const std::uint16_t inOrder = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+        const std::uint16_t outOrder = this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
+          static_cast<std::size_t>(previousExit)];
+        unsigned known = 0;
+        for (int k = 0; k < table.Size[face]; ++k)
+        {
+          const int here = (inOrder >> (3 * k)) & 7, there = (outOrder >> (3 * k)) & 7;
+          std::copy(before.Q[there], before.Q[there] + 3, projection.Q[here]);
+          known |= 1u << here;
+        }
+        for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+        {
+          if (!(known >> k & 1u))
+          {
+            this->ProjectCorner(ray, cell, k, projection);
+          }
+        }
+      }
+      else
+      {
+        this->ProjectCell(ray, cell, projection);
+      }
       // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge or
       // a vertex), a crossing at the entry into a cell not yet in this touch chain.
       FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
@@ -1454,6 +1501,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         lastExit = out.T;
         break;
       }
+      previousCell = cell;
+      previousExit = exitFace;
+      current ^= 1;
       cell = across / 8;
       face = across % 8;
       in = out;

@@ -13,27 +13,29 @@
 // itself only when the ray merely touches the cell, at an edge or a vertex it passes through, so
 // the walk turns about that edge into the cell the ray goes on in).
 // Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
-// ray (parametric coordinates by Newton's method on the isoparametric map). It is linear along the
-// ray in a tetrahedron; elsewhere it is replaced by a piecewise-linear function of the distance:
-// a piece is sampled at its thirds, and the cubic through its four values is compared with its
-// chord (CubicChordDeviation); a piece within Tolerance (times the scalar range) is its chord, any
-// other is split in thirds (to a depth of 6, then its three chords). Each linear piece is then
-// integrated exactly (uvrRayIntegration: split at the transfer function's nodes). The bound: in a
-// cell whose isoparametric map is affine (voxels, parallelepipeds, prisms with parallel triangles)
-// the parametric coordinates are linear along a ray, so the scalar there is a cubic, that cubic:
-// every accepted piece's chord is within Tolerance of the interpolant everywhere along it. In a
-// curved cell the cubic through the samples stands in for the interpolant (the difference is of
-// the order of the cell's curvature times the scalar's third derivative).
+// ray. Its parametric path is a polynomial in the fraction x of the segment: in a cell whose
+// isoparametric map is affine (tetrahedra, voxels, parallelepipeds, prisms with parallel
+// triangles) the straight line between the ends' parametric coordinates, exact; in a curved cell
+// the parabola through the ends and the middle (Newton's method), the segment halved (to a depth
+// of 4) while the middle bows more than kBowLimit from the straight line. Along that path the
+// interpolant is a polynomial of degree at most 6 (NativeScalarAlongPath); the segment is cut into
+// n equal pieces, n the least for which h^2 / 8 times a bound of its second derivative
+// (SecondDerivativeBound) is within Tolerance (times the scalar range): each piece's chord then
+// stays within Tolerance of the polynomial all along it, and is integrated exactly
+// (uvrRayIntegration: split at the transfer function's nodes). In an affine cell that is the bound
+// on the interpolant itself. In a curved one the pieces' ends are the interpolant's values at the
+// ray's points (Newton's method from the parabola's), and the parabola stands in for the path only
+// in the choice of n (its error is of the order of the map's third derivative across the segment,
+// which the halving keeps small).
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
 // Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each) and two
 // flags per cell, coordinates and scalar per point: about 75 bytes a cell and 32 a point.
-// Speed: per step the cell's corners are projected once onto the ray's frame, so that each face
-// test is two-dimensional (a box test rejects most), and a convex (affine) cell is left by the
-// first face crossed beyond the entry; the ends' parametric coordinates come from the face
-// crossings; in an affine hexahedron or wedge the scalar along the segment is the cubic of the
-// interpolant's coefficients, tested and split without a sample; in other affine cells the
-// parametric coordinates are linear along the ray (no Newton step); in curved ones Newton's
-// method keeps the Jacobian of the segment's middle.
+// Speed: per step the cell's corners are projected once onto the ray's frame (those of the face it
+// came in by are the previous cell's), so that each face test is two-dimensional (a box test
+// rejects most), and a convex (affine) cell is left by the first face crossed beyond the entry;
+// the ends' parametric coordinates come from the face crossings, so an affine cell needs no Newton
+// step and a curved one one (at the middle) a segment in most cells; the pieces are values of a
+// polynomial, not samples of the cell.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h
@@ -63,10 +65,6 @@ enum class NativeCellType : std::uint8_t
   Wedge = 13,
   Pyramid = 14
 };
-
-/// The largest distance on [0, 1] of a cubic from its chord, from its distances e1 at 1/3 and e2
-/// at 2/3 (a cubic through both ends of its chord is x (1 - x) (a + b x), which those fix).
-double CubicChordDeviation(double e1, double e2);
 
 /// Whether `vtkType` (a VTK cell type) is one the native walk takes.
 bool IsNativeCellType(int vtkType);
@@ -98,6 +96,18 @@ void NativeShapeFunctions(
 /// converge (a degenerate cell); r then holds the last iterate.
 bool NativeParametricCoordinates(
   NativeCellType type, const double* const* points, const double x[3], double r[3]);
+
+/// The interpolant of a cell of the type with the given corner scalars along the parametric path
+/// r_a(x) = path[a][0] + path[a][1] x + path[a][2] x^2, as poly[0] + poly[1] x + ... + poly[6] x^6.
+void NativeScalarAlongPath(
+  NativeCellType type, const double* cornerScalars, const double path[3][3], double poly[7]);
+
+/// A bound of |p''| on [0, 1] for p = poly[0] + ... + poly[6] x^6: exact for a cubic.
+double SecondDerivativeBound(const double poly[7]);
+
+/// How far (in parametric units, per coordinate) a curved cell's path may bow at a segment's
+/// middle before the segment is halved.
+constexpr double kBowLimit = 1.0 / 32.0;
 
 /// A borrowed mesh in VTK's layout: Types[c], and the point ids of cell c at
 /// Connectivity[Offsets[c]] .. Connectivity[Offsets[c + 1]).
@@ -213,10 +223,12 @@ private:
   /// As ScalarAt, from the gathered cell.
   double SampleScalar(
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
-  /// The scalar along the segment from parametric point r0 to r1 of an affine hexahedron or wedge,
-  /// as the cubic cubic[0] + cubic[1] x + ... in the fraction x; false when not finite.
-  bool SegmentCubic(
-    std::int64_t cell, const double r0[3], const double r1[3], double cubic[4]) const;
+  /// The part [t0, t1] of a segment, from parametric point r0 to r1, handed to the sink as the
+  /// chords of the interpolant along its path (see the integration above); true when the sink
+  /// stops the ray.
+  template <class Sink>
+  bool IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0, double t1,
+    const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const;
   /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
   bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,

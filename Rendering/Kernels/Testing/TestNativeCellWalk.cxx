@@ -15,13 +15,14 @@
 // - a trilinear saddle s = x y in one hexahedron seen along the diagonal: the scalar along the ray
 //   is u^2, not linear; the pixel matches a 20,000-piece integration of it to 1e-3, and is far from
 //   the linear chord's;
-// - the piecewise-linear rule's bound: the largest distance of a cubic from its chord, from its
-//   values at the thirds, against a brute-force maximum.
+// - the pieces' polynomial: the interpolant along a parabolic parametric path, per type, against
+//   the shape functions; the bound of its second derivative against a brute-force maximum.
 #include "uvrNativeCellWalk.h"
 #include "uvrRayIntegration.h"
 #include "uvrTestCamera.h"
 #include "uvrUnitTest.h"
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -349,28 +350,78 @@ void TestSaddle()
     0.02);
 }
 
-void TestCubicBound()
+void TestPathPolynomial()
 {
-  // CubicChordDeviation against a brute-force maximum of x (1 - x) (a + b x) over a grid of (a, b).
-  double worst = 0.0;
-  for (int ia = -50; ia <= 50; ++ia)
+  // NativeScalarAlongPath against the shape functions at points of parabolic paths, per type.
+  using T = uvr::NativeCellType;
+  const double scalars[8] = { 0.3, -1.2, 2.5, 0.7, 1.9, -0.4, 1.1, 3.3 };
+  const double curved[3][3] = { { 0.1, 0.5, 0.2 }, { 0.2, 0.3, -0.15 }, { 0.05, 0.4, 0.3 } };
+  const double straight[3][3] = { { 0.1, 0.5, 0.0 }, { 0.9, -0.6, 0.0 }, { 0.05, 0.7, 0.0 } };
+  for (int p = 0; p < 8; ++p)
   {
-    for (int ib = -50; ib <= 50; ++ib)
+    const T type = std::array<T, 4>{ T::Tetra, T::Hexahedron, T::Wedge, T::Pyramid }[p % 4];
+    const auto& path = p < 4 ? curved : straight;
+    double poly[7];
+    uvr::NativeScalarAlongPath(type, scalars, path, poly);
+    double worst = 0.0;
+    for (int k = 0; k <= 10; ++k)
     {
-      const double a = ia * 0.37, b = ib * 0.41;
-      auto e = [a, b](double x) { return x * (1.0 - x) * (a + b * x); };
-      double peak = 0.0;
-      for (int k = 0; k <= 20000; ++k)
+      const double x = k / 10.0;
+      double r[3], w[8];
+      for (int a = 0; a < 3; ++a)
       {
-        peak = std::max(peak, std::fabs(e(k / 20000.0)));
+        r[a] = path[a][0] + x * (path[a][1] + x * path[a][2]);
       }
-      const double got = uvr::CubicChordDeviation(e(1.0 / 3.0), e(2.0 / 3.0));
-      worst = std::max(worst, std::fabs(got - peak) / std::max(peak, 1e-12));
-      Check(
-        got >= peak - 1e-9 * (1.0 + peak), "CubicChordDeviation is the cubic's maximum", got, peak);
+      uvr::NativeShapeFunctions(type, r, w);
+      double want = 0.0, got = 0.0, power = 1.0;
+      for (int c = 0; c < uvr::NativeCellSize(type); ++c)
+      {
+        want += w[c] * scalars[c];
+      }
+      for (int d = 0; d < 7; ++d, power *= x)
+      {
+        got += poly[d] * power;
+      }
+      worst = std::max(worst, std::fabs(got - want));
+    }
+    CheckNear(worst, 0.0, 1e-12,
+      std::string("the path polynomial is the interpolant along the ") +
+        (p < 4 ? "curved" : "straight") + " path (type " +
+        std::to_string(static_cast<int>(type)) + ")");
+  }
+}
+
+void TestCurvatureBound()
+{
+  // SecondDerivativeBound against a brute-force maximum of |p''| over [0, 1]: never below it,
+  // equal for cubics.
+  double worstCubic = 0.0;
+  for (int trial = 0; trial < 400; ++trial)
+  {
+    double poly[7];
+    for (int d = 0; d < 7; ++d)
+    {
+      poly[d] = std::sin(1.7 * trial + 2.3 * d) * (d < 4 || trial % 2 ? 1.0 : 0.0);
+    }
+    double peak = 0.0;
+    for (int k = 0; k <= 4000; ++k)
+    {
+      const double x = k / 4000.0;
+      double second = 0.0;
+      for (int d = 2; d < 7; ++d)
+      {
+        second += d * (d - 1) * poly[d] * std::pow(x, d - 2);
+      }
+      peak = std::max(peak, std::fabs(second));
+    }
+    const double bound = uvr::SecondDerivativeBound(poly);
+    Check(bound >= peak - 1e-12, "the curvature bound is never below |p''|", bound, peak);
+    if (trial % 2 == 0)
+    {
+      worstCubic = std::max(worstCubic, bound - peak);
     }
   }
-  Check(worst < 1e-6, "CubicChordDeviation matches the brute-force maximum", worst, 1e-6);
+  CheckNear(worstCubic, 0.0, 1e-9, "the curvature bound of a cubic is its maximum");
 }
 
 void TestRefusals()
@@ -400,7 +451,8 @@ int main()
   TestMixedAffine();
   TestTwistedBlock();
   TestSaddle();
-  TestCubicBound();
+  TestPathPolynomial();
+  TestCurvatureBound();
   TestRefusals();
   return uvrtest::Finish("TestNativeCellWalk");
 }
