@@ -104,6 +104,37 @@ const double* Corner(NativeCellType type, int k)
   }
 }
 
+// A point inside each type's parametric cell, where its Jacobian is kept.
+const double* CentreOf(NativeCellType type)
+{
+  static const double hex[3] = { 0.5, 0.5, 0.5 }, tetra[3] = { 0.25, 0.25, 0.25 },
+                      wedge[3] = { 1.0 / 3.0, 1.0 / 3.0, 0.5 }, pyramid[3] = { 0.5, 0.5, 0.2 };
+  switch (type)
+  {
+    case NativeCellType::Tetra:
+      return tetra;
+    case NativeCellType::Wedge:
+      return wedge;
+    case NativeCellType::Pyramid:
+      return pyramid;
+    default:
+      return hex;
+  }
+}
+
+// Per face of the affine types, the face function c + g . r: 0 on the face, positive inside.
+struct FaceFunction
+{
+  double C;
+  double G[3];
+};
+const FaceFunction kHexFunctions[6] = { { 0, { 1, 0, 0 } }, { 1, { -1, 0, 0 } },
+  { 0, { 0, 1, 0 } }, { 1, { 0, -1, 0 } }, { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } } };
+const FaceFunction kWedgeFunctions[5] = { { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } },
+  { 0, { 0, 1, 0 } }, { 1, { -1, -1, 0 } }, { 0, { 1, 0, 0 } } };
+const FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 } },
+  { 0, { 1, 0, 0 } }, { 0, { 0, 0, 1 } } };
+
 // Whether the cell's isoparametric map is affine: a tetrahedron; a hexahedron that is a
 // parallelepiped; a wedge whose top triangle is a translate of its bottom one (to rounding).
 bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points)
@@ -547,6 +578,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   // isoparametric map is affine (the parametric coordinates are then linear along a ray).
   this->FaceOrders.assign(6 * nCells, 0);
   this->Affine.assign(nCells, 0);
+  this->CentreInverse.resize(nCells);
   for (std::size_t c = 0; c < nCells; ++c)
   {
     const FaceTable& table = Faces(this->Types[c]);
@@ -564,6 +596,22 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
     this->Affine[c] =
       IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data()) ? 1 : 0;
+    const double* p[8];
+    for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+    {
+      p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
+    }
+    double j[3][3], inverse[3][3];
+    Jacobian(this->Types[c], p, CentreOf(this->Types[c]), j);
+    std::array<double, 9>& stored = this->CentreInverse[c];
+    if (Invert(j, inverse))
+    {
+      std::copy(&inverse[0][0], &inverse[0][0] + 9, stored.begin());
+    }
+    else
+    {
+      stored.fill(std::numeric_limits<double>::quiet_NaN());
+    }
   }
   this->CoordinateScale = 0.0;
   for (std::int64_t p = 0; p < mesh.NumberOfPoints; ++p)
@@ -1003,6 +1051,93 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
   return side * Dot(normal, ray.D) < 0.0;
 }
 
+bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3],
+  double tIn, int entry, FaceHit& out, int& exitFace) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const double* inverse = this->CentreInverse[c].data();
+  const NativeCellType type = this->Types[c];
+  if (std::isnan(inverse[0]) || type == NativeCellType::Pyramid)
+  {
+    return false;
+  }
+  // The parametric direction of the ray: r moves by dr per unit of t.
+  double dr[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    dr[a] = inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
+  }
+  const FaceFunction* functions = type == NativeCellType::Tetra ? kTetraFunctions
+    : type == NativeCellType::Wedge                             ? kWedgeFunctions
+                                                                : kHexFunctions;
+  const FaceTable& table = Faces(type);
+  double best = std::numeric_limits<double>::infinity();
+  exitFace = -1;
+  for (int f = 0; f < table.Count; ++f)
+  {
+    const FaceFunction& fn = functions[f];
+    const double rate = fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2];
+    if (f == entry || !(rate < 0.0))
+    {
+      continue;
+    }
+    const double value = fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2];
+    const double dt = std::max(0.0, -value / rate);
+    if (dt < best)
+    {
+      best = dt;
+      exitFace = f;
+    }
+  }
+  if (exitFace < 0 || !std::isfinite(best))
+  {
+    return false;
+  }
+  // The exit point, put on its face (rounding), and its coordinates in the face's canonical
+  // order: r - C0 = u (C1 - C0) + v (C_last - C0) (affine cells' faces are parallelograms or
+  // triangles in parametric space).
+  const FaceFunction& fn = functions[exitFace];
+  double rOut[3];
+  double value = fn.C;
+  double g2 = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    rOut[a] = r[a] + best * dr[a];
+    value += fn.G[a] * rOut[a];
+    g2 += fn.G[a] * fn.G[a];
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    rOut[a] -= value * fn.G[a] / g2;
+  }
+  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(exitFace)];
+  const int n = table.Size[exitFace];
+  const double* c0 = Corner(type, order & 7);
+  const double* c1 = Corner(type, (order >> 3) & 7);
+  const double* cl = Corner(type, (order >> (3 * (n - 1))) & 7);
+  double e1[3], e2[3], w[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    e1[a] = c1[a] - c0[a];
+    e2[a] = cl[a] - c0[a];
+    w[a] = rOut[a] - c0[a];
+  }
+  const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
+  const double b1 = Dot(w, e1), b2 = Dot(w, e2);
+  const double det = a11 * a22 - a12 * a12;
+  double u = (a22 * b1 - a12 * b2) / det, v = (a11 * b2 - a12 * b1) / det;
+  u = std::min(1.0, std::max(0.0, u));
+  v = std::min(1.0, std::max(0.0, v));
+  if (n == 3 && u + v > 1.0)
+  {
+    const double excess = 0.5 * (u + v - 1.0);
+    u -= excess;
+    v -= excess;
+  }
+  out = FaceHit{ tIn + best, u, v };
+  return true;
+}
+
 bool NativeCellWalk::FaceParametric(
   std::int64_t cell, int face, double u, double v, double r[3]) const
 {
@@ -1031,60 +1166,19 @@ bool NativeCellWalk::FaceParametric(
   return !(type == NativeCellType::Pyramid && n == 3);
 }
 
-double NativeCellWalk::ScalarAt(
-  const WalkRay& ray, std::int64_t cell, double t, double r[3], bool exact) const
-{
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const NativeCellType type = this->Types[c];
-  const int n = NativeCellSize(type);
-  if (!exact)
-  {
-    const double* p[8];
-    for (int k = 0; k < n; ++k)
-    {
-      p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
-    }
-    const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
-      ray.O[2] + t * ray.D[2] };
-    NativeParametricCoordinates(type, p, x, r);
-  }
-  double w[8];
-  ShapeFunctions(type, r, w, nullptr);
-  double s = 0.0;
-  for (int k = 0; k < n; ++k)
-  {
-    s += w[k] * this->PointScalars[static_cast<std::size_t>(this->CellPoints[c][k])];
-  }
-  return s;
-}
-
 void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   samples.Type = this->Types[c];
   samples.N = NativeCellSize(samples.Type);
-  samples.Extent = 0.0;
-  samples.HasInverse = false;
+  const double* inverse = this->CentreInverse[c].data();
+  samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
   for (int k = 0; k < samples.N; ++k)
   {
     const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
     samples.P[k] = &this->Points[3 * id];
     samples.S[k] = this->PointScalars[id];
   }
-}
-
-void NativeCellWalk::FixJacobian(CellSamples& samples, const double r[3]) const
-{
-  for (int k = 1; k < samples.N; ++k)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      samples.Extent = std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
-    }
-  }
-  double j[3][3];
-  Jacobian(samples.Type, samples.P, r, j);
-  samples.HasInverse = Invert(j, samples.Inverse);
 }
 
 double NativeCellWalk::SampleScalar(
@@ -1096,12 +1190,20 @@ double NativeCellWalk::SampleScalar(
     const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
       ray.O[2] + t * ray.D[2] };
     bool converged = false;
-    if (samples.HasInverse)
+    if (samples.Inverse)
     {
-      // Newton's method with the Jacobian of the segment's middle: within one cell it barely
+      // Newton's method with the Jacobian of the cell's centre: within one cell it barely
       // changes, and each step then costs the weights alone.
+      double extent = 0.0;
+      for (int k = 1; k < samples.N; ++k)
+      {
+        for (int i = 0; i < 3; ++i)
+        {
+          extent = std::max(extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+        }
+      }
       const double tolerance =
-        1e-11 * samples.Extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
+        1e-11 * extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
       for (int iteration = 0; iteration < 8 && !converged; ++iteration)
       {
         ShapeFunctions(samples.Type, r, w, nullptr);
@@ -1118,8 +1220,8 @@ double NativeCellWalk::SampleScalar(
         {
           for (int a = 0; a < 3; ++a)
           {
-            r[a] -= samples.Inverse[a][0] * f[0] + samples.Inverse[a][1] * f[1] +
-              samples.Inverse[a][2] * f[2];
+            r[a] -= samples.Inverse[3 * a] * f[0] + samples.Inverse[3 * a + 1] * f[1] +
+              samples.Inverse[3 * a + 2] * f[2];
           }
         }
       }
@@ -1179,14 +1281,38 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
   }
   if (!affine)
   {
-    // The middle's parametric coordinates by Newton's method, from the straight line's.
+    // The middle's parametric coordinates: one step of Newton's method (with the centre's
+    // Jacobian) from the straight line's; its error is of the order of the bow squared, and the
+    // parabola only chooses the number of pieces.
     const double tm = 0.5 * (t0 + t1);
     double rm[3], bow[3];
     for (int a = 0; a < 3; ++a)
     {
       rm[a] = 0.5 * (r0[a] + r1[a]);
     }
-    this->SampleScalar(samples, ray, tm, rm, false);
+    if (samples.Inverse)
+    {
+      double w[8];
+      ShapeFunctions(samples.Type, rm, w, nullptr);
+      double f[3] = { -(ray.O[0] + tm * ray.D[0]), -(ray.O[1] + tm * ray.D[1]),
+        -(ray.O[2] + tm * ray.D[2]) };
+      for (int k = 0; k < samples.N; ++k)
+      {
+        for (int i = 0; i < 3; ++i)
+        {
+          f[i] += w[k] * samples.P[k][i];
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        rm[a] -= samples.Inverse[3 * a] * f[0] + samples.Inverse[3 * a + 1] * f[1] +
+          samples.Inverse[3 * a + 2] * f[2];
+      }
+    }
+    else
+    {
+      this->SampleScalar(samples, ray, tm, rm, false);
+    }
     double worst = 0.0;
     for (int a = 0; a < 3; ++a)
     {
@@ -1195,6 +1321,8 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     }
     if (worst > kBowLimit && depth < 4)
     {
+      // The halves' common end must be the ray's point: converge it.
+      this->SampleScalar(samples, ray, tm, rm, false);
       return this->IntegratePath(samples, ray, t0, tm, r0, rm, false, depth + 1, sink) ||
         this->IntegratePath(samples, ray, tm, t1, rm, r1, false, depth + 1, sink);
     }
@@ -1276,12 +1404,6 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   this->PrepareSamples(cell, samples);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
-  if (!affine && !(chord && front.Exact && back.Exact))
-  {
-    const double middle[3] = { 0.5 * (r0[0] + r1[0]), 0.5 * (r0[1] + r1[1]),
-      0.5 * (r0[2] + r1[2]) };
-    this->FixJacobian(samples, middle);
-  }
   // Ends cut by the near plane or a far limit, or on a pyramid's triangles, by Newton's method.
   double s0 = 0.0, s1 = 0.0;
   if (chord || !front.Exact)
@@ -1372,106 +1494,147 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       const std::size_t c = static_cast<std::size_t>(cell);
       const FaceTable& table = Faces(this->Types[c]);
       const double tIn = in.T;
-      CellProjection& projection = projections[current];
-      if (previousCell >= 0)
+      // An affine cell: its exit from its face functions; any other: the face tests.
+      FaceHit out = in;
+      int exitFace = -1;
+      double rIn[3];
+      const bool slab = this->Affine[c] != 0 &&
+        (this->FaceParametric(cell, face, in.U, in.V, rIn),
+          this->AffineExit(cell, ray, rIn, tIn, face, out, exitFace));
+      if (slab)
       {
-        const CellProjection& before = projections[current ^ 1];
-        const std::uint16_t inOrder = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
-        const std::uint16_t outOrder = this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
-          static_cast<std::size_t>(previousExit)];
-        unsigned known = 0;
-        for (int k = 0; k < table.Size[face]; ++k)
-        {
-          const int here = (inOrder >> (3 * k)) & 7, there = (outOrder >> (3 * k)) & 7;
-          std::copy(before.Q[there], before.Q[there] + 3, projection.Q[here]);
-          known |= 1u << here;
-        }
-        for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
-        {
-          if (!(known >> k & 1u))
-          {
-            this->ProjectCorner(ray, cell, k, projection);
-          }
-        }
-      }
-      else
-      {
-        this->ProjectCell(ray, cell, projection);
-      }
-      // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge or
-      // a vertex), a crossing at the entry into a cell not yet in this touch chain.
-      FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
-      int bestFace = -1;
-      double touchGap = std::numeric_limits<double>::infinity();
-      FaceHit touch = in;
-      int touchFace = -1;
-      // A convex cell (an affine one: planar faces) is left through the first face crossed
-      // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is tried
-      // first and the search stops there when the ray crosses it.
-      const bool convex = this->Affine[c] != 0;
-      const bool opposed = table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
-      for (int q = 0; q < table.Count; ++q)
-      {
-        const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
-        if (f == face)
-        {
-          continue;
-        }
-        if (convex && bestFace >= 0)
-        {
-          break;
-        }
-        FaceHit hits[2];
-        const int n = this->IntersectFace(projection, cell, f, hits);
-        for (int k = 0; k < n; ++k)
-        {
-          const double t = hits[k].T;
-          if (t > tIn + slack)
-          {
-            if (t < best.T)
-            {
-              best = hits[k];
-              bestFace = f;
-            }
-            break;
-          }
-          if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
-          {
-            const std::int32_t across = this->Neighbors[c][f];
-            bool seen = false;
-            for (int q = 0; q < touches && across >= 0; ++q)
-            {
-              seen = seen || touchChain[q] == across / 8;
-            }
-            if (!seen)
-            {
-              touchGap = std::fabs(t - tIn);
-              touch = hits[k];
-              touchFace = f;
-            }
-          }
-        }
-      }
-      FaceHit out;
-      int exitFace;
-      if (bestFace >= 0)
-      {
-        out = best;
-        exitFace = bestFace;
         touches = 0;
       }
-      else if (touchFace >= 0 && touches < 32)
-      {
-        out = touch;
-        out.T = std::max(tIn, touch.T);
-        exitFace = touchFace;
-        touchChain[touches++] = cell;
-      }
       else
       {
-        ++stats.DeadEnds;
-        lastExit = tIn;
-        break;
+        CellProjection& projection = projections[current];
+        if (previousCell >= 0)
+        {
+          const CellProjection& before = projections[current ^ 1];
+          const std::uint16_t inOrder = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+          const std::uint16_t outOrder = this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
+            static_cast<std::size_t>(previousExit)];
+          unsigned known = 0;
+          for (int k = 0; k < table.Size[face]; ++k)
+          {
+            const int here = (inOrder >> (3 * k)) & 7, there = (outOrder >> (3 * k)) & 7;
+            std::copy(before.Q[there], before.Q[there] + 3, projection.Q[here]);
+            known |= 1u << here;
+          }
+          for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+          {
+            if (!(known >> k & 1u))
+            {
+              this->ProjectCorner(ray, cell, k, projection);
+            }
+          }
+        }
+        else
+        {
+          this->ProjectCell(ray, cell, projection);
+        }
+        // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge or
+        // a vertex), a crossing at the entry into a cell not yet in this touch chain.
+        FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
+        int bestFace = -1;
+        double touchGap = std::numeric_limits<double>::infinity();
+        FaceHit touch = in;
+        int touchFace = -1;
+        // A convex cell (an affine one: planar faces) is left through the first face crossed
+        // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is tried
+        // first and the search stops there when the ray crosses it.
+        const bool convex = this->Affine[c] != 0;
+        const bool opposed = table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
+        // Per corner, on which sides of the ray it lies (beyond a margin no smaller than any face's
+        // in IntersectFace): a face whose corners all lie beyond one side is not crossed.
+        const int size = NativeCellSize(this->Types[c]);
+        double lo0 = projection.Q[0][0], hi0 = lo0, lo1 = projection.Q[0][1], hi1 = lo1;
+        for (int k = 1; k < size; ++k)
+        {
+          lo0 = std::min(lo0, projection.Q[k][0]);
+          hi0 = std::max(hi0, projection.Q[k][0]);
+          lo1 = std::min(lo1, projection.Q[k][1]);
+          hi1 = std::max(hi1, projection.Q[k][1]);
+        }
+        const double margin = 1e-9 * (hi0 - lo0 + hi1 - lo1);
+        unsigned sides[8];
+        for (int k = 0; k < size; ++k)
+        {
+          const double* q = projection.Q[k];
+          sides[k] = (q[0] > margin ? 1u : 0u) | (q[0] < -margin ? 2u : 0u) |
+            (q[1] > margin ? 4u : 0u) | (q[1] < -margin ? 8u : 0u);
+        }
+        for (int q = 0; q < table.Count; ++q)
+        {
+          const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
+          if (f == face)
+          {
+            continue;
+          }
+          if (convex && bestFace >= 0)
+          {
+            break;
+          }
+          const int* vertex = table.Vertex[f];
+          unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
+          if (table.Size[f] == 4)
+          {
+            shared &= sides[vertex[3]];
+          }
+          if (shared != 0)
+          {
+            continue;
+          }
+          FaceHit hits[2];
+          const int n = this->IntersectFace(projection, cell, f, hits);
+          for (int k = 0; k < n; ++k)
+          {
+            const double t = hits[k].T;
+            if (t > tIn + slack)
+            {
+              if (t < best.T)
+              {
+                best = hits[k];
+                bestFace = f;
+              }
+              break;
+            }
+            if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
+            {
+              const std::int32_t across = this->Neighbors[c][f];
+              bool seen = false;
+              for (int q = 0; q < touches && across >= 0; ++q)
+              {
+                seen = seen || touchChain[q] == across / 8;
+              }
+              if (!seen)
+              {
+                touchGap = std::fabs(t - tIn);
+                touch = hits[k];
+                touchFace = f;
+              }
+            }
+          }
+        }
+        if (bestFace >= 0)
+        {
+          out = best;
+          exitFace = bestFace;
+          touches = 0;
+        }
+        else if (touchFace >= 0 && touches < 32)
+        {
+          out = touch;
+          out.T = std::max(tIn, touch.T);
+          exitFace = touchFace;
+          touchChain[touches++] = cell;
+        }
+        else
+        {
+          ++stats.DeadEnds;
+          lastExit = tIn;
+          break;
+        }
       }
       const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
       if (b > a && (!compositing || this->Visible[c] == 1) && this->Visible[c] != 0)
@@ -1481,7 +1644,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         SegmentEnd front, back;
         front.T = a;
         back.T = b;
-        const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
+        const bool inExact =
+          slab ? (std::copy(rIn, rIn + 3, front.R), true)
+               : this->FaceParametric(cell, face, in.U, in.V, front.R);
         const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
         front.Exact = inExact && a == tIn;
         back.Exact = outExact && b == out.T;
@@ -1501,7 +1666,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         lastExit = out.T;
         break;
       }
-      previousCell = cell;
+      previousCell = slab ? -1 : cell; // a slab step projects nothing
       previousExit = exitFace;
       current ^= 1;
       cell = across / 8;
@@ -1572,6 +1737,7 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
     this->CellPoints.capacity() * sizeof(this->CellPoints[0]) +
     this->Neighbors.capacity() * sizeof(this->Neighbors[0]) +
     this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +
+    this->CentreInverse.capacity() * sizeof(this->CentreInverse[0]) +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) + this->Visible.capacity() +
     this->CellRanges.capacity() * sizeof(float) +

@@ -28,14 +28,16 @@
 // in the choice of n (its error is of the order of the map's third derivative across the segment,
 // which the halving keeps small).
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
-// Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each) and two
-// flags per cell, coordinates and scalar per point: about 75 bytes a cell and 32 a point.
-// Speed: per step the cell's corners are projected once onto the ray's frame (those of the face it
-// came in by are the previous cell's), so that each face test is two-dimensional (a box test
-// rejects most), and a convex (affine) cell is left by the first face crossed beyond the entry;
-// the ends' parametric coordinates come from the face crossings, so an affine cell needs no Newton
-// step and a curved one one (at the middle) a segment in most cells; the pieces are values of a
-// polynomial, not samples of the cell.
+// Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each), two
+// flags and an inverse Jacobian (72 bytes) per cell, coordinates and scalar per point: about 150
+// bytes a cell and 32 a point.
+// Speed: an affine cell is left where the first of its face functions (affine in the parametric
+// coordinates, so in t) reaches 0, from the entry's parametric point and the inverse Jacobian kept
+// per cell: no projection and no face test. In a curved cell the corners are projected once onto
+// the ray's frame (those of the face it came in by are the previous cell's), so that each face
+// test is two-dimensional (a test of the corners' sides rejects most). The ends' parametric
+// coordinates come from the face crossings; a curved cell's middle is one step of Newton's method
+// with its centre's inverse Jacobian; the pieces are values of a polynomial, not samples.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h
@@ -201,28 +203,27 @@ private:
   bool FaceParametric(std::int64_t cell, int face, double u, double v, double r[3]) const;
   /// Whether the ray enters `cell` at local face `face` where it crosses it at t.
   bool Enters(const WalkRay& ray, std::int64_t cell, int face, double t) const;
-  /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
-  /// it is when exact).
-  double ScalarAt(
-    const WalkRay& ray, std::int64_t cell, double t, double r[3], bool exact = false) const;
-  /// A cell's corners and corner scalars gathered for its samples, and optionally a fixed inverse
-  /// Jacobian for Newton's method.
+  /// A cell's corners and corner scalars gathered for its samples, and its centre's inverse
+  /// Jacobian (row-major; nullptr when singular) for Newton's method.
   struct CellSamples
   {
     NativeCellType Type;
     int N;
     const double* P[8];
     double S[8];
-    double Extent;
-    bool HasInverse;
-    double Inverse[3][3];
+    const double* Inverse;
   };
   void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
-  /// Fixes the Jacobian at parametric point r for the samples' Newton steps.
-  void FixJacobian(CellSamples& samples, const double r[3]) const;
-  /// As ScalarAt, from the gathered cell.
+  /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
+  /// it is when exact).
   double SampleScalar(
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
+  /// An affine cell's exit, from the parametric point r where the ray enters it at tIn by face
+  /// `entry`: the face whose (affine) face function reaches 0 first along the ray. Gives the
+  /// crossing (in the face's canonical coordinates) and the face; false without a centre inverse
+  /// (or for a pyramid).
+  bool AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3], double tIn, int entry,
+    FaceHit& out, int& exitFace) const;
   /// The part [t0, t1] of a segment, from parametric point r0 to r1, handed to the sink as the
   /// chords of the interpolant along its path (see the integration above); true when the sink
   /// stops the ray.
@@ -240,6 +241,9 @@ private:
   std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
   std::vector<std::uint16_t> FaceOrders; ///< 6 per cell: the canonical corner order, 3 bits each
   std::vector<unsigned char> Affine;     ///< per cell: its isoparametric map is affine
+  /// Per cell: the inverse of the Jacobian at its parametric centre, row-major (an affine cell's
+  /// everywhere); NaN where singular.
+  std::vector<std::array<double, 9>> CentreInverse;
   std::vector<double> Points;            ///< 3 per point
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
