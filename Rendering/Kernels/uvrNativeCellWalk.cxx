@@ -1052,7 +1052,7 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
 }
 
 bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3],
-  double tIn, int entry, FaceHit& out, int& exitFace) const
+  double tIn, int entry, FaceHit& out, int& exitFace, double rOut[3]) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   const double* inverse = this->CentreInverse[c].data();
@@ -1071,24 +1071,26 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
     : type == NativeCellType::Wedge                             ? kWedgeFunctions
                                                                 : kHexFunctions;
   const FaceTable& table = Faces(type);
-  double best = std::numeric_limits<double>::infinity();
+  // The least value / -rate over the faces the ray moves towards, compared as fractions.
+  double bestValue = 1.0, bestRate = 0.0;
   exitFace = -1;
   for (int f = 0; f < table.Count; ++f)
   {
     const FaceFunction& fn = functions[f];
-    const double rate = fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2];
-    if (f == entry || !(rate < 0.0))
+    const double rate = -(fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2]);
+    if (f == entry || !(rate > 0.0))
     {
       continue;
     }
-    const double value = fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2];
-    const double dt = std::max(0.0, -value / rate);
-    if (dt < best)
+    const double value = std::max(0.0, fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2]);
+    if (exitFace < 0 || value * bestRate < bestValue * rate)
     {
-      best = dt;
+      bestValue = value;
+      bestRate = rate;
       exitFace = f;
     }
   }
+  const double best = exitFace < 0 ? 0.0 : bestValue / bestRate;
   if (exitFace < 0 || !std::isfinite(best))
   {
     return false;
@@ -1097,7 +1099,6 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   // order: r - C0 = u (C1 - C0) + v (C_last - C0) (affine cells' faces are parallelograms or
   // triangles in parametric space).
   const FaceFunction& fn = functions[exitFace];
-  double rOut[3];
   double value = fn.C;
   double g2 = 0.0;
   for (int a = 0; a < 3; ++a)
@@ -1145,20 +1146,25 @@ bool NativeCellWalk::FaceParametric(
   const NativeCellType type = this->Types[c];
   const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
   const int n = Faces(type).Size[face];
-  int local[4];
+  const double* corner[4];
   for (int k = 0; k < n; ++k)
   {
-    local[k] = (order >> (3 * k)) & 7;
+    corner[k] = Corner(type, (order >> (3 * k)) & 7);
   }
-  const double w3[3] = { 1.0 - u - v, u, v };
-  const double w4[4] = { (1.0 - u) * (1.0 - v), u * (1.0 - v), u * v, (1.0 - u) * v };
-  const double* w = n == 3 ? w3 : w4;
-  for (int a = 0; a < 3; ++a)
+  if (n == 3)
   {
-    r[a] = 0.0;
-    for (int k = 0; k < n; ++k)
+    const double w0 = 1.0 - u - v;
+    for (int a = 0; a < 3; ++a)
     {
-      r[a] += w[k] * Corner(type, local[k])[a];
+      r[a] = w0 * corner[0][a] + u * corner[1][a] + v * corner[2][a];
+    }
+  }
+  else
+  {
+    const double w0 = (1.0 - u) * (1.0 - v), w1 = u * (1.0 - v), w2 = u * v, w3 = (1.0 - u) * v;
+    for (int a = 0; a < 3; ++a)
+    {
+      r[a] = w0 * corner[0][a] + w1 * corner[1][a] + w2 * corner[2][a] + w3 * corner[3][a];
     }
   }
   // The isoparametric map on a face is the face's own bilinear (or linear) map of its corners,
@@ -1497,10 +1503,10 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       // An affine cell: its exit from its face functions; any other: the face tests.
       FaceHit out = in;
       int exitFace = -1;
-      double rIn[3];
+      double rIn[3], rOut[3];
       const bool slab = this->Affine[c] != 0 &&
         (this->FaceParametric(cell, face, in.U, in.V, rIn),
-          this->AffineExit(cell, ray, rIn, tIn, face, out, exitFace));
+          this->AffineExit(cell, ray, rIn, tIn, face, out, exitFace, rOut));
       if (slab)
       {
         touches = 0;
@@ -1647,7 +1653,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         const bool inExact =
           slab ? (std::copy(rIn, rIn + 3, front.R), true)
                : this->FaceParametric(cell, face, in.U, in.V, front.R);
-        const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
+        const bool outExact =
+          slab ? (std::copy(rOut, rOut + 3, back.R), true)
+               : this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
         front.Exact = inExact && a == tIn;
         back.Exact = outExact && b == out.T;
         if (this->Integrate(ray, cell, front, back, sink))

@@ -220,10 +220,10 @@ private:
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
   /// An affine cell's exit, from the parametric point r where the ray enters it at tIn by face
   /// `entry`: the face whose (affine) face function reaches 0 first along the ray. Gives the
-  /// crossing (in the face's canonical coordinates) and the face; false without a centre inverse
-  /// (or for a pyramid).
+  /// crossing (in the face's canonical coordinates), the face and the crossing's parametric
+  /// point; false without a centre inverse (or for a pyramid).
   bool AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3], double tIn, int entry,
-    FaceHit& out, int& exitFace) const;
+    FaceHit& out, int& exitFace, double rOut[3]) const;
   /// The part [t0, t1] of a segment, from parametric point r0 to r1, handed to the sink as the
   /// chords of the interpolant along its path (see the integration above); true when the sink
   /// stops the ray.
