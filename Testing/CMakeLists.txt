@@ -67,7 +67,7 @@ set_tests_properties(python.ToolsLauncher PROPERTIES
 add_test(NAME python.NativeBench COMMAND "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/uvr-native-bench"
   --datasets mixed4 --renderers native split --size 64 --psnr-size 48 --frames 1)
 set_tests_properties(python.NativeBench PROPERTIES
-  PASS_REGULAR_EXPRESSION "mixed4 +240 native +[0-9.]+ +[0-9.]+ +[0-9.]+ +([5-9][0-9]|[1-9][0-9][0-9])\\.[0-9]" LABELS "python")
+  PASS_REGULAR_EXPRESSION "mixed4 +304 native +[0-9.]+ +[0-9.]+ +[0-9.]+ +([5-9][0-9]|[1-9][0-9][0-9])\\.[0-9]" LABELS "python")
 
 # import uvr from the two interpreters users have.
 add_test(NAME python.ImportUVR COMMAND "${UVR_PYTHON_EXECUTABLE}" -c "import uvr; print(uvr.vtkTornadoSource)")

@@ -288,11 +288,18 @@ def hexahedra(grid):
     return out
 
 
-def mixed_cells(n=4):
-    """An n x n x n box of unit cubes in four kinds of cell by layer in z: six tetrahedra a cube,
-    two wedges (split by the plane x = y), a hexahedron, six pyramids about an added centre point
-    (the interfaces between the layers of triangles and of quadrilaterals do not match); the point
-    array 'field', smooth. Coordinates in [0, 1]."""
+def mixed_cells(n=4, conforming=False):
+    """An n x n x n box of unit cubes (coordinates in [0, 1]) in four kinds of cell by layer in z,
+    with the point array 'field', smooth.
+
+    conforming=False: six tetrahedra a cube, two wedges (split by the plane x = y), a hexahedron,
+    six pyramids about an added centre point; the interfaces between the layers of triangles and
+    of quadrilaterals do not match (blocks glued without merging).
+    conforming=True: every face shared by two cells is one face of both, as in the meshes of
+    meshers: a hexahedron; six pyramids about the centre; two wedges split by the plane y = z (their
+    triangles face x, their quadrilaterals y and z); two pyramids (bases on the cube's z faces) and
+    eight tetrahedra (each side face cut along the diagonal through its smallest point id) about
+    the centre."""
     import math
     from vtkmodules.util.vtkConstants import VTK_HEXAHEDRON, VTK_PYRAMID, VTK_TETRA, VTK_WEDGE
 
@@ -301,12 +308,42 @@ def mixed_cells(n=4):
     points = [(i / n, j / n, k / n) for k in range(n + 1) for j in range(n + 1) for i in range(n + 1)]
     cells = []
     perms = ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0))
+    # The cube's faces as hexahedron corner numbers: z = 0, z = 1, y = 0, x = 1, y = 1, x = 0.
+    cube_faces = ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
+
+    def centre_of(i, j, k):
+        points.append(((i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n))
+        return len(points) - 1
     for k in range(n):
         for j in range(n):
             for i in range(n):
                 h = (pid(i, j, k), pid(i + 1, j, k), pid(i + 1, j + 1, k), pid(i, j + 1, k),
                      pid(i, j, k + 1), pid(i + 1, j, k + 1), pid(i + 1, j + 1, k + 1), pid(i, j + 1, k + 1))
                 layer = k % 4
+                if conforming:
+                    if layer == 0:
+                        cells.append((VTK_HEXAHEDRON, h))
+                    elif layer == 1:
+                        centre = centre_of(i, j, k)
+                        for face in cube_faces:
+                            cells.append((VTK_PYRAMID, tuple(h[f] for f in reversed(face)) + (centre,)))
+                    elif layer == 2:
+                        # Triangles in the planes x = i and x = i + 1, clockwise in (y, z) seen
+                        # from +x (VTK's orientation: the first triangle's normal points out).
+                        for a, b, c in ((pid(i, j, k), pid(i, j + 1, k + 1), pid(i, j + 1, k)),
+                                        (pid(i, j, k), pid(i, j, k + 1), pid(i, j + 1, k + 1))):
+                            cells.append((VTK_WEDGE, (a, b, c, a + 1, b + 1, c + 1)))
+                    else:
+                        centre = centre_of(i, j, k)
+                        for face in cube_faces[:2]:
+                            cells.append((VTK_PYRAMID, tuple(h[f] for f in reversed(face)) + (centre,)))
+                        for face in cube_faces[2:]:
+                            q = [h[f] for f in face]
+                            first = q.index(min(q))
+                            q = q[first:] + q[:first]
+                            cells.append((VTK_TETRA, (q[0], q[2], q[1], centre)))
+                            cells.append((VTK_TETRA, (q[0], q[3], q[2], centre)))
+                    continue
                 if layer == 0:
                     for p in perms:
                         c = [i, j, k]
@@ -321,10 +358,8 @@ def mixed_cells(n=4):
                 elif layer == 2:
                     cells.append((VTK_HEXAHEDRON, h))
                 else:
-                    points.append(((i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n))
-                    centre = len(points) - 1
-                    for face in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6),
-                                 (3, 0, 4, 7)):
+                    centre = centre_of(i, j, k)
+                    for face in cube_faces:
                         cells.append((VTK_PYRAMID, tuple(h[f] for f in face) + (centre,)))
     return grid_of(points, cells, [math.sin(3.0 * x) * math.cos(2.0 * y) + 0.5 * z for x, y, z in points])
 

@@ -19,9 +19,11 @@ from uvr.tools import default_data_dir
 
 def parse(argv):
     parser = argparse.ArgumentParser(prog="uvr-native-bench", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--datasets", nargs="+", default=["wavelet60", "bluntfin", "combustor", "mixed16"],
+    parser.add_argument("--datasets", nargs="+",
+                        default=["wavelet60", "bluntfin", "combustor", "mixed16", "glued16"],
                         help="waveletN (N^3 hexahedra), bluntfin, combustor (PLOT3D grids as hexahedra), "
-                             "mixedN (N^3 cubes of tetrahedra, wedges, hexahedra and pyramids)")
+                             "mixedN (N^3 cubes of hexahedra, pyramids, wedges and tetrahedra, conforming), "
+                             "gluedN (N^3 cubes of the four types in layers glued without matching faces)")
     parser.add_argument("--renderers", nargs="+", default=["native", "split", "raycast", "pt"])
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--psnr-size", type=int, default=128)
@@ -38,6 +40,8 @@ def load(label, folder):
     if label.startswith("wavelet"):
         return scene.hexahedra(scene.wavelet(int(label[7:]), tetrahedralize=False)), "RTData"
     if label.startswith("mixed"):
+        return scene.mixed_cells(int(label[5:]), conforming=True), "field"
+    if label.startswith("glued"):
         return scene.mixed_cells(int(label[5:])), "field"
     files = {"bluntfin": "bluntfinxyz.bin", "combustor": "combxyz.bin"}
     structured = data.read(os.path.join(folder, files[label]), keep_structured=True)

@@ -99,6 +99,7 @@ def user_meshes():
         yield path, unstructured(data.read(T.data(path), keep_structured=True))
     yield "AngularSector", data.read(T.data("AngularSector.vtk"))
     yield "mixed", mixed_mesh()
+    yield "mixed conforming", scene.mixed_cells(4, conforming=True)
     for name in ("pole", "aspect-1000", "offset-1e6", "scaled-1e-6", "cells-1e-9", "glued-blocks", "ogrid-seam"):
         yield name, data.read(T.data("Stress/%s.vtu" % name))
 
@@ -112,7 +113,34 @@ def with_scalars(grid):
     return grid, name
 
 
+def surface_area_and_volume(grid):
+    """The area of the grid's faces used by one cell, and its cells' signed volumes."""
+    from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
+    from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
+    surface = vtkDataSetSurfaceFilter()
+    surface.SetInputData(grid)
+    areas = vtkCellSizeFilter()
+    areas.SetInputConnection(surface.GetOutputPort())
+    areas.Update()
+    volumes = vtkCellSizeFilter()
+    volumes.SetInputData(grid)
+    volumes.Update()
+    return (vtk_to_numpy(areas.GetOutput().GetCellData().GetArray("Area")).sum(),
+            vtk_to_numpy(volumes.GetOutput().GetCellData().GetArray("Volume")))
+
+
 class TestNativeCells(T.TestCase):
+    def test_mixed_meshes(self):
+        # The conforming mixed mesh (uvr-native-bench's mixedN) has no face but the unit cube's own; the
+        # glued one (gluedN) keeps its unmatched layer interfaces as faces of one cell each.
+        area, volumes = surface_area_and_volume(scene.mixed_cells(4, conforming=True))
+        T.check(abs(area - 6.0) < 1e-9, "conforming mixed mesh: its only unshared faces are the cube's (area %.6f)"
+                % area)
+        T.check(volumes.min() > 0.0 and abs(volumes.sum() - 1.0) < 1e-9,
+                "conforming mixed mesh: every cell in VTK's orientation, filling the cube")
+        area, _ = surface_area_and_volume(scene.mixed_cells(4))
+        T.check(area > 7.0, "glued mixed mesh: its layer interfaces are unshared faces (area %.3f)" % area)
+
     def test_saddle(self):
         grid = saddle_mesh()
         prop = scene.standard_property(grid, "five-point", name="field")
