@@ -122,6 +122,10 @@ const double* CentreOf(NativeCellType type)
   }
 }
 
+// What a cell's map is: curved; affine; a pyramid with a parallelogram base, whose collapsed
+// coordinates ((1 - t) r, (1 - t) s, t) are affine in x.
+constexpr unsigned char kCurved = 0, kAffine = 1, kCollapsedAffine = 2;
+
 // Per face of the affine types, the face function c + g . r: 0 on the face, positive inside.
 struct FaceFunction
 {
@@ -134,9 +138,30 @@ const FaceFunction kWedgeFunctions[5] = { { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } 
   { 0, { 0, 1, 0 } }, { 1, { -1, -1, 0 } }, { 0, { 1, 0, 0 } } };
 const FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 } },
   { 0, { 1, 0, 0 } }, { 0, { 0, 0, 1 } } };
+// A pyramid's in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t).
+const FaceFunction kPyramidFunctions[5] = { { 0, { 0, 0, 1 } }, { 0, { 0, 1, 0 } },
+  { 1, { -1, 0, -1 } }, { 1, { 0, -1, -1 } }, { 0, { 1, 0, 0 } } };
+
+// A pyramid's parametric coordinates from its collapsed ones (at the apex, where every (r, s)
+// is the same point, its centre line).
+void FromCollapsed(const double q[3], double r[3])
+{
+  const double m = 1.0 - q[2];
+  if (m > 1e-12)
+  {
+    r[0] = q[0] / m;
+    r[1] = q[1] / m;
+  }
+  else
+  {
+    r[0] = r[1] = 0.5;
+  }
+  r[2] = q[2];
+}
 
 // Whether the cell's isoparametric map is affine: a tetrahedron; a hexahedron that is a
-// parallelepiped; a wedge whose top triangle is a translate of its bottom one (to rounding).
+// parallelepiped; a wedge whose top triangle is a translate of its bottom one; for a pyramid,
+// whether its base is a parallelogram (its collapsed coordinates are then affine) (to rounding).
 bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points)
 {
   auto x = [&](int k, int a) { return points[3 * static_cast<std::size_t>(ids[k]) + a]; };
@@ -146,7 +171,16 @@ bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points
   }
   if (type == NativeCellType::Pyramid)
   {
-    return false;
+    double size = 0.0, gap = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int k = 1; k < 5; ++k)
+      {
+        size = std::max(size, std::fabs(x(k, a) - x(0, a)));
+      }
+      gap = std::max(gap, std::fabs(x(0, a) - x(1, a) + x(2, a) - x(3, a)));
+    }
+    return gap <= 1e-12 * size;
   }
   double size = 0.0;
   const int n = type == NativeCellType::Wedge ? 6 : 8;
@@ -594,15 +628,30 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
       }
       this->FaceOrders[6 * c + static_cast<std::size_t>(f)] = order;
     }
-    this->Affine[c] =
-      IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data()) ? 1 : 0;
+    const bool pyramid = this->Types[c] == NativeCellType::Pyramid;
+    this->Affine[c] = IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data())
+      ? (pyramid ? kCollapsedAffine : kAffine)
+      : kCurved;
     const double* p[8];
     for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
     {
       p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
     }
     double j[3][3], inverse[3][3];
-    Jacobian(this->Types[c], p, CentreOf(this->Types[c]), j);
+    if (this->Affine[c] == kCollapsedAffine)
+    {
+      // x = x0 + a (x1 - x0) + b (x3 - x0) + t (x4 - x0) in the collapsed coordinates (a, b, t).
+      for (int i = 0; i < 3; ++i)
+      {
+        j[i][0] = p[1][i] - p[0][i];
+        j[i][1] = p[3][i] - p[0][i];
+        j[i][2] = p[4][i] - p[0][i];
+      }
+    }
+    else
+    {
+      Jacobian(this->Types[c], p, CentreOf(this->Types[c]), j);
+    }
     std::array<double, 9>& stored = this->CentreInverse[c];
     if (Invert(j, inverse))
     {
@@ -1057,9 +1106,19 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   const std::size_t c = static_cast<std::size_t>(cell);
   const double* inverse = this->CentreInverse[c].data();
   const NativeCellType type = this->Types[c];
-  if (std::isnan(inverse[0]) || type == NativeCellType::Pyramid)
+  if (std::isnan(inverse[0]))
   {
     return false;
+  }
+  // A pyramid with a parallelogram base walks in its collapsed coordinates, affine in x.
+  const bool collapsed = type == NativeCellType::Pyramid;
+  double q[3];
+  if (collapsed)
+  {
+    q[0] = (1.0 - r[2]) * r[0];
+    q[1] = (1.0 - r[2]) * r[1];
+    q[2] = r[2];
+    r = q;
   }
   // The parametric direction of the ray: r moves by dr per unit of t.
   double dr[3];
@@ -1069,6 +1128,7 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   }
   const FaceFunction* functions = type == NativeCellType::Tetra ? kTetraFunctions
     : type == NativeCellType::Wedge                             ? kWedgeFunctions
+    : collapsed                                                 ? kPyramidFunctions
                                                                 : kHexFunctions;
   const FaceTable& table = Faces(type);
   // The least value / -rate over the faces the ray moves towards, compared as fractions.
@@ -1135,6 +1195,11 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
     u -= excess;
     v -= excess;
   }
+  if (collapsed)
+  {
+    const double qOut[3] = { rOut[0], rOut[1], rOut[2] };
+    FromCollapsed(qOut, rOut);
+  }
   out = FaceHit{ tIn + best, u, v };
   return true;
 }
@@ -1150,6 +1215,26 @@ bool NativeCellWalk::FaceParametric(
   for (int k = 0; k < n; ++k)
   {
     corner[k] = Corner(type, (order >> (3 * k)) & 7);
+  }
+  if (n == 3 && type == NativeCellType::Pyramid)
+  {
+    // On a triangle (a, b, apex) the map is (1 - t) ((1 - f) x_a + f x_b) + t x_apex: t is the
+    // apex's weight, f the ratio of the base corners' weights.
+    const double w[3] = { std::max(0.0, 1.0 - u - v), u, v };
+    double base[2] = { 0.0, 0.0 }, apex = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (corner[k][2] != 0.0)
+      {
+        apex = w[k];
+        continue;
+      }
+      base[0] += w[k] * corner[k][0];
+      base[1] += w[k] * corner[k][1];
+    }
+    const double q[3] = { base[0], base[1], apex };
+    FromCollapsed(q, r);
+    return true;
   }
   if (n == 3)
   {
@@ -1167,9 +1252,8 @@ bool NativeCellWalk::FaceParametric(
       r[a] = w0 * corner[0][a] + w1 * corner[1][a] + w2 * corner[2][a] + w3 * corner[3][a];
     }
   }
-  // The isoparametric map on a face is the face's own bilinear (or linear) map of its corners,
-  // except on a pyramid's triangles, which meet at the apex: there r is only a guess.
-  return !(type == NativeCellType::Pyramid && n == 3);
+  // The isoparametric map on a face is the face's own bilinear (or linear) map of its corners.
+  return true;
 }
 
 void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) const
@@ -1179,6 +1263,7 @@ void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) con
   samples.N = NativeCellSize(samples.Type);
   const double* inverse = this->CentreInverse[c].data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
+  samples.Collapsed = this->Affine[c] == kCollapsedAffine && samples.Inverse;
   for (int k = 0; k < samples.N; ++k)
   {
     const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
@@ -1196,7 +1281,20 @@ double NativeCellWalk::SampleScalar(
     const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
       ray.O[2] + t * ray.D[2] };
     bool converged = false;
-    if (samples.Inverse)
+    if (samples.Collapsed)
+    {
+      // Closed form: the collapsed coordinates are affine in x.
+      const double d[3] = { x[0] - samples.P[0][0], x[1] - samples.P[0][1], x[2] - samples.P[0][2] };
+      double q[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        q[a] = samples.Inverse[3 * a] * d[0] + samples.Inverse[3 * a + 1] * d[1] +
+          samples.Inverse[3 * a + 2] * d[2];
+      }
+      FromCollapsed(q, r);
+      converged = true;
+    }
+    else if (samples.Inverse)
     {
       // Newton's method with the Jacobian of the cell's centre: within one cell it barely
       // changes, and each step then costs the weights alone.
@@ -1296,7 +1394,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     {
       rm[a] = 0.5 * (r0[a] + r1[a]);
     }
-    if (samples.Inverse)
+    if (samples.Inverse && !samples.Collapsed)
     {
       double w[8];
       ShapeFunctions(samples.Type, rm, w, nullptr);
@@ -1401,7 +1499,7 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     return sink.Add(s, s, t1 - t0);
   }
   const NativeCellType type = this->Types[c];
-  const bool affine = this->Affine[c] != 0;
+  const bool affine = this->Affine[c] == kAffine;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // The interpolant and any chord lie within the corners' range: a cell whose range is within
   // the tolerance is its chord.

@@ -212,6 +212,7 @@ private:
     const double* P[8];
     double S[8];
     const double* Inverse;
+    bool Collapsed; ///< a pyramid whose Inverse is that of its affine collapsed coordinates
   };
   void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
   /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
@@ -240,7 +241,9 @@ private:
   std::vector<std::array<std::int32_t, 8>> CellPoints; ///< VTK's order (voxels as hexahedra)
   std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
   std::vector<std::uint16_t> FaceOrders; ///< 6 per cell: the canonical corner order, 3 bits each
-  std::vector<unsigned char> Affine;     ///< per cell: its isoparametric map is affine
+  /// Per cell: 0, curved; 1, its isoparametric map is affine; 2, a pyramid with a parallelogram
+  /// base (its collapsed coordinates are affine).
+  std::vector<unsigned char> Affine;
   /// Per cell: the inverse of the Jacobian at its parametric centre, row-major (an affine cell's
   /// everywhere); NaN where singular.
   std::vector<std::array<double, 9>> CentreInverse;
