@@ -1264,6 +1264,7 @@ void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) con
   const double* inverse = this->CentreInverse[c].data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
   samples.Collapsed = this->Affine[c] == kCollapsedAffine && samples.Inverse;
+  samples.Extent = -1.0;
   for (int k = 0; k < samples.N; ++k)
   {
     const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
@@ -1297,18 +1298,24 @@ double NativeCellWalk::SampleScalar(
     else if (samples.Inverse)
     {
       // Newton's method with the Jacobian of the cell's centre: within one cell it barely
-      // changes, and each step then costs the weights alone.
-      double extent = 0.0;
-      for (int k = 1; k < samples.N; ++k)
+      // changes, and each step then costs the weights alone. Converged at a residual of 1e-9 of
+      // the cell's size: the scalar is then within 1e-9 of the cell's range of the exact one,
+      // far below the walk's tolerance.
+      if (samples.Extent < 0.0)
       {
-        for (int i = 0; i < 3; ++i)
+        samples.Extent = 0.0;
+        for (int k = 1; k < samples.N; ++k)
         {
-          extent = std::max(extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+          for (int i = 0; i < 3; ++i)
+          {
+            samples.Extent =
+              std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+          }
         }
       }
       const double tolerance =
-        1e-11 * extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
-      for (int iteration = 0; iteration < 8 && !converged; ++iteration)
+        1e-9 * samples.Extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
+      for (int iteration = 0; iteration < 8; ++iteration)
       {
         ShapeFunctions(samples.Type, r, w, nullptr);
         double f[3] = { -x[0], -x[1], -x[2] };
@@ -1319,14 +1326,20 @@ double NativeCellWalk::SampleScalar(
             f[i] += w[k] * samples.P[k][i];
           }
         }
-        converged = std::max({ std::fabs(f[0]), std::fabs(f[1]), std::fabs(f[2]) }) <= tolerance;
-        if (!converged)
+        if (std::max({ std::fabs(f[0]), std::fabs(f[1]), std::fabs(f[2]) }) <= tolerance)
         {
-          for (int a = 0; a < 3; ++a)
+          // w are r's weights.
+          double s = 0.0;
+          for (int k = 0; k < samples.N; ++k)
           {
-            r[a] -= samples.Inverse[3 * a] * f[0] + samples.Inverse[3 * a + 1] * f[1] +
-              samples.Inverse[3 * a + 2] * f[2];
+            s += w[k] * samples.S[k];
           }
+          return s;
+        }
+        for (int a = 0; a < 3; ++a)
+        {
+          r[a] -= samples.Inverse[3 * a] * f[0] + samples.Inverse[3 * a + 1] * f[1] +
+            samples.Inverse[3 * a + 2] * f[2];
         }
       }
     }

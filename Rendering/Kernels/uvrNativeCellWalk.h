@@ -213,6 +213,7 @@ private:
     double S[8];
     const double* Inverse;
     bool Collapsed; ///< a pyramid whose Inverse is that of its affine collapsed coordinates
+    mutable double Extent; ///< the cell's size (for Newton's residual), once needed; -1 before
   };
   void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
   /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
