@@ -1167,9 +1167,12 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
     value += fn.G[a] * rOut[a];
     g2 += fn.G[a] * fn.G[a];
   }
+  // |g|^2 is 1, 2 or 3.
+  static const double kReciprocal[5] = { 0.0, 1.0, 0.5, 1.0 / 3.0, 0.25 };
+  const double shift = value * kReciprocal[static_cast<int>(g2 + 0.5)];
   for (int a = 0; a < 3; ++a)
   {
-    rOut[a] -= value * fn.G[a] / g2;
+    rOut[a] -= shift * fn.G[a];
   }
   const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(exitFace)];
   const int n = table.Size[exitFace];
@@ -1185,8 +1188,9 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   }
   const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
   const double b1 = Dot(w, e1), b2 = Dot(w, e2);
-  const double det = a11 * a22 - a12 * a12;
-  double u = (a22 * b1 - a12 * b2) / det, v = (a11 * b2 - a12 * b1) / det;
+  // The corners' differences are of 0s and 1s: the determinant is 1, 2 or 3.
+  const double inverseDet = kReciprocal[std::min(4, static_cast<int>(a11 * a22 - a12 * a12 + 0.5))];
+  double u = (a22 * b1 - a12 * b2) * inverseDet, v = (a11 * b2 - a12 * b1) * inverseDet;
   u = std::min(1.0, std::max(0.0, u));
   v = std::min(1.0, std::max(0.0, v));
   if (n == 3 && u + v > 1.0)
