@@ -8,36 +8,41 @@
 // the two cells that share it intersect a ray with the same arithmetic on the same numbers: a ray
 // leaves one cell and enters the next at the identical t, with no gap and no overlap.
 // The walk: boundary faces are binned in screen space; each ray takes the boundary crossings in
-// its bin that enter the mesh, in order, and walks from each: in a cell it takes, among its faces
-// other than the one it came in by, the nearest crossing beyond the entry (a crossing at the entry
-// itself only when the ray merely touches the cell, at an edge or a vertex it passes through, so
-// the walk turns about that edge into the cell the ray goes on in).
+// its bin that enter the mesh, in order, and walks from each. A crossing is handed from a cell to
+// its neighbour as it is (t and the face's canonical coordinates), so the next cell starts at the
+// identical point. An affine cell (tetrahedra, voxels, parallelepipeds, prisms with parallel
+// triangles, and pyramids on a parallelogram, in their collapsed coordinates
+// ((1 - t) r, (1 - t) s, t)) is convex: the ray leaves it where the first of its face functions
+// (affine in those coordinates, so in the ray's t) reaches 0, from the entry's parametric point
+// and the inverse Jacobian kept per cell, without a face test. In a curved cell the walk takes,
+// among its faces other than the one it came in by, the nearest crossing beyond the entry (a
+// crossing at the entry itself only when the ray merely touches the cell, at an edge or a vertex
+// it passes through, so the walk turns about that edge into the cell the ray goes on in).
 // Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
-// ray. Its parametric path is a polynomial in the fraction x of the segment: in a cell whose
-// isoparametric map is affine (tetrahedra, voxels, parallelepipeds, prisms with parallel
-// triangles) the straight line between the ends' parametric coordinates, exact; in a curved cell
-// the parabola through the ends and the middle (Newton's method), the segment halved (to a depth
-// of 4) while the middle bows more than kBowLimit from the straight line. Along that path the
-// interpolant is a polynomial of degree at most 6 (NativeScalarAlongPath); the segment is cut into
-// n equal pieces, n the least for which h^2 / 8 times a bound of its second derivative
-// (SecondDerivativeBound) is within Tolerance (times the scalar range): each piece's chord then
-// stays within Tolerance of the polynomial all along it, and is integrated exactly
-// (uvrRayIntegration: split at the transfer function's nodes). In an affine cell that is the bound
-// on the interpolant itself. In a curved one the pieces' ends are the interpolant's values at the
-// ray's points (Newton's method from the parabola's), and the parabola stands in for the path only
-// in the choice of n (its error is of the order of the map's third derivative across the segment,
-// which the halving keeps small).
+// ray. Its parametric path is a polynomial in the fraction x of the segment: in an affine cell
+// (but a pyramid) the straight line between the ends' parametric coordinates, exact; in the others
+// the parabola through the ends and the middle, the segment halved (to a depth of 4) while the
+// middle bows more than kBowLimit from the straight line. Along that path the interpolant is a
+// polynomial of degree at most 6 (NativeScalarAlongPath); the segment is cut into n equal pieces,
+// n the least for which h^2 / 8 times a bound of its second derivative (SecondDerivativeBound) is
+// within Tolerance (times the scalar range): each piece's chord then stays within Tolerance of the
+// polynomial all along it, and is integrated exactly (uvrRayIntegration: split at the transfer
+// function's nodes). In an affine cell that is the bound on the interpolant itself. In the others
+// the pieces' ends are the interpolant's values at the ray's points (Newton's method from the
+// parabola's point; closed form in a pyramid on a parallelogram), and the parabola stands in for
+// the path only in the choice of n (its error is of the order of the map's third derivative across
+// the segment, which the halving keeps small).
+// Parametric points: on a face from its canonical coordinates (exact, a pyramid's triangles
+// included); inside a curved cell by Newton's method with its centre's inverse Jacobian (the
+// middle of a segment: one step, which only shapes the parabola), converged at 1e-9 of its size.
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
 // Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each), two
 // flags and an inverse Jacobian (72 bytes) per cell, coordinates and scalar per point: about 150
 // bytes a cell and 32 a point.
-// Speed: an affine cell is left where the first of its face functions (affine in the parametric
-// coordinates, so in t) reaches 0, from the entry's parametric point and the inverse Jacobian kept
-// per cell: no projection and no face test. In a curved cell the corners are projected once onto
-// the ray's frame (those of the face it came in by are the previous cell's), so that each face
-// test is two-dimensional (a test of the corners' sides rejects most). The ends' parametric
-// coordinates come from the face crossings; a curved cell's middle is one step of Newton's method
-// with its centre's inverse Jacobian; the pieces are values of a polynomial, not samples.
+// Speed: no projection or face test in affine cells; in curved ones the corners are projected once
+// onto the ray's frame (those of the face it came in by are the previous cell's), so that each
+// face test is two-dimensional (a test of the corners' sides rejects most); the pieces are values
+// of a polynomial, and in an affine cell need no sample.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h

@@ -7,6 +7,8 @@
 //   box made of two wedges, three pyramids, a hexahedron and six tetrahedra (with unmatched
 //   triangle-quadrilateral interfaces between them) each ray along x is one straight segment with
 //   a linear scalar: the walk's pixel equals IntegrateSegment of it;
+// - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
+//   the two tetrahedra it is made of;
 // - a 2 x 2 x 2 block of hexahedra whose centre point is moved (so the 12 quadrilaterals around
 //   it are non-planar): with a constant scalar every ray along an axis on a grid through the
 //   lattice's planes and lines (rays along shared faces and edges) crosses the box's length
@@ -237,6 +239,56 @@ void TestMixedAffine()
   }
 }
 
+void TestCurvedPyramid()
+{
+  // A pyramid on a non-parallelogram (kite) base is curved (Newton's method inside it); an affine
+  // field in it is the same picture as in the two tetrahedra it is made of.
+  using T = uvr::NativeCellType;
+  const double corners[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1.3, 1.2, 0 }, { 0, 1, 0 },
+    { 0.4, 0.5, 1.0 } };
+  Mesh pyramid, tets;
+  for (Mesh* m : { &pyramid, &tets })
+  {
+    for (const auto& x : corners)
+    {
+      m->Point(x[0], x[1], x[2], (x[0] + 2.0 * x[1] + 3.0 * x[2]) / 6.0);
+    }
+  }
+  pyramid.Cell(T::Pyramid, { 0, 1, 2, 3, 4 });
+  tets.Cell(T::Tetra, { 0, 1, 2, 4 });
+  tets.Cell(T::Tetra, { 0, 2, 3, 4 });
+  uvr::NativeCellWalk walks[2];
+  const uvr::TransferFunction tf = Ramp();
+  for (int m = 0; m < 2; ++m)
+  {
+    Check(walks[m].SetMesh((m == 0 ? pyramid : tets).View()).empty(), "the pyramid is taken");
+    walks[m].SetPointScalars((m == 0 ? pyramid : tets).Scalars.data());
+    walks[m].SetTransferFunction(tf);
+    walks[m].SetTerminationAlpha(2.0);
+  }
+  const double eye[3] = { 0.55, 0.5, 10.0 }, focal[3] = { 0.55, 0.5, 0.5 }, up[3] = { 0, 1, 0 };
+  const int n = 11;
+  int covered = 0;
+  for (auto& walk : walks)
+  {
+    walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(eye, focal, up, 0.7), n, n));
+  }
+  for (int j = 0; j < n; ++j)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      uvr::RayCastStats stats;
+      const uvr::RGBA got = walks[0].CastPixel(i, j, &stats);
+      const uvr::RGBA want = walks[1].CastPixel(i, j);
+      covered += want.A > 0.0 ? 1 : 0;
+      CheckNear(got.A, want.A, 1e-9, "curved pyramid, affine field: alpha as in its two tetrahedra");
+      CheckNear(got.G, want.G, 1e-9, "curved pyramid, affine field: green");
+      Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "curved pyramid: no dead end");
+    }
+  }
+  Check(covered > 40, "curved pyramid: most rays cross it", covered, 40);
+}
+
 void TestTwistedBlock()
 {
   // 2 x 2 x 2 unit hexahedra; the centre point (1, 1, 1) moved to (1.3, 1.2, 0.9).
@@ -449,6 +501,7 @@ int main()
 {
   TestShapeFunctions();
   TestMixedAffine();
+  TestCurvedPyramid();
   TestTwistedBlock();
   TestSaddle();
   TestPathPolynomial();
