@@ -132,8 +132,8 @@ struct FaceFunction
   double C;
   double G[3];
 };
-const FaceFunction kHexFunctions[6] = { { 0, { 1, 0, 0 } }, { 1, { -1, 0, 0 } },
-  { 0, { 0, 1, 0 } }, { 1, { 0, -1, 0 } }, { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } } };
+const FaceFunction kHexFunctions[6] = { { 0, { 1, 0, 0 } }, { 1, { -1, 0, 0 } }, { 0, { 0, 1, 0 } },
+  { 1, { 0, -1, 0 } }, { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } } };
 const FaceFunction kWedgeFunctions[5] = { { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } },
   { 0, { 0, 1, 0 } }, { 1, { -1, -1, 0 } }, { 0, { 1, 0, 0 } } };
 const FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 } },
@@ -1124,7 +1124,8 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   double dr[3];
   for (int a = 0; a < 3; ++a)
   {
-    dr[a] = inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
+    dr[a] =
+      inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
   }
   const FaceFunction* functions = type == NativeCellType::Tetra ? kTetraFunctions
     : type == NativeCellType::Wedge                             ? kWedgeFunctions
@@ -1289,7 +1290,8 @@ double NativeCellWalk::SampleScalar(
     if (samples.Collapsed)
     {
       // Closed form: the collapsed coordinates are affine in x.
-      const double d[3] = { x[0] - samples.P[0][0], x[1] - samples.P[0][1], x[2] - samples.P[0][2] };
+      const double d[3] = { x[0] - samples.P[0][0], x[1] - samples.P[0][1],
+        x[2] - samples.P[0][2] };
       double q[3];
       for (int a = 0; a < 3; ++a)
       {
@@ -1312,8 +1314,7 @@ double NativeCellWalk::SampleScalar(
         {
           for (int i = 0; i < 3; ++i)
           {
-            samples.Extent =
-              std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
+            samples.Extent = std::max(samples.Extent, std::fabs(samples.P[k][i] - samples.P[0][i]));
           }
         }
       }
@@ -1469,7 +1470,10 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     n = static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
   }
   auto at = [&poly](double x)
-  { return poly[0] + x * (poly[1] + x * (poly[2] + x * (poly[3] + x * (poly[4] + x * (poly[5] + x * poly[6]))))); };
+  {
+    return poly[0] +
+      x * (poly[1] + x * (poly[2] + x * (poly[3] + x * (poly[4] + x * (poly[5] + x * poly[6])))));
+  };
   double previous = poly[0];
   const double length = (t1 - t0) / n;
   for (int k = 1; k <= n; ++k)
@@ -1633,8 +1637,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         {
           const CellProjection& before = projections[current ^ 1];
           const std::uint16_t inOrder = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
-          const std::uint16_t outOrder = this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
-            static_cast<std::size_t>(previousExit)];
+          const std::uint16_t outOrder =
+            this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
+              static_cast<std::size_t>(previousExit)];
           unsigned known = 0;
           for (int k = 0; k < table.Size[face]; ++k)
           {
@@ -1654,18 +1659,19 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         {
           this->ProjectCell(ray, cell, projection);
         }
-        // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge or
-        // a vertex), a crossing at the entry into a cell not yet in this touch chain.
+        // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge
+        // or a vertex), a crossing at the entry into a cell not yet in this touch chain.
         FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
         int bestFace = -1;
         double touchGap = std::numeric_limits<double>::infinity();
         FaceHit touch = in;
         int touchFace = -1;
         // A convex cell (an affine one: planar faces) is left through the first face crossed
-        // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is tried
-        // first and the search stops there when the ray crosses it.
+        // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
+        // tried first and the search stops there when the ray crosses it.
         const bool convex = this->Affine[c] != 0;
-        const bool opposed = table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
+        const bool opposed =
+          table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
         // Per corner, on which sides of the ray it lies (beyond a margin no smaller than any face's
         // in IntersectFace): a face whose corners all lie beyond one side is not crossed.
         const int size = NativeCellSize(this->Types[c]);
@@ -1765,12 +1771,10 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         SegmentEnd front, back;
         front.T = a;
         back.T = b;
-        const bool inExact =
-          slab ? (std::copy(rIn, rIn + 3, front.R), true)
-               : this->FaceParametric(cell, face, in.U, in.V, front.R);
-        const bool outExact =
-          slab ? (std::copy(rOut, rOut + 3, back.R), true)
-               : this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
+        const bool inExact = slab ? (std::copy(rIn, rIn + 3, front.R), true)
+                                  : this->FaceParametric(cell, face, in.U, in.V, front.R);
+        const bool outExact = slab ? (std::copy(rOut, rOut + 3, back.R), true)
+                                   : this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
         front.Exact = inExact && a == tIn;
         back.Exact = outExact && b == out.T;
         if (this->Integrate(ray, cell, front, back, sink))

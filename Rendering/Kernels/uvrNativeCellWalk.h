@@ -217,7 +217,7 @@ private:
     const double* P[8];
     double S[8];
     const double* Inverse;
-    bool Collapsed; ///< a pyramid whose Inverse is that of its affine collapsed coordinates
+    bool Collapsed;        ///< a pyramid whose Inverse is that of its affine collapsed coordinates
     mutable double Extent; ///< the cell's size (for Newton's residual), once needed; -1 before
   };
   void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
@@ -253,7 +253,7 @@ private:
   /// Per cell: the inverse of the Jacobian at its parametric centre, row-major (an affine cell's
   /// everywhere); NaN where singular.
   std::vector<std::array<double, 9>> CentreInverse;
-  std::vector<double> Points;            ///< 3 per point
+  std::vector<double> Points; ///< 3 per point
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
   std::vector<unsigned char> Visible;      ///< per cell: some opacity over its scalar range

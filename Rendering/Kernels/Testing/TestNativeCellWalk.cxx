@@ -281,7 +281,8 @@ void TestCurvedPyramid()
       const uvr::RGBA got = walks[0].CastPixel(i, j, &stats);
       const uvr::RGBA want = walks[1].CastPixel(i, j);
       covered += want.A > 0.0 ? 1 : 0;
-      CheckNear(got.A, want.A, 1e-9, "curved pyramid, affine field: alpha as in its two tetrahedra");
+      CheckNear(
+        got.A, want.A, 1e-9, "curved pyramid, affine field: alpha as in its two tetrahedra");
       CheckNear(got.G, want.G, 1e-9, "curved pyramid, affine field: green");
       Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "curved pyramid: no dead end");
     }
@@ -438,8 +439,8 @@ void TestPathPolynomial()
     }
     CheckNear(worst, 0.0, 1e-12,
       std::string("the path polynomial is the interpolant along the ") +
-        (p < 4 ? "curved" : "straight") + " path (type " +
-        std::to_string(static_cast<int>(type)) + ")");
+        (p < 4 ? "curved" : "straight") + " path (type " + std::to_string(static_cast<int>(type)) +
+        ")");
   }
 }
 
