@@ -1390,10 +1390,65 @@ struct NativeBlendSink
 };
 }
 
+namespace
+{
+// The chords of the scalar along a segment of a pyramid on a parallelogram, from parametric point
+// r0 to r1. Its collapsed coordinates (a, b, t) are linear along the segment, and its interpolant
+// is (1 - t) v0 + a (v1 - v0) + b (v3 - v0) + t v4 + k ab / m, with m = 1 - t and
+// k = v0 - v1 + v2 - v3: a linear part and ab / m, whose second derivative is
+// 2 (a0 m1 - a1 m0) (b0 m1 - b1 m0) / m^3 (a = a0 + a1 x, ...), largest in magnitude at the end
+// where m is least. So the pieces come from the same bound as in affine cells, exactly.
+template <class Sink>
+bool CollapsedPyramidChords(const double v[5], const double r0[3], const double r1[3],
+  double length, double tolerance, Sink& sink)
+{
+  const double q0[3] = { (1.0 - r0[2]) * r0[0], (1.0 - r0[2]) * r0[1], r0[2] };
+  const double q1[3] = { (1.0 - r1[2]) * r1[0], (1.0 - r1[2]) * r1[1], r1[2] };
+  const double a0 = q0[0], a1 = q1[0] - q0[0], b0 = q0[1], b1 = q1[1] - q0[1];
+  const double m0 = 1.0 - q0[2], m1 = q0[2] - q1[2];
+  const double k = v[0] - v[1] + v[2] - v[3];
+  auto at = [&](double x)
+  {
+    const double a = a0 + x * a1, b = b0 + x * b1, m = m0 + x * m1;
+    const double linear = m * v[0] + a * (v[1] - v[0]) + b * (v[3] - v[0]) + (1.0 - m) * v[4];
+    // a and b are at most m inside: the last term vanishes at the apex.
+    return m > 1e-12 ? linear + k * a * b / m : linear;
+  };
+  const double least = std::max(1e-9, std::min(m0, m0 + m1));
+  const double curvature =
+    2.0 * std::fabs(k * (a0 * m1 - a1 * m0) * (b0 * m1 - b1 * m0)) / (least * least * least);
+  if (!std::isfinite(curvature))
+  {
+    return false;
+  }
+  int n = 1;
+  if (curvature > 8.0 * tolerance)
+  {
+    n = static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
+  }
+  double previous = at(0.0);
+  for (int i = 1; i <= n; ++i)
+  {
+    const double s = at(static_cast<double>(i) / n);
+    if (sink.Add(previous, s, length / n))
+    {
+      return true;
+    }
+    previous = s;
+  }
+  return false;
+}
+}
+
 template <class Sink>
 bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0,
   double t1, const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const
 {
+  if (samples.Collapsed)
+  {
+    return CollapsedPyramidChords(
+      samples.S, r0, r1, t1 - t0, this->Tolerance * this->ScalarSpan, sink);
+  }
   double path[3][3];
   for (int a = 0; a < 3; ++a)
   {

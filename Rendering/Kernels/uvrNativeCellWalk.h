@@ -19,19 +19,21 @@
 // crossing at the entry itself only when the ray merely touches the cell, at an edge or a vertex
 // it passes through, so the walk turns about that edge into the cell the ray goes on in).
 // Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
-// ray. Its parametric path is a polynomial in the fraction x of the segment: in an affine cell
-// (but a pyramid) the straight line between the ends' parametric coordinates, exact; in the others
-// the parabola through the ends and the middle, the segment halved (to a depth of 4) while the
-// middle bows more than kBowLimit from the straight line. Along that path the interpolant is a
-// polynomial of degree at most 6 (NativeScalarAlongPath); the segment is cut into n equal pieces,
-// n the least for which h^2 / 8 times a bound of its second derivative (SecondDerivativeBound) is
-// within Tolerance (times the scalar range): each piece's chord then stays within Tolerance of the
-// polynomial all along it, and is integrated exactly (uvrRayIntegration: split at the transfer
-// function's nodes). In an affine cell that is the bound on the interpolant itself. In the others
-// the pieces' ends are the interpolant's values at the ray's points (Newton's method from the
-// parabola's point; closed form in a pyramid on a parallelogram), and the parabola stands in for
-// the path only in the choice of n (its error is of the order of the map's third derivative across
-// the segment, which the halving keeps small).
+// ray. In an affine cell (but a pyramid) the parametric path is the straight line between the
+// ends' parametric coordinates, and the interpolant along it a cubic (NativeScalarAlongPath). In a
+// pyramid on a parallelogram the collapsed coordinates are linear along the segment and the
+// interpolant is a linear part plus k ab / (1 - t), whose second derivative has a closed form.
+// In a curved cell the path is the parabola through the ends and the middle, the segment halved
+// (to a depth of 4) while the middle bows more than kBowLimit from the straight line; along it
+// the interpolant is a polynomial of degree at most 6. The segment is cut into n equal pieces, n
+// the least for which h^2 / 8 times a bound of the second derivative (SecondDerivativeBound) is
+// within Tolerance (times the scalar range): each piece's chord then stays within Tolerance of
+// the scalar all along it, and is integrated exactly (uvrRayIntegration: split at the transfer
+// function's nodes). In affine cells and pyramids on a parallelogram that bound is on the
+// interpolant itself. In curved cells the pieces' ends are the interpolant's values at the ray's
+// points (Newton's method from the parabola's point), and the parabola stands in for the path
+// only in the choice of n (its error is of the order of the map's third derivative across the
+// segment, which the halving keeps small).
 // Parametric points: on a face from its canonical coordinates (exact, a pyramid's triangles
 // included); inside a curved cell by Newton's method with its centre's inverse Jacobian (the
 // middle of a segment: one step, which only shapes the parabola), converged at 1e-9 of its size.
@@ -42,7 +44,7 @@
 // Speed: no projection or face test in affine cells; in curved ones the corners are projected once
 // onto the ray's frame (those of the face it came in by are the previous cell's), so that each
 // face test is two-dimensional (a test of the corners' sides rejects most); the pieces are values
-// of a polynomial, and in an affine cell need no sample.
+// of a closed form, and in an affine cell or a pyramid on a parallelogram need no sample.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h

@@ -9,6 +9,9 @@
 //   a linear scalar: the walk's pixel equals IntegrateSegment of it;
 // - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
 //   the two tetrahedra it is made of;
+// - a field with a bilinear base term in a pyramid on a square (rational along a ray; quadratic
+//   along a diagonal, edge to edge): the pixel matches a 20,000-piece integration of it to 1e-3,
+//   and is far from the linear chord's;
 // - a 2 x 2 x 2 block of hexahedra whose centre point is moved (so the 12 quadrilaterals around
 //   it are non-planar): with a constant scalar every ray along an axis on a grid through the
 //   lattice's planes and lines (rays along shared faces and edges) crosses the box's length
@@ -290,6 +293,53 @@ void TestCurvedPyramid()
   Check(covered > 40, "curved pyramid: most rays cross it", covered, 40);
 }
 
+void TestPyramidField()
+{
+  // A pyramid on the unit square (apex (0.5, 0.5, 1)) with the scalar 1 at corner 2, 0 elsewhere:
+  // inside, rs (1 - t) = ab / (1 - t) in its collapsed coordinates (a, b, t), rational along a
+  // general ray. Along the diagonal at height 0.3, a = b = u - 0.15 for x = y = u from 0.85 down
+  // to 0.15 (from edge to edge): s = (u - 0.15)^2 / 0.7. The pixel matches a 20,000-piece
+  // integration of that to 1e-3, and is far from the linear chord's.
+  using T = uvr::NativeCellType;
+  Mesh m;
+  const double corners[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
+    { 0.5, 0.5, 1 } };
+  for (int k = 0; k < 5; ++k)
+  {
+    m.Point(corners[k][0], corners[k][1], corners[k][2], k == 2 ? 1.0 : 0.0);
+  }
+  m.Cell(T::Pyramid, { 0, 1, 2, 3, 4 });
+  uvr::NativeCellWalk walk;
+  Check(walk.SetMesh(m.View()).empty(), "the pyramid is taken");
+  walk.SetPointScalars(m.Scalars.data());
+  const uvr::TransferFunction tf = Ramp();
+  walk.SetTransferFunction(tf);
+  walk.SetTerminationAlpha(2.0);
+  const double eye[3] = { 5.5, 5.5, 0.3 }, focal[3] = { 0.5, 0.5, 0.3 }, up[3] = { 0, 0, 1 };
+  walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(eye, focal, up, 1.0), 5, 5));
+  uvr::RayCastStats stats;
+  const uvr::RGBA got = walk.CastPixel(2, 2, &stats);
+  uvr::RGBA want;
+  const int pieces = 20000;
+  const double length = 0.7 * std::sqrt(2.0);
+  auto field = [](double u) { return (u - 0.15) * (u - 0.15) / 0.7; };
+  for (int p = 0; p < pieces; ++p)
+  {
+    const double u0 = 0.85 - 0.7 * p / pieces, u1 = 0.85 - 0.7 * (p + 1) / pieces;
+    uvr::CompositeFrontToBack(
+      want, uvr::IntegrateSegment(tf, field(u0), field(u1), length / pieces));
+  }
+  Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "pyramid field: no dead end");
+  CheckNear(got.A, want.A, 1e-3, "pyramid field: alpha along the diagonal");
+  CheckNear(got.R, want.R, 1e-3, "pyramid field: red");
+  CheckNear(got.G, want.G, 1e-3, "pyramid field: green");
+  CheckNear(got.B, want.B, 1e-3, "pyramid field: blue");
+  const uvr::RGBA chord = uvr::IntegrateSegment(tf, field(0.85), field(0.15), length);
+  Check(std::fabs(chord.G - want.G) > 0.02,
+    "pyramid field: the linear chord's picture differs (the test can fail)",
+    std::fabs(chord.G - want.G), 0.02);
+}
+
 void TestTwistedBlock()
 {
   // 2 x 2 x 2 unit hexahedra; the centre point (1, 1, 1) moved to (1.3, 1.2, 0.9).
@@ -503,6 +553,7 @@ int main()
   TestShapeFunctions();
   TestMixedAffine();
   TestCurvedPyramid();
+  TestPyramidField();
   TestTwistedBlock();
   TestSaddle();
   TestPathPolynomial();
