@@ -153,6 +153,13 @@ class TestNativeCells(T.TestCase):
             value = scene.psnr(reference, native)
             T.figure("saddle %s: native walk against the reference (dB)" % view, value)
             T.check(value >= BAR, "saddle %s: native walk %.1f dB >= %.0f" % (view, value, BAR))
+            # The tolerance is the error's control: a hundredth of it, a picture far nearer the reference.
+            caster.SetNativeTolerance(1e-5)
+            T.check(caster.Render(), "saddle %s: renders at NativeTolerance 1e-5" % view)
+            finer = scene.psnr(reference, caster.GetOutput())
+            T.figure("saddle %s: native walk at NativeTolerance 1e-5 (dB)" % view, finer)
+            T.check(finer >= 90.0 and finer >= value + 20.0, "saddle %s: NativeTolerance 1e-5 gives %.1f dB, 1e-3 "
+                    "%.1f dB" % (view, finer, value))
             split, caster = caster_image(grid, prop, camera, split=True)
             T.check(not caster.GetLastRenderNative(), "saddle %s: SplitCells splits" % view)
             value = scene.psnr(reference, split)
