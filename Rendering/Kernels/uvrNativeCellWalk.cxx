@@ -400,6 +400,21 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
       return;
     }
     default:
+      if (!d)
+      {
+        // The common case (a weight per corner, no derivative) without the corner table.
+        const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
+        const double a = rm * sm, b = r[0] * sm, c = r[0] * r[1], e = rm * r[1];
+        w[0] = a * tm;
+        w[1] = b * tm;
+        w[2] = c * tm;
+        w[3] = e * tm;
+        w[4] = a * r[2];
+        w[5] = b * r[2];
+        w[6] = c * r[2];
+        w[7] = e * r[2];
+        return;
+      }
       for (int k = 0; k < 8; ++k)
       {
         double f[3], df[3];
@@ -541,6 +556,7 @@ struct NativeCellWalk::WalkRay
   double TNear;
   double TFar;
   std::size_t Bin;
+  double Margin; // no smaller than any face's margin in IntersectFace's box test
 };
 
 struct NativeCellWalk::Hit
@@ -888,6 +904,9 @@ void NativeCellWalk::MakeRay(int i, int j, WalkRay& ray) const
     }
   }
   ray.Bin = this->Bins.BinOf(i, j);
+  // A face's two extents across the ray add up to at most twice the mesh's diameter, which is at
+  // most twice CoordinateScale.
+  ray.Margin = 4e-9 * this->CoordinateScale;
   // E1 orthogonal to D, from the axis D is least along.
   int axis = 0;
   for (int k = 1; k < 3; ++k)
@@ -924,9 +943,13 @@ void NativeCellWalk::ProjectCorner(
     &this
        ->Points[3 * static_cast<std::size_t>(this->CellPoints[static_cast<std::size_t>(cell)][k])];
   const double d[3] = { p[0] - ray.O[0], p[1] - ray.O[1], p[2] - ray.O[2] };
-  projection.Q[k][0] = Dot(d, ray.E1);
-  projection.Q[k][1] = Dot(d, ray.E2);
-  projection.Q[k][2] = Dot(d, ray.D);
+  double* q = projection.Q[k];
+  q[0] = Dot(d, ray.E1);
+  q[1] = Dot(d, ray.E2);
+  q[2] = Dot(d, ray.D);
+  const double m = ray.Margin;
+  projection.Sides[k] =
+    (q[0] > m ? 1u : 0u) | (q[0] < -m ? 2u : 0u) | (q[1] > m ? 4u : 0u) | (q[1] < -m ? 8u : 0u);
 }
 
 void NativeCellWalk::ProjectCell(
@@ -1700,6 +1723,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
           {
             const int here = (inOrder >> (3 * k)) & 7, there = (outOrder >> (3 * k)) & 7;
             std::copy(before.Q[there], before.Q[there] + 3, projection.Q[here]);
+            projection.Sides[here] = before.Sides[there];
             known |= 1u << here;
           }
           for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
@@ -1727,25 +1751,6 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         const bool convex = this->Affine[c] != 0;
         const bool opposed =
           table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
-        // Per corner, on which sides of the ray it lies (beyond a margin no smaller than any face's
-        // in IntersectFace): a face whose corners all lie beyond one side is not crossed.
-        const int size = NativeCellSize(this->Types[c]);
-        double lo0 = projection.Q[0][0], hi0 = lo0, lo1 = projection.Q[0][1], hi1 = lo1;
-        for (int k = 1; k < size; ++k)
-        {
-          lo0 = std::min(lo0, projection.Q[k][0]);
-          hi0 = std::max(hi0, projection.Q[k][0]);
-          lo1 = std::min(lo1, projection.Q[k][1]);
-          hi1 = std::max(hi1, projection.Q[k][1]);
-        }
-        const double margin = 1e-9 * (hi0 - lo0 + hi1 - lo1);
-        unsigned sides[8];
-        for (int k = 0; k < size; ++k)
-        {
-          const double* q = projection.Q[k];
-          sides[k] = (q[0] > margin ? 1u : 0u) | (q[0] < -margin ? 2u : 0u) |
-            (q[1] > margin ? 4u : 0u) | (q[1] < -margin ? 8u : 0u);
-        }
         for (int q = 0; q < table.Count; ++q)
         {
           const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
@@ -1758,6 +1763,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
             break;
           }
           const int* vertex = table.Vertex[f];
+          const unsigned* sides = projection.Sides;
           unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
           if (table.Size[f] == 4)
           {

@@ -197,6 +197,9 @@ private:
   struct CellProjection
   {
     double Q[8][3];
+    /// Per corner, on which sides of the ray it lies beyond the ray's margin (1: +E1, 2: -E1,
+    /// 4: +E2, 8: -E2): a face whose corners share a side is not crossed.
+    unsigned Sides[8];
   };
   void ProjectCorner(
     const WalkRay& ray, std::int64_t cell, int k, CellProjection& projection) const;
