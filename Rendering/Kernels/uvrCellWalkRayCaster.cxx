@@ -102,7 +102,8 @@ struct CellWalkRayCaster::Ray
   double E2[3]; ///< (E1, E2, D) is a right-handed orthonormal frame
   double TNear;
   double TFar;
-  std::size_t Bin;
+  int I; ///< the pixel
+  int J;
 };
 
 struct CellWalkRayCaster::Entry
@@ -606,7 +607,8 @@ void CellWalkRayCaster::MakeRay(int i, int j, Ray& ray) const
       ray.TFar = limit;
     }
   }
-  ray.Bin = this->Bins.BinOf(i, j);
+  ray.I = i;
+  ray.J = j;
   const double rd = Dot(this->Right, ray.D);
   for (int k = 0; k < 3; ++k)
   {
@@ -846,7 +848,7 @@ void CellWalkRayCaster::Walk(const Ray& ray, RayCastStats& stats, std::vector<En
       entries.push_back(Entry{ t, s, bf.Tet, bf.Face, sign });
     }
   };
-  this->Bins.ForFaces(ray.Bin, test);
+  this->Bins.ForPixel(ray.I, ray.J, test);
   std::sort(
     entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.T < b.T; });
 

@@ -555,7 +555,8 @@ struct NativeCellWalk::WalkRay
   double E2[3];
   double TNear;
   double TFar;
-  std::size_t Bin;
+  int I; // the pixel
+  int J;
   double Margin; // no smaller than any face's margin in IntersectFace's box test
 };
 
@@ -903,7 +904,8 @@ void NativeCellWalk::MakeRay(int i, int j, WalkRay& ray) const
       ray.TFar = limit;
     }
   }
-  ray.Bin = this->Bins.BinOf(i, j);
+  ray.I = i;
+  ray.J = j;
   // A face's two extents across the ray add up to at most twice the mesh's diameter, which is at
   // most twice CoordinateScale.
   ray.Margin = 4e-9 * this->CoordinateScale;
@@ -1656,7 +1658,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       }
     }
   };
-  this->Bins.ForFaces(ray.Bin, test);
+  this->Bins.ForPixel(ray.I, ray.J, test);
   std::sort(
     entries.begin(), entries.end(), [](const Hit& a, const Hit& b) { return a.At.T < b.At.T; });
 

@@ -10,12 +10,14 @@ void ScreenBins::Clear()
   this->BinStart.clear();
   this->BinFaces.clear();
   this->EveryBinFaces.clear();
+  this->Boxes.clear();
 }
 
 void ScreenBins::Build(
   int width, int height, const std::vector<PixelBox>& boxes, std::vector<std::int64_t> unbounded)
 {
   this->EveryBinFaces = std::move(unbounded);
+  this->Boxes = boxes;
   double sideSum = 0.0;
   std::int64_t sideCount = 0;
   for (const PixelBox& box : boxes)

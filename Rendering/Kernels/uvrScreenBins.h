@@ -25,13 +25,20 @@ public:
   {
     return static_cast<std::size_t>(j / this->BinSize) * this->BinsX + i / this->BinSize;
   }
-  /// test(f) for every face f of the bin, then for every unbounded face.
+  /// test(f) for every face f of pixel (i, j)'s bin whose box holds the pixel, then for every
+  /// unbounded face.
   template <class Test>
-  void ForFaces(std::size_t bin, Test&& test) const
+  void ForPixel(int i, int j, Test&& test) const
   {
+    const std::size_t bin = this->BinOf(i, j);
     for (std::int64_t k = this->BinStart[bin]; k < this->BinStart[bin + 1]; ++k)
     {
-      test(this->BinFaces[static_cast<std::size_t>(k)]);
+      const std::int64_t f = this->BinFaces[static_cast<std::size_t>(k)];
+      const PixelBox& box = this->Boxes[static_cast<std::size_t>(f)];
+      if (i >= box.X0 && i <= box.X1 && j >= box.Y0 && j <= box.Y1)
+      {
+        test(f);
+      }
     }
     for (std::int64_t f : this->EveryBinFaces)
     {
@@ -42,7 +49,8 @@ public:
   {
     return (this->BinStart.capacity() + this->BinFaces.capacity() +
              this->EveryBinFaces.capacity()) *
-      sizeof(std::int64_t);
+      sizeof(std::int64_t) +
+      this->Boxes.capacity() * sizeof(PixelBox);
   }
 
 private:
@@ -51,6 +59,7 @@ private:
   int BinsY = 0;
   std::vector<std::int64_t> BinStart; ///< CSR over bins into BinFaces
   std::vector<std::int64_t> BinFaces;
+  std::vector<PixelBox> Boxes; ///< per face, as Build was given them
   std::vector<std::int64_t> EveryBinFaces;
 };
 }
