@@ -249,12 +249,17 @@ void MultiplyPolynomial(double* p, int dp, const double* q, int dq)
 }
 }
 
-void NativeScalarAlongPath(
-  NativeCellType type, const double* v, const double path[3][3], double poly[7])
+namespace
 {
-  // The interpolant as k0 + k1 r + k2 s + k3 t + k4 rs + k5 rt + k6 st + k7 rst (every type's
-  // shape functions lie in that span).
-  double k[8] = { v[0], 0, 0, 0, 0, 0, 0, 0 };
+// The interpolant as k0 + k1 r + k2 s + k3 t + k4 rs + k5 rt + k6 st + k7 rst (every type's
+// shape functions lie in that span).
+inline void InterpolantCoefficients(NativeCellType type, const double* v, double k[8])
+{
+  k[0] = v[0];
+  for (int i = 1; i < 8; ++i)
+  {
+    k[i] = 0.0;
+  }
   switch (type)
   {
     case NativeCellType::Tetra:
@@ -289,19 +294,32 @@ void NativeScalarAlongPath(
       k[7] = -v[0] + v[1] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
       break;
   }
+}
+
+// Along a straight path r = a + b x (an affine cell's): a cubic.
+inline void CubicAlongStraightPath(const double k[8], const double path[3][3], double poly[7])
+{
+  const double a0 = path[0][0], a1 = path[1][0], a2 = path[2][0];
+  const double b0 = path[0][1], b1 = path[1][1], b2 = path[2][1];
+  const double rs1 = a0 * b1 + b0 * a1, rs2 = b0 * b1, rs0 = a0 * a1;
+  poly[0] = k[0] + k[1] * a0 + k[2] * a1 + k[3] * a2 + k[4] * rs0 + k[5] * a0 * a2 +
+    k[6] * a1 * a2 + k[7] * rs0 * a2;
+  poly[1] = k[1] * b0 + k[2] * b1 + k[3] * b2 + k[4] * rs1 + k[5] * (a0 * b2 + b0 * a2) +
+    k[6] * (a1 * b2 + b1 * a2) + k[7] * (rs0 * b2 + rs1 * a2);
+  poly[2] = k[4] * rs2 + k[5] * b0 * b2 + k[6] * b1 * b2 + k[7] * (rs1 * b2 + rs2 * a2);
+  poly[3] = k[7] * rs2 * b2;
+  poly[4] = poly[5] = poly[6] = 0.0;
+}
+}
+
+void NativeScalarAlongPath(
+  NativeCellType type, const double* v, const double path[3][3], double poly[7])
+{
+  double k[8];
+  InterpolantCoefficients(type, v, k);
   if (path[0][2] == 0.0 && path[1][2] == 0.0 && path[2][2] == 0.0)
   {
-    // A straight path r = a + b x (an affine cell's): a cubic.
-    const double a0 = path[0][0], a1 = path[1][0], a2 = path[2][0];
-    const double b0 = path[0][1], b1 = path[1][1], b2 = path[2][1];
-    const double rs1 = a0 * b1 + b0 * a1, rs2 = b0 * b1, rs0 = a0 * a1;
-    poly[0] = k[0] + k[1] * a0 + k[2] * a1 + k[3] * a2 + k[4] * rs0 + k[5] * a0 * a2 +
-      k[6] * a1 * a2 + k[7] * rs0 * a2;
-    poly[1] = k[1] * b0 + k[2] * b1 + k[3] * b2 + k[4] * rs1 + k[5] * (a0 * b2 + b0 * a2) +
-      k[6] * (a1 * b2 + b1 * a2) + k[7] * (rs0 * b2 + rs1 * a2);
-    poly[2] = k[4] * rs2 + k[5] * b0 * b2 + k[6] * b1 * b2 + k[7] * (rs1 * b2 + rs2 * a2);
-    poly[3] = k[7] * rs2 * b2;
-    poly[4] = poly[5] = poly[6] = 0.0;
+    CubicAlongStraightPath(k, path, poly);
     return;
   }
   double rs[7], rt[7], st[7], rst[7];
@@ -1160,7 +1178,25 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
   // The least value / -rate over the faces the ray moves towards, compared as fractions.
   double bestValue = 1.0, bestRate = 0.0;
   exitFace = -1;
-  for (int f = 0; f < table.Count; ++f)
+  const bool hexahedron = type == NativeCellType::Hexahedron;
+  for (int a = 0; hexahedron && a < 3; ++a)
+  {
+    // A hexahedron's faces 2a (r_a = 0) and 2a + 1 (r_a = 1): the ray moves towards one of them.
+    const int f = dr[a] > 0.0 ? 2 * a + 1 : 2 * a;
+    const double rate = std::fabs(dr[a]);
+    if (f == entry || !(rate > 0.0))
+    {
+      continue;
+    }
+    const double value = std::max(0.0, f & 1 ? 1.0 - r[a] : r[a]);
+    if (exitFace < 0 || value * bestRate < bestValue * rate)
+    {
+      bestValue = value;
+      bestRate = rate;
+      exitFace = f;
+    }
+  }
+  for (int f = 0; !hexahedron && f < table.Count; ++f)
   {
     const FaceFunction& fn = functions[f];
     const double rate = -(fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2]);
@@ -1536,7 +1572,16 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     }
   }
   double poly[7];
-  NativeScalarAlongPath(samples.Type, samples.S, path, poly);
+  if (affine)
+  {
+    double k[8];
+    InterpolantCoefficients(samples.Type, samples.S, k);
+    CubicAlongStraightPath(k, path, poly);
+  }
+  else
+  {
+    NativeScalarAlongPath(samples.Type, samples.S, path, poly);
+  }
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // A chord of a piece of length h is within h^2 / 8 max |p''| of p.
   const double curvature = SecondDerivativeBound(poly);

@@ -1,6 +1,7 @@
 // uvrScreenBins: a mesh's boundary faces binned by their pixel footprints, for the cell walks
-// (uvrCellWalkRayCaster, uvrNativeCellWalk): each ray tests the faces of its bin, and the faces
-// without a bounded footprint (cut by the eye's plane), to find where it enters the mesh.
+// (uvrCellWalkRayCaster, uvrNativeCellWalk): each ray tests the faces of its bin whose footprint
+// holds its pixel, and the faces without a bounded footprint (cut by the eye's plane), to find
+// where it enters the mesh.
 #ifndef uvrScreenBins_h
 #define uvrScreenBins_h
 
