@@ -234,18 +234,19 @@ bool HasOpacity(const TransferFunction& tf, double lo, double hi)
 
 namespace
 {
-// p *= q for polynomials of degrees dp, dq (coefficients from degree 0); p holds dp + dq + 1.
-void MultiplyPolynomial(double* p, int dp, const double* q, int dq)
+// p *= q for polynomials of degrees DP, DQ (coefficients from degree 0); p holds DP + DQ + 1.
+template <int DP, int DQ>
+void MultiplyPolynomial(double* p, const double* q)
 {
-  double product[7] = { 0, 0, 0, 0, 0, 0, 0 };
-  for (int i = 0; i <= dp; ++i)
+  double product[DP + DQ + 1] = {};
+  for (int i = 0; i <= DP; ++i)
   {
-    for (int j = 0; j <= dq; ++j)
+    for (int j = 0; j <= DQ; ++j)
     {
       product[i + j] += p[i] * q[j];
     }
   }
-  std::copy(product, product + dp + dq + 1, p);
+  std::copy(product, product + DP + DQ + 1, p);
 }
 }
 
@@ -324,13 +325,13 @@ void NativeScalarAlongPath(
   }
   double rs[7], rt[7], st[7], rst[7];
   std::copy(path[0], path[0] + 3, rs);
-  MultiplyPolynomial(rs, 2, path[1], 2);
+  MultiplyPolynomial<2, 2>(rs, path[1]);
   std::copy(path[0], path[0] + 3, rt);
-  MultiplyPolynomial(rt, 2, path[2], 2);
+  MultiplyPolynomial<2, 2>(rt, path[2]);
   std::copy(path[1], path[1] + 3, st);
-  MultiplyPolynomial(st, 2, path[2], 2);
+  MultiplyPolynomial<2, 2>(st, path[2]);
   std::copy(rs, rs + 5, rst);
-  MultiplyPolynomial(rst, 4, path[2], 2);
+  MultiplyPolynomial<4, 2>(rst, path[2]);
   for (int d = 0; d < 7; ++d)
   {
     double c = k[7] * rst[d];
@@ -956,7 +957,7 @@ double NativeCellWalk::DistanceOfDepth(int i, int j, double z) const
   return this->Rays->DistanceOfDepth(i + 0.5, j + 0.5, z);
 }
 
-void NativeCellWalk::ProjectCorner(
+inline void NativeCellWalk::ProjectCorner(
   const WalkRay& ray, std::int64_t cell, int k, CellProjection& projection) const
 {
   const double* p =
