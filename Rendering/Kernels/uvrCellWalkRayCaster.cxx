@@ -575,7 +575,7 @@ bool CellWalkRayCaster::SetView(const SampleView& view)
         this->PointRecords[static_cast<std::size_t>(ids[kTetFaceVertices[bf.Face][k]])].X;
     }
     PixelBox& box = boxes[f];
-    const Footprint footprint = this->Rays->TriangleFootprint(corners, box);
+    const Footprint footprint = this->Rays->FaceFootprint(corners, 3, box);
     if (footprint != Footprint::Box)
     {
       box = PixelBox();

@@ -32,7 +32,7 @@ void BoundaryFaceRaster::Prepare(
       for (int i = 0; i < 3; ++i)
         p[i] = mesh.Points + 3 * mesh.Tets[4 * t + kTetFaceVertices[f][i]];
       PixelBox box;
-      const Footprint footprint = this->Rays->TriangleFootprint(p, box);
+      const Footprint footprint = this->Rays->FaceFootprint(p, 3, box);
       if (footprint == Footprint::Outside)
         continue;
       if (footprint == Footprint::Unbounded)

@@ -875,37 +875,22 @@ bool NativeCellWalk::SetView(const SampleView& view)
     const std::size_t c = static_cast<std::size_t>(slot / 8);
     const FaceTable& table = Faces(this->Types[c]);
     const int face = static_cast<int>(slot % 8);
-    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    bool bounded = true;
-    for (int k = 0; k < table.Size[face] && bounded; ++k)
+    const double* corners[4];
+    for (int k = 0; k < table.Size[face]; ++k)
     {
-      const double* p =
+      corners[k] =
         &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][table.Vertex[face][k]])];
-      double x, y;
-      bounded = this->Rays->Project(p, x, y);
-      x0 = std::min(x0, x);
-      x1 = std::max(x1, x);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
     }
     PixelBox& box = boxes[f];
-    if (!bounded)
+    const Footprint footprint = this->Rays->FaceFootprint(corners, table.Size[face], box);
+    if (footprint != Footprint::Box)
+    {
+      box = PixelBox();
+    }
+    if (footprint == Footprint::Unbounded)
     {
       unbounded.push_back(static_cast<std::int64_t>(f));
-      continue;
     }
-    // Pixel i's centre is i + 0.5; a patch lies in the hull of its corners.
-    const double slack = 1e-3;
-    const double bx0 = std::ceil(x0 - 0.5 - slack), bx1 = std::floor(x1 - 0.5 + slack);
-    const double by0 = std::ceil(y0 - 0.5 - slack), by1 = std::floor(y1 - 0.5 + slack);
-    if (bx1 < 0.0 || by1 < 0.0 || bx0 > width - 1 || by0 > height - 1 || bx0 > bx1 || by0 > by1)
-    {
-      continue;
-    }
-    box.X0 = static_cast<int>(std::max(0.0, bx0));
-    box.X1 = static_cast<int>(std::min<double>(width - 1, bx1));
-    box.Y0 = static_cast<int>(std::max(0.0, by0));
-    box.Y1 = static_cast<int>(std::min<double>(height - 1, by1));
   }
   this->Bins.Build(width, height, boxes, std::move(unbounded));
   return true;

@@ -173,20 +173,20 @@ double PixelRays::DistanceOfDepth(double x, double y, double z) const
     (p[2] - origin[2]) * direction[2];
 }
 
-Footprint PixelRays::TriangleFootprint(const double* const corners[3], PixelBox& box) const
+Footprint PixelRays::FaceFootprint(const double* const* corners, int n, PixelBox& box) const
 {
   const double* m = this->Samples.ModelToNDC;
   const int w = this->Samples.Width, h = this->Samples.Height;
   double lo[2] = { INFINITY, INFINITY }, hi[2] = { -INFINITY, -INFINITY };
   int side = 0;
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < n; ++i)
   {
     const double* p = corners[i];
     double c[4];
     for (int r = 0; r < 4; ++r)
       c[r] = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
     // A point behind the eye projects onto the pixel whose line holds it (both signs cancel), so
-    // only a triangle with corners on both sides of the eye's plane, or on it, is unbounded.
+    // only a face with corners on both sides of the eye's plane, or on it, is unbounded.
     const double scale = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[3]);
     const int s = c[3] > 1e-12 * scale ? 1 : (c[3] < -1e-12 * scale ? -1 : 0);
     if (s == 0 || (side != 0 && s != side))

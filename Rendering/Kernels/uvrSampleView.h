@@ -45,7 +45,7 @@ struct PixelBox
   int Y1 = -1;
 };
 
-/// What TriangleFootprint finds.
+/// What FaceFootprint finds.
 enum class Footprint
 {
   Outside,  ///< covers no pixel centre of the grid
@@ -73,10 +73,11 @@ public:
   void Unproject(double x, double y, double z, double point[3]) const;
   /// Pixel coordinates of a model point; false when it lies on or behind the eye plane.
   bool Project(const double p[3], double& x, double& y) const;
-  /// The pixel centres whose lines (the whole line, also behind the eye) may cross the triangle
-  /// of the three corners: the box of their projections widened by a thousandth of a pixel for
-  /// the rounding of the projection, clipped to the grid. The exact ray test then decides.
-  Footprint TriangleFootprint(const double* const corners[3], PixelBox& box) const;
+  /// The pixel centres whose lines (the whole line, also behind the eye) may cross the face of
+  /// the n corners (a triangle, or a bilinear patch: either lies in its corners' hull): the box of
+  /// their projections widened by a thousandth of a pixel for the rounding of the projection,
+  /// clipped to the grid. The exact ray test then decides.
+  Footprint FaceFootprint(const double* const* corners, int n, PixelBox& box) const;
   const SampleView& View() const { return this->Samples; }
   /// The rays of the view into `rays`; false (and `rays` empty) for an empty grid or a view the
   /// constructor refuses.
