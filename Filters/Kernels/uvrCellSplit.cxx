@@ -143,27 +143,6 @@ bool IsSplittableCellType(int vtkCellType)
     vtkCellType <= static_cast<int>(LinearCellType::HexagonalPrism);
 }
 
-int NumberOfCellNodes(LinearCellType type)
-{
-  switch (type)
-  {
-    case LinearCellType::Tetra:
-      return 4;
-    case LinearCellType::Voxel:
-    case LinearCellType::Hexahedron:
-      return 8;
-    case LinearCellType::Wedge:
-      return 6;
-    case LinearCellType::Pyramid:
-      return 5;
-    case LinearCellType::PentagonalPrism:
-      return 10;
-    case LinearCellType::HexagonalPrism:
-      return 12;
-  }
-  return 0;
-}
-
 bool CellSplitter::GetFaces(
   LinearCellType type, std::vector<int>& faceNodes, std::vector<int>& faceOffsets)
 {

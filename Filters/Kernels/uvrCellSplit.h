@@ -23,28 +23,15 @@
 #ifndef uvrCellSplit_h
 #define uvrCellSplit_h
 
+#include "uvrLinearCells.h"
+
 #include <cstdint>
 #include <vector>
 
 namespace uvr
 {
-/// Linear cell types, numbered as VTK's VTK_TETRA ... VTK_HEXAGONAL_PRISM.
-enum class LinearCellType : int
-{
-  Tetra = 10,
-  Voxel = 11,
-  Hexahedron = 12,
-  Wedge = 13,
-  Pyramid = 14,
-  PentagonalPrism = 15,
-  HexagonalPrism = 16
-};
-
 /// True for the numeric VTK types listed in LinearCellType.
 bool IsSplittableCellType(int vtkCellType);
-
-/// Number of nodes of the type (4, 8, 8, 6, 5, 10, 12).
-int NumberOfCellNodes(LinearCellType type);
 
 /// A point added inside a cell: its position and the interpolation weights over the cell's nodes
 /// (equal weights), so the caller can interpolate point data.

@@ -27,15 +27,15 @@ const FaceTable kWedgeFaces = { 5, { 3, 3, 4, 4, 4, 0 },
 const FaceTable kPyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
   { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 }, { 2, 3, 4, -1 }, { 3, 0, 4, -1 } } };
 
-const FaceTable& Faces(NativeCellType type)
+const FaceTable& Faces(LinearCellType type)
 {
   switch (type)
   {
-    case NativeCellType::Tetra:
+    case LinearCellType::Tetra:
       return kTetraFaces;
-    case NativeCellType::Wedge:
+    case LinearCellType::Wedge:
       return kWedgeFaces;
-    case NativeCellType::Pyramid:
+    case LinearCellType::Pyramid:
       return kPyramidFaces;
     default:
       return kHexFaces; // hexahedra and voxels
@@ -89,15 +89,15 @@ int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int fa
   return 4;
 }
 
-const double* Corner(NativeCellType type, int k)
+const double* Corner(LinearCellType type, int k)
 {
   switch (type)
   {
-    case NativeCellType::Tetra:
+    case LinearCellType::Tetra:
       return kTetraCorner[k];
-    case NativeCellType::Wedge:
+    case LinearCellType::Wedge:
       return kWedgeCorner[k];
-    case NativeCellType::Pyramid:
+    case LinearCellType::Pyramid:
       return kPyramidCorner[k];
     default:
       return kHexCorner[k];
@@ -105,17 +105,17 @@ const double* Corner(NativeCellType type, int k)
 }
 
 // A point inside each type's parametric cell, where its Jacobian is kept.
-const double* CentreOf(NativeCellType type)
+const double* CentreOf(LinearCellType type)
 {
   static const double hex[3] = { 0.5, 0.5, 0.5 }, tetra[3] = { 0.25, 0.25, 0.25 },
                       wedge[3] = { 1.0 / 3.0, 1.0 / 3.0, 0.5 }, pyramid[3] = { 0.5, 0.5, 0.2 };
   switch (type)
   {
-    case NativeCellType::Tetra:
+    case LinearCellType::Tetra:
       return tetra;
-    case NativeCellType::Wedge:
+    case LinearCellType::Wedge:
       return wedge;
-    case NativeCellType::Pyramid:
+    case LinearCellType::Pyramid:
       return pyramid;
     default:
       return hex;
@@ -162,14 +162,14 @@ void FromCollapsed(const double q[3], double r[3])
 // Whether the cell's isoparametric map is affine: a tetrahedron; a hexahedron that is a
 // parallelepiped; a wedge whose top triangle is a translate of its bottom one; for a pyramid,
 // whether its base is a parallelogram (its collapsed coordinates are then affine) (to rounding).
-bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points)
+bool IsAffine(LinearCellType type, const std::int32_t* ids, const double* points)
 {
   auto x = [&](int k, int a) { return points[3 * static_cast<std::size_t>(ids[k]) + a]; };
-  if (type == NativeCellType::Tetra)
+  if (type == LinearCellType::Tetra)
   {
     return true;
   }
-  if (type == NativeCellType::Pyramid)
+  if (type == LinearCellType::Pyramid)
   {
     double size = 0.0, gap = 0.0;
     for (int a = 0; a < 3; ++a)
@@ -183,7 +183,7 @@ bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points
     return gap <= 1e-12 * size;
   }
   double size = 0.0;
-  const int n = type == NativeCellType::Wedge ? 6 : 8;
+  const int n = type == LinearCellType::Wedge ? 6 : 8;
   for (int k = 1; k < n; ++k)
   {
     for (int a = 0; a < 3; ++a)
@@ -195,10 +195,10 @@ bool IsAffine(NativeCellType type, const std::int32_t* ids, const double* points
   // Differences that vanish for an affine map: (i, j, k, l) means x_i - x_j - x_k + x_l.
   static const int hex[4][4] = { { 2, 1, 3, 0 }, { 5, 1, 4, 0 }, { 7, 3, 4, 0 }, { 6, 2, 5, 1 } };
   static const int wedge[2][4] = { { 4, 1, 3, 0 }, { 5, 2, 3, 0 } };
-  const int count = type == NativeCellType::Wedge ? 2 : 4;
+  const int count = type == LinearCellType::Wedge ? 2 : 4;
   for (int q = 0; q < count; ++q)
   {
-    const int* i = type == NativeCellType::Wedge ? wedge[q] : hex[q];
+    const int* i = type == LinearCellType::Wedge ? wedge[q] : hex[q];
     for (int a = 0; a < 3; ++a)
     {
       if (std::fabs(x(i[0], a) - x(i[1], a) - x(i[2], a) + x(i[3], a)) > tolerance)
@@ -254,7 +254,7 @@ namespace
 {
 // The interpolant as k0 + k1 r + k2 s + k3 t + k4 rs + k5 rt + k6 st + k7 rst (every type's
 // shape functions lie in that span).
-inline void InterpolantCoefficients(NativeCellType type, const double* v, double k[8])
+inline void InterpolantCoefficients(LinearCellType type, const double* v, double k[8])
 {
   k[0] = v[0];
   for (int i = 1; i < 8; ++i)
@@ -263,19 +263,19 @@ inline void InterpolantCoefficients(NativeCellType type, const double* v, double
   }
   switch (type)
   {
-    case NativeCellType::Tetra:
+    case LinearCellType::Tetra:
       k[1] = v[1] - v[0];
       k[2] = v[2] - v[0];
       k[3] = v[3] - v[0];
       break;
-    case NativeCellType::Wedge:
+    case LinearCellType::Wedge:
       k[1] = v[1] - v[0];
       k[2] = v[2] - v[0];
       k[3] = v[3] - v[0];
       k[5] = v[4] - v[3] - v[1] + v[0];
       k[6] = v[5] - v[3] - v[2] + v[0];
       break;
-    case NativeCellType::Pyramid:
+    case LinearCellType::Pyramid:
       // (1 - t) B(r, s) + v4 t, B the base's bilinear interpolant.
       k[1] = v[1] - v[0];
       k[2] = v[3] - v[0];
@@ -314,7 +314,7 @@ inline void CubicAlongStraightPath(const double k[8], const double path[3][3], d
 }
 
 void NativeScalarAlongPath(
-  NativeCellType type, const double* v, const double path[3][3], double poly[7])
+  LinearCellType type, const double* v, const double path[3][3], double poly[7])
 {
   double k[8];
   InterpolantCoefficients(type, v, k);
@@ -366,11 +366,11 @@ bool IsNativeCellType(int vtkType)
 
 namespace
 {
-void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
+void ShapeFunctions(LinearCellType type, const double r[3], double* w, double* d)
 {
   switch (type)
   {
-    case NativeCellType::Tetra:
+    case LinearCellType::Tetra:
       w[0] = 1.0 - r[0] - r[1] - r[2];
       w[1] = r[0];
       w[2] = r[1];
@@ -381,7 +381,7 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
         std::copy(dd, dd + 12, d);
       }
       return;
-    case NativeCellType::Wedge:
+    case LinearCellType::Wedge:
     {
       const double l[3] = { 1.0 - r[0] - r[1], r[0], r[1] };
       const double dlr[3] = { -1.0, 1.0, 0.0 }, dls[3] = { -1.0, 0.0, 1.0 };
@@ -401,7 +401,7 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
       }
       return;
     }
-    case NativeCellType::Pyramid:
+    case LinearCellType::Pyramid:
     {
       const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
       w[0] = rm * sm * tm;
@@ -459,9 +459,9 @@ void ShapeFunctions(NativeCellType type, const double r[3], double* w, double* d
 namespace
 {
 // j[i][a] = d x_i / d r_a of the isoparametric map of the cell's n points at r.
-void Jacobian(NativeCellType type, const double* const* points, const double r[3], double j[3][3])
+void Jacobian(LinearCellType type, const double* const* points, const double r[3], double j[3][3])
 {
-  const int n = NativeCellSize(type);
+  const int n = NumberOfCellNodes(type);
   double w[8], d[24];
   ShapeFunctions(type, r, w, d);
   for (int i = 0; i < 3; ++i)
@@ -506,15 +506,15 @@ bool Invert(const double j[3][3], double inverse[3][3])
 }
 }
 
-void NativeShapeFunctions(NativeCellType type, const double r[3], double* w, double* d)
+void NativeShapeFunctions(LinearCellType type, const double r[3], double* w, double* d)
 {
   ShapeFunctions(type, r, w, d);
 }
 
 bool NativeParametricCoordinates(
-  NativeCellType type, const double* const* points, const double x[3], double r[3])
+  LinearCellType type, const double* const* points, const double x[3], double r[3])
 {
-  const int n = NativeCellSize(type);
+  const int n = NumberOfCellNodes(type);
   // Converged when the residual is at rounding level of the cell's size: a guess that is already
   // right (an affine cell's interpolated guess) costs one evaluation of the weights.
   double extent = 0.0;
@@ -614,9 +614,9 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
         ", which the native walk does not take (tetrahedra, voxels, hexahedra, wedges and "
         "pyramids only).";
     }
-    const NativeCellType t = static_cast<NativeCellType>(type);
+    const LinearCellType t = static_cast<LinearCellType>(type);
     const std::int64_t begin = mesh.Offsets[c], end = mesh.Offsets[c + 1];
-    const int size = NativeCellSize(t);
+    const int size = NumberOfCellNodes(t);
     if (end - begin != size)
     {
       this->Types.clear();
@@ -630,7 +630,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     for (int k = 0; k < size; ++k)
     {
       const std::int64_t id =
-        mesh.Connectivity[begin + (t == NativeCellType::Voxel ? kVoxelToHex[k] : k)];
+        mesh.Connectivity[begin + (t == LinearCellType::Voxel ? kVoxelToHex[k] : k)];
       if (id < 0 || id >= mesh.NumberOfPoints)
       {
         this->Types.clear();
@@ -640,7 +640,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
       }
       ids[k] = static_cast<std::int32_t>(id);
     }
-    this->Types[c] = t == NativeCellType::Voxel ? NativeCellType::Hexahedron : t;
+    this->Types[c] = t == LinearCellType::Voxel ? LinearCellType::Hexahedron : t;
     this->CellPoints[c] = ids;
   }
   this->Points.assign(mesh.Points, mesh.Points + 3 * mesh.NumberOfPoints);
@@ -664,12 +664,12 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
       }
       this->FaceOrders[6 * c + static_cast<std::size_t>(f)] = order;
     }
-    const bool pyramid = this->Types[c] == NativeCellType::Pyramid;
+    const bool pyramid = this->Types[c] == LinearCellType::Pyramid;
     this->Affine[c] = IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data())
       ? (pyramid ? kCollapsedAffine : kAffine)
       : kCurved;
     const double* p[8];
-    for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+    for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
     {
       p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
     }
@@ -833,7 +833,7 @@ void NativeCellWalk::UpdateVisibility()
     }
     else
     {
-      for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+      for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
       {
         const double s = this->PointScalars[static_cast<std::size_t>(this->CellPoints[c][k])];
         finite = finite && std::isfinite(s);
@@ -961,7 +961,7 @@ inline void NativeCellWalk::ProjectCorner(
 void NativeCellWalk::ProjectCell(
   const WalkRay& ray, std::int64_t cell, CellProjection& projection) const
 {
-  const int n = NativeCellSize(this->Types[static_cast<std::size_t>(cell)]);
+  const int n = NumberOfCellNodes(this->Types[static_cast<std::size_t>(cell)]);
   for (int k = 0; k < n; ++k)
   {
     this->ProjectCorner(ray, cell, k, projection);
@@ -1114,7 +1114,7 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
       faceCentre[a] += p[a] / n;
     }
   }
-  const int size = NativeCellSize(this->Types[c]);
+  const int size = NumberOfCellNodes(this->Types[c]);
   double outward[3];
   for (int a = 0; a < 3; ++a)
   {
@@ -1134,13 +1134,13 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   const double* inverse = this->CentreInverse[c].data();
-  const NativeCellType type = this->Types[c];
+  const LinearCellType type = this->Types[c];
   if (std::isnan(inverse[0]))
   {
     return false;
   }
   // A pyramid with a parallelogram base walks in its collapsed coordinates, affine in x.
-  const bool collapsed = type == NativeCellType::Pyramid;
+  const bool collapsed = type == LinearCellType::Pyramid;
   double q[3];
   if (collapsed)
   {
@@ -1156,15 +1156,15 @@ bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const dou
     dr[a] =
       inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
   }
-  const FaceFunction* functions = type == NativeCellType::Tetra ? kTetraFunctions
-    : type == NativeCellType::Wedge                             ? kWedgeFunctions
+  const FaceFunction* functions = type == LinearCellType::Tetra ? kTetraFunctions
+    : type == LinearCellType::Wedge                             ? kWedgeFunctions
     : collapsed                                                 ? kPyramidFunctions
                                                                 : kHexFunctions;
   const FaceTable& table = Faces(type);
   // The least value / -rate over the faces the ray moves towards, compared as fractions.
   double bestValue = 1.0, bestRate = 0.0;
   exitFace = -1;
-  const bool hexahedron = type == NativeCellType::Hexahedron;
+  const bool hexahedron = type == LinearCellType::Hexahedron;
   for (int a = 0; hexahedron && a < 3; ++a)
   {
     // A hexahedron's faces 2a (r_a = 0) and 2a + 1 (r_a = 1): the ray moves towards one of them.
@@ -1260,7 +1260,7 @@ bool NativeCellWalk::FaceParametric(
   std::int64_t cell, int face, double u, double v, double r[3]) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  const NativeCellType type = this->Types[c];
+  const LinearCellType type = this->Types[c];
   const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
   const int n = Faces(type).Size[face];
   const double* corner[4];
@@ -1268,7 +1268,7 @@ bool NativeCellWalk::FaceParametric(
   {
     corner[k] = Corner(type, (order >> (3 * k)) & 7);
   }
-  if (n == 3 && type == NativeCellType::Pyramid)
+  if (n == 3 && type == LinearCellType::Pyramid)
   {
     // On a triangle (a, b, apex) the map is (1 - t) ((1 - f) x_a + f x_b) + t x_apex: t is the
     // apex's weight, f the ratio of the base corners' weights.
@@ -1312,7 +1312,7 @@ void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) con
 {
   const std::size_t c = static_cast<std::size_t>(cell);
   samples.Type = this->Types[c];
-  samples.N = NativeCellSize(samples.Type);
+  samples.N = NumberOfCellNodes(samples.Type);
   const double* inverse = this->CentreInverse[c].data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
   samples.Collapsed = this->Affine[c] == kCollapsedAffine && samples.Inverse;
@@ -1630,12 +1630,12 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     const double s = this->CellScalarValues[c];
     return sink.Add(s, s, t1 - t0);
   }
-  const NativeCellType type = this->Types[c];
+  const LinearCellType type = this->Types[c];
   const bool affine = this->Affine[c] == kAffine;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // The interpolant and any chord lie within the corners' range: a cell whose range is within
   // the tolerance is its chord.
-  const bool chord = type == NativeCellType::Tetra || this->CellRanges[c] <= tolerance;
+  const bool chord = type == LinearCellType::Tetra || this->CellRanges[c] <= tolerance;
   CellSamples samples;
   this->PrepareSamples(cell, samples);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
@@ -1759,7 +1759,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
             projection.Sides[here] = before.Sides[there];
             known |= 1u << here;
           }
-          for (int k = 0; k < NativeCellSize(this->Types[c]); ++k)
+          for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
           {
             if (!(known >> k & 1u))
             {
@@ -1954,7 +1954,7 @@ RayCastStats NativeCellWalk::RenderTile(int x0, int x1, int y0, int y1, float* i
 
 std::size_t NativeCellWalk::GetMemoryBytes() const
 {
-  return this->Types.capacity() * sizeof(NativeCellType) +
+  return this->Types.capacity() * sizeof(LinearCellType) +
     this->CellPoints.capacity() * sizeof(this->CellPoints[0]) +
     this->Neighbors.capacity() * sizeof(this->Neighbors[0]) +
     this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +

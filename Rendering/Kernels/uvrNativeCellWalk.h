@@ -51,6 +51,7 @@
 #define uvrNativeCellWalk_h
 
 #include "uvrCellWalkRayCaster.h"
+#include "uvrLinearCells.h"
 #include "uvrRayBlend.h"
 #include "uvrRayIntegration.h"
 #include "uvrSampleView.h"
@@ -65,51 +66,25 @@
 
 namespace uvr
 {
-/// VTK's cell type numbers.
-enum class NativeCellType : std::uint8_t
-{
-  Tetra = 10,
-  Voxel = 11,
-  Hexahedron = 12,
-  Wedge = 13,
-  Pyramid = 14
-};
-
 /// Whether `vtkType` (a VTK cell type) is one the native walk takes.
 bool IsNativeCellType(int vtkType);
 
-/// Points of a cell type (4, 8, 8, 6, 5).
-inline int NativeCellSize(NativeCellType type)
-{
-  switch (type)
-  {
-    case NativeCellType::Tetra:
-      return 4;
-    case NativeCellType::Wedge:
-      return 6;
-    case NativeCellType::Pyramid:
-      return 5;
-    default:
-      return 8;
-  }
-}
-
 /// VTK's interpolation functions (vtkCell::InterpolateFunctions) of the type at parametric
-/// coordinates r; weights: NativeCellSize values. derivatives (optional): 3 x size, d/dr row, then
-/// d/ds, then d/dt.
+/// coordinates r; weights: NumberOfCellNodes values. derivatives (optional): 3 x size, d/dr row,
+/// then d/ds, then d/dt.
 void NativeShapeFunctions(
-  NativeCellType type, const double r[3], double* weights, double* derivatives = nullptr);
+  LinearCellType type, const double r[3], double* weights, double* derivatives = nullptr);
 
-/// The parametric coordinates of x in the cell of the given points (NativeCellSize of them, 3
+/// The parametric coordinates of x in the cell of the given points (NumberOfCellNodes of them, 3
 /// doubles each, VTK's order): Newton's method from the guess in r. False when it does not
 /// converge (a degenerate cell); r then holds the last iterate.
 bool NativeParametricCoordinates(
-  NativeCellType type, const double* const* points, const double x[3], double r[3]);
+  LinearCellType type, const double* const* points, const double x[3], double r[3]);
 
 /// The interpolant of a cell of the type with the given corner scalars along the parametric path
 /// r_a(x) = path[a][0] + path[a][1] x + path[a][2] x^2, as poly[0] + poly[1] x + ... + poly[6] x^6.
 void NativeScalarAlongPath(
-  NativeCellType type, const double* cornerScalars, const double path[3][3], double poly[7]);
+  LinearCellType type, const double* cornerScalars, const double path[3][3], double poly[7]);
 
 /// A bound of |p''| on [0, 1] for p = poly[0] + ... + poly[6] x^6: exact for a cubic.
 double SecondDerivativeBound(const double poly[7]);
@@ -217,7 +192,7 @@ private:
   /// Jacobian (row-major; nullptr when singular) for Newton's method.
   struct CellSamples
   {
-    NativeCellType Type;
+    LinearCellType Type;
     int N;
     const double* P[8];
     double S[8];
@@ -248,7 +223,7 @@ private:
     const SegmentEnd& back, Sink& sink) const;
   void UpdateVisibility();
 
-  std::vector<NativeCellType> Types;
+  std::vector<LinearCellType> Types;
   std::vector<std::array<std::int32_t, 8>> CellPoints; ///< VTK's order (voxels as hexahedra)
   std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
   std::vector<std::uint16_t> FaceOrders; ///< 6 per cell: the canonical corner order, 3 bits each

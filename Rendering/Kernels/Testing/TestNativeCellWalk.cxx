@@ -51,7 +51,7 @@ struct Mesh
     this->Scalars.push_back(s);
     return static_cast<std::int64_t>(this->Scalars.size()) - 1;
   }
-  void Cell(uvr::NativeCellType type, std::initializer_list<std::int64_t> ids)
+  void Cell(uvr::LinearCellType type, std::initializer_list<std::int64_t> ids)
   {
     this->Types.push_back(static_cast<std::uint8_t>(type));
     this->Connectivity.insert(this->Connectivity.end(), ids);
@@ -81,7 +81,7 @@ uvr::TransferFunction Ramp()
 
 void TestShapeFunctions()
 {
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   // Parametric corners per type (VTK's).
   const double tet[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
   const double hex[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
@@ -99,7 +99,7 @@ void TestShapeFunctions()
     { T::Wedge, wedge, "wedge" }, { T::Pyramid, pyramid, "pyramid" } };
   for (const Case& c : cases)
   {
-    const int n = uvr::NativeCellSize(c.Type);
+    const int n = uvr::NumberOfCellNodes(c.Type);
     for (int k = 0; k < n; ++k)
     {
       double w[8];
@@ -175,7 +175,7 @@ double Affine(double x, double y, double z)
 
 void TestMixedAffine()
 {
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   Mesh m;
   // The 5 x 2 x 2 lattice points of the 4 x 1 x 1 box.
   std::int64_t id[5][2][2];
@@ -246,7 +246,7 @@ void TestCurvedPyramid()
 {
   // A pyramid on a non-parallelogram (kite) base is curved (Newton's method inside it); an affine
   // field in it is the same picture as in the two tetrahedra it is made of.
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   const double corners[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1.3, 1.2, 0 }, { 0, 1, 0 },
     { 0.4, 0.5, 1.0 } };
   Mesh pyramid, tets;
@@ -300,7 +300,7 @@ void TestPyramidField()
   // general ray. Along the diagonal at height 0.3, a = b = u - 0.15 for x = y = u from 0.85 down
   // to 0.15 (from edge to edge): s = (u - 0.15)^2 / 0.7. The pixel matches a 20,000-piece
   // integration of that to 1e-3, and is far from the linear chord's.
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   Mesh m;
   const double corners[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
     { 0.5, 0.5, 1 } };
@@ -343,7 +343,7 @@ void TestPyramidField()
 void TestTwistedBlock()
 {
   // 2 x 2 x 2 unit hexahedra; the centre point (1, 1, 1) moved to (1.3, 1.2, 0.9).
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   Mesh m;
   std::int64_t id[3][3][3];
   for (int i = 0; i < 3; ++i)
@@ -408,7 +408,7 @@ void TestTwistedBlock()
 
 void TestSaddle()
 {
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   Mesh m;
   std::int64_t id[2][2][2];
   for (int i = 0; i < 2; ++i)
@@ -456,7 +456,7 @@ void TestSaddle()
 void TestPathPolynomial()
 {
   // NativeScalarAlongPath against the shape functions at points of parabolic paths, per type.
-  using T = uvr::NativeCellType;
+  using T = uvr::LinearCellType;
   const double scalars[8] = { 0.3, -1.2, 2.5, 0.7, 1.9, -0.4, 1.1, 3.3 };
   const double curved[3][3] = { { 0.1, 0.5, 0.2 }, { 0.2, 0.3, -0.15 }, { 0.05, 0.4, 0.3 } };
   const double straight[3][3] = { { 0.1, 0.5, 0.0 }, { 0.9, -0.6, 0.0 }, { 0.05, 0.7, 0.0 } };
@@ -477,7 +477,7 @@ void TestPathPolynomial()
       }
       uvr::NativeShapeFunctions(type, r, w);
       double want = 0.0, got = 0.0, power = 1.0;
-      for (int c = 0; c < uvr::NativeCellSize(type); ++c)
+      for (int c = 0; c < uvr::NumberOfCellNodes(type); ++c)
       {
         want += w[c] * scalars[c];
       }
@@ -542,7 +542,7 @@ void TestRefusals()
     "a triangle is refused with its type named");
   Mesh bad;
   bad.Point(0, 0, 0);
-  bad.Cell(uvr::NativeCellType::Tetra, { 0, 1, 2, 3 });
+  bad.Cell(uvr::LinearCellType::Tetra, { 0, 1, 2, 3 });
   Check(walk.SetMesh(bad.View()).find("beyond the mesh") != std::string::npos,
     "a point id out of range is refused");
 }
