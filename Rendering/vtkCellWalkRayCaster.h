@@ -80,9 +80,9 @@ public:
   ///@}
 
   ///@{
-  /// The native walk's tolerance: the scalar along a ray is followed piecewise linearly until at
-  /// the quarter points of each piece it lies within this fraction of the scalar range of the
-  /// cell's interpolant (see uvrNativeCellWalk.h for the bound). Default 1e-3.
+  /// The native walk's tolerance, a fraction of the scalar range: each cell segment is cut into
+  /// the fewest equal chords that stay this close to the cell's interpolant along the ray (a bound
+  /// in affine cells and pyramids on a parallelogram; see uvrNativeCellWalk.h). Default 1e-3.
   vtkSetClampMacro(NativeTolerance, double, 1e-9, 1.0);
   vtkGetMacro(NativeTolerance, double);
   ///@}
