@@ -185,6 +185,28 @@ bool VTKCellWalk::SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalar
   return true;
 }
 
+void VTKCellWalk::SetFrameSettings(const FrameSettings& settings)
+{
+  auto common = [&settings](auto& caster)
+  {
+    caster.SetTransferFunction(*settings.TF);
+    caster.SetBlend(settings.Blend);
+    caster.SetIntegrationMode(settings.Integration);
+    caster.SetBackground(settings.Background[0], settings.Background[1], settings.Background[2]);
+    caster.SetTerminationAlpha(settings.TerminationAlpha);
+  };
+  if (this->Native)
+  {
+    common(this->NativeCaster);
+    this->NativeCaster.SetTolerance(settings.NativeTolerance);
+  }
+  else
+  {
+    common(this->Caster);
+    this->Caster.SetShading(settings.Shading ? *settings.Shading : ShadingSettings());
+  }
+}
+
 void VTKCellWalk::SetInput(const VTKVolumeInput& input, const double* modelToWorld)
 {
   this->Native = false;

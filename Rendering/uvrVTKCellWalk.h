@@ -49,8 +49,19 @@ public:
   bool SetNativeInput(vtkUnstructuredGrid* grid, vtkDataArray* scalars, bool cellScalars,
     int component, const double* modelToWorld, std::string& error);
   bool IsNative() const { return this->Native; }
-  /// The native kernel, for the per-frame settings.
-  NativeCellWalk& GetNativeCaster() { return this->NativeCaster; }
+  /// The per-frame settings both kernels take.
+  struct FrameSettings
+  {
+    const TransferFunction* TF = nullptr; ///< required
+    BlendSettings Blend;
+    IntegrationMode Integration = IntegrationMode::Exact;
+    double Background[3] = { 0.0, 0.0, 0.0 };
+    double TerminationAlpha = 0.995;
+    double NativeTolerance = 1e-3;            ///< the native walk's
+    const ShadingSettings* Shading = nullptr; ///< the tetrahedral walk's (nullptr: unlit)
+  };
+  /// Hands the settings to the kernel in use (after SetInput or SetNativeInput).
+  void SetFrameSettings(const FrameSettings& settings);
   /// Bytes of the walk's state in the kernel in use (the tetrahedral walk's own packing only;
   /// add uvr::VTKVolumeInput::GetMemorySize for its mesh and adjacency).
   std::size_t GetKernelMemorySize() const
@@ -58,7 +69,7 @@ public:
     return this->Native ? this->NativeCaster.GetMemoryBytes() : this->Caster.GetMemoryBytes();
   }
 
-  /// The kernel, for the per-frame settings (transfer function, integration, background...).
+  /// The tetrahedral kernel, for what only it takes (SetTetVisibility).
   CellWalkRayCaster& GetCaster() { return this->Caster; }
 
   /// The camera's view for a width x height grid of rays, at `aspect` (width over height of the

@@ -15,6 +15,7 @@
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -71,14 +72,6 @@ bool vtkCellWalkRayCaster::RenderImage(
       vtkErrorMacro(<< error);
       return false;
     }
-    uvr::NativeCellWalk& caster = impl.Walk.GetNativeCaster();
-    caster.SetTransferFunction(tf);
-    caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
-                                                                : uvr::IntegrationMode::Exact);
-    caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
-    caster.SetTerminationAlpha(this->TerminationOpacity);
-    caster.SetTolerance(this->NativeTolerance);
-    caster.SetBlend(blend);
   }
   else
   {
@@ -104,15 +97,17 @@ bool vtkCellWalkRayCaster::RenderImage(
       return false;
     }
     impl.Walk.SetInput(impl.Input);
-    uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
-    caster.SetTransferFunction(tf);
-    caster.SetIntegrationMode(this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
-                                                                : uvr::IntegrationMode::Exact);
-    caster.SetBackground(this->Background[0], this->Background[1], this->Background[2]);
-    caster.SetTerminationAlpha(this->TerminationOpacity);
-    caster.SetBlend(blend);
-    caster.SetShading(shading);
   }
+  uvr::VTKCellWalk::FrameSettings settings;
+  settings.TF = &tf;
+  settings.Blend = blend;
+  settings.Integration = this->IntegrationMode == AVERAGED ? uvr::IntegrationMode::Averaged
+                                                           : uvr::IntegrationMode::Exact;
+  std::copy(this->Background, this->Background + 3, settings.Background);
+  settings.TerminationAlpha = this->TerminationOpacity;
+  settings.NativeTolerance = this->NativeTolerance;
+  settings.Shading = &shading;
+  impl.Walk.SetFrameSettings(settings);
 
   const int width = this->Size[0], height = this->Size[1];
   std::string message;

@@ -482,27 +482,21 @@ vtkTextureObject* vtkMPVOProjectedTetrahedraMapper::RenderCPU(uvr::OpenGLVolumeF
       vtkErrorMacro(<< error);
       return nullptr;
     }
-    uvr::NativeCellWalk& caster = impl.Walk.GetNativeCaster();
-    caster.SetTransferFunction(frame.TF);
-    caster.SetBlend(impl.Blend);
-    caster.SetIntegrationMode(integration);
-    caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
-    caster.SetTerminationAlpha(0.999);
-    caster.SetTolerance(this->NativeTolerance);
   }
   else
   {
     impl.Walk.SetInput(impl.Input, frame.ModelToWorld->GetData());
-    uvr::CellWalkRayCaster& caster = impl.Walk.GetCaster();
     // The walk still crosses fully transparent tets but skips their integration.
-    caster.SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
-    caster.SetTransferFunction(frame.TF);
-    caster.SetBlend(impl.Blend);
-    caster.SetShading(impl.Shading);
-    caster.SetIntegrationMode(integration);
-    caster.SetBackground(0.0, 0.0, 0.0); // the image is the premultiplied volume
-    caster.SetTerminationAlpha(0.999);
+    impl.Walk.GetCaster().SetTetVisibility(impl.Input.GetVisibility(frame.TF).data());
   }
+  uvr::VTKCellWalk::FrameSettings settings; // the image is the premultiplied volume: background 0
+  settings.TF = &frame.TF;
+  settings.Blend = impl.Blend;
+  settings.Integration = integration;
+  settings.TerminationAlpha = 0.999;
+  settings.NativeTolerance = this->NativeTolerance;
+  settings.Shading = &impl.Shading;
+  impl.Walk.SetFrameSettings(settings);
   // One ray per pixel at distance 1 (the exact image); fewer at a larger distance, over the same
   // view (the window's aspect), composited with bilinear filtering.
   const float distance = this->LastImageSampleDistance;
