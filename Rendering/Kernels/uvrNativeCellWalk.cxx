@@ -1439,6 +1439,22 @@ struct NativeBlendSink
 
 namespace
 {
+// The fewest equal pieces of a segment whose chords stay within `tolerance` of a function whose
+// second derivative is at most `curvature` in magnitude (a chord of a piece of length h is within
+// h^2 / 8 of it), at most 1024; 0 for a curvature that is not finite.
+int ChordCount(double curvature, double tolerance)
+{
+  if (!std::isfinite(curvature))
+  {
+    return 0;
+  }
+  if (!(curvature > 8.0 * tolerance))
+  {
+    return 1;
+  }
+  return static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
+}
+
 // The chords of the scalar along a segment of a pyramid on a parallelogram, from parametric point
 // r0 to r1. Its collapsed coordinates (a, b, t) are linear along the segment, and its interpolant
 // is (1 - t) v0 + a (v1 - v0) + b (v3 - v0) + t v4 + k ab / m, with m = 1 - t and
@@ -1464,14 +1480,10 @@ bool CollapsedPyramidChords(const double v[5], const double r0[3], const double 
   const double least = std::max(1e-9, std::min(m0, m0 + m1));
   const double curvature =
     2.0 * std::fabs(k * (a0 * m1 - a1 * m0) * (b0 * m1 - b1 * m0)) / (least * least * least);
-  if (!std::isfinite(curvature))
+  const int n = ChordCount(curvature, tolerance);
+  if (n == 0)
   {
     return false;
-  }
-  int n = 1;
-  if (curvature > 8.0 * tolerance)
-  {
-    n = static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
   }
   double previous = at(0.0);
   for (int i = 1; i <= n; ++i)
@@ -1569,16 +1581,11 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     NativeScalarAlongPath(samples.Type, samples.S, path, poly);
   }
   const double tolerance = this->Tolerance * this->ScalarSpan;
-  // A chord of a piece of length h is within h^2 / 8 max |p''| of p.
   const double curvature = SecondDerivativeBound(poly);
-  if (!std::isfinite(curvature))
+  const int n = ChordCount(curvature, tolerance);
+  if (n == 0)
   {
     return false;
-  }
-  int n = 1;
-  if (curvature > 8.0 * tolerance)
-  {
-    n = static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
   }
   auto at = [&poly](double x)
   {
