@@ -27,21 +27,6 @@ const FaceTable kWedgeFaces = { 5, { 3, 3, 4, 4, 4, 0 },
 const FaceTable kPyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
   { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 }, { 2, 3, 4, -1 }, { 3, 0, 4, -1 } } };
 
-const FaceTable& Faces(LinearCellType type)
-{
-  switch (type)
-  {
-    case LinearCellType::Tetra:
-      return kTetraFaces;
-    case LinearCellType::Wedge:
-      return kWedgeFaces;
-    case LinearCellType::Pyramid:
-      return kPyramidFaces;
-    default:
-      return kHexFaces; // hexahedra and voxels
-  }
-}
-
 // Parametric corners, VTK's, per type (voxels renumbered as hexahedra).
 const double kHexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
   { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
@@ -89,39 +74,6 @@ int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int fa
   return 4;
 }
 
-const double* Corner(LinearCellType type, int k)
-{
-  switch (type)
-  {
-    case LinearCellType::Tetra:
-      return kTetraCorner[k];
-    case LinearCellType::Wedge:
-      return kWedgeCorner[k];
-    case LinearCellType::Pyramid:
-      return kPyramidCorner[k];
-    default:
-      return kHexCorner[k];
-  }
-}
-
-// A point inside each type's parametric cell, where its Jacobian is kept.
-const double* CentreOf(LinearCellType type)
-{
-  static const double hex[3] = { 0.5, 0.5, 0.5 }, tetra[3] = { 0.25, 0.25, 0.25 },
-                      wedge[3] = { 1.0 / 3.0, 1.0 / 3.0, 0.5 }, pyramid[3] = { 0.5, 0.5, 0.2 };
-  switch (type)
-  {
-    case LinearCellType::Tetra:
-      return tetra;
-    case LinearCellType::Wedge:
-      return wedge;
-    case LinearCellType::Pyramid:
-      return pyramid;
-    default:
-      return hex;
-  }
-}
-
 // What a cell's map is: curved; affine; a pyramid with a parallelogram base, whose collapsed
 // coordinates ((1 - t) r, (1 - t) s, t) are affine in x.
 constexpr unsigned char kCurved = 0, kAffine = 1, kCollapsedAffine = 2;
@@ -141,6 +93,38 @@ const FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 
 // A pyramid's in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t).
 const FaceFunction kPyramidFunctions[5] = { { 0, { 0, 0, 1 } }, { 0, { 0, 1, 0 } },
   { 1, { -1, 0, -1 } }, { 1, { 0, -1, -1 } }, { 0, { 1, 0, 0 } } };
+
+// What the walk needs of a type, found by one table lookup (the walk's types are 10 to 14, VTK's
+// numbers; voxels are walked as hexahedra).
+struct CellKind
+{
+  const FaceTable* FaceList;
+  const double (*Corners)[3];
+  const FaceFunction* Functions; ///< per face, of the affine map (a pyramid's: collapsed)
+  double Centre[3];              ///< a point inside, where the Jacobian is kept
+};
+const CellKind kKinds[5] = { { &kTetraFaces, kTetraCorner, kTetraFunctions, { 0.25, 0.25, 0.25 } },
+  { &kHexFaces, kHexCorner, kHexFunctions, { 0.5, 0.5, 0.5 } },
+  { &kHexFaces, kHexCorner, kHexFunctions, { 0.5, 0.5, 0.5 } },
+  { &kWedgeFaces, kWedgeCorner, kWedgeFunctions, { 1.0 / 3.0, 1.0 / 3.0, 0.5 } },
+  { &kPyramidFaces, kPyramidCorner, kPyramidFunctions, { 0.5, 0.5, 0.2 } } };
+
+inline const CellKind& KindOf(LinearCellType type)
+{
+  return kKinds[static_cast<int>(type) - static_cast<int>(LinearCellType::Tetra)];
+}
+inline const FaceTable& Faces(LinearCellType type)
+{
+  return *KindOf(type).FaceList;
+}
+inline const double* Corner(LinearCellType type, int k)
+{
+  return KindOf(type).Corners[k];
+}
+inline const double* CentreOf(LinearCellType type)
+{
+  return KindOf(type).Centre;
+}
 
 // A pyramid's parametric coordinates from its collapsed ones (at the apex, where every (r, s)
 // is the same point, its centre line).
@@ -588,27 +572,29 @@ struct NativeCellWalk::Hit
 
 std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
 {
-  this->Types.clear();
+  this->Cells.clear();
   this->CellPoints.clear();
-  this->Neighbors.clear();
   this->Points.clear();
   this->BoundaryFaces.clear();
   this->NonManifoldFaces = 0;
-  this->Visible.clear();
   if (mesh.NumberOfPoints >= std::numeric_limits<std::int32_t>::max() ||
     mesh.NumberOfCells >= (std::int64_t(1) << 28))
   {
     return "The mesh has more points (2^31 - 1) or cells (2^28 - 1) than the native walk takes.";
   }
   const std::size_t nCells = static_cast<std::size_t>(mesh.NumberOfCells);
-  this->Types.resize(nCells);
+  CellRecord blank;
+  blank.Neighbors.fill(-1);
+  blank.FaceOrders.fill(0);
+  blank.Inverse.fill(0.0);
+  this->Cells.assign(nCells, blank);
   this->CellPoints.resize(nCells);
   for (std::size_t c = 0; c < nCells; ++c)
   {
     const int type = mesh.Types[c];
     if (!IsNativeCellType(type))
     {
-      this->Types.clear();
+      this->Cells.clear();
       this->CellPoints.clear();
       return "Cell " + std::to_string(c) + " has VTK cell type " + std::to_string(type) +
         ", which the native walk does not take (tetrahedra, voxels, hexahedra, wedges and "
@@ -619,7 +605,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     const int size = NumberOfCellNodes(t);
     if (end - begin != size)
     {
-      this->Types.clear();
+      this->Cells.clear();
       this->CellPoints.clear();
       return "Cell " + std::to_string(c) + " has " + std::to_string(end - begin) +
         " points where its type has " + std::to_string(size) + ".";
@@ -633,25 +619,22 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
         mesh.Connectivity[begin + (t == LinearCellType::Voxel ? kVoxelToHex[k] : k)];
       if (id < 0 || id >= mesh.NumberOfPoints)
       {
-        this->Types.clear();
+        this->Cells.clear();
         this->CellPoints.clear();
         return "Cell " + std::to_string(c) + " uses point " + std::to_string(id) +
           ", beyond the mesh's " + std::to_string(mesh.NumberOfPoints) + " points.";
       }
       ids[k] = static_cast<std::int32_t>(id);
     }
-    this->Types[c] = t == LinearCellType::Voxel ? LinearCellType::Hexahedron : t;
+    this->Cells[c].Type = t == LinearCellType::Voxel ? LinearCellType::Hexahedron : t;
     this->CellPoints[c] = ids;
   }
   this->Points.assign(mesh.Points, mesh.Points + 3 * mesh.NumberOfPoints);
   // Per face the canonical order of its corners (3 bits each); per cell whether its
   // isoparametric map is affine (the parametric coordinates are then linear along a ray).
-  this->FaceOrders.assign(6 * nCells, 0);
-  this->Affine.assign(nCells, 0);
-  this->CentreInverse.resize(nCells);
   for (std::size_t c = 0; c < nCells; ++c)
   {
-    const FaceTable& table = Faces(this->Types[c]);
+    const FaceTable& table = Faces(this->Cells[c].Type);
     for (int f = 0; f < table.Count; ++f)
     {
       std::int32_t ids[4];
@@ -662,19 +645,20 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
       {
         order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
       }
-      this->FaceOrders[6 * c + static_cast<std::size_t>(f)] = order;
+      this->Cells[c].FaceOrders[f] = order;
     }
-    const bool pyramid = this->Types[c] == LinearCellType::Pyramid;
-    this->Affine[c] = IsAffine(this->Types[c], this->CellPoints[c].data(), this->Points.data())
+    const bool pyramid = this->Cells[c].Type == LinearCellType::Pyramid;
+    this->Cells[c].Affine =
+      IsAffine(this->Cells[c].Type, this->CellPoints[c].data(), this->Points.data())
       ? (pyramid ? kCollapsedAffine : kAffine)
       : kCurved;
     const double* p[8];
-    for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
+    for (int k = 0; k < NumberOfCellNodes(this->Cells[c].Type); ++k)
     {
       p[k] = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][k])];
     }
     double j[3][3], inverse[3][3];
-    if (this->Affine[c] == kCollapsedAffine)
+    if (this->Cells[c].Affine == kCollapsedAffine)
     {
       // x = x0 + a (x1 - x0) + b (x3 - x0) + t (x4 - x0) in the collapsed coordinates (a, b, t).
       for (int i = 0; i < 3; ++i)
@@ -686,9 +670,9 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
     else
     {
-      Jacobian(this->Types[c], p, CentreOf(this->Types[c]), j);
+      Jacobian(this->Cells[c].Type, p, CentreOf(this->Cells[c].Type), j);
     }
-    std::array<double, 9>& stored = this->CentreInverse[c];
+    std::array<double, 9>& stored = this->Cells[c].Inverse;
     if (Invert(j, inverse))
     {
       std::copy(&inverse[0][0], &inverse[0][0] + 9, stored.begin());
@@ -716,7 +700,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   keys.reserve(6 * nCells);
   for (std::size_t c = 0; c < nCells; ++c)
   {
-    const FaceTable& table = Faces(this->Types[c]);
+    const FaceTable& table = Faces(this->Cells[c].Type);
     for (int f = 0; f < table.Count; ++f)
     {
       FaceKey key;
@@ -733,9 +717,6 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   std::sort(keys.begin(), keys.end(),
     [](const FaceKey& a, const FaceKey& b)
     { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
-  std::array<std::int32_t, 6> none;
-  none.fill(-1);
-  this->Neighbors.assign(nCells, none);
   for (std::size_t i = 0; i < keys.size();)
   {
     std::size_t j = i + 1;
@@ -746,8 +727,8 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     if (j - i == 2)
     {
       const std::int64_t a = keys[i].Slot, b = keys[i + 1].Slot;
-      this->Neighbors[static_cast<std::size_t>(a / 8)][a % 8] = static_cast<std::int32_t>(b);
-      this->Neighbors[static_cast<std::size_t>(b / 8)][b % 8] = static_cast<std::int32_t>(a);
+      this->Cells[static_cast<std::size_t>(a / 8)].Neighbors[a % 8] = static_cast<std::int32_t>(b);
+      this->Cells[static_cast<std::size_t>(b / 8)].Neighbors[b % 8] = static_cast<std::int32_t>(a);
     }
     else
     {
@@ -786,7 +767,7 @@ void NativeCellWalk::SetCellScalars(const double* scalars)
 {
   if (scalars)
   {
-    this->CellScalarValues.assign(scalars, scalars + this->Types.size());
+    this->CellScalarValues.assign(scalars, scalars + this->Cells.size());
   }
   else
   {
@@ -813,9 +794,12 @@ void NativeCellWalk::UpdateVisibility()
 {
   // Per cell: finite scalars, and some attenuation over their range (the interpolants are convex
   // combinations of the corners inside the cell).
-  const std::size_t nCells = this->Types.size();
-  this->Visible.assign(nCells, 0);
-  this->CellRanges.assign(nCells, 0.0f);
+  const std::size_t nCells = this->Cells.size();
+  for (CellRecord& cell : this->Cells)
+  {
+    cell.Visible = 0;
+    cell.Range = 0.0f;
+  }
   const bool cellScalars = !this->CellScalarValues.empty();
   if (!cellScalars && this->PointScalars.size() != this->Points.size() / 3)
   {
@@ -833,7 +817,7 @@ void NativeCellWalk::UpdateVisibility()
     }
     else
     {
-      for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
+      for (int k = 0; k < NumberOfCellNodes(this->Cells[c].Type); ++k)
       {
         const double s = this->PointScalars[static_cast<std::size_t>(this->CellPoints[c][k])];
         finite = finite && std::isfinite(s);
@@ -847,8 +831,9 @@ void NativeCellWalk::UpdateVisibility()
     }
     lo = std::min(lo, cLo);
     hi = std::max(hi, cHi);
-    this->CellRanges[c] = static_cast<float>(cHi - cLo);
-    this->Visible[c] = this->TF.GetNumberOfNodes() > 0 && HasOpacity(this->TF, cLo, cHi) ? 1 : 2;
+    this->Cells[c].Range = static_cast<float>(cHi - cLo);
+    this->Cells[c].Visible =
+      this->TF.GetNumberOfNodes() > 0 && HasOpacity(this->TF, cLo, cHi) ? 1 : 2;
   }
   // 1: integrated in every mode; 2: finite but transparent (skipped when compositing).
   this->ScalarSpan = hi > lo ? hi - lo : 1.0;
@@ -873,7 +858,7 @@ bool NativeCellWalk::SetView(const SampleView& view)
   {
     const std::int64_t slot = this->BoundaryFaces[f];
     const std::size_t c = static_cast<std::size_t>(slot / 8);
-    const FaceTable& table = Faces(this->Types[c]);
+    const FaceTable& table = Faces(this->Cells[c].Type);
     const int face = static_cast<int>(slot % 8);
     const double* corners[4];
     for (int k = 0; k < table.Size[face]; ++k)
@@ -961,7 +946,7 @@ inline void NativeCellWalk::ProjectCorner(
 void NativeCellWalk::ProjectCell(
   const WalkRay& ray, std::int64_t cell, CellProjection& projection) const
 {
-  const int n = NumberOfCellNodes(this->Types[static_cast<std::size_t>(cell)]);
+  const int n = NumberOfCellNodes(this->Cells[static_cast<std::size_t>(cell)].Type);
   for (int k = 0; k < n; ++k)
   {
     this->ProjectCorner(ray, cell, k, projection);
@@ -975,8 +960,8 @@ int NativeCellWalk::IntersectFace(
   // its two coordinates across the ray and its distance along it. The face's corners in the
   // canonical order make the same arithmetic from both cells that share it.
   const std::size_t c = static_cast<std::size_t>(cell);
-  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
-  const int n = Faces(this->Types[c]).Size[face];
+  const std::uint16_t order = this->Cells[c].FaceOrders[face];
+  const int n = Faces(this->Cells[c].Type).Size[face];
   const double* q[4];
   for (int k = 0; k < n; ++k)
   {
@@ -1097,7 +1082,7 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
 {
   // The face's normal (Newell's, over its corners) turned away from the cell's centroid.
   const std::size_t c = static_cast<std::size_t>(cell);
-  const FaceTable& table = Faces(this->Types[c]);
+  const FaceTable& table = Faces(this->Cells[c].Type);
   const int n = table.Size[face];
   double normal[3] = { 0.0, 0.0, 0.0 }, faceCentre[3] = { 0.0, 0.0, 0.0 };
   for (int k = 0; k < n; ++k)
@@ -1114,7 +1099,7 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
       faceCentre[a] += p[a] / n;
     }
   }
-  const int size = NumberOfCellNodes(this->Types[c]);
+  const int size = NumberOfCellNodes(this->Cells[c].Type);
   double outward[3];
   for (int a = 0; a < 3; ++a)
   {
@@ -1129,139 +1114,12 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
   return side * Dot(normal, ray.D) < 0.0;
 }
 
-bool NativeCellWalk::AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3],
-  double tIn, int entry, FaceHit& out, int& exitFace, double rOut[3]) const
-{
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const double* inverse = this->CentreInverse[c].data();
-  const LinearCellType type = this->Types[c];
-  if (std::isnan(inverse[0]))
-  {
-    return false;
-  }
-  // A pyramid with a parallelogram base walks in its collapsed coordinates, affine in x.
-  const bool collapsed = type == LinearCellType::Pyramid;
-  double q[3];
-  if (collapsed)
-  {
-    q[0] = (1.0 - r[2]) * r[0];
-    q[1] = (1.0 - r[2]) * r[1];
-    q[2] = r[2];
-    r = q;
-  }
-  // The parametric direction of the ray: r moves by dr per unit of t.
-  double dr[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    dr[a] =
-      inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
-  }
-  const FaceFunction* functions = type == LinearCellType::Tetra ? kTetraFunctions
-    : type == LinearCellType::Wedge                             ? kWedgeFunctions
-    : collapsed                                                 ? kPyramidFunctions
-                                                                : kHexFunctions;
-  const FaceTable& table = Faces(type);
-  // The least value / -rate over the faces the ray moves towards, compared as fractions.
-  double bestValue = 1.0, bestRate = 0.0;
-  exitFace = -1;
-  const bool hexahedron = type == LinearCellType::Hexahedron;
-  for (int a = 0; hexahedron && a < 3; ++a)
-  {
-    // A hexahedron's faces 2a (r_a = 0) and 2a + 1 (r_a = 1): the ray moves towards one of them.
-    const int f = dr[a] > 0.0 ? 2 * a + 1 : 2 * a;
-    const double rate = std::fabs(dr[a]);
-    if (f == entry || !(rate > 0.0))
-    {
-      continue;
-    }
-    const double value = std::max(0.0, f & 1 ? 1.0 - r[a] : r[a]);
-    if (exitFace < 0 || value * bestRate < bestValue * rate)
-    {
-      bestValue = value;
-      bestRate = rate;
-      exitFace = f;
-    }
-  }
-  for (int f = 0; !hexahedron && f < table.Count; ++f)
-  {
-    const FaceFunction& fn = functions[f];
-    const double rate = -(fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2]);
-    if (f == entry || !(rate > 0.0))
-    {
-      continue;
-    }
-    const double value = std::max(0.0, fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2]);
-    if (exitFace < 0 || value * bestRate < bestValue * rate)
-    {
-      bestValue = value;
-      bestRate = rate;
-      exitFace = f;
-    }
-  }
-  const double best = exitFace < 0 ? 0.0 : bestValue / bestRate;
-  if (exitFace < 0 || !std::isfinite(best))
-  {
-    return false;
-  }
-  // The exit point, put on its face (rounding), and its coordinates in the face's canonical
-  // order: r - C0 = u (C1 - C0) + v (C_last - C0) (affine cells' faces are parallelograms or
-  // triangles in parametric space).
-  const FaceFunction& fn = functions[exitFace];
-  double value = fn.C;
-  double g2 = 0.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    rOut[a] = r[a] + best * dr[a];
-    value += fn.G[a] * rOut[a];
-    g2 += fn.G[a] * fn.G[a];
-  }
-  // |g|^2 is 1, 2 or 3.
-  static const double kReciprocal[5] = { 0.0, 1.0, 0.5, 1.0 / 3.0, 0.25 };
-  const double shift = value * kReciprocal[static_cast<int>(g2 + 0.5)];
-  for (int a = 0; a < 3; ++a)
-  {
-    rOut[a] -= shift * fn.G[a];
-  }
-  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(exitFace)];
-  const int n = table.Size[exitFace];
-  const double* c0 = Corner(type, order & 7);
-  const double* c1 = Corner(type, (order >> 3) & 7);
-  const double* cl = Corner(type, (order >> (3 * (n - 1))) & 7);
-  double e1[3], e2[3], w[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    e1[a] = c1[a] - c0[a];
-    e2[a] = cl[a] - c0[a];
-    w[a] = rOut[a] - c0[a];
-  }
-  const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
-  const double b1 = Dot(w, e1), b2 = Dot(w, e2);
-  // The corners' differences are of 0s and 1s: the determinant is 1, 2 or 3.
-  const double inverseDet = kReciprocal[std::min(4, static_cast<int>(a11 * a22 - a12 * a12 + 0.5))];
-  double u = (a22 * b1 - a12 * b2) * inverseDet, v = (a11 * b2 - a12 * b1) * inverseDet;
-  u = std::min(1.0, std::max(0.0, u));
-  v = std::min(1.0, std::max(0.0, v));
-  if (n == 3 && u + v > 1.0)
-  {
-    const double excess = 0.5 * (u + v - 1.0);
-    u -= excess;
-    v -= excess;
-  }
-  if (collapsed)
-  {
-    const double qOut[3] = { rOut[0], rOut[1], rOut[2] };
-    FromCollapsed(qOut, rOut);
-  }
-  out = FaceHit{ tIn + best, u, v };
-  return true;
-}
-
 bool NativeCellWalk::FaceParametric(
   std::int64_t cell, int face, double u, double v, double r[3]) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  const LinearCellType type = this->Types[c];
-  const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+  const LinearCellType type = this->Cells[c].Type;
+  const std::uint16_t order = this->Cells[c].FaceOrders[face];
   const int n = Faces(type).Size[face];
   const double* corner[4];
   for (int k = 0; k < n; ++k)
@@ -1288,40 +1146,32 @@ bool NativeCellWalk::FaceParametric(
     FromCollapsed(q, r);
     return true;
   }
-  if (n == 3)
+  // Every type's parametric faces are triangles and parallelograms (a quadrilateral's opposite
+  // corner is c1 + c_last - c0), on which the bilinear map is this affine one.
+  for (int a = 0; a < 3; ++a)
   {
-    const double w0 = 1.0 - u - v;
-    for (int a = 0; a < 3; ++a)
-    {
-      r[a] = w0 * corner[0][a] + u * corner[1][a] + v * corner[2][a];
-    }
+    r[a] = corner[0][a] + u * (corner[1][a] - corner[0][a]) + v * (corner[n - 1][a] - corner[0][a]);
   }
-  else
-  {
-    const double w0 = (1.0 - u) * (1.0 - v), w1 = u * (1.0 - v), w2 = u * v, w3 = (1.0 - u) * v;
-    for (int a = 0; a < 3; ++a)
-    {
-      r[a] = w0 * corner[0][a] + w1 * corner[1][a] + w2 * corner[2][a] + w3 * corner[3][a];
-    }
-  }
-  // The isoparametric map on a face is the face's own bilinear (or linear) map of its corners.
   return true;
 }
 
-void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples) const
+void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples, bool points) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  samples.Type = this->Types[c];
+  samples.Type = this->Cells[c].Type;
   samples.N = NumberOfCellNodes(samples.Type);
-  const double* inverse = this->CentreInverse[c].data();
+  const double* inverse = this->Cells[c].Inverse.data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
-  samples.Collapsed = this->Affine[c] == kCollapsedAffine && samples.Inverse;
+  samples.Collapsed = this->Cells[c].Affine == kCollapsedAffine && samples.Inverse;
   samples.Extent = -1.0;
+  const std::int32_t* ids = this->CellPoints[c].data();
   for (int k = 0; k < samples.N; ++k)
   {
-    const std::size_t id = static_cast<std::size_t>(this->CellPoints[c][k]);
-    samples.P[k] = &this->Points[3 * id];
-    samples.S[k] = this->PointScalars[id];
+    samples.S[k] = this->PointScalars[static_cast<std::size_t>(ids[k])];
+  }
+  for (int k = 0; points && k < samples.N; ++k)
+  {
+    samples.P[k] = &this->Points[3 * static_cast<std::size_t>(ids[k])];
   }
 }
 
@@ -1462,11 +1312,9 @@ int ChordCount(double curvature, double tolerance)
 // 2 (a0 m1 - a1 m0) (b0 m1 - b1 m0) / m^3 (a = a0 + a1 x, ...), largest in magnitude at the end
 // where m is least. So the pieces come from the same bound as in affine cells, exactly.
 template <class Sink>
-bool CollapsedPyramidChords(const double v[5], const double r0[3], const double r1[3],
+bool CollapsedPyramidChords(const double v[5], const double q0[3], const double q1[3],
   double length, double tolerance, Sink& sink)
 {
-  const double q0[3] = { (1.0 - r0[2]) * r0[0], (1.0 - r0[2]) * r0[1], r0[2] };
-  const double q1[3] = { (1.0 - r1[2]) * r1[0], (1.0 - r1[2]) * r1[1], r1[2] };
   const double a0 = q0[0], a1 = q1[0] - q0[0], b0 = q0[1], b1 = q1[1] - q0[1];
   const double m0 = 1.0 - q0[2], m1 = q0[2] - q1[2];
   const double k = v[0] - v[1] + v[2] - v[3];
@@ -1505,8 +1353,10 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
 {
   if (samples.Collapsed)
   {
+    const double q0[3] = { (1.0 - r0[2]) * r0[0], (1.0 - r0[2]) * r0[1], r0[2] };
+    const double q1[3] = { (1.0 - r1[2]) * r1[0], (1.0 - r1[2]) * r1[1], r1[2] };
     return CollapsedPyramidChords(
-      samples.S, r0, r1, t1 - t0, this->Tolerance * this->ScalarSpan, sink);
+      samples.S, q0, q1, t1 - t0, this->Tolerance * this->ScalarSpan, sink);
   }
   double path[3][3];
   for (int a = 0; a < 3; ++a)
@@ -1515,7 +1365,33 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     path[a][1] = r1[a] - r0[a];
     path[a][2] = 0.0;
   }
-  if (!affine)
+  if (affine)
+  {
+    // A cubic: its second derivative is linear, largest at an end.
+    double k[8], poly[7];
+    InterpolantCoefficients(samples.Type, samples.S, k);
+    CubicAlongStraightPath(k, path, poly);
+    const double curvature =
+      std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
+    const int n = ChordCount(curvature, this->Tolerance * this->ScalarSpan);
+    if (n == 0)
+    {
+      return false;
+    }
+    double previous = poly[0];
+    const double length = (t1 - t0) / n;
+    for (int i = 1; i <= n; ++i)
+    {
+      const double x = static_cast<double>(i) / n;
+      const double s = poly[0] + x * (poly[1] + x * (poly[2] + x * poly[3]));
+      if (sink.Add(previous, s, length))
+      {
+        return true;
+      }
+      previous = s;
+    }
+    return false;
+  }
   {
     // The middle's parametric coordinates: one step of Newton's method (with the centre's
     // Jacobian) from the straight line's; its error is of the order of the bow squared, and the
@@ -1570,16 +1446,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     }
   }
   double poly[7];
-  if (affine)
-  {
-    double k[8];
-    InterpolantCoefficients(samples.Type, samples.S, k);
-    CubicAlongStraightPath(k, path, poly);
-  }
-  else
-  {
-    NativeScalarAlongPath(samples.Type, samples.S, path, poly);
-  }
+  NativeScalarAlongPath(samples.Type, samples.S, path, poly);
   const double tolerance = this->Tolerance * this->ScalarSpan;
   const double curvature = SecondDerivativeBound(poly);
   const int n = ChordCount(curvature, tolerance);
@@ -1598,7 +1465,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
   {
     const double x = static_cast<double>(k) / n;
     double s;
-    if (affine || k == n)
+    if (k == n)
     {
       s = at(x);
     }
@@ -1637,14 +1504,15 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
     const double s = this->CellScalarValues[c];
     return sink.Add(s, s, t1 - t0);
   }
-  const LinearCellType type = this->Types[c];
-  const bool affine = this->Affine[c] == kAffine;
+  const LinearCellType type = this->Cells[c].Type;
+  const bool affine = this->Cells[c].Affine == kAffine;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // The interpolant and any chord lie within the corners' range: a cell whose range is within
   // the tolerance is its chord.
-  const bool chord = type == LinearCellType::Tetra || this->CellRanges[c] <= tolerance;
+  const bool chord = type == LinearCellType::Tetra || this->Cells[c].Range <= tolerance;
   CellSamples samples;
-  this->PrepareSamples(cell, samples);
+  // An affine cell's exact ends need no point (only a curved cell's samples and Newton's method).
+  this->PrepareSamples(cell, samples, !affine || !front.Exact || !back.Exact);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
   // Ends cut by the near plane or a far limit, or on a pyramid's triangles, by Newton's method.
@@ -1664,6 +1532,226 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   return this->IntegratePath(samples, ray, t0, t1, r0, r1, affine, 0, sink);
 }
 
+template <LinearCellType T, class Sink>
+int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, const FaceHit& in,
+  bool integrate, FaceHit& out, int& exitFace, Sink& sink) const
+{
+  // The type is known here, so the corner and face loops have fixed counts.
+  constexpr int kNodes = T == LinearCellType::Tetra ? 4
+    : T == LinearCellType::Wedge                    ? 6
+    : T == LinearCellType::Pyramid                  ? 5
+                                                    : 8;
+  // A pyramid on a parallelogram walks in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t),
+  // affine in x; its corners there are its parametric ones.
+  constexpr bool kCollapsed = T == LinearCellType::Pyramid;
+  const CellKind& kind = KindOf(T);
+  const FaceTable& table = *kind.FaceList;
+  const CellRecord& cell = this->Cells[c];
+  const double* inverse = cell.Inverse.data();
+  // The entry's parametric point: every affine type's faces are triangles and parallelograms in
+  // parametric space, on which the map from the face's coordinates is affine.
+  double r[3];
+  {
+    const std::uint16_t order = cell.FaceOrders[face];
+    const int n = table.Size[face];
+    const double* c0 = kind.Corners[order & 7];
+    const double* c1 = kind.Corners[(order >> 3) & 7];
+    const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
+    // (A pyramid's faces are triangles and a parallelogram in its collapsed coordinates.)
+    for (int a = 0; a < 3; ++a)
+    {
+      r[a] = c0[a] + in.U * (c1[a] - c0[a]) + in.V * (cl[a] - c0[a]);
+    }
+  }
+  double dr[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    dr[a] =
+      inverse[3 * a] * ray.D[0] + inverse[3 * a + 1] * ray.D[1] + inverse[3 * a + 2] * ray.D[2];
+  }
+  // The face whose function reaches 0 first: the least value / -rate, compared as fractions.
+  double bestValue = 1.0, bestRate = 0.0;
+  exitFace = -1;
+  if (T == LinearCellType::Hexahedron)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const int f = dr[a] > 0.0 ? 2 * a + 1 : 2 * a;
+      const double rate = std::fabs(dr[a]);
+      if (f == face || !(rate > 0.0))
+      {
+        continue;
+      }
+      const double value = std::max(0.0, f & 1 ? 1.0 - r[a] : r[a]);
+      if (exitFace < 0 || value * bestRate < bestValue * rate)
+      {
+        bestValue = value;
+        bestRate = rate;
+        exitFace = f;
+      }
+    }
+  }
+  else
+  {
+    for (int f = 0; f < table.Count; ++f)
+    {
+      const FaceFunction& fn = kind.Functions[f];
+      const double rate = -(fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2]);
+      if (f == face || !(rate > 0.0))
+      {
+        continue;
+      }
+      const double value = std::max(0.0, fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2]);
+      if (exitFace < 0 || value * bestRate < bestValue * rate)
+      {
+        bestValue = value;
+        bestRate = rate;
+        exitFace = f;
+      }
+    }
+  }
+  const double best = exitFace < 0 ? 0.0 : bestValue / bestRate;
+  if (exitFace < 0 || !std::isfinite(best))
+  {
+    return -1;
+  }
+  // The exit point, put on its face (rounding), and its coordinates in the face's canonical
+  // order: r - C0 = u (C1 - C0) + v (C_last - C0).
+  double rOut[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    rOut[a] = r[a] + best * dr[a];
+  }
+  if (T == LinearCellType::Hexahedron)
+  {
+    rOut[exitFace / 2] = exitFace & 1 ? 1.0 : 0.0;
+  }
+  else
+  {
+    const FaceFunction& fn = kind.Functions[exitFace];
+    double value = fn.C, g2 = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      value += fn.G[a] * rOut[a];
+      g2 += fn.G[a] * fn.G[a];
+    }
+    const double shift = value / g2;
+    for (int a = 0; a < 3; ++a)
+    {
+      rOut[a] -= shift * fn.G[a];
+    }
+  }
+  const std::uint16_t order = cell.FaceOrders[exitFace];
+  const int n = table.Size[exitFace];
+  const double* c0 = kind.Corners[order & 7];
+  const double* c1 = kind.Corners[(order >> 3) & 7];
+  const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
+  double e1[3], e2[3], w[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    e1[a] = c1[a] - c0[a];
+    e2[a] = cl[a] - c0[a];
+    w[a] = rOut[a] - c0[a];
+  }
+  double u, v;
+  if (n == 4)
+  {
+    // The parametric quadrilaterals are rectangles: e1 and e2 are orthogonal.
+    u = Dot(w, e1) / Dot(e1, e1);
+    v = Dot(w, e2) / Dot(e2, e2);
+  }
+  else
+  {
+    const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
+    const double b1 = Dot(w, e1), b2 = Dot(w, e2);
+    const double det = a11 * a22 - a12 * a12;
+    u = (a22 * b1 - a12 * b2) / det;
+    v = (a11 * b2 - a12 * b1) / det;
+  }
+  u = std::min(1.0, std::max(0.0, u));
+  v = std::min(1.0, std::max(0.0, v));
+  if (n == 3 && u + v > 1.0)
+  {
+    const double excess = 0.5 * (u + v - 1.0);
+    u -= excess;
+    v -= excess;
+  }
+  const double tIn = in.T;
+  out = FaceHit{ tIn + best, u, v };
+  if (!integrate)
+  {
+    return 0;
+  }
+
+  // The segment [a, b], cut by the near plane or a far limit where they fall inside; its ends'
+  // parametric points are on the straight line r + (t - tIn) dr.
+  const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
+  if (!(b > a))
+  {
+    return 0;
+  }
+  if (!this->CellScalarValues.empty())
+  {
+    const double value = this->CellScalarValues[c];
+    return sink.Add(value, value, b - a) ? 1 : 0;
+  }
+  double r0[3], r1[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    r0[k] = a == tIn ? r[k] : r[k] + (a - tIn) * dr[k];
+    r1[k] = b == out.T ? rOut[k] : r[k] + (b - tIn) * dr[k];
+  }
+  const std::int32_t* ids = this->CellPoints[c].data();
+  double corner[kNodes];
+  for (int k = 0; k < kNodes; ++k)
+  {
+    corner[k] = this->PointScalars[static_cast<std::size_t>(ids[k])];
+  }
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  if (kCollapsed)
+  {
+    return CollapsedPyramidChords(corner, r0, r1, b - a, tolerance, sink) ? 1 : 0;
+  }
+  double coefficients[8];
+  InterpolantCoefficients(T, corner, coefficients);
+  double path[3][3];
+  for (int k = 0; k < 3; ++k)
+  {
+    path[k][0] = r0[k];
+    path[k][1] = r1[k] - r0[k];
+    path[k][2] = 0.0;
+  }
+  double poly[7];
+  CubicAlongStraightPath(coefficients, path, poly);
+  // The interpolant (and so any chord) lies within the corners' range: a cell whose range is
+  // within the tolerance, and a tetrahedron, is its chord.
+  if (T == LinearCellType::Tetra || cell.Range <= tolerance)
+  {
+    return sink.Add(poly[0], poly[0] + poly[1] + poly[2] + poly[3], b - a) ? 1 : 0;
+  }
+  // A cubic: its second derivative is linear, largest at an end.
+  const double curvature =
+    std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
+  const int pieces = ChordCount(curvature, tolerance);
+  if (pieces == 0)
+  {
+    return 0;
+  }
+  double previous = poly[0];
+  const double length = (b - a) / pieces;
+  for (int i = 1; i <= pieces; ++i)
+  {
+    const double x = static_cast<double>(i) / pieces;
+    const double value = poly[0] + x * (poly[1] + x * (poly[2] + x * poly[3]));
+    if (sink.Add(previous, value, length))
+    {
+      return 1;
+    }
+    previous = value;
+  }
+  return 0;
+}
+
 template <class Sink>
 void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) const
 {
@@ -1680,8 +1768,8 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     const std::size_t c = static_cast<std::size_t>(slot / 8);
     const int face = static_cast<int>(slot % 8);
     CellProjection projection;
-    const std::uint16_t order = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
-    for (int k = 0; k < Faces(this->Types[c]).Size[face]; ++k)
+    const std::uint16_t order = this->Cells[c].FaceOrders[face];
+    for (int k = 0; k < Faces(this->Cells[c].Type).Size[face]; ++k)
     {
       this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
     }
@@ -1701,7 +1789,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     entries.begin(), entries.end(), [](const Hit& a, const Hit& b) { return a.At.T < b.At.T; });
 
   const double slack = 1e-10 * (this->CoordinateScale + std::fabs(ray.TFar));
-  const std::int64_t maxSteps = static_cast<std::int64_t>(this->Types.size()) + 16;
+  const std::int64_t maxSteps = static_cast<std::int64_t>(this->Cells.size()) + 16;
   double lastExit = -std::numeric_limits<double>::infinity();
   for (const Hit& entry : entries)
   {
@@ -1735,29 +1823,72 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       }
       ++stats.Steps;
       const std::size_t c = static_cast<std::size_t>(cell);
-      const FaceTable& table = Faces(this->Types[c]);
-      const double tIn = in.T;
       // An affine cell: its exit from its face functions; any other: the face tests.
       FaceHit out = in;
       int exitFace = -1;
-      double rIn[3], rOut[3];
-      const bool slab = this->Affine[c] != 0 &&
-        (this->FaceParametric(cell, face, in.U, in.V, rIn),
-          this->AffineExit(cell, ray, rIn, tIn, face, out, exitFace, rOut));
-      if (slab)
+      const CellRecord& record = this->Cells[c];
+      int affine = -1;
+      if (record.Affine != kCurved && !std::isnan(record.Inverse[0]))
+      {
+        const bool integrate = (!compositing || record.Visible == 1) && record.Visible != 0;
+        switch (record.Type)
+        {
+          case LinearCellType::Tetra:
+            affine = this->AffineStep<LinearCellType::Tetra>(
+              ray, c, face, in, integrate, out, exitFace, sink);
+            break;
+          case LinearCellType::Wedge:
+            affine = this->AffineStep<LinearCellType::Wedge>(
+              ray, c, face, in, integrate, out, exitFace, sink);
+            break;
+          case LinearCellType::Hexahedron:
+            affine = this->AffineStep<LinearCellType::Hexahedron>(
+              ray, c, face, in, integrate, out, exitFace, sink);
+            break;
+          case LinearCellType::Pyramid:
+            affine = this->AffineStep<LinearCellType::Pyramid>(
+              ray, c, face, in, integrate, out, exitFace, sink);
+            break;
+          default:
+            break;
+        }
+      }
+      if (affine == 1)
+      {
+        ++stats.EarlyTerminations;
+        return;
+      }
+      if (affine == 0)
       {
         touches = 0;
+        if (out.T >= ray.TFar)
+        {
+          return;
+        }
+        const std::int32_t across = record.Neighbors[exitFace];
+        if (across < 0)
+        {
+          lastExit = out.T;
+          break;
+        }
+        previousCell = -1; // an affine step projects nothing
+        previousExit = exitFace;
+        current ^= 1;
+        cell = across / 8;
+        face = across % 8;
+        in = out;
+        continue;
       }
-      else
+      const FaceTable& table = Faces(record.Type);
+      const double tIn = in.T;
       {
         CellProjection& projection = projections[current];
         if (previousCell >= 0)
         {
           const CellProjection& before = projections[current ^ 1];
-          const std::uint16_t inOrder = this->FaceOrders[6 * c + static_cast<std::size_t>(face)];
+          const std::uint16_t inOrder = this->Cells[c].FaceOrders[face];
           const std::uint16_t outOrder =
-            this->FaceOrders[6 * static_cast<std::size_t>(previousCell) +
-              static_cast<std::size_t>(previousExit)];
+            this->Cells[static_cast<std::size_t>(previousCell)].FaceOrders[previousExit];
           unsigned known = 0;
           for (int k = 0; k < table.Size[face]; ++k)
           {
@@ -1766,7 +1897,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
             projection.Sides[here] = before.Sides[there];
             known |= 1u << here;
           }
-          for (int k = 0; k < NumberOfCellNodes(this->Types[c]); ++k)
+          for (int k = 0; k < NumberOfCellNodes(this->Cells[c].Type); ++k)
           {
             if (!(known >> k & 1u))
             {
@@ -1788,7 +1919,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         // A convex cell (an affine one: planar faces) is left through the first face crossed
         // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
         // tried first and the search stops there when the ray crosses it.
-        const bool convex = this->Affine[c] != 0;
+        const bool convex = this->Cells[c].Affine != 0;
         const bool opposed =
           table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
         for (int q = 0; q < table.Count; ++q)
@@ -1829,7 +1960,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
             }
             if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
             {
-              const std::int32_t across = this->Neighbors[c][f];
+              const std::int32_t across = this->Cells[c].Neighbors[f];
               bool seen = false;
               for (int q = 0; q < touches && across >= 0; ++q)
               {
@@ -1865,17 +1996,15 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         }
       }
       const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
-      if (b > a && (!compositing || this->Visible[c] == 1) && this->Visible[c] != 0)
+      if (b > a && (!compositing || this->Cells[c].Visible == 1) && this->Cells[c].Visible != 0)
       {
         // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles);
         // an end cut by the near plane or a far limit is found by Newton's method.
         SegmentEnd front, back;
         front.T = a;
         back.T = b;
-        const bool inExact = slab ? (std::copy(rIn, rIn + 3, front.R), true)
-                                  : this->FaceParametric(cell, face, in.U, in.V, front.R);
-        const bool outExact = slab ? (std::copy(rOut, rOut + 3, back.R), true)
-                                   : this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
+        const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
+        const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
         front.Exact = inExact && a == tIn;
         back.Exact = outExact && b == out.T;
         if (this->Integrate(ray, cell, front, back, sink))
@@ -1888,13 +2017,13 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       {
         return;
       }
-      const std::int32_t across = this->Neighbors[c][exitFace];
+      const std::int32_t across = this->Cells[c].Neighbors[exitFace];
       if (across < 0)
       {
         lastExit = out.T;
         break;
       }
-      previousCell = slab ? -1 : cell; // a slab step projects nothing
+      previousCell = cell;
       previousExit = exitFace;
       current ^= 1;
       cell = across / 8;
@@ -1961,14 +2090,10 @@ RayCastStats NativeCellWalk::RenderTile(int x0, int x1, int y0, int y1, float* i
 
 std::size_t NativeCellWalk::GetMemoryBytes() const
 {
-  return this->Types.capacity() * sizeof(LinearCellType) +
+  return this->Cells.capacity() * sizeof(CellRecord) +
     this->CellPoints.capacity() * sizeof(this->CellPoints[0]) +
-    this->Neighbors.capacity() * sizeof(this->Neighbors[0]) +
-    this->FaceOrders.capacity() * sizeof(std::uint16_t) + this->Affine.capacity() +
-    this->CentreInverse.capacity() * sizeof(this->CentreInverse[0]) +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
-    this->CellScalarValues.capacity() * sizeof(double) + this->Visible.capacity() +
-    this->CellRanges.capacity() * sizeof(float) +
+    this->CellScalarValues.capacity() * sizeof(double) +
     this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->Bins.GetMemoryBytes();
 }
 }

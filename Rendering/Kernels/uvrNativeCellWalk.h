@@ -38,10 +38,11 @@
 // included); inside a curved cell by Newton's method with its centre's inverse Jacobian (the
 // middle of a segment: one step, which only shapes the parabola), converged at 1e-9 of its size.
 // Blend modes as uvr::CellWalkRayCaster (each linear piece is a segment); no shading.
-// Memory: 8 point ids and 6 neighbour slots (4 bytes each), 6 face orders (2 bytes each), two
-// flags and an inverse Jacobian (72 bytes) per cell, coordinates and scalar per point: about 150
+// Memory: per cell a record of 120 bytes (an inverse Jacobian, 6 neighbour slots, 6 face orders,
+// its scalar range and three flags) and 8 point ids; coordinates and scalar per point: about 150
 // bytes a cell and 32 a point.
-// Speed: no projection or face test in affine cells; in curved ones the corners are projected once
+// Speed: no projection or face test in affine cells, whose step (AffineStep) is compiled per
+// type; in curved ones the corners are projected once
 // onto the ray's frame (those of the face it came in by are the previous cell's), so that each
 // face test is two-dimensional (a test of the corners' sides rejects most); the pieces are values
 // of a closed form, and in an affine cell or a pyramid on a parallelogram need no sample.
@@ -138,7 +139,7 @@ public:
   /// One pixel's premultiplied volume RGBA.
   RGBA CastPixel(int i, int j, RayCastStats* stats = nullptr) const;
 
-  std::int64_t GetNumberOfCells() const { return static_cast<std::int64_t>(this->Types.size()); }
+  std::int64_t GetNumberOfCells() const { return static_cast<std::int64_t>(this->Cells.size()); }
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
   /// Faces shared by more than two cells (kept as boundary faces).
   std::int64_t GetNumberOfNonManifoldFaces() const { return this->NonManifoldFaces; }
@@ -200,17 +201,20 @@ private:
     bool Collapsed;        ///< a pyramid whose Inverse is that of its affine collapsed coordinates
     mutable double Extent; ///< the cell's size (for Newton's residual), once needed; -1 before
   };
-  void PrepareSamples(std::int64_t cell, CellSamples& samples) const;
+  /// The corners' scalars; their points too unless `points` is false.
+  void PrepareSamples(std::int64_t cell, CellSamples& samples, bool points = true) const;
   /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
   /// it is when exact).
   double SampleScalar(
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
-  /// An affine cell's exit, from the parametric point r where the ray enters it at tIn by face
-  /// `entry`: the face whose (affine) face function reaches 0 first along the ray. Gives the
-  /// crossing (in the face's canonical coordinates), the face and the crossing's parametric
-  /// point; false without a centre inverse (or for a pyramid).
-  bool AffineExit(std::int64_t cell, const WalkRay& ray, const double r[3], double tIn, int entry,
-    FaceHit& out, int& exitFace, double rOut[3]) const;
+  /// A step through an affine cell of type T (a pyramid: on a parallelogram) with a centre
+  /// inverse, entered at `in`
+  /// by `face`: its exit (from its face functions) and, when `integrate`, its segment handed to
+  /// the sink. Returns 1 when the sink stops the ray, 0 otherwise, -1 when the ray has no exit
+  /// (rounding at an edge; the face tests then decide).
+  template <LinearCellType T, class Sink>
+  int AffineStep(const WalkRay& ray, std::size_t c, int face, const FaceHit& in, bool integrate,
+    FaceHit& out, int& exitFace, Sink& sink) const;
   /// The part [t0, t1] of a segment, from parametric point r0 to r1, handed to the sink as the
   /// chords of the interpolant along its path (see the integration above); true when the sink
   /// stops the ray.
@@ -223,21 +227,28 @@ private:
     const SegmentEnd& back, Sink& sink) const;
   void UpdateVisibility();
 
-  std::vector<LinearCellType> Types;
+  /// What a step through a cell reads, in one record (the corners' ids, which
+  /// only curved cells and the scalars need, are apart).
+  struct CellRecord
+  {
+    /// The inverse of the Jacobian at the parametric centre, row-major (an affine cell's
+    /// everywhere); NaN where singular.
+    std::array<double, 9> Inverse;
+    std::array<std::int32_t, 6> Neighbors;   ///< 8 * cell + face; -1: boundary
+    std::array<std::uint16_t, 6> FaceOrders; ///< the canonical corner order, 3 bits each
+    float Range = 0.0f;                      ///< the spread of its corners' scalars
+    LinearCellType Type = LinearCellType::Tetra;
+    /// 0, curved; 1, its isoparametric map is affine; 2, a pyramid with a parallelogram base
+    /// (its collapsed coordinates are affine).
+    unsigned char Affine = 0;
+    /// 0: not finite; 1: some opacity over its scalar range; 2: finite and transparent.
+    unsigned char Visible = 0;
+  };
+  std::vector<CellRecord> Cells;
   std::vector<std::array<std::int32_t, 8>> CellPoints; ///< VTK's order (voxels as hexahedra)
-  std::vector<std::array<std::int32_t, 6>> Neighbors;  ///< 8 * cell + face; -1: boundary
-  std::vector<std::uint16_t> FaceOrders; ///< 6 per cell: the canonical corner order, 3 bits each
-  /// Per cell: 0, curved; 1, its isoparametric map is affine; 2, a pyramid with a parallelogram
-  /// base (its collapsed coordinates are affine).
-  std::vector<unsigned char> Affine;
-  /// Per cell: the inverse of the Jacobian at its parametric centre, row-major (an affine cell's
-  /// everywhere); NaN where singular.
-  std::vector<std::array<double, 9>> CentreInverse;
-  std::vector<double> Points; ///< 3 per point
+  std::vector<double> Points;                          ///< 3 per point
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
-  std::vector<unsigned char> Visible;      ///< per cell: some opacity over its scalar range
-  std::vector<float> CellRanges;           ///< per cell: the spread of its corners' scalars
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;
