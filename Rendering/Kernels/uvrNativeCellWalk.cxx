@@ -331,6 +331,46 @@ void NativeScalarAlongPath(
   }
 }
 
+namespace
+{
+// The interpolant from its coefficients (InterpolantCoefficients) at r.
+inline double InterpolantAt(const double k[8], const double r[3])
+{
+  return k[0] + k[1] * r[0] + k[2] * r[1] + k[3] * r[2] +
+    r[0] * (k[4] * r[1] + k[5] * r[2] + k[7] * r[1] * r[2]) + k[6] * r[1] * r[2];
+}
+
+// PathCurvatureBound from the interpolant's coefficients.
+inline double CurvatureBoundAlong(const double k[8], const double path[3][3])
+{
+  // s'' = r'^T H r' + grad(s) . r'' along r(x) = a + b x + c x^2, for s in the span of
+  // 1, r, s, t, rs, rt, st, rst: H has no diagonal and H_rs = k4 + k7 t (and so on), each
+  // bounded with |r_a(x)| <= |a| + |b| + |c| and |r_a'(x)| <= |b| + 2 |c| on [0, 1].
+  double R[3], V[3], C[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    R[a] = std::fabs(path[a][0]) + std::fabs(path[a][1]) + std::fabs(path[a][2]);
+    V[a] = std::fabs(path[a][1]) + 2.0 * std::fabs(path[a][2]);
+    C[a] = 2.0 * std::fabs(path[a][2]);
+  }
+  const double k4 = std::fabs(k[4]), k5 = std::fabs(k[5]), k6 = std::fabs(k[6]),
+               k7 = std::fabs(k[7]);
+  const double hrs = k4 + k7 * R[2], hrt = k5 + k7 * R[1], hst = k6 + k7 * R[0];
+  const double gr = std::fabs(k[1]) + k4 * R[1] + k5 * R[2] + k7 * R[1] * R[2];
+  const double gs = std::fabs(k[2]) + k4 * R[0] + k6 * R[2] + k7 * R[0] * R[2];
+  const double gt = std::fabs(k[3]) + k5 * R[0] + k6 * R[1] + k7 * R[0] * R[1];
+  return 2.0 * (hrs * V[0] * V[1] + hrt * V[0] * V[2] + hst * V[1] * V[2]) + gr * C[0] + gs * C[1] +
+    gt * C[2];
+}
+}
+
+double PathCurvatureBound(LinearCellType type, const double* cornerScalars, const double path[3][3])
+{
+  double k[8];
+  InterpolantCoefficients(type, cornerScalars, k);
+  return CurvatureBoundAlong(k, path);
+}
+
 double SecondDerivativeBound(const double poly[7])
 {
   // p'' = 2 p2 + 6 p3 x + sum over d >= 4 of d (d - 1) p_d x^(d - 2): the linear part is largest
@@ -1445,9 +1485,17 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
       path[a][2] = -4.0 * bow[a];
     }
   }
+  const double tolerance = this->Tolerance * this->ScalarSpan;
+  double coefficients[8];
+  InterpolantCoefficients(samples.Type, samples.S, coefficients);
+  if (ChordCount(CurvatureBoundAlong(coefficients, path), tolerance) == 1)
+  {
+    // The cheap bound already allows one chord (the polynomial's own bound is tighter still): the
+    // interpolant at the ends is all it needs.
+    return sink.Add(InterpolantAt(coefficients, r0), InterpolantAt(coefficients, r1), t1 - t0);
+  }
   double poly[7];
   NativeScalarAlongPath(samples.Type, samples.S, path, poly);
-  const double tolerance = this->Tolerance * this->ScalarSpan;
   const double curvature = SecondDerivativeBound(poly);
   const int n = ChordCount(curvature, tolerance);
   if (n == 0)

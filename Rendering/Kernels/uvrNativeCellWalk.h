@@ -90,6 +90,12 @@ void NativeScalarAlongPath(
 /// A bound of |p''| on [0, 1] for p = poly[0] + ... + poly[6] x^6: exact for a cubic.
 double SecondDerivativeBound(const double poly[7]);
 
+/// A bound of the second derivative's magnitude on [0, 1] of the interpolant along the path (as
+/// in NativeScalarAlongPath), from the interpolant's coefficients and the path's alone: looser
+/// than SecondDerivativeBound of the path polynomial, and far cheaper.
+double PathCurvatureBound(
+  LinearCellType type, const double* cornerScalars, const double path[3][3]);
+
 /// How far (in parametric units, per coordinate) a curved cell's path may bow at a segment's
 /// middle before the segment is halved.
 constexpr double kBowLimit = 1.0 / 32.0;

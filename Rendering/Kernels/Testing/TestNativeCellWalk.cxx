@@ -525,6 +525,49 @@ void TestCurvatureBound()
     }
   }
   CheckNear(worstCubic, 0.0, 1e-9, "the curvature bound of a cubic is its maximum");
+
+  // PathCurvatureBound, from the coefficients alone, against |s''| along curved paths of each
+  // type (its polynomial differentiated numerically): never below it.
+  const uvr::LinearCellType types[4] = { uvr::LinearCellType::Tetra,
+    uvr::LinearCellType::Hexahedron, uvr::LinearCellType::Wedge, uvr::LinearCellType::Pyramid };
+  int below = 0;
+  double tightest = 1e300;
+  for (int trial = 0; trial < 400; ++trial)
+  {
+    const uvr::LinearCellType type = types[trial % 4];
+    double corners[8], path[3][3], poly[7];
+    for (int k = 0; k < 8; ++k)
+    {
+      corners[k] = std::sin(0.9 * trial + 1.3 * k);
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      path[a][0] = 0.5 + 0.3 * std::sin(2.1 * trial + a);
+      path[a][1] = 0.4 * std::cos(1.1 * trial + 2.0 * a);
+      path[a][2] = 0.2 * std::sin(0.7 * trial + 3.0 * a);
+    }
+    uvr::NativeScalarAlongPath(type, corners, path, poly);
+    double peak = 0.0;
+    for (int k = 0; k <= 2000; ++k)
+    {
+      const double x = k / 2000.0;
+      double second = 0.0;
+      for (int d = 2; d < 7; ++d)
+      {
+        second += d * (d - 1) * poly[d] * std::pow(x, d - 2);
+      }
+      peak = std::max(peak, std::fabs(second));
+    }
+    const double bound = uvr::PathCurvatureBound(type, corners, path);
+    below += bound < peak - 1e-12 ? 1 : 0;
+    if (peak > 1e-3)
+    {
+      tightest = std::min(tightest, bound / peak);
+    }
+  }
+  CheckNear(below, 0, 0, "the path's curvature bound is never below |s''|");
+  Check(tightest < 4.0, "the path's curvature bound is within a factor 4 of |s''| somewhere",
+    tightest, 4.0);
 }
 
 void TestRefusals()
