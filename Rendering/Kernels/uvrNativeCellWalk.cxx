@@ -616,6 +616,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   this->CellPoints.clear();
   this->Points.clear();
   this->BoundaryFaces.clear();
+  this->BoundaryTurns.clear();
   this->NonManifoldFaces = 0;
   if (mesh.NumberOfPoints >= std::numeric_limits<std::int32_t>::max() ||
     mesh.NumberOfCells >= (std::int64_t(1) << 28))
@@ -781,6 +782,30 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     i = j;
   }
   std::sort(this->BoundaryFaces.begin(), this->BoundaryFaces.end());
+  // Per boundary face, whether its corners in the canonical order turn about its outward normal
+  // (+1) or against it (-1).
+  this->BoundaryTurns.resize(this->BoundaryFaces.size());
+  for (std::size_t f = 0; f < this->BoundaryFaces.size(); ++f)
+  {
+    const std::int64_t slot = this->BoundaryFaces[f];
+    const std::size_t c = static_cast<std::size_t>(slot / 8);
+    const int face = static_cast<int>(slot % 8);
+    double outward[3], turn[3] = { 0.0, 0.0, 0.0 };
+    this->OutwardNormal(slot / 8, face, outward);
+    const std::uint16_t order = this->Cells[c].FaceOrders[face];
+    const int n = Faces(this->Cells[c].Type).Size[face];
+    for (int k = 0; k < n; ++k)
+    {
+      const double* p =
+        &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][(order >> (3 * k)) & 7])];
+      const double* q = &this->Points[3 *
+        static_cast<std::size_t>(this->CellPoints[c][(order >> (3 * ((k + 1) % n))) & 7])];
+      turn[0] += (p[1] - q[1]) * (p[2] + q[2]);
+      turn[1] += (p[2] - q[2]) * (p[0] + q[0]);
+      turn[2] += (p[0] - q[0]) * (p[1] + q[1]);
+    }
+    this->BoundaryTurns[f] = Dot(turn, outward) < 0.0 ? -1 : 1;
+  }
   // The old mesh's scalars do not fit this one: nothing is visible until SetPointScalars or
   // SetCellScalars.
   this->PointScalars.clear();
@@ -1118,7 +1143,7 @@ int NativeCellWalk::IntersectFace(
   return count;
 }
 
-bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, double) const
+void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) const
 {
   // The face's normal (Newell's, over its corners) turned away from the cell's centroid.
   const std::size_t c = static_cast<std::size_t>(cell);
@@ -1151,7 +1176,10 @@ bool NativeCellWalk::Enters(const WalkRay& ray, std::int64_t cell, int face, dou
     outward[a] = faceCentre[a] - centre / size;
   }
   const double side = Dot(normal, outward) < 0.0 ? -1.0 : 1.0;
-  return side * Dot(normal, ray.D) < 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    out[a] = side * normal[a];
+  }
 }
 
 bool NativeCellWalk::FaceParametric(
@@ -1760,6 +1788,16 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   {
     return CollapsedPyramidChords(corner, r0, r1, b - a, tolerance, sink) ? 1 : 0;
   }
+  if (T == LinearCellType::Tetra)
+  {
+    // Linear: its chord.
+    auto at = [&corner](const double* p)
+    {
+      return corner[0] + (corner[1] - corner[0]) * p[0] + (corner[2] - corner[0]) * p[1] +
+        (corner[3] - corner[0]) * p[2];
+    };
+    return sink.Add(at(r0), at(r1), b - a) ? 1 : 0;
+  }
   double coefficients[8];
   InterpolantCoefficients(T, corner, coefficients);
   double path[3][3];
@@ -1772,8 +1810,8 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   double poly[7];
   CubicAlongStraightPath(coefficients, path, poly);
   // The interpolant (and so any chord) lies within the corners' range: a cell whose range is
-  // within the tolerance, and a tetrahedron, is its chord.
-  if (T == LinearCellType::Tetra || cell.Range <= tolerance)
+  // within the tolerance is its chord.
+  if (cell.Range <= tolerance)
   {
     return sink.Add(poly[0], poly[0] + poly[1] + poly[2] + poly[3], b - a) ? 1 : 0;
   }
@@ -1823,10 +1861,22 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     }
     FaceHit hits[2];
     const int n = this->IntersectFace(projection, slot / 8, face, hits);
+    // The ray enters the mesh where it goes against the face's outward normal: the corners'
+    // turn seen along the ray (E1 x E2 = D), twice their polygon's signed area across it, is
+    // the normal's part along D.
+    const double* q[4];
+    const int size = Faces(this->Cells[c].Type).Size[face];
+    for (int k = 0; k < size; ++k)
+    {
+      q[k] = projection.Q[(order >> (3 * k)) & 7];
+    }
+    const double area = size == 4
+      ? (q[0][0] - q[2][0]) * (q[1][1] - q[3][1]) - (q[0][1] - q[2][1]) * (q[1][0] - q[3][0])
+      : (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]);
+    const bool enters = this->BoundaryTurns[static_cast<std::size_t>(f)] * area < 0.0;
     for (int k = 0; k < n; ++k)
     {
-      if (hits[k].T < ray.TFar &&
-        this->Enters(ray, slot / 8, static_cast<int>(slot % 8), hits[k].T))
+      if (hits[k].T < ray.TFar && enters)
       {
         entries.push_back(Hit{ hits[k], slot / 8, static_cast<int>(slot % 8) });
       }
@@ -2142,6 +2192,7 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
     this->CellPoints.capacity() * sizeof(this->CellPoints[0]) +
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) +
-    this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->Bins.GetMemoryBytes();
+    this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->BoundaryTurns.capacity() +
+    this->Bins.GetMemoryBytes();
 }
 }

@@ -193,8 +193,9 @@ private:
   /// The cell's parametric coordinates of the face point (u, v); false where that is only a guess
   /// (a pyramid's triangles).
   bool FaceParametric(std::int64_t cell, int face, double u, double v, double r[3]) const;
-  /// Whether the ray enters `cell` at local face `face` where it crosses it at t.
-  bool Enters(const WalkRay& ray, std::int64_t cell, int face, double t) const;
+  /// The normal of local face `face` of `cell` (Newell's, over its corners) turned away from the
+  /// cell's centroid: a ray against it enters the cell there.
+  void OutwardNormal(std::int64_t cell, int face, double out[3]) const;
   /// A cell's corners and corner scalars gathered for its samples, and its centre's inverse
   /// Jacobian (row-major; nullptr when singular) for Newton's method.
   struct CellSamples
@@ -256,6 +257,7 @@ private:
   std::vector<double> PointScalars;
   std::vector<double> CellScalarValues;
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
+  std::vector<signed char> BoundaryTurns;  ///< per boundary face: see SetMesh
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;
   double ScalarSpan = 1.0; ///< of the scalars' finite range, for Tolerance
