@@ -1185,19 +1185,18 @@ void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) c
 bool NativeCellWalk::FaceParametric(
   std::int64_t cell, int face, double u, double v, double r[3]) const
 {
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const LinearCellType type = this->Cells[c].Type;
-  const std::uint16_t order = this->Cells[c].FaceOrders[face];
-  const int n = Faces(type).Size[face];
-  const double* corner[4];
-  for (int k = 0; k < n; ++k)
-  {
-    corner[k] = Corner(type, (order >> (3 * k)) & 7);
-  }
-  if (n == 3 && type == LinearCellType::Pyramid)
+  const CellRecord& record = this->Cells[static_cast<std::size_t>(cell)];
+  const CellKind& kind = KindOf(record.Type);
+  const std::uint16_t order = record.FaceOrders[face];
+  const int n = kind.FaceList->Size[face];
+  const double* c0 = kind.Corners[order & 7];
+  const double* c1 = kind.Corners[(order >> 3) & 7];
+  const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
+  if (n == 3 && record.Type == LinearCellType::Pyramid)
   {
     // On a triangle (a, b, apex) the map is (1 - t) ((1 - f) x_a + f x_b) + t x_apex: t is the
     // apex's weight, f the ratio of the base corners' weights.
+    const double* corner[3] = { c0, c1, cl };
     const double w[3] = { std::max(0.0, 1.0 - u - v), u, v };
     double base[2] = { 0.0, 0.0 }, apex = 0.0;
     for (int k = 0; k < 3; ++k)
@@ -1218,7 +1217,7 @@ bool NativeCellWalk::FaceParametric(
   // corner is c1 + c_last - c0), on which the bilinear map is this affine one.
   for (int a = 0; a < 3; ++a)
   {
-    r[a] = corner[0][a] + u * (corner[1][a] - corner[0][a]) + v * (corner[n - 1][a] - corner[0][a]);
+    r[a] = c0[a] + u * (c1[a] - c0[a]) + v * (cl[a] - c0[a]);
   }
   return true;
 }
@@ -1587,10 +1586,16 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   // the tolerance is its chord.
   const bool chord = type == LinearCellType::Tetra || this->Cells[c].Range <= tolerance;
   CellSamples samples;
-  // An affine cell's exact ends need no point (only a curved cell's samples and Newton's method).
-  this->PrepareSamples(cell, samples, !affine || !front.Exact || !back.Exact);
+  // Exact ends need no point (only Newton's method and a curved cell's pieces do).
+  this->PrepareSamples(cell, samples, !(affine || chord) || !front.Exact || !back.Exact);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
+  if (chord && front.Exact && back.Exact)
+  {
+    double k[8];
+    InterpolantCoefficients(type, samples.S, k);
+    return sink.Add(InterpolantAt(k, r0), InterpolantAt(k, r1), t1 - t0);
+  }
   // Ends cut by the near plane or a far limit, or on a pyramid's triangles, by Newton's method.
   double s0 = 0.0, s1 = 0.0;
   if (chord || !front.Exact)
@@ -2019,7 +2024,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         // tried first and the search stops there when the ray crosses it.
         const bool convex = this->Cells[c].Affine != 0;
         const bool opposed =
-          table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2);
+          convex && (table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2));
         for (int q = 0; q < table.Count; ++q)
         {
           const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
