@@ -1336,11 +1336,31 @@ struct NativeCompositeSink
   double TerminationAlpha;
   RGBA Acc;
   IntervalHint Interval;
+  // Pieces are composited in batches, apart from the walk (as the tetrahedral walk's): the few
+  // pieces walked past the termination are dropped.
+  static constexpr int kBatch = 16;
+  double Batch[kBatch][3];
+  int Pending = 0;
+  bool Terminated = false;
   bool Add(double s0, double s1, double length)
   {
-    CompositeFrontToBack(
-      this->Acc, IntegrateSegment(this->TF, s0, s1, length, this->Mode, this->Interval));
-    return this->Acc.A >= this->TerminationAlpha;
+    double* piece = this->Batch[this->Pending++];
+    piece[0] = s0;
+    piece[1] = s1;
+    piece[2] = length;
+    return this->Pending == kBatch && this->Finish();
+  }
+  bool Finish()
+  {
+    for (int k = 0; k < this->Pending && !this->Terminated; ++k)
+    {
+      const double* piece = this->Batch[k];
+      CompositeFrontToBack(this->Acc,
+        IntegrateSegment(this->TF, piece[0], piece[1], piece[2], this->Mode, this->Interval));
+      this->Terminated = this->Acc.A >= this->TerminationAlpha;
+    }
+    this->Pending = 0;
+    return this->Terminated;
   }
 };
 struct NativeBlendSink
@@ -1958,8 +1978,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       }
       if (affine == 1)
       {
-        ++stats.EarlyTerminations;
-        return;
+        return; // the sink counts the termination
       }
       if (affine == 0)
       {
@@ -2112,8 +2131,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         back.Exact = outExact && b == out.T;
         if (this->Integrate(ray, cell, front, back, sink))
         {
-          ++stats.EarlyTerminations;
-          return;
+          return; // the sink counts the termination
         }
       }
       if (out.T >= ray.TFar)
@@ -2151,6 +2169,8 @@ RGBA NativeCellWalk::CastPixel(int i, int j, RayCastStats* stats) const
                                                                           : this->TF,
         this->Mode, this->TerminationAlpha, {}, {} };
       this->Walk(ray, local, sink);
+      sink.Finish();
+      local.EarlyTerminations += sink.Terminated ? 1 : 0;
       out = sink.Acc;
     }
     else
