@@ -126,6 +126,9 @@ inline const double* CentreOf(LinearCellType type)
   return KindOf(type).Centre;
 }
 
+// 1 / n for the small integers n that parametric corners' dot products give.
+constexpr double kReciprocal[5] = { 0.0, 1.0, 0.5, 1.0 / 3.0, 0.25 };
+
 // A pyramid's parametric coordinates from its collapsed ones (at the apex, where every (r, s)
 // is the same point, its centre line).
 void FromCollapsed(const double q[3], double r[3])
@@ -1736,7 +1739,7 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
       value += fn.G[a] * rOut[a];
       g2 += fn.G[a] * fn.G[a];
     }
-    const double shift = value / g2;
+    const double shift = value * kReciprocal[static_cast<int>(g2 + 0.5)];
     for (int a = 0; a < 3; ++a)
     {
       rOut[a] -= shift * fn.G[a];
@@ -1754,20 +1757,22 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
     e2[a] = cl[a] - c0[a];
     w[a] = rOut[a] - c0[a];
   }
+  // The corners' differences are of 0s and 1s: |e|^2, the face functions' |g|^2 and the Gram
+  // determinant are 1, 2 or 3, whose reciprocals are a table's.
   double u, v;
   if (n == 4)
   {
     // The parametric quadrilaterals are rectangles: e1 and e2 are orthogonal.
-    u = Dot(w, e1) / Dot(e1, e1);
-    v = Dot(w, e2) / Dot(e2, e2);
+    u = Dot(w, e1) * kReciprocal[static_cast<int>(Dot(e1, e1) + 0.5)];
+    v = Dot(w, e2) * kReciprocal[static_cast<int>(Dot(e2, e2) + 0.5)];
   }
   else
   {
     const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
     const double b1 = Dot(w, e1), b2 = Dot(w, e2);
-    const double det = a11 * a22 - a12 * a12;
-    u = (a22 * b1 - a12 * b2) / det;
-    v = (a11 * b2 - a12 * b1) / det;
+    const double inverseDet = kReciprocal[static_cast<int>(a11 * a22 - a12 * a12 + 0.5)];
+    u = (a22 * b1 - a12 * b2) * inverseDet;
+    v = (a11 * b2 - a12 * b1) * inverseDet;
   }
   u = std::min(1.0, std::max(0.0, u));
   v = std::min(1.0, std::max(0.0, v));
