@@ -42,10 +42,11 @@
 // its scalar range and three flags) and 8 point ids; coordinates and scalar per point: about 150
 // bytes a cell and 32 a point.
 // Speed: no projection or face test in affine cells, whose step (AffineStep) is compiled per
-// type; in curved ones the corners are projected once
-// onto the ray's frame (those of the face it came in by are the previous cell's), so that each
-// face test is two-dimensional (a test of the corners' sides rejects most); the pieces are values
-// of a closed form, and in an affine cell or a pyramid on a parallelogram need no sample.
+// type; in curved ones the corners are projected once onto the ray's frame (those of the face it
+// came in by are the previous cell's), so that each face test is two-dimensional (a test of the
+// corners' sides rejects most); the pieces are values of a closed form, and in an affine cell or
+// a pyramid on a parallelogram need no sample; a curved segment that a cheap curvature bound
+// (PathCurvatureBound) already allows as one chord needs only its ends' values.
 // Limits: linear cells only (polyhedra and higher-order cells are split by the VTK layer); at most
 // 2^31 - 1 points and 2^28 - 1 cells.
 #ifndef uvrNativeCellWalk_h
