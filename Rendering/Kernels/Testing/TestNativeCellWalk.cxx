@@ -494,6 +494,23 @@ void TestPathPolynomial()
   }
 }
 
+// max |p''| over [0, 1] for p = poly[0] + ... + poly[6] x^6, at samples + 1 points.
+double PeakSecondDerivative(const double poly[7], int samples)
+{
+  double peak = 0.0;
+  for (int k = 0; k <= samples; ++k)
+  {
+    const double x = static_cast<double>(k) / samples;
+    double second = 0.0;
+    for (int d = 2; d < 7; ++d)
+    {
+      second += d * (d - 1) * poly[d] * std::pow(x, d - 2);
+    }
+    peak = std::max(peak, std::fabs(second));
+  }
+  return peak;
+}
+
 void TestCurvatureBound()
 {
   // SecondDerivativeBound against a brute-force maximum of |p''| over [0, 1]: never below it,
@@ -506,17 +523,7 @@ void TestCurvatureBound()
     {
       poly[d] = std::sin(1.7 * trial + 2.3 * d) * (d < 4 || trial % 2 ? 1.0 : 0.0);
     }
-    double peak = 0.0;
-    for (int k = 0; k <= 4000; ++k)
-    {
-      const double x = k / 4000.0;
-      double second = 0.0;
-      for (int d = 2; d < 7; ++d)
-      {
-        second += d * (d - 1) * poly[d] * std::pow(x, d - 2);
-      }
-      peak = std::max(peak, std::fabs(second));
-    }
+    const double peak = PeakSecondDerivative(poly, 4000);
     const double bound = uvr::SecondDerivativeBound(poly);
     Check(bound >= peak - 1e-12, "the curvature bound is never below |p''|", bound, peak);
     if (trial % 2 == 0)
@@ -547,17 +554,7 @@ void TestCurvatureBound()
       path[a][2] = 0.2 * std::sin(0.7 * trial + 3.0 * a);
     }
     uvr::NativeScalarAlongPath(type, corners, path, poly);
-    double peak = 0.0;
-    for (int k = 0; k <= 2000; ++k)
-    {
-      const double x = k / 2000.0;
-      double second = 0.0;
-      for (int d = 2; d < 7; ++d)
-      {
-        second += d * (d - 1) * poly[d] * std::pow(x, d - 2);
-      }
-      peak = std::max(peak, std::fabs(second));
-    }
+    const double peak = PeakSecondDerivative(poly, 2000);
     const double bound = uvr::PathCurvatureBound(type, corners, path);
     below += bound < peak - 1e-12 ? 1 : 0;
     if (peak > 1e-3)
