@@ -1936,12 +1936,6 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     std::int64_t touchChain[32];
     int touches = 0;
     std::int64_t steps = 0;
-    // The previous cell's projection and the face the walk left it by: that face's corners are
-    // the next cell's entry face's, in the same canonical order.
-    CellProjection projections[2];
-    int current = 0;
-    std::int64_t previousCell = -1;
-    int previousExit = -1;
     for (;;)
     {
       if (++steps > maxSteps)
@@ -1998,9 +1992,6 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
           lastExit = out.T;
           break;
         }
-        previousCell = -1; // an affine step projects nothing
-        previousExit = exitFace;
-        current ^= 1;
         cell = across / 8;
         face = across % 8;
         in = out;
@@ -2009,33 +2000,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       const FaceTable& table = Faces(record.Type);
       const double tIn = in.T;
       {
-        CellProjection& projection = projections[current];
-        if (previousCell >= 0)
-        {
-          const CellProjection& before = projections[current ^ 1];
-          const std::uint16_t inOrder = this->Cells[c].FaceOrders[face];
-          const std::uint16_t outOrder =
-            this->Cells[static_cast<std::size_t>(previousCell)].FaceOrders[previousExit];
-          unsigned known = 0;
-          for (int k = 0; k < table.Size[face]; ++k)
-          {
-            const int here = (inOrder >> (3 * k)) & 7, there = (outOrder >> (3 * k)) & 7;
-            std::copy(before.Q[there], before.Q[there] + 3, projection.Q[here]);
-            projection.Sides[here] = before.Sides[there];
-            known |= 1u << here;
-          }
-          for (int k = 0; k < NumberOfCellNodes(this->Cells[c].Type); ++k)
-          {
-            if (!(known >> k & 1u))
-            {
-              this->ProjectCorner(ray, cell, k, projection);
-            }
-          }
-        }
-        else
-        {
-          this->ProjectCell(ray, cell, projection);
-        }
+        // Every corner afresh: the same numbers as from every other cell that has it.
+        CellProjection projection;
+        this->ProjectCell(ray, cell, projection);
         // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge
         // or a vertex), a crossing at the entry into a cell not yet in this touch chain.
         FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
@@ -2149,9 +2116,6 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         lastExit = out.T;
         break;
       }
-      previousCell = cell;
-      previousExit = exitFace;
-      current ^= 1;
       cell = across / 8;
       face = across % 8;
       in = out;

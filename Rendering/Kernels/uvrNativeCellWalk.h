@@ -42,8 +42,8 @@
 // its scalar range and three flags) and 8 point ids; coordinates and scalar per point: about 150
 // bytes a cell and 32 a point.
 // Speed: no projection or face test in affine cells, whose step (AffineStep) is compiled per
-// type; in curved ones the corners are projected once onto the ray's frame (those of the face it
-// came in by are the previous cell's), so that each face test is two-dimensional (a test of the
+// type; in curved ones the corners are projected onto the ray's frame (the same numbers from
+// every cell that has the corner), so that each face test is two-dimensional (a test of the
 // corners' sides rejects most); the pieces are values of a closed form, and in an affine cell or
 // a pyramid on a parallelogram need no sample; a curved segment that a cheap curvature bound
 // (PathCurvatureBound) already allows as one chord needs only its ends' values.
