@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace uvr
 {
@@ -1953,23 +1954,26 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       if (record.Affine != kCurved && !std::isnan(record.Inverse[0]))
       {
         const bool integrate = (!compositing || record.Visible == 1) && record.Visible != 0;
+        // The step compiled for the cell's type.
+        auto step = [&](auto type)
+        {
+          return this->AffineStep<decltype(type)::value>(
+            ray, c, face, in, integrate, out, exitFace, sink);
+        };
+        using Type = LinearCellType;
         switch (record.Type)
         {
-          case LinearCellType::Tetra:
-            affine = this->AffineStep<LinearCellType::Tetra>(
-              ray, c, face, in, integrate, out, exitFace, sink);
+          case Type::Tetra:
+            affine = step(std::integral_constant<Type, Type::Tetra>());
             break;
-          case LinearCellType::Wedge:
-            affine = this->AffineStep<LinearCellType::Wedge>(
-              ray, c, face, in, integrate, out, exitFace, sink);
+          case Type::Wedge:
+            affine = step(std::integral_constant<Type, Type::Wedge>());
             break;
-          case LinearCellType::Hexahedron:
-            affine = this->AffineStep<LinearCellType::Hexahedron>(
-              ray, c, face, in, integrate, out, exitFace, sink);
+          case Type::Hexahedron:
+            affine = step(std::integral_constant<Type, Type::Hexahedron>());
             break;
-          case LinearCellType::Pyramid:
-            affine = this->AffineStep<LinearCellType::Pyramid>(
-              ray, c, face, in, integrate, out, exitFace, sink);
+          case Type::Pyramid:
+            affine = step(std::integral_constant<Type, Type::Pyramid>());
             break;
           default:
             break;
@@ -1982,128 +1986,117 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       if (affine == 0)
       {
         touches = 0;
-        if (out.T >= ray.TFar)
-        {
-          return;
-        }
-        const std::int32_t across = record.Neighbors[exitFace];
-        if (across < 0)
-        {
-          lastExit = out.T;
-          break;
-        }
-        cell = across / 8;
-        face = across % 8;
-        in = out;
-        continue;
       }
-      const FaceTable& table = Faces(record.Type);
-      const double tIn = in.T;
+      else
       {
-        // Every corner afresh: the same numbers as from every other cell that has it.
-        CellProjection projection;
-        this->ProjectCell(ray, cell, projection);
-        // The nearest crossing beyond the entry; failing that (the ray touches the cell at an edge
-        // or a vertex), a crossing at the entry into a cell not yet in this touch chain.
-        FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
-        int bestFace = -1;
-        double touchGap = std::numeric_limits<double>::infinity();
-        FaceHit touch = in;
-        int touchFace = -1;
-        // A convex cell (an affine one: planar faces) is left through the first face crossed
-        // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
-        // tried first and the search stops there when the ray crosses it.
-        const bool convex = this->Cells[c].Affine != 0;
-        const bool opposed =
-          convex && (table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2));
-        for (int q = 0; q < table.Count; ++q)
+        const FaceTable& table = Faces(record.Type);
+        const double tIn = in.T;
         {
-          const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
-          if (f == face)
+          // Every corner afresh: the same numbers as from every other cell that has it.
+          CellProjection projection;
+          this->ProjectCell(ray, cell, projection);
+          // The nearest crossing beyond the entry; failing that (the ray touches the cell at an
+          // edge or a vertex), a crossing at the entry into a cell not yet in this touch chain.
+          FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
+          int bestFace = -1;
+          double touchGap = std::numeric_limits<double>::infinity();
+          FaceHit touch = in;
+          int touchFace = -1;
+          // A convex cell (an affine one: planar faces) is left through the first face crossed
+          // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
+          // tried first and the search stops there when the ray crosses it.
+          const bool convex = this->Cells[c].Affine != 0;
+          const bool opposed =
+            convex && (table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2));
+          for (int q = 0; q < table.Count; ++q)
           {
-            continue;
-          }
-          if (convex && bestFace >= 0)
-          {
-            break;
-          }
-          const int* vertex = table.Vertex[f];
-          const unsigned* sides = projection.Sides;
-          unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
-          if (table.Size[f] == 4)
-          {
-            shared &= sides[vertex[3]];
-          }
-          if (shared != 0)
-          {
-            continue;
-          }
-          FaceHit hits[2];
-          const int n = this->IntersectFace(projection, cell, f, hits);
-          for (int k = 0; k < n; ++k)
-          {
-            const double t = hits[k].T;
-            if (t > tIn + slack)
+            const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
+            if (f == face)
             {
-              if (t < best.T)
-              {
-                best = hits[k];
-                bestFace = f;
-              }
+              continue;
+            }
+            if (convex && bestFace >= 0)
+            {
               break;
             }
-            if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
+            const int* vertex = table.Vertex[f];
+            const unsigned* sides = projection.Sides;
+            unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
+            if (table.Size[f] == 4)
             {
-              const std::int32_t across = this->Cells[c].Neighbors[f];
-              bool seen = false;
-              for (int q = 0; q < touches && across >= 0; ++q)
+              shared &= sides[vertex[3]];
+            }
+            if (shared != 0)
+            {
+              continue;
+            }
+            FaceHit hits[2];
+            const int n = this->IntersectFace(projection, cell, f, hits);
+            for (int k = 0; k < n; ++k)
+            {
+              const double t = hits[k].T;
+              if (t > tIn + slack)
               {
-                seen = seen || touchChain[q] == across / 8;
+                if (t < best.T)
+                {
+                  best = hits[k];
+                  bestFace = f;
+                }
+                break;
               }
-              if (!seen)
+              if (t >= tIn - slack && std::fabs(t - tIn) < touchGap)
               {
-                touchGap = std::fabs(t - tIn);
-                touch = hits[k];
-                touchFace = f;
+                const std::int32_t across = this->Cells[c].Neighbors[f];
+                bool seen = false;
+                for (int q = 0; q < touches && across >= 0; ++q)
+                {
+                  seen = seen || touchChain[q] == across / 8;
+                }
+                if (!seen)
+                {
+                  touchGap = std::fabs(t - tIn);
+                  touch = hits[k];
+                  touchFace = f;
+                }
               }
             }
           }
+          if (bestFace >= 0)
+          {
+            out = best;
+            exitFace = bestFace;
+            touches = 0;
+          }
+          else if (touchFace >= 0 && touches < 32)
+          {
+            out = touch;
+            out.T = std::max(tIn, touch.T);
+            exitFace = touchFace;
+            touchChain[touches++] = cell;
+          }
+          else
+          {
+            ++stats.DeadEnds;
+            lastExit = tIn;
+            break;
+          }
         }
-        if (bestFace >= 0)
+        const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
+        if (b > a && (!compositing || this->Cells[c].Visible == 1) && this->Cells[c].Visible != 0)
         {
-          out = best;
-          exitFace = bestFace;
-          touches = 0;
-        }
-        else if (touchFace >= 0 && touches < 32)
-        {
-          out = touch;
-          out.T = std::max(tIn, touch.T);
-          exitFace = touchFace;
-          touchChain[touches++] = cell;
-        }
-        else
-        {
-          ++stats.DeadEnds;
-          lastExit = tIn;
-          break;
-        }
-      }
-      const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
-      if (b > a && (!compositing || this->Cells[c].Visible == 1) && this->Cells[c].Visible != 0)
-      {
-        // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles);
-        // an end cut by the near plane or a far limit is found by Newton's method.
-        SegmentEnd front, back;
-        front.T = a;
-        back.T = b;
-        const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
-        const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
-        front.Exact = inExact && a == tIn;
-        back.Exact = outExact && b == out.T;
-        if (this->Integrate(ray, cell, front, back, sink))
-        {
-          return; // the sink counts the termination
+          // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles);
+          // an end cut by the near plane or a far limit is found by Newton's method.
+          SegmentEnd front, back;
+          front.T = a;
+          back.T = b;
+          const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
+          const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
+          front.Exact = inExact && a == tIn;
+          back.Exact = outExact && b == out.T;
+          if (this->Integrate(ray, cell, front, back, sink))
+          {
+            return; // the sink counts the termination
+          }
         }
       }
       if (out.T >= ray.TFar)
