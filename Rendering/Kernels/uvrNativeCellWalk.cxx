@@ -1396,6 +1396,33 @@ int ChordCount(double curvature, double tolerance)
   return static_cast<int>(std::min(1024.0, std::ceil(std::sqrt(curvature / (8.0 * tolerance)))));
 }
 
+// The chords of a cubic poly[0] + ... + poly[3] x^3 on [0, 1] over a segment of the given length,
+// as few as keep them within tolerance (its second derivative is linear, largest at an end); true
+// when the sink stops the ray.
+template <class Sink>
+bool CubicChords(const double poly[7], double length, double tolerance, Sink& sink)
+{
+  const double curvature =
+    std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
+  const int n = ChordCount(curvature, tolerance);
+  if (n == 0)
+  {
+    return false;
+  }
+  double previous = poly[0];
+  for (int i = 1; i <= n; ++i)
+  {
+    const double x = static_cast<double>(i) / n;
+    const double value = poly[0] + x * (poly[1] + x * (poly[2] + x * poly[3]));
+    if (sink.Add(previous, value, length / n))
+    {
+      return true;
+    }
+    previous = value;
+  }
+  return false;
+}
+
 // The chords of the scalar along a segment of a pyramid on a parallelogram, from parametric point
 // r0 to r1. Its collapsed coordinates (a, b, t) are linear along the segment, and its interpolant
 // is (1 - t) v0 + a (v1 - v0) + b (v3 - v0) + t v4 + k ab / m, with m = 1 - t and
@@ -1458,30 +1485,10 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
   }
   if (affine)
   {
-    // A cubic: its second derivative is linear, largest at an end.
     double k[8], poly[7];
     InterpolantCoefficients(samples.Type, samples.S, k);
     CubicAlongStraightPath(k, path, poly);
-    const double curvature =
-      std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
-    const int n = ChordCount(curvature, this->Tolerance * this->ScalarSpan);
-    if (n == 0)
-    {
-      return false;
-    }
-    double previous = poly[0];
-    const double length = (t1 - t0) / n;
-    for (int i = 1; i <= n; ++i)
-    {
-      const double x = static_cast<double>(i) / n;
-      const double s = poly[0] + x * (poly[1] + x * (poly[2] + x * poly[3]));
-      if (sink.Add(previous, s, length))
-      {
-        return true;
-      }
-      previous = s;
-    }
-    return false;
+    return CubicChords(poly, t1 - t0, this->Tolerance * this->ScalarSpan, sink);
   }
   {
     // The middle's parametric coordinates: one step of Newton's method (with the centre's
@@ -1846,27 +1853,7 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   {
     return sink.Add(poly[0], poly[0] + poly[1] + poly[2] + poly[3], b - a) ? 1 : 0;
   }
-  // A cubic: its second derivative is linear, largest at an end.
-  const double curvature =
-    std::max(std::fabs(2.0 * poly[2]), std::fabs(2.0 * poly[2] + 6.0 * poly[3]));
-  const int pieces = ChordCount(curvature, tolerance);
-  if (pieces == 0)
-  {
-    return 0;
-  }
-  double previous = poly[0];
-  const double length = (b - a) / pieces;
-  for (int i = 1; i <= pieces; ++i)
-  {
-    const double x = static_cast<double>(i) / pieces;
-    const double value = poly[0] + x * (poly[1] + x * (poly[2] + x * poly[3]));
-    if (sink.Add(previous, value, length))
-    {
-      return 1;
-    }
-    previous = value;
-  }
-  return 0;
+  return CubicChords(poly, b - a, tolerance, sink) ? 1 : 0;
 }
 
 template <class Sink>
