@@ -621,6 +621,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   this->Points.clear();
   this->BoundaryFaces.clear();
   this->BoundaryTurns.clear();
+  this->FaceLinks.clear();
   this->NonManifoldFaces = 0;
   if (mesh.NumberOfPoints >= std::numeric_limits<std::int32_t>::max() ||
     mesh.NumberOfCells >= (std::int64_t(1) << 28))
@@ -785,6 +786,19 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
     i = j;
   }
+  this->LinkGluedFaces(
+    [&keys](const std::array<std::int32_t, 4>& ids)
+    {
+      // The slot of the one face with these sorted ids; -1 if none or shared.
+      auto at = std::lower_bound(keys.begin(), keys.end(), ids,
+        [](const FaceKey& key, const std::array<std::int32_t, 4>& value)
+        { return key.Ids < value; });
+      if (at == keys.end() || at->Ids != ids || (at + 1 != keys.end() && (at + 1)->Ids == ids))
+      {
+        return std::int64_t(-1);
+      }
+      return at->Slot;
+    });
   std::sort(this->BoundaryFaces.begin(), this->BoundaryFaces.end());
   // Per boundary face, whether its corners in the canonical order turn about its outward normal
   // (+1) or against it (-1).
@@ -1145,6 +1159,123 @@ int NativeCellWalk::IntersectFace(
     std::swap(hits[0], hits[1]);
   }
   return count;
+}
+
+template <class FindFace>
+void NativeCellWalk::LinkGluedFaces(FindFace findFace)
+{
+  // An unshared quadrilateral whose four points two unshared triangles on its other side cover
+  // (split by either diagonal) is linked to them, and each of them to it; they stop being
+  // boundary faces.
+  this->FaceLinks.clear();
+  std::vector<std::int64_t> linked;
+  for (const std::int64_t slot : this->BoundaryFaces)
+  {
+    const std::size_t c = static_cast<std::size_t>(slot / 8);
+    const int face = static_cast<int>(slot % 8);
+    const FaceTable& table = Faces(this->Cells[c].Type);
+    if (table.Size[face] != 4 || this->Cells[c].Neighbors[face] != -1)
+    {
+      continue;
+    }
+    std::int32_t p[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      p[k] = this->CellPoints[c][table.Vertex[face][k]];
+    }
+    double outward[3];
+    this->OutwardNormal(slot / 8, face, outward);
+    for (int diagonal = 0; diagonal < 2; ++diagonal)
+    {
+      std::int64_t halves[2];
+      bool glued = true;
+      for (int h = 0; h < 2; ++h)
+      {
+        // Diagonal 0: (p0 p1 p2) and (p0 p2 p3); diagonal 1: (p1 p2 p3) and (p1 p3 p0).
+        const int a = diagonal, b = diagonal + 1 + h, c2 = (diagonal + 2 + h) % 4;
+        std::array<std::int32_t, 4> ids = { p[a], p[b], p[c2], -1 };
+        std::sort(ids.begin(), ids.begin() + 3);
+        halves[h] = findFace(ids);
+        if (halves[h] < 0 ||
+          this->Cells[static_cast<std::size_t>(halves[h] / 8)].Neighbors[halves[h] % 8] != -1)
+        {
+          glued = false;
+          break;
+        }
+        double across[3];
+        this->OutwardNormal(halves[h] / 8, static_cast<int>(halves[h] % 8), across);
+        glued = Dot(across, outward) < 0.0; // on the quadrilateral's other side
+        if (!glued)
+        {
+          break;
+        }
+      }
+      if (!glued)
+      {
+        continue;
+      }
+      const auto link = [this](std::int64_t from, std::int64_t to0, std::int64_t to1)
+      {
+        this->Cells[static_cast<std::size_t>(from / 8)].Neighbors[from % 8] =
+          -2 - static_cast<std::int32_t>(this->FaceLinks.size());
+        this->FaceLinks.push_back(
+          { static_cast<std::int32_t>(to0), static_cast<std::int32_t>(to1) });
+      };
+      link(slot, halves[0], halves[1]);
+      link(halves[0], slot, -1);
+      link(halves[1], slot, -1);
+      linked.insert(linked.end(), { slot, halves[0], halves[1] });
+      break;
+    }
+  }
+  std::sort(linked.begin(), linked.end());
+  auto isLinked = [&linked](std::int64_t slot)
+  { return std::binary_search(linked.begin(), linked.end(), slot); };
+  this->BoundaryFaces.erase(
+    std::remove_if(this->BoundaryFaces.begin(), this->BoundaryFaces.end(), isLinked),
+    this->BoundaryFaces.end());
+}
+
+bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const FaceHit& out,
+  std::int64_t& cell, int& face, FaceHit& in) const
+{
+  // The crossing found again on the faces across, from their own corners; the nearest to the
+  // exit is taken at the exit's t (no gap, no overlap between the glued cells).
+  const std::array<std::int32_t, 2>& across = this->FaceLinks[static_cast<std::size_t>(link)];
+  double gap = std::numeric_limits<double>::infinity();
+  for (const std::int32_t slot : across)
+  {
+    if (slot < 0)
+    {
+      continue;
+    }
+    const std::size_t c = static_cast<std::size_t>(slot / 8);
+    const int f = slot % 8;
+    CellProjection projection;
+    const std::uint16_t order = this->Cells[c].FaceOrders[f];
+    for (int k = 0; k < Faces(this->Cells[c].Type).Size[f]; ++k)
+    {
+      this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
+    }
+    FaceHit hits[2];
+    const int n = this->IntersectFace(projection, slot / 8, f, hits);
+    for (int k = 0; k < n; ++k)
+    {
+      if (std::fabs(hits[k].T - out.T) < gap)
+      {
+        gap = std::fabs(hits[k].T - out.T);
+        cell = slot / 8;
+        face = f;
+        in = hits[k];
+      }
+    }
+  }
+  if (!(gap < std::numeric_limits<double>::infinity()))
+  {
+    return false;
+  }
+  in.T = out.T;
+  return true;
 }
 
 void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) const
@@ -2091,14 +2222,17 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         return;
       }
       const std::int32_t across = this->Cells[c].Neighbors[exitFace];
-      if (across < 0)
+      if (across >= 0)
+      {
+        cell = across / 8;
+        face = across % 8;
+        in = out;
+      }
+      else if (across == -1 || !this->CrossLink(ray, -2 - across, out, cell, face, in))
       {
         lastExit = out.T;
         break;
       }
-      cell = across / 8;
-      face = across % 8;
-      in = out;
     }
   }
 }
@@ -2167,6 +2301,6 @@ std::size_t NativeCellWalk::GetMemoryBytes() const
     this->Points.capacity() * sizeof(double) + this->PointScalars.capacity() * sizeof(double) +
     this->CellScalarValues.capacity() * sizeof(double) +
     this->BoundaryFaces.capacity() * sizeof(std::int64_t) + this->BoundaryTurns.capacity() +
-    this->Bins.GetMemoryBytes();
+    this->FaceLinks.capacity() * sizeof(this->FaceLinks[0]) + this->Bins.GetMemoryBytes();
 }
 }

@@ -6,7 +6,11 @@
 // by its four). A quadrilateral is the bilinear patch through its corners, taken in a canonical
 // order (from its smallest point id, towards the smaller of that point's two neighbours), so that
 // the two cells that share it intersect a ray with the same arithmetic on the same numbers: a ray
-// leaves one cell and enters the next at the identical t, with no gap and no overlap.
+// leaves one cell and enters the next at the identical t, with no gap and no overlap. An unshared
+// quadrilateral whose four points two unshared triangles cover from its other side (blocks glued
+// without merging their faces: a hexahedron on two wedges' or tetrahedra's triangles) is glued to
+// them: a ray that leaves by one goes on in the face across that it crosses (found again from
+// that face's corners, at the same t), instead of leaving the mesh and entering it again.
 // The walk: boundary faces are binned in screen space; each ray takes the boundary crossings in
 // its bin that enter the mesh, in order, and walks from each. A crossing is handed from a cell to
 // its neighbour as it is (t and the face's canonical coordinates), so the next cell starts at the
@@ -150,6 +154,9 @@ public:
   std::size_t GetNumberOfBoundaryFaces() const { return this->BoundaryFaces.size(); }
   /// Faces shared by more than two cells (kept as boundary faces).
   std::int64_t GetNumberOfNonManifoldFaces() const { return this->NonManifoldFaces; }
+  /// Unshared quadrilaterals linked to the two unshared triangles that cover them from the other
+  /// side (blocks glued without merging their faces: walked through, not re-entered).
+  std::size_t GetNumberOfGluedFaces() const { return this->FaceLinks.size() / 3; }
   /// Bytes of the walk's state: packed cells, points, neighbours, boundary faces and bins.
   std::size_t GetMemoryBytes() const;
 
@@ -197,6 +204,15 @@ private:
   /// The normal of local face `face` of `cell` (Newell's, over its corners) turned away from the
   /// cell's centroid: a ray against it enters the cell there.
   void OutwardNormal(std::int64_t cell, int face, double out[3]) const;
+  /// Links the unshared quadrilaterals among the boundary faces to the two unshared triangles
+  /// that cover them from the other side (findFace: the slot of the one face with the given
+  /// sorted ids, -1 if none), and drops them from the boundary faces.
+  template <class FindFace>
+  void LinkGluedFaces(FindFace findFace);
+  /// Across a linked face (FaceLinks[link]), left at `out`: the cell, face and crossing where
+  /// the ray goes on; false where it crosses none of them (rounding at a grazing angle).
+  bool CrossLink(const WalkRay& ray, std::int32_t link, const FaceHit& out, std::int64_t& cell,
+    int& face, FaceHit& in) const;
   /// A cell's corners and corner scalars gathered for its samples, and its centre's inverse
   /// Jacobian (row-major; nullptr when singular) for Newton's method.
   struct CellSamples
@@ -242,7 +258,8 @@ private:
     /// The inverse of the Jacobian at the parametric centre, row-major (an affine cell's
     /// everywhere); NaN where singular.
     std::array<double, 9> Inverse;
-    std::array<std::int32_t, 6> Neighbors;   ///< 8 * cell + face; -1: boundary
+    /// 8 * cell + face; -1: boundary; -2 - k: linked to the faces of FaceLinks[k].
+    std::array<std::int32_t, 6> Neighbors;
     std::array<std::uint16_t, 6> FaceOrders; ///< the canonical corner order, 3 bits each
     float Range = 0.0f;                      ///< the spread of its corners' scalars
     LinearCellType Type = LinearCellType::Tetra;
@@ -259,6 +276,9 @@ private:
   std::vector<double> CellScalarValues;
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
   std::vector<signed char> BoundaryTurns;  ///< per boundary face: see SetMesh
+  /// Per linked face the slots across it: a quadrilateral's two triangles, or a triangle's
+  /// quadrilateral (and -1).
+  std::vector<std::array<std::int32_t, 2>> FaceLinks;
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;
   double ScalarSpan = 1.0; ///< of the scalars' finite range, for Tolerance

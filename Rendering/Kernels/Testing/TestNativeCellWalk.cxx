@@ -2,11 +2,11 @@
 // - the shape functions: 1 at their own corner and 0 at the others, a partition of unity, the
 //   derivatives those of central differences; the parametric coordinates of a point of a distorted
 //   hexahedron recovered by Newton's method;
-// - every cell type reproduces an affine field exactly (isoparametric elements do), so on a 4 x 1 x
-// 1
-//   box made of two wedges, three pyramids, a hexahedron and six tetrahedra (with unmatched
-//   triangle-quadrilateral interfaces between them) each ray along x is one straight segment with
-//   a linear scalar: the walk's pixel equals IntegrateSegment of it;
+// - every cell type reproduces an affine field exactly (isoparametric elements do), so on a
+//   4 x 1 x 1 box made of two wedges, three pyramids, a hexahedron and six tetrahedra (the
+//   hexahedron's two quadrilaterals each glued to two triangles) each ray along x is one straight
+//   segment with a linear scalar: the walk's pixel equals IntegrateSegment of it, and the ray
+//   enters the mesh once (the glued faces are walked through);
 // - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
 //   the two tetrahedra it is made of;
 // - a field with a bilinear base term in a pyramid on a square (rational along a ray; quadratic
@@ -199,8 +199,8 @@ void TestMixedAffine()
   m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[1][1][1], id[1][0][1], apex });
   m.Cell(T::Pyramid, { id[1][0][0], id[2][0][0], id[2][0][1], id[1][0][1], apex });
   m.Cell(T::Pyramid, { id[1][0][0], id[1][1][0], id[2][1][0], id[2][0][0], apex });
-  // Cube [2, 3]: a hexahedron (its face x = 2 meets the pyramids' two triangles: not matched, a
-  // seam the walk crosses by re-entry); cube [3, 4]: six tetrahedra about its main diagonal.
+  // Cube [2, 3]: a hexahedron (its face x = 2 meets the pyramids' two triangles: not matched, but
+  // glued); cube [3, 4]: six tetrahedra about its main diagonal.
   m.Cell(T::Hexahedron,
     { id[2][0][0], id[3][0][0], id[3][1][0], id[2][1][0], id[2][0][1], id[3][0][1], id[3][1][1],
       id[2][1][1] });
@@ -219,6 +219,9 @@ void TestMixedAffine()
   }
   uvr::NativeCellWalk walk;
   Check(walk.SetMesh(m.View()).empty(), "the mixed mesh is taken");
+  // The hexahedron's faces x = 2 and x = 3 each meet two triangles on their four points.
+  CheckNear(static_cast<double>(walk.GetNumberOfGluedFaces()), 2.0, 0.0,
+    "the hexahedron's two quadrilaterals are glued to the triangles across");
   walk.SetPointScalars(m.Scalars.data());
   const uvr::TransferFunction tf = Ramp();
   walk.SetTransferFunction(tf);
@@ -238,6 +241,7 @@ void TestMixedAffine()
       CheckNear(got.R, want.R, 1e-9, "mixed cells, affine field: red");
       CheckNear(got.G, want.G, 1e-9, "mixed cells, affine field: green");
       Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "mixed cells: no dead end");
+      Check(stats.Entries == 1, "mixed cells: one entry, through the glued faces");
     }
   }
 }
