@@ -7,6 +7,10 @@
 #include <stdexcept>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace uvr
 {
 namespace
@@ -1022,8 +1026,18 @@ inline void NativeCellWalk::ProjectCorner(
   q[1] = Dot(d, ray.E2);
   q[2] = Dot(d, ray.D);
   const double m = ray.Margin;
+#if defined(__SSE2__)
+  // Both coordinates compared at once (this runs for every corner of every curved step).
+  const __m128d across = _mm_set_pd(q[1], q[0]);
+  const unsigned above =
+    static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd(across, _mm_set1_pd(m))));
+  const unsigned below =
+    static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(across, _mm_set1_pd(-m))));
+  projection.Sides[k] = above | (below << 2);
+#else
   projection.Sides[k] =
-    (q[0] > m ? 1u : 0u) | (q[0] < -m ? 2u : 0u) | (q[1] > m ? 4u : 0u) | (q[1] < -m ? 8u : 0u);
+    (q[0] > m ? 1u : 0u) | (q[1] > m ? 2u : 0u) | (q[0] < -m ? 4u : 0u) | (q[1] < -m ? 8u : 0u);
+#endif
 }
 
 void NativeCellWalk::ProjectCell(
@@ -1214,16 +1228,48 @@ void NativeCellWalk::LinkGluedFaces(FindFace findFace)
       {
         continue;
       }
-      const auto link = [this](std::int64_t from, std::int64_t to0, std::int64_t to1)
+      // Per triangle the quadrilateral's corners (positions in its canonical order) at the
+      // triangle's canonical corners; and whether the quadrilateral is a parallelogram, on
+      // which its coordinates and the triangles' are affine in each other.
+      std::int32_t quad[4];
+      this->CanonicalIds(slot, quad);
+      std::uint8_t corners[2] = { 0, 0 };
+      for (int h = 0; h < 2; ++h)
+      {
+        std::int32_t triangle[4];
+        this->CanonicalIds(halves[h], triangle);
+        for (int k = 0; k < 3; ++k)
+        {
+          const int at = static_cast<int>(std::find(quad, quad + 4, triangle[k]) - quad);
+          corners[h] = static_cast<std::uint8_t>(corners[h] | (at << (2 * k)));
+        }
+      }
+      bool flat = true;
+      {
+        const auto x = [this, &quad](int k, int a)
+        { return this->Points[3 * static_cast<std::size_t>(quad[k]) + a]; };
+        for (int a = 0; a < 3; ++a)
+        {
+          const double edges = std::fabs(x(1, a) - x(0, a)) + std::fabs(x(3, a) - x(0, a));
+          const double size = std::fabs(x(0, a)) + std::fabs(x(2, a));
+          flat =
+            flat && std::fabs(x(0, a) + x(2, a) - x(1, a) - x(3, a)) <= 1e-9 * edges + 1e-15 * size;
+        }
+      }
+      const auto link = [&](std::int64_t from, std::int64_t to0, std::int64_t to1,
+                          std::uint8_t corners0, std::uint8_t corners1)
       {
         this->Cells[static_cast<std::size_t>(from / 8)].Neighbors[from % 8] =
           -2 - static_cast<std::int32_t>(this->FaceLinks.size());
-        this->FaceLinks.push_back(
-          { static_cast<std::int32_t>(to0), static_cast<std::int32_t>(to1) });
+        FaceLink entry;
+        entry.Across = { static_cast<std::int32_t>(to0), static_cast<std::int32_t>(to1) };
+        entry.Corners = { corners0, corners1 };
+        entry.Parallelogram = flat;
+        this->FaceLinks.push_back(entry);
       };
-      link(slot, halves[0], halves[1]);
-      link(halves[0], slot, -1);
-      link(halves[1], slot, -1);
+      link(slot, halves[0], halves[1], corners[0], corners[1]);
+      link(halves[0], slot, -1, corners[0], 0);
+      link(halves[1], slot, -1, corners[1], 0);
       linked.insert(linked.end(), { slot, halves[0], halves[1] });
       break;
     }
@@ -1239,11 +1285,68 @@ void NativeCellWalk::LinkGluedFaces(FindFace findFace)
 bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const FaceHit& out,
   std::int64_t& cell, int& face, FaceHit& in) const
 {
-  // The crossing found again on the faces across, from their own corners; the nearest to the
-  // exit is taken at the exit's t (no gap, no overlap between the glued cells).
-  const std::array<std::int32_t, 2>& across = this->FaceLinks[static_cast<std::size_t>(link)];
+  const FaceLink& glued = this->FaceLinks[static_cast<std::size_t>(link)];
+  // The quadrilateral's coordinates of corner k of the triangle of `corners`.
+  auto corner = [](std::uint8_t corners, int k, double& u, double& v)
+  {
+    const int at = (corners >> (2 * k)) & 3; // (0, 0), (1, 0), (1, 1), (0, 1)
+    u = at == 1 || at == 2 ? 1.0 : 0.0;
+    v = at >= 2 ? 1.0 : 0.0;
+  };
+  if (glued.Parallelogram)
+  {
+    // On a parallelogram the crossing's coordinates carry over from face to face affinely.
+    double u[3], v[3];
+    if (glued.Across[1] < 0)
+    {
+      // From a triangle to its quadrilateral: the point of the triangle's coordinates.
+      for (int k = 0; k < 3; ++k)
+      {
+        corner(glued.Corners[0], k, u[k], v[k]);
+      }
+      const double a = out.U, b = out.V;
+      in =
+        FaceHit{ out.T, std::min(1.0, std::max(0.0, u[0] + a * (u[1] - u[0]) + b * (u[2] - u[0]))),
+          std::min(1.0, std::max(0.0, v[0] + a * (v[1] - v[0]) + b * (v[2] - v[0]))) };
+      cell = glued.Across[0] / 8;
+      face = glued.Across[0] % 8;
+      return true;
+    }
+    // From the quadrilateral: the triangle that holds its point (the least outside, rounding).
+    double least = std::numeric_limits<double>::infinity();
+    for (int h = 0; h < 2; ++h)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        corner(glued.Corners[h], k, u[k], v[k]);
+      }
+      const double e1u = u[1] - u[0], e1v = v[1] - v[0], e2u = u[2] - u[0], e2v = v[2] - v[0];
+      const double wu = out.U - u[0], wv = out.V - v[0];
+      const double det = e1u * e2v - e1v * e2u; // +-1: three corners of the unit square
+      double a = (wu * e2v - wv * e2u) / det, b = (e1u * wv - e1v * wu) / det;
+      const double outside = std::max({ 0.0, -a, -b, a + b - 1.0 });
+      if (outside < least)
+      {
+        least = outside;
+        a = std::max(0.0, a);
+        b = std::max(0.0, b);
+        if (a + b > 1.0)
+        {
+          const double excess = 0.5 * (a + b - 1.0);
+          a = std::max(0.0, a - excess);
+          b = std::max(0.0, b - excess);
+        }
+        in = FaceHit{ out.T, a, b };
+        cell = glued.Across[h] / 8;
+        face = glued.Across[h] % 8;
+      }
+    }
+    return true;
+  }
+  // Otherwise the crossing is found again on the faces across, from their own corners; the
+  // nearest to the exit is taken at the exit's t (no gap, no overlap between the glued cells).
   double gap = std::numeric_limits<double>::infinity();
-  for (const std::int32_t slot : across)
+  for (const std::int32_t slot : glued.Across)
   {
     if (slot < 0)
     {
@@ -1276,6 +1379,19 @@ bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const Face
   }
   in.T = out.T;
   return true;
+}
+
+int NativeCellWalk::CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const
+{
+  const std::size_t c = static_cast<std::size_t>(slot / 8);
+  const int face = static_cast<int>(slot % 8);
+  const std::uint16_t order = this->Cells[c].FaceOrders[face];
+  const int n = Faces(this->Cells[c].Type).Size[face];
+  for (int k = 0; k < n; ++k)
+  {
+    ids[k] = this->CellPoints[c][(order >> (3 * k)) & 7];
+  }
+  return n;
 }
 
 void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) const

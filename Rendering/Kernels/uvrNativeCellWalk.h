@@ -187,8 +187,8 @@ private:
   struct CellProjection
   {
     double Q[8][3];
-    /// Per corner, on which sides of the ray it lies beyond the ray's margin (1: +E1, 2: -E1,
-    /// 4: +E2, 8: -E2): a face whose corners share a side is not crossed.
+    /// Per corner, on which sides of the ray it lies beyond the ray's margin (1: +E1, 2: +E2,
+    /// 4: -E1, 8: -E2): a face whose corners share a side is not crossed.
     unsigned Sides[8];
   };
   void ProjectCorner(
@@ -209,6 +209,8 @@ private:
   /// sorted ids, -1 if none), and drops them from the boundary faces.
   template <class FindFace>
   void LinkGluedFaces(FindFace findFace);
+  /// The point ids of face slot % 8 of cell slot / 8 in its canonical order; returns how many.
+  int CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const;
   /// Across a linked face (FaceLinks[link]), left at `out`: the cell, face and crossing where
   /// the ray goes on; false where it crosses none of them (rounding at a grazing angle).
   bool CrossLink(const WalkRay& ray, std::int32_t link, const FaceHit& out, std::int64_t& cell,
@@ -276,9 +278,16 @@ private:
   std::vector<double> CellScalarValues;
   std::vector<std::int64_t> BoundaryFaces; ///< 8 * cell + face
   std::vector<signed char> BoundaryTurns;  ///< per boundary face: see SetMesh
-  /// Per linked face the slots across it: a quadrilateral's two triangles, or a triangle's
-  /// quadrilateral (and -1).
-  std::vector<std::array<std::int32_t, 2>> FaceLinks;
+  /// A glued face: the slots across it (a quadrilateral's two triangles, or a triangle's
+  /// quadrilateral and -1); per triangle, the quadrilateral's corners at its own (positions in
+  /// their canonical orders, 2 bits each); whether the quadrilateral is a parallelogram.
+  struct FaceLink
+  {
+    std::array<std::int32_t, 2> Across;
+    std::array<std::uint8_t, 2> Corners;
+    bool Parallelogram;
+  };
+  std::vector<FaceLink> FaceLinks;
   std::int64_t NonManifoldFaces = 0;
   double CoordinateScale = 0.0;
   double ScalarSpan = 1.0; ///< of the scalars' finite range, for Tolerance

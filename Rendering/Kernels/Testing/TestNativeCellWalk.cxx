@@ -7,6 +7,8 @@
 //   hexahedron's two quadrilaterals each glued to two triangles) each ray along x is one straight
 //   segment with a linear scalar: the walk's pixel equals IntegrateSegment of it, and the ray
 //   enters the mesh once (the glued faces are walked through);
+// - a hexahedron glued to two wedges' triangles by a trapezoid (planar, then not): with a constant
+//   scalar every ray along z, either way, crosses a length of 2 and enters once;
 // - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
 //   the two tetrahedra it is made of;
 // - a field with a bilinear base term in a pyramid on a square (rational along a ray; quadratic
@@ -242,6 +244,71 @@ void TestMixedAffine()
       CheckNear(got.G, want.G, 1e-9, "mixed cells, affine field: green");
       Check(stats.DeadEnds == 0 && stats.GuardHits == 0, "mixed cells: no dead end");
       Check(stats.Entries == 1, "mixed cells: one entry, through the glued faces");
+    }
+  }
+}
+
+void TestGluedTrapezoid()
+{
+  // A hexahedron on two wedges, glued (the hexahedron's bottom quadrilateral is the wedges' two
+  // top triangles): the corner (1, 1, 1) moved to (1.2, 1.1, h), so that the glued quadrilateral
+  // is not a parallelogram (h = 1: a planar trapezoid; h = 1.1: non-planar, a crack between the
+  // bilinear patch and the triangles). With a constant scalar every ray along z crosses a length
+  // of 2, entering once, from above and from below.
+  using T = uvr::LinearCellType;
+  for (const double h : { 1.0, 1.1 })
+  {
+    Mesh m;
+    std::int64_t id[2][2][3];
+    for (int i = 0; i < 2; ++i)
+    {
+      for (int j = 0; j < 2; ++j)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          const bool moved = i == 1 && j == 1 && k == 1;
+          id[i][j][k] = m.Point(moved ? 1.2 : i, moved ? 1.1 : j, moved ? h : k, 0.5);
+        }
+      }
+    }
+    m.Cell(
+      T::Wedge, { id[0][0][0], id[1][0][0], id[1][1][0], id[0][0][1], id[1][0][1], id[1][1][1] });
+    m.Cell(
+      T::Wedge, { id[0][0][0], id[1][1][0], id[0][1][0], id[0][0][1], id[1][1][1], id[0][1][1] });
+    m.Cell(T::Hexahedron,
+      { id[0][0][1], id[1][0][1], id[1][1][1], id[0][1][1], id[0][0][2], id[1][0][2], id[1][1][2],
+        id[0][1][2] });
+    uvr::NativeCellWalk walk;
+    Check(walk.SetMesh(m.View()).empty(), "the glued trapezoid is taken");
+    Check(walk.GetNumberOfGluedFaces() == 1, "the trapezoid is glued to the two triangles");
+    walk.SetPointScalars(m.Scalars.data());
+    const double tau = 0.7;
+    uvr::TransferFunction tf;
+    tf.AddNode(0.0, 1.0, 1.0, 1.0, tau);
+    tf.AddNode(1.0, 1.0, 1.0, 1.0, tau);
+    walk.SetTransferFunction(tf);
+    walk.SetTerminationAlpha(2.0);
+    const int n = 9;
+    for (const double from : { 10.0, -10.0 })
+    {
+      // Pixel centres at 0.125 k, k = 1 .. 7.
+      const double eye[3] = { 0.5, 0.5, from }, focal[3] = { 0.5, 0.5, 1.0 },
+                   up[3] = { 0.0, 1.0, 0.0 };
+      walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(eye, focal, up, 0.5625), n, n));
+      for (int j = 1; j < n - 1; ++j)
+      {
+        for (int i = 1; i < n - 1; ++i)
+        {
+          uvr::RayCastStats stats;
+          const uvr::RGBA got = walk.CastPixel(i, j, &stats);
+          const std::string where = " (h " + std::to_string(h) + ", from z " +
+            std::to_string(from) + ", pixel " + std::to_string(i) + ", " + std::to_string(j) + ")";
+          CheckNear(got.A, 1.0 - std::exp(-2.0 * tau), 1e-9,
+            "glued trapezoid: a length of 2 along z" + where);
+          Check(stats.Entries == 1 && stats.DeadEnds == 0 && stats.GuardHits == 0,
+            "glued trapezoid: one entry, no dead end" + where);
+        }
+      }
     }
   }
 }
@@ -596,6 +663,7 @@ int main()
 {
   TestShapeFunctions();
   TestMixedAffine();
+  TestGluedTrapezoid();
   TestCurvedPyramid();
   TestPyramidField();
   TestTwistedBlock();
