@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -89,15 +90,62 @@ struct FaceFunction
   double C;
   double G[3];
 };
-const FaceFunction kHexFunctions[6] = { { 0, { 1, 0, 0 } }, { 1, { -1, 0, 0 } }, { 0, { 0, 1, 0 } },
-  { 1, { 0, -1, 0 } }, { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } } };
-const FaceFunction kWedgeFunctions[5] = { { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } },
+constexpr FaceFunction kHexFunctions[6] = { { 0, { 1, 0, 0 } }, { 1, { -1, 0, 0 } },
+  { 0, { 0, 1, 0 } }, { 1, { 0, -1, 0 } }, { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } } };
+constexpr FaceFunction kWedgeFunctions[5] = { { 0, { 0, 0, 1 } }, { 1, { 0, 0, -1 } },
   { 0, { 0, 1, 0 } }, { 1, { -1, -1, 0 } }, { 0, { 1, 0, 0 } } };
-const FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 } },
+constexpr FaceFunction kTetraFunctions[4] = { { 0, { 0, 1, 0 } }, { 1, { -1, -1, -1 } },
   { 0, { 1, 0, 0 } }, { 0, { 0, 0, 1 } } };
 // A pyramid's in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t).
-const FaceFunction kPyramidFunctions[5] = { { 0, { 0, 0, 1 } }, { 0, { 0, 1, 0 } },
+constexpr FaceFunction kPyramidFunctions[5] = { { 0, { 0, 0, 1 } }, { 0, { 0, 1, 0 } },
   { 1, { -1, 0, -1 } }, { 1, { 0, -1, -1 } }, { 0, { 1, 0, 0 } } };
+
+// Face function f of a table known when compiling: its parts are 0 and +-1, so the zeros are
+// skipped and the rest are additions (in the order of the general sum, so the same numbers).
+template <const FaceFunction* Functions, int f>
+inline double FaceSlope(const double x[3])
+{
+  constexpr FaceFunction fn = Functions[f];
+  double sum = -0.0; // x + -0.0 is x
+  if constexpr (fn.G[0] != 0.0)
+  {
+    sum = fn.G[0] * x[0];
+  }
+  if constexpr (fn.G[1] != 0.0)
+  {
+    sum += fn.G[1] * x[1];
+  }
+  if constexpr (fn.G[2] != 0.0)
+  {
+    sum += fn.G[2] * x[2];
+  }
+  return sum;
+}
+template <const FaceFunction* Functions, int f>
+inline double FaceValue(const double r[3])
+{
+  constexpr FaceFunction fn = Functions[f];
+  double value = fn.C;
+  if constexpr (fn.G[0] != 0.0)
+  {
+    value += fn.G[0] * r[0];
+  }
+  if constexpr (fn.G[1] != 0.0)
+  {
+    value += fn.G[1] * r[1];
+  }
+  if constexpr (fn.G[2] != 0.0)
+  {
+    value += fn.G[2] * r[2];
+  }
+  return value;
+}
+// Calls visit(std::integral_constant<int, f>()) for f = 0 .. N - 1.
+template <class Visit, int... F>
+inline void ForEachFace(Visit& visit, std::integer_sequence<int, F...>)
+{
+  (visit(std::integral_constant<int, F>()), ...);
+}
 
 // What the walk needs of a type, found by one table lookup (the walk's types are 10 to 14, VTK's
 // numbers; voxels are walked as hexahedra).
@@ -1903,6 +1951,11 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   // A pyramid on a parallelogram walks in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t),
   // affine in x; its corners there are its parametric ones.
   constexpr bool kCollapsed = T == LinearCellType::Pyramid;
+  constexpr const FaceFunction* kFunctions = T == LinearCellType::Tetra ? kTetraFunctions
+    : T == LinearCellType::Wedge                                        ? kWedgeFunctions
+    : T == LinearCellType::Pyramid                                      ? kPyramidFunctions
+                                                                        : kHexFunctions;
+  constexpr int kFaces = T == LinearCellType::Tetra ? 4 : T == LinearCellType::Hexahedron ? 6 : 5;
   const CellKind& kind = KindOf(T);
   const FaceTable& table = *kind.FaceList;
   const CellRecord& cell = this->Cells[c];
@@ -1952,22 +2005,23 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   }
   else
   {
-    for (int f = 0; f < table.Count; ++f)
+    auto consider = [&](auto index)
     {
-      const FaceFunction& fn = kind.Functions[f];
-      const double rate = -(fn.G[0] * dr[0] + fn.G[1] * dr[1] + fn.G[2] * dr[2]);
+      constexpr int f = decltype(index)::value;
+      const double rate = -FaceSlope<kFunctions, f>(dr);
       if (f == face || !(rate > 0.0))
       {
-        continue;
+        return;
       }
-      const double value = std::max(0.0, fn.C + fn.G[0] * r[0] + fn.G[1] * r[1] + fn.G[2] * r[2]);
+      const double value = std::max(0.0, FaceValue<kFunctions, f>(r));
       if (exitFace < 0 || value * bestRate < bestValue * rate)
       {
         bestValue = value;
         bestRate = rate;
         exitFace = f;
       }
-    }
+    };
+    ForEachFace(consider, std::make_integer_sequence<int, kFaces>());
   }
   const double best = exitFace < 0 ? 0.0 : bestValue / bestRate;
   if (exitFace < 0 || !std::isfinite(best))
@@ -1987,18 +2041,25 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   }
   else
   {
-    const FaceFunction& fn = kind.Functions[exitFace];
-    double value = fn.C, g2 = 0.0;
-    for (int a = 0; a < 3; ++a)
+    auto snap = [&](auto index)
     {
-      value += fn.G[a] * rOut[a];
-      g2 += fn.G[a] * fn.G[a];
-    }
-    const double shift = value * kReciprocal[static_cast<int>(g2 + 0.5)];
-    for (int a = 0; a < 3; ++a)
-    {
-      rOut[a] -= shift * fn.G[a];
-    }
+      constexpr int f = decltype(index)::value;
+      if (f != exitFace)
+      {
+        return;
+      }
+      constexpr FaceFunction fn = kFunctions[f];
+      constexpr double g2 = fn.G[0] * fn.G[0] + fn.G[1] * fn.G[1] + fn.G[2] * fn.G[2];
+      const double shift = FaceValue<kFunctions, f>(rOut) * (1.0 / g2);
+      for (int a = 0; a < 3; ++a)
+      {
+        if (fn.G[a] != 0.0)
+        {
+          rOut[a] -= shift * fn.G[a];
+        }
+      }
+    };
+    ForEachFace(snap, std::make_integer_sequence<int, kFaces>());
   }
   const std::uint16_t order = cell.FaceOrders[exitFace];
   const int n = table.Size[exitFace];
