@@ -675,6 +675,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   this->BoundaryTurns.clear();
   this->FaceLinks.clear();
   this->NonManifoldFaces = 0;
+  this->JoinedSeamFaces = 0;
   if (mesh.NumberOfPoints >= std::numeric_limits<std::int32_t>::max() ||
     mesh.NumberOfCells >= (std::int64_t(1) << 28))
   {
@@ -838,6 +839,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
     i = j;
   }
+  this->JoinSeams();
   this->LinkGluedFaces(
     [&keys](const std::array<std::int32_t, 4>& ids)
     {
@@ -1221,6 +1223,134 @@ int NativeCellWalk::IntersectFace(
     std::swap(hits[0], hits[1]);
   }
   return count;
+}
+
+void NativeCellWalk::JoinSeams()
+{
+  // The boundary faces' points, and among them those of exactly equal (finite) coordinates: each
+  // is joined to the smallest id of its coordinates.
+  std::vector<std::int32_t> ids;
+  for (const std::int64_t slot : this->BoundaryFaces)
+  {
+    std::int32_t face[4];
+    const int n = this->CanonicalIds(slot, face);
+    ids.insert(ids.end(), face, face + n);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const double* x = this->Points.data();
+  ids.erase(std::remove_if(ids.begin(), ids.end(),
+              [x](std::int32_t id)
+              {
+                const double* p = x + 3 * static_cast<std::size_t>(id);
+                return !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));
+              }),
+    ids.end());
+  auto coordinates = [x](std::int32_t id)
+  {
+    const double* p = x + 3 * static_cast<std::size_t>(id);
+    return std::array<double, 3>{ p[0], p[1], p[2] };
+  };
+  std::stable_sort(ids.begin(), ids.end(),
+    [&](std::int32_t a, std::int32_t b) { return coordinates(a) < coordinates(b); });
+  std::vector<std::pair<std::int32_t, std::int32_t>> joined; // (id, the id it is joined to)
+  for (std::size_t i = 0; i < ids.size();)
+  {
+    std::size_t j = i + 1;
+    while (j < ids.size() && coordinates(ids[j]) == coordinates(ids[i]))
+    {
+      joined.emplace_back(ids[j], ids[i]); // ids ascend within equal coordinates
+      ++j;
+    }
+    i = j;
+  }
+  if (joined.empty())
+  {
+    return;
+  }
+  std::sort(joined.begin(), joined.end());
+  auto join = [&joined](std::int32_t id)
+  {
+    auto at = std::lower_bound(
+      joined.begin(), joined.end(), std::make_pair(id, std::numeric_limits<std::int32_t>::min()));
+    return at != joined.end() && at->first == id ? at->second : id;
+  };
+  // The boundary faces matched again by their joined ids; a pair from two cells on either side
+  // of it is joined.
+  struct SeamKey
+  {
+    std::array<std::int32_t, 4> Ids;
+    std::int64_t Slot;
+  };
+  std::vector<SeamKey> keys;
+  keys.reserve(this->BoundaryFaces.size());
+  for (const std::int64_t slot : this->BoundaryFaces)
+  {
+    SeamKey key{ { -1, -1, -1, -1 }, slot };
+    const int n = this->CanonicalIds(slot, key.Ids.data());
+    for (int k = 0; k < n; ++k)
+    {
+      key.Ids[k] = join(key.Ids[k]);
+    }
+    std::sort(key.Ids.begin(), key.Ids.begin() + n);
+    keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end(),
+    [](const SeamKey& a, const SeamKey& b)
+    { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
+  std::vector<std::int64_t> seam;
+  for (std::size_t i = 0; i < keys.size();)
+  {
+    std::size_t j = i + 1;
+    while (j < keys.size() && keys[j].Ids == keys[i].Ids)
+    {
+      ++j;
+    }
+    const std::int64_t a = keys[i].Slot, b = keys[i + 1 < j ? i + 1 : i].Slot;
+    const std::array<std::int32_t, 4>& face = keys[i].Ids;
+    // (Not a face that the join collapses: its canonical order would not be unique.)
+    bool pair = j - i == 2 && a / 8 != b / 8 && face[0] != face[1] && face[1] != face[2] &&
+      (face[3] < 0 || face[2] != face[3]);
+    if (pair)
+    {
+      double na[3], nb[3];
+      this->OutwardNormal(a / 8, static_cast<int>(a % 8), na);
+      this->OutwardNormal(b / 8, static_cast<int>(b % 8), nb);
+      pair = Dot(na, nb) < 0.0; // the two cells on either side, not overlapping
+    }
+    if (pair)
+    {
+      for (const std::int64_t slot : { a, b })
+      {
+        // Both sides' canonical order from the joined ids: the same corners in the same order.
+        const std::size_t c = static_cast<std::size_t>(slot / 8);
+        const int face = static_cast<int>(slot % 8);
+        std::int32_t cellIds[8], faceIds[4];
+        int local[4];
+        for (int k = 0; k < 8; ++k)
+        {
+          cellIds[k] = this->CellPoints[c][k] < 0 ? -1 : join(this->CellPoints[c][k]);
+        }
+        const int n = CanonicalFace(cellIds, Faces(this->Cells[c].Type), face, faceIds, local);
+        std::uint16_t order = 0;
+        for (int k = 0; k < n; ++k)
+        {
+          order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
+        }
+        this->Cells[c].FaceOrders[face] = order;
+        seam.push_back(slot);
+      }
+      this->Cells[static_cast<std::size_t>(a / 8)].Neighbors[a % 8] = static_cast<std::int32_t>(b);
+      this->Cells[static_cast<std::size_t>(b / 8)].Neighbors[b % 8] = static_cast<std::int32_t>(a);
+    }
+    i = j;
+  }
+  this->JoinedSeamFaces = static_cast<std::int64_t>(seam.size());
+  std::sort(seam.begin(), seam.end());
+  this->BoundaryFaces.erase(
+    std::remove_if(this->BoundaryFaces.begin(), this->BoundaryFaces.end(),
+      [&seam](std::int64_t slot) { return std::binary_search(seam.begin(), seam.end(), slot); }),
+    this->BoundaryFaces.end());
 }
 
 template <class FindFace>

@@ -10,7 +10,11 @@
 // quadrilateral whose four points two unshared triangles cover from its other side (blocks glued
 // without merging their faces: a hexahedron on two wedges' or tetrahedra's triangles) is glued to
 // them: a ray that leaves by one goes on in the face across that it crosses (found again from
-// that face's corners, at the same t), instead of leaving the mesh and entering it again.
+// that face's corners, at the same t), instead of leaving the mesh and entering it again. Seams
+// (boundary faces whose corners' coordinates equal another boundary face's: O-grids, blocks
+// glued without merging their points) are matched as if their points were merged, by the
+// smallest id of each point's coordinates, which also gives both sides their canonical order;
+// each side keeps its own points and scalars (a field may jump across a seam).
 // The walk: boundary faces are binned in screen space; each ray takes the boundary crossings in
 // its bin that enter the mesh, in order, and walks from each. A crossing is handed from a cell to
 // its neighbour as it is (t and the face's canonical coordinates), so the next cell starts at the
@@ -157,6 +161,9 @@ public:
   /// Unshared quadrilaterals linked to the two unshared triangles that cover them from the other
   /// side (blocks glued without merging their faces: walked through, not re-entered).
   std::size_t GetNumberOfGluedFaces() const { return this->FaceLinks.size() / 3; }
+  /// Faces on the two sides of unmerged seams (points of equal coordinates, not shared), matched
+  /// as if their points were merged: two a seam face.
+  std::int64_t GetNumberOfJoinedSeamFaces() const { return this->JoinedSeamFaces; }
   /// Bytes of the walk's state: packed cells, points, neighbours, boundary faces and bins.
   std::size_t GetMemoryBytes() const;
 
@@ -204,6 +211,9 @@ private:
   /// The normal of local face `face` of `cell` (Newell's, over its corners) turned away from the
   /// cell's centroid: a ray against it enters the cell there.
   void OutwardNormal(std::int64_t cell, int face, double out[3]) const;
+  /// Matches the boundary faces again with the points of exactly equal coordinates joined (the
+  /// two sides of unmerged seams), and drops those it matches from the boundary faces.
+  void JoinSeams();
   /// Links the unshared quadrilaterals among the boundary faces to the two unshared triangles
   /// that cover them from the other side (findFace: the slot of the one face with the given
   /// sorted ids, -1 if none), and drops them from the boundary faces.
@@ -289,6 +299,7 @@ private:
   };
   std::vector<FaceLink> FaceLinks;
   std::int64_t NonManifoldFaces = 0;
+  std::int64_t JoinedSeamFaces = 0;
   double CoordinateScale = 0.0;
   double ScalarSpan = 1.0; ///< of the scalars' finite range, for Tolerance
 

@@ -9,6 +9,8 @@
 //   enters the mesh once (the glued faces are walked through);
 // - a hexahedron glued to two wedges' triangles by a trapezoid (planar, then not): with a constant
 //   scalar every ray along z, either way, crosses a length of 2 and enters once;
+// - two hexahedra with their own points on an unmerged seam and a jump of the scalar across it:
+//   the seam is joined (one entry a ray) and each side keeps its own value;
 // - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
 //   the two tetrahedra it is made of;
 // - a field with a bilinear base term in a pyramid on a square (rational along a ray; quadratic
@@ -308,6 +310,66 @@ void TestGluedTrapezoid()
           Check(stats.Entries == 1 && stats.DeadEnds == 0 && stats.GuardHits == 0,
             "glued trapezoid: one entry, no dead end" + where);
         }
+      }
+    }
+  }
+}
+
+void TestSeam()
+{
+  // Two unit hexahedra side by side in x, each with its own eight points (the four at x = 1
+  // duplicated: an unmerged seam), the scalar 0.2 on the first and 0.8 on the second (a jump at
+  // the seam). The seam is joined: every ray along x enters once and is the two constant
+  // segments, each with its own side's value.
+  using T = uvr::LinearCellType;
+  Mesh m;
+  std::int64_t id[2][2][2][2];
+  for (int block = 0; block < 2; ++block)
+  {
+    for (int i = 0; i < 2; ++i)
+    {
+      for (int j = 0; j < 2; ++j)
+      {
+        for (int k = 0; k < 2; ++k)
+        {
+          id[block][i][j][k] = m.Point(block + i, j, k, block == 0 ? 0.2 : 0.8);
+        }
+      }
+    }
+    const auto& p = id[block];
+    m.Cell(T::Hexahedron,
+      { p[0][0][0], p[1][0][0], p[1][1][0], p[0][1][0], p[0][0][1], p[1][0][1], p[1][1][1],
+        p[0][1][1] });
+  }
+  uvr::NativeCellWalk walk;
+  Check(walk.SetMesh(m.View()).empty(), "the seamed pair is taken");
+  Check(walk.GetNumberOfJoinedSeamFaces() == 2, "the seam's two faces are joined");
+  Check(walk.GetNumberOfBoundaryFaces() == 10, "the pair's boundary: 10 quadrilaterals");
+  walk.SetPointScalars(m.Scalars.data());
+  const uvr::TransferFunction tf = Ramp();
+  walk.SetTransferFunction(tf);
+  walk.SetTerminationAlpha(2.0);
+  for (const double from : { 10.0, -10.0 })
+  {
+    const double eye[3] = { from, 0.5, 0.5 }, focal[3] = { 1.0, 0.5, 0.5 },
+                 up[3] = { 0.0, 0.0, 1.0 };
+    walk.SetView(uvrtest::ViewOf(uvrtest::Parallel(eye, focal, up, 0.5625), 9, 9));
+    // Seen from +x the 0.8 side is in front.
+    uvr::RGBA want = uvr::IntegrateSegment(tf, from > 0 ? 0.8 : 0.2, from > 0 ? 0.8 : 0.2, 1.0);
+    uvr::CompositeFrontToBack(
+      want, uvr::IntegrateSegment(tf, from > 0 ? 0.2 : 0.8, from > 0 ? 0.2 : 0.8, 1.0));
+    for (int j = 1; j < 8; ++j)
+    {
+      for (int i = 1; i < 8; ++i)
+      {
+        uvr::RayCastStats stats;
+        const uvr::RGBA got = walk.CastPixel(i, j, &stats);
+        const std::string where = " (from x " + std::to_string(from) + ", pixel " +
+          std::to_string(i) + ", " + std::to_string(j) + ")";
+        CheckNear(got.A, want.A, 1e-12, "seam: each side's own value" + where);
+        CheckNear(got.R, want.R, 1e-12, "seam: red" + where);
+        CheckNear(got.G, want.G, 1e-12, "seam: green" + where);
+        Check(stats.Entries == 1 && stats.DeadEnds == 0, "seam: walked across, one entry" + where);
       }
     }
   }
@@ -664,6 +726,7 @@ int main()
   TestShapeFunctions();
   TestMixedAffine();
   TestGluedTrapezoid();
+  TestSeam();
   TestCurvedPyramid();
   TestPyramidField();
   TestTwistedBlock();
