@@ -7,7 +7,9 @@ per renderer: the walk state's memory (WalkMemorySize; VTK's: the tetrahedral gr
 GetActualMemorySize, a lower bound of what its mappers hold), the first frame including all set-up
 (the split and vtkDataSetTriangleFilter included), the median of --frames further frames from
 cameras 10 degrees apart, all at --size x --size, and the covered-pixel PSNR of a --psnr-size image
-against the marched reference sampling the native cells (VTK's images: 8-bit).
+against the marched reference sampling the native cells (VTK's images: 8-bit). The two walks'
+frames are rendered in turn, camera by camera, and the native / split ratio of each pair is
+summarised under the table: on a noisy machine that ratio is steadier than either median.
 """
 import argparse
 import statistics
@@ -27,7 +29,7 @@ def parse(argv):
     parser.add_argument("--renderers", nargs="+", default=["native", "split", "raycast", "pt"])
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--psnr-size", type=int, default=128)
-    parser.add_argument("--frames", type=int, default=3)
+    parser.add_argument("--frames", type=int, default=5)
     parser.add_argument("--data", default=default_data_dir(),
                         help="folder of UVR's datasets (default: $UVR_DATA, which the launchers set)")
     return parser.parse_args(argv)
@@ -64,23 +66,36 @@ def cell_walk(grid, name, prop, camera, size, split):
     return caster
 
 
-def run_walk(grid, name, prop, cameras, args, split):
-    from uvr import scene
-    caster = cell_walk(grid, name, prop, cameras[0], args.size, split)
-    start = time.perf_counter()
-    ok = caster.Render()
-    first = time.perf_counter() - start
-    if not ok:
-        raise RuntimeError("the cell walk failed")
-    times = []
-    for camera in cameras[1:]:
-        caster.SetCamera(camera)
+def run_walks(grid, name, prop, cameras, args, walks):
+    """The walks' first frames (set-up included), then their frames camera by camera in turn, so
+    that this machine's noise falls on each walk alike; per walk: memory, first frame, median
+    frame, the PSNR-sized image and the frame times."""
+    casters = {}
+    for renderer in walks:
+        caster = cell_walk(grid, name, prop, cameras[0], args.size, renderer == "split")
         start = time.perf_counter()
-        caster.Render()
-        times.append(time.perf_counter() - start)
-    small = cell_walk(grid, name, prop, cameras[0], args.psnr_size, split)
-    small.Render()
-    return caster.GetWalkMemorySize(), first, statistics.median(times), small.GetOutput(), caster
+        ok = caster.Render()
+        first = time.perf_counter() - start
+        if not ok:
+            raise RuntimeError("the cell walk failed")
+        used = "native" if caster.GetLastRenderNative() else "split"
+        if used != renderer:
+            raise RuntimeError("asked for the %s walk, the caster used the %s one" % (renderer, used))
+        casters[renderer] = (caster, first, [])
+    for camera in cameras[1:]:
+        for renderer in walks:
+            caster, _, times = casters[renderer]
+            caster.SetCamera(camera)
+            start = time.perf_counter()
+            caster.Render()
+            times.append(time.perf_counter() - start)
+    results = {}
+    for renderer in walks:
+        caster, first, times = casters[renderer]
+        small = cell_walk(grid, name, prop, cameras[0], args.psnr_size, renderer == "split")
+        small.Render()
+        results[renderer] = (caster.GetWalkMemorySize(), first, statistics.median(times), small.GetOutput(), times)
+    return results
 
 
 def run_vtk(grid, name, prop, cameras, args, mapper_name):
@@ -106,6 +121,7 @@ def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     from uvr import scene, vtkVolumeImageComparison
     rows = []
+    ratios = []
     for label in args.datasets:
         grid, name = load(label, args.data)
         grid.GetPointData().SetActiveScalars(name)
@@ -114,12 +130,14 @@ def main(argv=None):
         cameras = [scene.standard_camera(bounds, azimuth=30.0 + 10.0 * k) for k in range(args.frames + 1)]
         reference = scene.reference(grid, prop, cameras[0], size=(args.psnr_size, args.psnr_size), array=name)
         covered = scene.coverage(reference)
+        walks = [r for r in args.renderers if r in ("native", "split")]
+        walked = run_walks(grid, name, prop, cameras, args, walks) if walks else {}
+        if len(walks) == 2:
+            pairs = [a / b for a, b in zip(walked["native"][4], walked["split"][4])]
+            ratios.append((label, statistics.median(pairs), min(pairs), max(pairs)))
         for renderer in args.renderers:
-            if renderer in ("native", "split"):
-                memory, first, frame, image, caster = run_walk(grid, name, prop, cameras, args, renderer == "split")
-                used = "native" if caster.GetLastRenderNative() else "split"
-                if used != renderer:
-                    raise RuntimeError("%s: asked for the %s walk, the caster used the %s one" % (label, renderer, used))
+            if renderer in walked:
+                memory, first, frame, image, _ = walked[renderer]
             else:
                 memory, first, frame, image = run_vtk(grid, name, prop, cameras, args, renderer)
             value = vtkVolumeImageComparison.ComputePSNR(reference, image, covered)
@@ -131,6 +149,11 @@ def main(argv=None):
         print("%-10s %8d %-8s %10.1f %10.3f %10.3f %9.1f" % (label, cells, renderer, memory, first, frame, value))
     print("(%d x %d frames, median of %d; PSNR at %d x %d against the marched reference of the native cells)"
           % (args.size, args.size, args.frames, args.psnr_size, args.psnr_size))
+    if ratios:
+        print("native / split frame time, the walks' frames in turn (median of %d pairs, min - max):"
+              % args.frames)
+        for label, median, least, most in ratios:
+            print("%-10s %6.2f (%.2f - %.2f)" % (label, median, least, most))
     return 0
 
 
