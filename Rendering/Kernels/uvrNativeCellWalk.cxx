@@ -1530,23 +1530,16 @@ bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const Face
     {
       continue;
     }
-    const std::size_t c = static_cast<std::size_t>(slot / 8);
-    const int f = slot % 8;
     CellProjection projection;
-    const std::uint16_t order = this->Cells[c].FaceOrders[f];
-    for (int k = 0; k < Faces(this->Cells[c].Type).Size[f]; ++k)
-    {
-      this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
-    }
     FaceHit hits[2];
-    const int n = this->IntersectFace(projection, slot / 8, f, hits);
+    const int n = this->CrossFace(ray, slot, projection, hits);
     for (int k = 0; k < n; ++k)
     {
       if (std::fabs(hits[k].T - out.T) < gap)
       {
         gap = std::fabs(hits[k].T - out.T);
         cell = slot / 8;
-        face = f;
+        face = slot % 8;
         in = hits[k];
       }
     }
@@ -1570,6 +1563,19 @@ int NativeCellWalk::CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const
     ids[k] = this->CellPoints[c][(order >> (3 * k)) & 7];
   }
   return n;
+}
+
+int NativeCellWalk::CrossFace(
+  const WalkRay& ray, std::int64_t slot, CellProjection& projection, FaceHit hits[2]) const
+{
+  const std::size_t c = static_cast<std::size_t>(slot / 8);
+  const int face = static_cast<int>(slot % 8);
+  const std::uint16_t order = this->Cells[c].FaceOrders[face];
+  for (int k = 0; k < Faces(this->Cells[c].Type).Size[face]; ++k)
+  {
+    this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
+  }
+  return this->IntersectFace(projection, slot / 8, face, hits);
 }
 
 void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) const
@@ -2310,13 +2316,9 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
     const std::size_t c = static_cast<std::size_t>(slot / 8);
     const int face = static_cast<int>(slot % 8);
     CellProjection projection;
-    const std::uint16_t order = this->Cells[c].FaceOrders[face];
-    for (int k = 0; k < Faces(this->Cells[c].Type).Size[face]; ++k)
-    {
-      this->ProjectCorner(ray, slot / 8, (order >> (3 * k)) & 7, projection);
-    }
     FaceHit hits[2];
-    const int n = this->IntersectFace(projection, slot / 8, face, hits);
+    const int n = this->CrossFace(ray, slot, projection, hits);
+    const std::uint16_t order = this->Cells[c].FaceOrders[face];
     // The ray enters the mesh where it goes against the face's outward normal: the corners'
     // turn seen along the ray (E1 x E2 = D), twice their polygon's signed area across it, is
     // the normal's part along D.

@@ -205,6 +205,9 @@ private:
   /// the projection of (at least) the face's corners.
   int IntersectFace(
     const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const;
+  /// IntersectFace of face slot % 8 of cell slot / 8, its corners projected first.
+  int CrossFace(
+    const WalkRay& ray, std::int64_t slot, CellProjection& projection, FaceHit hits[2]) const;
   /// The cell's parametric coordinates of the face point (u, v); false where that is only a guess
   /// (a pyramid's triangles).
   bool FaceParametric(std::int64_t cell, int face, double u, double v, double r[3]) const;

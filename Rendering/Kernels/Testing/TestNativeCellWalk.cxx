@@ -83,6 +83,15 @@ uvr::TransferFunction Ramp()
   return tf;
 }
 
+// White, of extinction tau at every scalar.
+uvr::TransferFunction ConstantDensity(double tau)
+{
+  uvr::TransferFunction tf;
+  tf.AddNode(0.0, 1.0, 1.0, 1.0, tau);
+  tf.AddNode(1.0, 1.0, 1.0, 1.0, tau);
+  return tf;
+}
+
 void TestShapeFunctions()
 {
   using T = uvr::LinearCellType;
@@ -285,10 +294,7 @@ void TestGluedTrapezoid()
     Check(walk.GetNumberOfGluedFaces() == 1, "the trapezoid is glued to the two triangles");
     walk.SetPointScalars(m.Scalars.data());
     const double tau = 0.7;
-    uvr::TransferFunction tf;
-    tf.AddNode(0.0, 1.0, 1.0, 1.0, tau);
-    tf.AddNode(1.0, 1.0, 1.0, 1.0, tau);
-    walk.SetTransferFunction(tf);
+    walk.SetTransferFunction(ConstantDensity(tau));
     walk.SetTerminationAlpha(2.0);
     const int n = 9;
     for (const double from : { 10.0, -10.0 })
@@ -507,10 +513,7 @@ void TestTwistedBlock()
   Check(walk.GetNumberOfBoundaryFaces() == 24, "the block's boundary: 24 quadrilaterals");
   walk.SetPointScalars(m.Scalars.data());
   const double tau = 0.7;
-  uvr::TransferFunction tf;
-  tf.AddNode(0.0, 1.0, 1.0, 1.0, tau);
-  tf.AddNode(1.0, 1.0, 1.0, 1.0, tau);
-  walk.SetTransferFunction(tf);
+  walk.SetTransferFunction(ConstantDensity(tau));
   walk.SetTerminationAlpha(2.0);
   // Pixel centres at 0.25 k, k = 1 .. 7, over (0, 2): k = 4 lies in the planes between the cells.
   const int n = 9;
