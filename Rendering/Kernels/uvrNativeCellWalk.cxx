@@ -182,6 +182,48 @@ inline const double* CentreOf(LinearCellType type)
 // 1 / n for the small integers n that parametric corners' dot products give.
 constexpr double kReciprocal[5] = { 0.0, 1.0, 0.5, 1.0 / 3.0, 0.25 };
 
+// The coordinates (u, v) on a face of an affine type (its canonical corner order `order`, n
+// corners) of the parametric point r on it, r - C0 = u (C1 - C0) + v (C_last - C0), kept on the
+// face (rounding).
+void FaceCoordinates(
+  const CellKind& kind, std::uint16_t order, int n, const double r[3], double& u, double& v)
+{
+  const double* c0 = kind.Corners[order & 7];
+  const double* c1 = kind.Corners[(order >> 3) & 7];
+  const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
+  double e1[3], e2[3], w[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    e1[a] = c1[a] - c0[a];
+    e2[a] = cl[a] - c0[a];
+    w[a] = r[a] - c0[a];
+  }
+  // The corners' differences are of 0s and 1s: |e|^2, the face functions' |g|^2 and the Gram
+  // determinant are 1, 2 or 3, whose reciprocals are a table's.
+  if (n == 4)
+  {
+    // The parametric quadrilaterals are rectangles: e1 and e2 are orthogonal.
+    u = Dot(w, e1) * kReciprocal[static_cast<int>(Dot(e1, e1) + 0.5)];
+    v = Dot(w, e2) * kReciprocal[static_cast<int>(Dot(e2, e2) + 0.5)];
+  }
+  else
+  {
+    const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
+    const double b1 = Dot(w, e1), b2 = Dot(w, e2);
+    const double inverseDet = kReciprocal[static_cast<int>(a11 * a22 - a12 * a12 + 0.5)];
+    u = (a22 * b1 - a12 * b2) * inverseDet;
+    v = (a11 * b2 - a12 * b1) * inverseDet;
+  }
+  u = std::min(1.0, std::max(0.0, u));
+  v = std::min(1.0, std::max(0.0, v));
+  if (n == 3 && u + v > 1.0)
+  {
+    const double excess = 0.5 * (u + v - 1.0);
+    u -= excess;
+    v -= excess;
+  }
+}
+
 // A pyramid's parametric coordinates from its collapsed ones (at the apex, where every (r, s)
 // is the same point, its centre line).
 void FromCollapsed(const double q[3], double r[3])
@@ -1565,6 +1607,50 @@ int NativeCellWalk::CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const
   return n;
 }
 
+bool NativeCellWalk::TakesRayPoint(std::size_t c) const
+{
+  return this->Cells[c].Affine != kCurved && !std::isnan(this->Cells[c].Inverse[0]);
+}
+
+void NativeCellWalk::RecoverFaceCoordinates(
+  const WalkRay& ray, std::int64_t cell, int face, FaceHit& in) const
+{
+  // The crossing found again on the face, the nearest to the ray's point; where rounding at an
+  // edge misses the face, the ray's point through the inverse map, put on the face.
+  CellProjection projection;
+  FaceHit hits[2];
+  const int n = this->CrossFace(ray, 8 * cell + face, projection, hits);
+  double gap = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k)
+  {
+    if (std::fabs(hits[k].T - in.T) < gap)
+    {
+      gap = std::fabs(hits[k].T - in.T);
+      in.U = hits[k].U;
+      in.V = hits[k].V;
+    }
+  }
+  if (n > 0)
+  {
+    return;
+  }
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const double* inverse = this->Cells[c].Inverse.data();
+  const double* p0 = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][0])];
+  double r[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    double sum = 0.0;
+    for (int b = 0; b < 3; ++b)
+    {
+      sum += inverse[3 * a + b] * (ray.O[b] + in.T * ray.D[b] - p0[b]);
+    }
+    r[a] = sum;
+  }
+  const CellKind& kind = KindOf(this->Cells[c].Type);
+  FaceCoordinates(kind, this->Cells[c].FaceOrders[face], kind.FaceList->Size[face], r, in.U, in.V);
+}
+
 int NativeCellWalk::CrossFace(
   const WalkRay& ray, std::int64_t slot, CellProjection& projection, FaceHit hits[2]) const
 {
@@ -2096,9 +2182,22 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   const FaceTable& table = *kind.FaceList;
   const CellRecord& cell = this->Cells[c];
   const double* inverse = cell.Inverse.data();
-  // The entry's parametric point: every affine type's faces are triangles and parallelograms in
-  // parametric space, on which the map from the face's coordinates is affine.
+  // The entry's parametric point: from the ray's point by the inverse map (corner 0 is the
+  // parametric origin of every type, a pyramid's collapsed coordinates included), or from the
+  // face's coordinates: every affine type's faces are triangles and parallelograms in parametric
+  // space, on which the map from them is affine.
   double r[3];
+  if (std::isnan(in.U))
+  {
+    const double* p0 = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][0])];
+    const double d[3] = { ray.O[0] + in.T * ray.D[0] - p0[0], ray.O[1] + in.T * ray.D[1] - p0[1],
+      ray.O[2] + in.T * ray.D[2] - p0[2] };
+    for (int a = 0; a < 3; ++a)
+    {
+      r[a] = inverse[3 * a] * d[0] + inverse[3 * a + 1] * d[1] + inverse[3 * a + 2] * d[2];
+    }
+  }
+  else
   {
     const std::uint16_t order = cell.FaceOrders[face];
     const int n = table.Size[face];
@@ -2197,42 +2296,13 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
     };
     ForEachFace(snap, std::make_integer_sequence<int, kFaces>());
   }
-  const std::uint16_t order = cell.FaceOrders[exitFace];
-  const int n = table.Size[exitFace];
-  const double* c0 = kind.Corners[order & 7];
-  const double* c1 = kind.Corners[(order >> 3) & 7];
-  const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
-  double e1[3], e2[3], w[3];
-  for (int a = 0; a < 3; ++a)
+  // Into an affine cell the crossing goes as the ray's point (its step maps it with its inverse,
+  // no cheaper); into any other, and across a glued or boundary face, as the face's coordinates.
+  const std::int32_t across = cell.Neighbors[exitFace];
+  double u = std::numeric_limits<double>::quiet_NaN(), v = u;
+  if (!(across >= 0 && this->TakesRayPoint(static_cast<std::size_t>(across / 8))))
   {
-    e1[a] = c1[a] - c0[a];
-    e2[a] = cl[a] - c0[a];
-    w[a] = rOut[a] - c0[a];
-  }
-  // The corners' differences are of 0s and 1s: |e|^2, the face functions' |g|^2 and the Gram
-  // determinant are 1, 2 or 3, whose reciprocals are a table's.
-  double u, v;
-  if (n == 4)
-  {
-    // The parametric quadrilaterals are rectangles: e1 and e2 are orthogonal.
-    u = Dot(w, e1) * kReciprocal[static_cast<int>(Dot(e1, e1) + 0.5)];
-    v = Dot(w, e2) * kReciprocal[static_cast<int>(Dot(e2, e2) + 0.5)];
-  }
-  else
-  {
-    const double a11 = Dot(e1, e1), a12 = Dot(e1, e2), a22 = Dot(e2, e2);
-    const double b1 = Dot(w, e1), b2 = Dot(w, e2);
-    const double inverseDet = kReciprocal[static_cast<int>(a11 * a22 - a12 * a12 + 0.5)];
-    u = (a22 * b1 - a12 * b2) * inverseDet;
-    v = (a11 * b2 - a12 * b1) * inverseDet;
-  }
-  u = std::min(1.0, std::max(0.0, u));
-  v = std::min(1.0, std::max(0.0, v));
-  if (n == 3 && u + v > 1.0)
-  {
-    const double excess = 0.5 * (u + v - 1.0);
-    u -= excess;
-    v -= excess;
+    FaceCoordinates(kind, cell.FaceOrders[exitFace], table.Size[exitFace], rOut, u, v);
   }
   const double tIn = in.T;
   out = FaceHit{ tIn + best, u, v };
@@ -2417,6 +2487,10 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       else
       {
         const FaceTable& table = Faces(record.Type);
+        if (std::isnan(in.U))
+        {
+          this->RecoverFaceCoordinates(ray, cell, face, in);
+        }
         const double tIn = in.T;
         {
           // Every corner afresh: the same numbers as from every other cell that has it.

@@ -175,7 +175,8 @@ private:
   template <class Sink>
   void Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) const;
   /// A crossing of a face: the ray's t and the face's own coordinates there, in its canonical
-  /// order (the same from both cells that share it).
+  /// order (the same from both cells that share it); U and V NaN where it is handed to an affine
+  /// cell as the ray's point at T.
   struct FaceHit
   {
     double T;
@@ -205,6 +206,12 @@ private:
   /// the projection of (at least) the face's corners.
   int IntersectFace(
     const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const;
+  /// Whether cell c is entered at the ray's point (an affine cell with an inverse: its step maps
+  /// the point) rather than at the face's coordinates.
+  bool TakesRayPoint(std::size_t c) const;
+  /// The face coordinates of a crossing handed over as the ray's point (U, V NaN), where a cell
+  /// that needs them (a curved one, or an affine one whose step found no exit) is entered.
+  void RecoverFaceCoordinates(const WalkRay& ray, std::int64_t cell, int face, FaceHit& in) const;
   /// IntersectFace of face slot % 8 of cell slot / 8, its corners projected first.
   int CrossFace(
     const WalkRay& ray, std::int64_t slot, CellProjection& projection, FaceHit hits[2]) const;
