@@ -18,14 +18,15 @@
 // The walk: boundary faces are binned in screen space; each ray takes the boundary crossings in
 // its bin that enter the mesh, in order, and walks from each. A crossing is handed from a cell to
 // its neighbour as it is (t and the face's canonical coordinates), so the next cell starts at the
-// identical point. An affine cell (tetrahedra, voxels, parallelepipeds, prisms with parallel
-// triangles, and pyramids on a parallelogram, in their collapsed coordinates
-// ((1 - t) r, (1 - t) s, t)) is convex: the ray leaves it where the first of its face functions
-// (affine in those coordinates, so in the ray's t) reaches 0, from the entry's parametric point
-// and the inverse Jacobian kept per cell, without a face test. In a curved cell the walk takes,
-// among its faces other than the one it came in by, the nearest crossing beyond the entry (a
-// crossing at the entry itself only when the ray merely touches the cell, at an edge or a vertex
-// it passes through, so the walk turns about that edge into the cell the ray goes on in).
+// identical point; into an affine cell it goes as the ray's point at t, which the cell maps with
+// its inverse (the same point to rounding, and cheaper). An affine cell (tetrahedra, voxels,
+// parallelepipeds, prisms with parallel triangles, and pyramids on a parallelogram, in their
+// collapsed coordinates ((1 - t) r, (1 - t) s, t)) is convex: the ray leaves it where the first of
+// its face functions (affine in those coordinates, so in the ray's t) reaches 0, from the entry's
+// parametric point and the inverse Jacobian kept per cell, without a face test. In a curved cell
+// the walk takes, among its faces other than the one it came in by, the nearest crossing beyond the
+// entry (a crossing at the entry itself only when the ray merely touches the cell, at an edge or a
+// vertex it passes through, so the walk turns about that edge into the cell the ray goes on in).
 // Integration: along a segment in a cell the scalar is the cell's interpolant at the points of the
 // ray. In an affine cell (but a pyramid) the parametric path is the straight line between the
 // ends' parametric coordinates, and the interpolant along it a cubic (NativeScalarAlongPath). In a
