@@ -42,42 +42,43 @@ const double kWedgeCorner[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 
 const double kPyramidCorner[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
   { 0, 0, 1 } };
 
-// A face's global point ids in the canonical order: a triangle sorted, a quadrilateral from its
-// smallest id towards the smaller of that point's two neighbours; `local` gets the cell's own
-// vertex numbers in that order. Returns the size.
-int CanonicalFace(const std::int32_t* cellPoints, const FaceTable& table, int face,
-  std::int32_t out[4], int local[4])
+// A face's corners in the canonical order, as the cell's own vertex numbers, 3 bits each: a
+// triangle sorted by point id, a quadrilateral from its smallest id towards the smaller of that
+// point's two neighbours.
+std::uint16_t CanonicalOrder(const std::int32_t* cellPoints, const FaceTable& table, int face)
 {
   const int n = table.Size[face];
   const int* vertex = table.Vertex[face];
+  int local[4];
   if (n == 3)
   {
-    int order[3] = { vertex[0], vertex[1], vertex[2] };
+    std::copy(vertex, vertex + 3, local);
     std::sort(
-      order, order + 3, [cellPoints](int a, int b) { return cellPoints[a] < cellPoints[b]; });
-    for (int k = 0; k < 3; ++k)
-    {
-      local[k] = order[k];
-      out[k] = cellPoints[order[k]];
-    }
-    return 3;
+      local, local + 3, [cellPoints](int a, int b) { return cellPoints[a] < cellPoints[b]; });
   }
-  int first = 0;
-  for (int k = 1; k < 4; ++k)
+  else
   {
-    if (cellPoints[vertex[k]] < cellPoints[vertex[first]])
+    int first = 0;
+    for (int k = 1; k < 4; ++k)
     {
-      first = k;
+      if (cellPoints[vertex[k]] < cellPoints[vertex[first]])
+      {
+        first = k;
+      }
+    }
+    const int step =
+      cellPoints[vertex[(first + 1) % 4]] < cellPoints[vertex[(first + 3) % 4]] ? 1 : 3;
+    for (int k = 0; k < 4; ++k)
+    {
+      local[k] = vertex[(first + step * k) % 4];
     }
   }
-  const int step =
-    cellPoints[vertex[(first + 1) % 4]] < cellPoints[vertex[(first + 3) % 4]] ? 1 : 3;
-  for (int k = 0; k < 4; ++k)
+  std::uint16_t order = 0;
+  for (int k = 0; k < n; ++k)
   {
-    local[k] = vertex[(first + step * k) % 4];
-    out[k] = cellPoints[local[k]];
+    order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
   }
-  return 4;
+  return order;
 }
 
 // What a cell's map is: curved; affine; a pyramid with a parallelogram base, whose collapsed
@@ -182,6 +183,20 @@ inline const double* CentreOf(LinearCellType type)
 // 1 / n for the small integers n that parametric corners' dot products give.
 constexpr double kReciprocal[5] = { 0.0, 1.0, 0.5, 1.0 / 3.0, 0.25 };
 
+// Face coordinates (u, v) moved onto the face of n corners (the unit square, or the triangle
+// u, v >= 0, u + v <= 1) that rounding put beside it.
+inline void KeepOnFace(int n, double& u, double& v)
+{
+  u = std::min(1.0, std::max(0.0, u));
+  v = std::min(1.0, std::max(0.0, v));
+  if (n == 3 && u + v > 1.0)
+  {
+    const double excess = 0.5 * (u + v - 1.0);
+    u -= excess;
+    v -= excess;
+  }
+}
+
 // The coordinates (u, v) on a face of an affine type (its canonical corner order `order`, n
 // corners) of the parametric point r on it, r - C0 = u (C1 - C0) + v (C_last - C0), kept on the
 // face (rounding).
@@ -214,14 +229,7 @@ void FaceCoordinates(
     u = (a22 * b1 - a12 * b2) * inverseDet;
     v = (a11 * b2 - a12 * b1) * inverseDet;
   }
-  u = std::min(1.0, std::max(0.0, u));
-  v = std::min(1.0, std::max(0.0, v));
-  if (n == 3 && u + v > 1.0)
-  {
-    const double excess = 0.5 * (u + v - 1.0);
-    u -= excess;
-    v -= excess;
-  }
+  KeepOnFace(n, u, v);
 }
 
 // A pyramid's parametric coordinates from its collapsed ones (at the apex, where every (r, s)
@@ -778,15 +786,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     const FaceTable& table = Faces(this->Cells[c].Type);
     for (int f = 0; f < table.Count; ++f)
     {
-      std::int32_t ids[4];
-      int local[4];
-      const int n = CanonicalFace(this->CellPoints[c].data(), table, f, ids, local);
-      std::uint16_t order = 0;
-      for (int k = 0; k < n; ++k)
-      {
-        order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
-      }
-      this->Cells[c].FaceOrders[f] = order;
+      this->Cells[c].FaceOrders[f] = CanonicalOrder(this->CellPoints[c].data(), table, f);
     }
     const bool pyramid = this->Cells[c].Type == LinearCellType::Pyramid;
     this->Cells[c].Affine =
@@ -832,11 +832,6 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
   }
 
   // Face matching: every face by its sorted point ids (a triangle's fourth is -1).
-  struct FaceKey
-  {
-    std::array<std::int32_t, 4> Ids;
-    std::int64_t Slot; // 8 * cell + face
-  };
   std::vector<FaceKey> keys;
   keys.reserve(6 * nCells);
   for (std::size_t c = 0; c < nCells; ++c)
@@ -855,9 +850,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
       keys.push_back(key);
     }
   }
-  std::sort(keys.begin(), keys.end(),
-    [](const FaceKey& a, const FaceKey& b)
-    { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
+  std::sort(keys.begin(), keys.end(), FaceKey::Before);
   for (std::size_t i = 0; i < keys.size();)
   {
     std::size_t j = i + 1;
@@ -882,19 +875,7 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     i = j;
   }
   this->JoinSeams();
-  this->LinkGluedFaces(
-    [&keys](const std::array<std::int32_t, 4>& ids)
-    {
-      // The slot of the one face with these sorted ids; -1 if none or shared.
-      auto at = std::lower_bound(keys.begin(), keys.end(), ids,
-        [](const FaceKey& key, const std::array<std::int32_t, 4>& value)
-        { return key.Ids < value; });
-      if (at == keys.end() || at->Ids != ids || (at + 1 != keys.end() && (at + 1)->Ids == ids))
-      {
-        return std::int64_t(-1);
-      }
-      return at->Slot;
-    });
+  this->LinkGluedFaces(keys);
   std::sort(this->BoundaryFaces.begin(), this->BoundaryFaces.end());
   // Per boundary face, whether its corners in the canonical order turn about its outward normal
   // (+1) or against it (-1).
@@ -1319,16 +1300,11 @@ void NativeCellWalk::JoinSeams()
   };
   // The boundary faces matched again by their joined ids; a pair from two cells on either side
   // of it is joined.
-  struct SeamKey
-  {
-    std::array<std::int32_t, 4> Ids;
-    std::int64_t Slot;
-  };
-  std::vector<SeamKey> keys;
+  std::vector<FaceKey> keys;
   keys.reserve(this->BoundaryFaces.size());
   for (const std::int64_t slot : this->BoundaryFaces)
   {
-    SeamKey key{ { -1, -1, -1, -1 }, slot };
+    FaceKey key{ { -1, -1, -1, -1 }, slot };
     const int n = this->CanonicalIds(slot, key.Ids.data());
     for (int k = 0; k < n; ++k)
     {
@@ -1337,9 +1313,7 @@ void NativeCellWalk::JoinSeams()
     std::sort(key.Ids.begin(), key.Ids.begin() + n);
     keys.push_back(key);
   }
-  std::sort(keys.begin(), keys.end(),
-    [](const SeamKey& a, const SeamKey& b)
-    { return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot); });
+  std::sort(keys.begin(), keys.end(), FaceKey::Before);
   std::vector<std::int64_t> seam;
   for (std::size_t i = 0; i < keys.size();)
   {
@@ -1367,19 +1341,12 @@ void NativeCellWalk::JoinSeams()
         // Both sides' canonical order from the joined ids: the same corners in the same order.
         const std::size_t c = static_cast<std::size_t>(slot / 8);
         const int face = static_cast<int>(slot % 8);
-        std::int32_t cellIds[8], faceIds[4];
-        int local[4];
+        std::int32_t cellIds[8];
         for (int k = 0; k < 8; ++k)
         {
           cellIds[k] = this->CellPoints[c][k] < 0 ? -1 : join(this->CellPoints[c][k]);
         }
-        const int n = CanonicalFace(cellIds, Faces(this->Cells[c].Type), face, faceIds, local);
-        std::uint16_t order = 0;
-        for (int k = 0; k < n; ++k)
-        {
-          order = static_cast<std::uint16_t>(order | (local[k] << (3 * k)));
-        }
-        this->Cells[c].FaceOrders[face] = order;
+        this->Cells[c].FaceOrders[face] = CanonicalOrder(cellIds, Faces(this->Cells[c].Type), face);
         seam.push_back(slot);
       }
       this->Cells[static_cast<std::size_t>(a / 8)].Neighbors[a % 8] = static_cast<std::int32_t>(b);
@@ -1395,9 +1362,19 @@ void NativeCellWalk::JoinSeams()
     this->BoundaryFaces.end());
 }
 
-template <class FindFace>
-void NativeCellWalk::LinkGluedFaces(FindFace findFace)
+void NativeCellWalk::LinkGluedFaces(const std::vector<FaceKey>& keys)
 {
+  // The slot of the one face with these sorted ids; -1 if none or shared.
+  auto findFace = [&keys](const std::array<std::int32_t, 4>& ids)
+  {
+    auto at = std::lower_bound(keys.begin(), keys.end(), ids,
+      [](const FaceKey& key, const std::array<std::int32_t, 4>& value) { return key.Ids < value; });
+    if (at == keys.end() || at->Ids != ids || (at + 1 != keys.end() && (at + 1)->Ids == ids))
+    {
+      return std::int64_t(-1);
+    }
+    return at->Slot;
+  };
   // An unshared quadrilateral whose four points two unshared triangles on its other side cover
   // (split by either diagonal) is linked to them, and each of them to it; they stop being
   // boundary faces.
@@ -1525,9 +1502,9 @@ bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const Face
         corner(glued.Corners[0], k, u[k], v[k]);
       }
       const double a = out.U, b = out.V;
-      in =
-        FaceHit{ out.T, std::min(1.0, std::max(0.0, u[0] + a * (u[1] - u[0]) + b * (u[2] - u[0]))),
-          std::min(1.0, std::max(0.0, v[0] + a * (v[1] - v[0]) + b * (v[2] - v[0]))) };
+      in = FaceHit{ out.T, u[0] + a * (u[1] - u[0]) + b * (u[2] - u[0]),
+        v[0] + a * (v[1] - v[0]) + b * (v[2] - v[0]) };
+      KeepOnFace(4, in.U, in.V);
       cell = glued.Across[0] / 8;
       face = glued.Across[0] % 8;
       return true;
@@ -1548,14 +1525,7 @@ bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const Face
       if (outside < least)
       {
         least = outside;
-        a = std::max(0.0, a);
-        b = std::max(0.0, b);
-        if (a + b > 1.0)
-        {
-          const double excess = 0.5 * (a + b - 1.0);
-          a = std::max(0.0, a - excess);
-          b = std::max(0.0, b - excess);
-        }
+        KeepOnFace(3, a, b);
         in = FaceHit{ out.T, a, b };
         cell = glued.Across[h] / 8;
         face = glued.Across[h] % 8;
@@ -1568,22 +1538,10 @@ bool NativeCellWalk::CrossLink(const WalkRay& ray, std::int32_t link, const Face
   double gap = std::numeric_limits<double>::infinity();
   for (const std::int32_t slot : glued.Across)
   {
-    if (slot < 0)
+    if (slot >= 0 && this->NearestCrossing(ray, slot, out.T, gap, in))
     {
-      continue;
-    }
-    CellProjection projection;
-    FaceHit hits[2];
-    const int n = this->CrossFace(ray, slot, projection, hits);
-    for (int k = 0; k < n; ++k)
-    {
-      if (std::fabs(hits[k].T - out.T) < gap)
-      {
-        gap = std::fabs(hits[k].T - out.T);
-        cell = slot / 8;
-        face = slot % 8;
-        in = hits[k];
-      }
+      cell = slot / 8;
+      face = slot % 8;
     }
   }
   if (!(gap < std::numeric_limits<double>::infinity()))
@@ -1607,7 +1565,7 @@ int NativeCellWalk::CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const
   return n;
 }
 
-bool NativeCellWalk::TakesRayPoint(std::size_t c) const
+inline bool NativeCellWalk::TakesRayPoint(std::size_t c) const
 {
   return this->Cells[c].Affine != kCurved && !std::isnan(this->Cells[c].Inverse[0]);
 }
@@ -1617,38 +1575,52 @@ void NativeCellWalk::RecoverFaceCoordinates(
 {
   // The crossing found again on the face, the nearest to the ray's point; where rounding at an
   // edge misses the face, the ray's point through the inverse map, put on the face.
-  CellProjection projection;
-  FaceHit hits[2];
-  const int n = this->CrossFace(ray, 8 * cell + face, projection, hits);
   double gap = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k)
+  FaceHit hit;
+  if (this->NearestCrossing(ray, 8 * cell + face, in.T, gap, hit))
   {
-    if (std::fabs(hits[k].T - in.T) < gap)
-    {
-      gap = std::fabs(hits[k].T - in.T);
-      in.U = hits[k].U;
-      in.V = hits[k].V;
-    }
-  }
-  if (n > 0)
-  {
+    in.U = hit.U;
+    in.V = hit.V;
     return;
   }
   const std::size_t c = static_cast<std::size_t>(cell);
-  const double* inverse = this->Cells[c].Inverse.data();
-  const double* p0 = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][0])];
   double r[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    double sum = 0.0;
-    for (int b = 0; b < 3; ++b)
-    {
-      sum += inverse[3 * a + b] * (ray.O[b] + in.T * ray.D[b] - p0[b]);
-    }
-    r[a] = sum;
-  }
+  this->RayPointParametric(ray, c, in.T, r);
   const CellKind& kind = KindOf(this->Cells[c].Type);
   FaceCoordinates(kind, this->Cells[c].FaceOrders[face], kind.FaceList->Size[face], r, in.U, in.V);
+}
+
+bool NativeCellWalk::NearestCrossing(
+  const WalkRay& ray, std::int64_t slot, double t, double& gap, FaceHit& nearest) const
+{
+  CellProjection projection;
+  FaceHit hits[2];
+  const int n = this->CrossFace(ray, slot, projection, hits);
+  bool nearer = false;
+  for (int k = 0; k < n; ++k)
+  {
+    if (std::fabs(hits[k].T - t) < gap)
+    {
+      gap = std::fabs(hits[k].T - t);
+      nearest = hits[k];
+      nearer = true;
+    }
+  }
+  return nearer;
+}
+
+inline void NativeCellWalk::RayPointParametric(
+  const WalkRay& ray, std::size_t c, double t, double r[3]) const
+{
+  // Corner 0 is the parametric origin of every type (a pyramid's collapsed coordinates included).
+  const double* inverse = this->Cells[c].Inverse.data();
+  const double* p0 = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][0])];
+  const double d[3] = { ray.O[0] + t * ray.D[0] - p0[0], ray.O[1] + t * ray.D[1] - p0[1],
+    ray.O[2] + t * ray.D[2] - p0[2] };
+  for (int a = 0; a < 3; ++a)
+  {
+    r[a] = inverse[3 * a] * d[0] + inverse[3 * a + 1] * d[1] + inverse[3 * a + 2] * d[2];
+  }
 }
 
 int NativeCellWalk::CrossFace(
@@ -2182,20 +2154,13 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   const FaceTable& table = *kind.FaceList;
   const CellRecord& cell = this->Cells[c];
   const double* inverse = cell.Inverse.data();
-  // The entry's parametric point: from the ray's point by the inverse map (corner 0 is the
-  // parametric origin of every type, a pyramid's collapsed coordinates included), or from the
-  // face's coordinates: every affine type's faces are triangles and parallelograms in parametric
-  // space, on which the map from them is affine.
+  // The entry's parametric point: from the ray's point by the inverse map, or from the face's
+  // coordinates: every affine type's faces are triangles and parallelograms in parametric space,
+  // on which the map from them is affine.
   double r[3];
   if (std::isnan(in.U))
   {
-    const double* p0 = &this->Points[3 * static_cast<std::size_t>(this->CellPoints[c][0])];
-    const double d[3] = { ray.O[0] + in.T * ray.D[0] - p0[0], ray.O[1] + in.T * ray.D[1] - p0[1],
-      ray.O[2] + in.T * ray.D[2] - p0[2] };
-    for (int a = 0; a < 3; ++a)
-    {
-      r[a] = inverse[3 * a] * d[0] + inverse[3 * a + 1] * d[1] + inverse[3 * a + 2] * d[2];
-    }
+    this->RayPointParametric(ray, c, in.T, r);
   }
   else
   {
@@ -2296,8 +2261,9 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
     };
     ForEachFace(snap, std::make_integer_sequence<int, kFaces>());
   }
-  // Into an affine cell the crossing goes as the ray's point (its step maps it with its inverse,
-  // no cheaper); into any other, and across a glued or boundary face, as the face's coordinates.
+  // Into a cell that the walk steps as affine the crossing goes as the ray's point (that step maps
+  // it with its inverse, which is cheaper than face coordinates both ways); into any other, and
+  // across a glued or boundary face, as the face's coordinates.
   const std::int32_t across = cell.Neighbors[exitFace];
   double u = std::numeric_limits<double>::quiet_NaN(), v = u;
   if (!(across >= 0 && this->TakesRayPoint(static_cast<std::size_t>(across / 8))))
@@ -2448,7 +2414,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       int exitFace = -1;
       const CellRecord& record = this->Cells[c];
       int affine = -1;
-      if (record.Affine != kCurved && !std::isnan(record.Inverse[0]))
+      if (this->TakesRayPoint(c))
       {
         const bool integrate = (!compositing || record.Visible == 1) && record.Visible != 0;
         // The step compiled for the cell's type.

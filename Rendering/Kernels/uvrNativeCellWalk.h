@@ -207,9 +207,15 @@ private:
   /// the projection of (at least) the face's corners.
   int IntersectFace(
     const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const;
-  /// Whether cell c is entered at the ray's point (an affine cell with an inverse: its step maps
-  /// the point) rather than at the face's coordinates.
+  /// Whether the walk steps cell c as affine (AffineStep: an affine cell with an inverse), and so
+  /// enters it at the ray's point rather than at the face's coordinates.
   bool TakesRayPoint(std::size_t c) const;
+  /// Cell c's parametric point (a pyramid's: collapsed) of the ray's point at t, by its inverse.
+  void RayPointParametric(const WalkRay& ray, std::size_t c, double t, double r[3]) const;
+  /// The crossing of face slot % 8 of cell slot / 8 nearest to t, if nearer than `gap` (which it
+  /// then updates): true when `nearest` was replaced.
+  bool NearestCrossing(
+    const WalkRay& ray, std::int64_t slot, double t, double& gap, FaceHit& nearest) const;
   /// The face coordinates of a crossing handed over as the ray's point (U, V NaN), where a cell
   /// that needs them (a curved one, or an affine one whose step found no exit) is entered.
   void RecoverFaceCoordinates(const WalkRay& ray, std::int64_t cell, int face, FaceHit& in) const;
@@ -225,11 +231,20 @@ private:
   /// Matches the boundary faces again with the points of exactly equal coordinates joined (the
   /// two sides of unmerged seams), and drops those it matches from the boundary faces.
   void JoinSeams();
+  /// A face by its sorted point ids (a triangle's fourth is -1), for matching.
+  struct FaceKey
+  {
+    std::array<std::int32_t, 4> Ids;
+    std::int64_t Slot; ///< 8 * cell + face
+    static bool Before(const FaceKey& a, const FaceKey& b)
+    {
+      return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot);
+    }
+  };
   /// Links the unshared quadrilaterals among the boundary faces to the two unshared triangles
-  /// that cover them from the other side (findFace: the slot of the one face with the given
-  /// sorted ids, -1 if none), and drops them from the boundary faces.
-  template <class FindFace>
-  void LinkGluedFaces(FindFace findFace);
+  /// that cover them from the other side (found among `keys`, every face sorted by
+  /// FaceKey::Before), and drops them from the boundary faces.
+  void LinkGluedFaces(const std::vector<FaceKey>& keys);
   /// The point ids of face slot % 8 of cell slot / 8 in its canonical order; returns how many.
   int CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const;
   /// Across a linked face (FaceLinks[link]), left at `out`: the cell, face and crossing where
