@@ -42,6 +42,15 @@ const double kWedgeCorner[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 
 const double kPyramidCorner[5][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
   { 0, 0, 1 } };
 
+// The id that `id` is joined to (itself where none).
+std::int32_t JoinedId(
+  const std::vector<std::pair<std::int32_t, std::int32_t>>& join, std::int32_t id)
+{
+  auto at = std::lower_bound(
+    join.begin(), join.end(), std::make_pair(id, std::numeric_limits<std::int32_t>::min()));
+  return at != join.end() && at->first == id ? at->second : id;
+}
+
 // A face's corners in the canonical order, as the cell's own vertex numbers, 3 bits each: a
 // triangle sorted by point id, a quadrilateral from its smallest id towards the smaller of that
 // point's two neighbours.
@@ -874,8 +883,8 @@ std::string NativeCellWalk::SetMesh(const NativeMeshView& mesh)
     }
     i = j;
   }
-  this->JoinSeams();
-  this->LinkGluedFaces(keys);
+  const PointJoin join = this->JoinSeams();
+  this->LinkGluedFaces(join);
   std::sort(this->BoundaryFaces.begin(), this->BoundaryFaces.end());
   // Per boundary face, whether its corners in the canonical order turn about its outward normal
   // (+1) or against it (-1).
@@ -1248,7 +1257,26 @@ int NativeCellWalk::IntersectFace(
   return count;
 }
 
-void NativeCellWalk::JoinSeams()
+std::vector<NativeCellWalk::FaceKey> NativeCellWalk::BoundaryKeys(const PointJoin& join) const
+{
+  std::vector<FaceKey> keys;
+  keys.reserve(this->BoundaryFaces.size());
+  for (const std::int64_t slot : this->BoundaryFaces)
+  {
+    FaceKey key{ { -1, -1, -1, -1 }, slot };
+    const int n = this->CanonicalIds(slot, key.Ids.data());
+    for (int k = 0; k < n; ++k)
+    {
+      key.Ids[k] = JoinedId(join, key.Ids[k]);
+    }
+    std::sort(key.Ids.begin(), key.Ids.begin() + n);
+    keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end(), FaceKey::Before);
+  return keys;
+}
+
+NativeCellWalk::PointJoin NativeCellWalk::JoinSeams()
 {
   // The boundary faces' points, and among them those of exactly equal (finite) coordinates: each
   // is joined to the smallest id of its coordinates.
@@ -1276,7 +1304,7 @@ void NativeCellWalk::JoinSeams()
   };
   std::stable_sort(ids.begin(), ids.end(),
     [&](std::int32_t a, std::int32_t b) { return coordinates(a) < coordinates(b); });
-  std::vector<std::pair<std::int32_t, std::int32_t>> joined; // (id, the id it is joined to)
+  PointJoin joined; // (id, the id it is joined to)
   for (std::size_t i = 0; i < ids.size();)
   {
     std::size_t j = i + 1;
@@ -1289,31 +1317,12 @@ void NativeCellWalk::JoinSeams()
   }
   if (joined.empty())
   {
-    return;
+    return joined;
   }
   std::sort(joined.begin(), joined.end());
-  auto join = [&joined](std::int32_t id)
-  {
-    auto at = std::lower_bound(
-      joined.begin(), joined.end(), std::make_pair(id, std::numeric_limits<std::int32_t>::min()));
-    return at != joined.end() && at->first == id ? at->second : id;
-  };
   // The boundary faces matched again by their joined ids; a pair from two cells on either side
   // of it is joined.
-  std::vector<FaceKey> keys;
-  keys.reserve(this->BoundaryFaces.size());
-  for (const std::int64_t slot : this->BoundaryFaces)
-  {
-    FaceKey key{ { -1, -1, -1, -1 }, slot };
-    const int n = this->CanonicalIds(slot, key.Ids.data());
-    for (int k = 0; k < n; ++k)
-    {
-      key.Ids[k] = join(key.Ids[k]);
-    }
-    std::sort(key.Ids.begin(), key.Ids.begin() + n);
-    keys.push_back(key);
-  }
-  std::sort(keys.begin(), keys.end(), FaceKey::Before);
+  const std::vector<FaceKey> keys = this->BoundaryKeys(joined);
   std::vector<std::int64_t> seam;
   for (std::size_t i = 0; i < keys.size();)
   {
@@ -1344,7 +1353,7 @@ void NativeCellWalk::JoinSeams()
         std::int32_t cellIds[8];
         for (int k = 0; k < 8; ++k)
         {
-          cellIds[k] = this->CellPoints[c][k] < 0 ? -1 : join(this->CellPoints[c][k]);
+          cellIds[k] = this->CellPoints[c][k] < 0 ? -1 : JoinedId(joined, this->CellPoints[c][k]);
         }
         this->Cells[c].FaceOrders[face] = CanonicalOrder(cellIds, Faces(this->Cells[c].Type), face);
         seam.push_back(slot);
@@ -1360,10 +1369,12 @@ void NativeCellWalk::JoinSeams()
     std::remove_if(this->BoundaryFaces.begin(), this->BoundaryFaces.end(),
       [&seam](std::int64_t slot) { return std::binary_search(seam.begin(), seam.end(), slot); }),
     this->BoundaryFaces.end());
+  return joined;
 }
 
-void NativeCellWalk::LinkGluedFaces(const std::vector<FaceKey>& keys)
+void NativeCellWalk::LinkGluedFaces(const PointJoin& join)
 {
+  const std::vector<FaceKey> keys = this->BoundaryKeys(join);
   // The slot of the one face with these sorted ids; -1 if none or shared.
   auto findFace = [&keys](const std::array<std::int32_t, 4>& ids)
   {
@@ -1392,7 +1403,7 @@ void NativeCellWalk::LinkGluedFaces(const std::vector<FaceKey>& keys)
     std::int32_t p[4];
     for (int k = 0; k < 4; ++k)
     {
-      p[k] = this->CellPoints[c][table.Vertex[face][k]];
+      p[k] = JoinedId(join, this->CellPoints[c][table.Vertex[face][k]]);
     }
     double outward[3];
     this->OutwardNormal(slot / 8, face, outward);
@@ -1428,8 +1439,12 @@ void NativeCellWalk::LinkGluedFaces(const std::vector<FaceKey>& keys)
       // Per triangle the quadrilateral's corners (positions in its canonical order) at the
       // triangle's canonical corners; and whether the quadrilateral is a parallelogram, on
       // which its coordinates and the triangles' are affine in each other.
-      std::int32_t quad[4];
+      std::int32_t quad[4], joinedQuad[4];
       this->CanonicalIds(slot, quad);
+      for (int k = 0; k < 4; ++k)
+      {
+        joinedQuad[k] = JoinedId(join, quad[k]);
+      }
       std::uint8_t corners[2] = { 0, 0 };
       for (int h = 0; h < 2; ++h)
       {
@@ -1437,7 +1452,8 @@ void NativeCellWalk::LinkGluedFaces(const std::vector<FaceKey>& keys)
         this->CanonicalIds(halves[h], triangle);
         for (int k = 0; k < 3; ++k)
         {
-          const int at = static_cast<int>(std::find(quad, quad + 4, triangle[k]) - quad);
+          const int at = static_cast<int>(
+            std::find(joinedQuad, joinedQuad + 4, JoinedId(join, triangle[k])) - joinedQuad);
           corners[h] = static_cast<std::uint8_t>(corners[h] | (at << (2 * k)));
         }
       }

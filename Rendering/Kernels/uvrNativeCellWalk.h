@@ -73,6 +73,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace uvr
@@ -228,9 +229,13 @@ private:
   /// The normal of local face `face` of `cell` (Newell's, over its corners) turned away from the
   /// cell's centroid: a ray against it enters the cell there.
   void OutwardNormal(std::int64_t cell, int face, double out[3]) const;
+  /// Per boundary point that shares its exact coordinates with a smaller id, that id (pairs
+  /// sorted by the first).
+  using PointJoin = std::vector<std::pair<std::int32_t, std::int32_t>>;
   /// Matches the boundary faces again with the points of exactly equal coordinates joined (the
-  /// two sides of unmerged seams), and drops those it matches from the boundary faces.
-  void JoinSeams();
+  /// two sides of unmerged seams), and drops those it matches from the boundary faces; returns
+  /// the join.
+  PointJoin JoinSeams();
   /// A face by its sorted point ids (a triangle's fourth is -1), for matching.
   struct FaceKey
   {
@@ -241,10 +246,12 @@ private:
       return a.Ids < b.Ids || (a.Ids == b.Ids && a.Slot < b.Slot);
     }
   };
+  /// The boundary faces by their ids joined through `join`, sorted by FaceKey::Before.
+  std::vector<FaceKey> BoundaryKeys(const PointJoin& join) const;
   /// Links the unshared quadrilaterals among the boundary faces to the two unshared triangles
-  /// that cover them from the other side (found among `keys`, every face sorted by
-  /// FaceKey::Before), and drops them from the boundary faces.
-  void LinkGluedFaces(const std::vector<FaceKey>& keys);
+  /// that cover them from the other side (their points matched through `join`: blocks glued
+  /// without merging too), and drops them from the boundary faces.
+  void LinkGluedFaces(const PointJoin& join);
   /// The point ids of face slot % 8 of cell slot / 8 in its canonical order; returns how many.
   int CanonicalIds(std::int64_t slot, std::int32_t ids[4]) const;
   /// Across a linked face (FaceLinks[link]), left at `out`: the cell, face and crossing where

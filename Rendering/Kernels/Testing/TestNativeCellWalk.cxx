@@ -7,8 +7,9 @@
 //   hexahedron's two quadrilaterals each glued to two triangles) each ray along x is one straight
 //   segment with a linear scalar: the walk's pixel equals IntegrateSegment of it, and the ray
 //   enters the mesh once (the glued faces are walked through);
-// - a hexahedron glued to two wedges' triangles by a trapezoid (planar, then not): with a constant
-//   scalar every ray along z, either way, crosses a length of 2 and enters once;
+// - a hexahedron glued to two wedges' triangles by a trapezoid (planar, then not; sharing the
+//   wedges' points, then with its own): with a constant scalar every ray along z, either way,
+//   crosses a length of 2 and enters once;
 // - two hexahedra with their own points on an unmerged seam and a jump of the scalar across it:
 //   the seam is joined (one entry a ray) and each side keeps its own value;
 // - an affine field in a pyramid on a kite (curved: Newton's method inside) gives the picture of
@@ -34,6 +35,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 using uvrtest::Check;
@@ -265,9 +267,11 @@ void TestGluedTrapezoid()
   // top triangles): the corner (1, 1, 1) moved to (1.2, 1.1, h), so that the glued quadrilateral
   // is not a parallelogram (h = 1: a planar trapezoid; h = 1.1: non-planar, a crack between the
   // bilinear patch and the triangles). With a constant scalar every ray along z crosses a length
-  // of 2, entering once, from above and from below.
+  // of 2, entering once, from above and from below. The same with the hexahedron's own four
+  // points at the glued face (blocks glued without merging): the seam is glued all the same.
   using T = uvr::LinearCellType;
-  for (const double h : { 1.0, 1.1 })
+  for (const auto& [h, merged] : std::vector<std::pair<double, bool>>{
+         { 1.0, true }, { 1.1, true }, { 1.0, false }, { 1.1, false } })
   {
     Mesh m;
     std::int64_t id[2][2][3];
@@ -286,12 +290,23 @@ void TestGluedTrapezoid()
       T::Wedge, { id[0][0][0], id[1][0][0], id[1][1][0], id[0][0][1], id[1][0][1], id[1][1][1] });
     m.Cell(
       T::Wedge, { id[0][0][0], id[1][1][0], id[0][1][0], id[0][0][1], id[1][1][1], id[0][1][1] });
+    std::int64_t bottom[2][2];
+    for (int i = 0; i < 2; ++i)
+    {
+      for (int j = 0; j < 2; ++j)
+      {
+        const double* x = &m.Points[3 * static_cast<std::size_t>(id[i][j][1])];
+        bottom[i][j] = merged ? id[i][j][1] : m.Point(x[0], x[1], x[2], 0.5);
+      }
+    }
     m.Cell(T::Hexahedron,
-      { id[0][0][1], id[1][0][1], id[1][1][1], id[0][1][1], id[0][0][2], id[1][0][2], id[1][1][2],
-        id[0][1][2] });
+      { bottom[0][0], bottom[1][0], bottom[1][1], bottom[0][1], id[0][0][2], id[1][0][2],
+        id[1][1][2], id[0][1][2] });
     uvr::NativeCellWalk walk;
     Check(walk.SetMesh(m.View()).empty(), "the glued trapezoid is taken");
-    Check(walk.GetNumberOfGluedFaces() == 1, "the trapezoid is glued to the two triangles");
+    Check(walk.GetNumberOfGluedFaces() == 1,
+      std::string("the trapezoid is glued to the two triangles") +
+        (merged ? "" : " (points not merged)"));
     walk.SetPointScalars(m.Scalars.data());
     const double tau = 0.7;
     walk.SetTransferFunction(ConstantDensity(tau));
@@ -309,8 +324,9 @@ void TestGluedTrapezoid()
         {
           uvr::RayCastStats stats;
           const uvr::RGBA got = walk.CastPixel(i, j, &stats);
-          const std::string where = " (h " + std::to_string(h) + ", from z " +
-            std::to_string(from) + ", pixel " + std::to_string(i) + ", " + std::to_string(j) + ")";
+          const std::string where = " (h " + std::to_string(h) + (merged ? "" : ", unmerged") +
+            ", from z " + std::to_string(from) + ", pixel " + std::to_string(i) + ", " +
+            std::to_string(j) + ")";
           CheckNear(got.A, 1.0 - std::exp(-2.0 * tau), 1e-9,
             "glued trapezoid: a length of 2 along z" + where);
           Check(stats.Entries == 1 && stats.DeadEnds == 0 && stats.GuardHits == 0,
