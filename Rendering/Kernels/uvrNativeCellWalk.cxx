@@ -23,14 +23,14 @@ struct FaceTable
   int Size[6];
   int Vertex[6][4];
 };
-const FaceTable kTetraFaces = { 4, { 3, 3, 3, 3, 0, 0 },
+constexpr FaceTable kTetraFaces = { 4, { 3, 3, 3, 3, 0, 0 },
   { { 0, 1, 3, -1 }, { 1, 2, 3, -1 }, { 2, 0, 3, -1 }, { 0, 2, 1, -1 } } };
-const FaceTable kHexFaces = { 6, { 4, 4, 4, 4, 4, 4 },
+constexpr FaceTable kHexFaces = { 6, { 4, 4, 4, 4, 4, 4 },
   { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 }, { 0, 3, 2, 1 },
     { 4, 5, 6, 7 } } };
-const FaceTable kWedgeFaces = { 5, { 3, 3, 4, 4, 4, 0 },
+constexpr FaceTable kWedgeFaces = { 5, { 3, 3, 4, 4, 4, 0 },
   { { 0, 1, 2, -1 }, { 3, 5, 4, -1 }, { 0, 3, 4, 1 }, { 1, 4, 5, 2 }, { 2, 5, 3, 0 } } };
-const FaceTable kPyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
+constexpr FaceTable kPyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
   { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 }, { 2, 3, 4, -1 }, { 3, 0, 4, -1 } } };
 
 // Parametric corners, VTK's, per type (voxels renumbered as hexahedra).
@@ -171,6 +171,28 @@ const CellKind kKinds[5] = { { &kTetraFaces, kTetraCorner, kTetraFunctions, { 0.
   { &kHexFaces, kHexCorner, kHexFunctions, { 0.5, 0.5, 0.5 } },
   { &kWedgeFaces, kWedgeCorner, kWedgeFunctions, { 1.0 / 3.0, 1.0 / 3.0, 0.5 } },
   { &kPyramidFaces, kPyramidCorner, kPyramidFunctions, { 0.5, 0.5, 0.2 } } };
+
+// A type's faces, when compiling (voxels are walked as hexahedra).
+template <LinearCellType T>
+constexpr const FaceTable& FacesOf()
+{
+  if constexpr (T == LinearCellType::Tetra)
+  {
+    return kTetraFaces;
+  }
+  else if constexpr (T == LinearCellType::Wedge)
+  {
+    return kWedgeFaces;
+  }
+  else if constexpr (T == LinearCellType::Pyramid)
+  {
+    return kPyramidFaces;
+  }
+  else
+  {
+    return kHexFaces;
+  }
+}
 
 inline const CellKind& KindOf(LinearCellType type)
 {
@@ -505,15 +527,66 @@ bool IsNativeCellType(int vtkType)
 
 namespace
 {
+// A type's number of corners, when compiling.
+constexpr int NodeCount(LinearCellType type)
+{
+  return type == LinearCellType::Tetra ? 4
+    : type == LinearCellType::Pyramid  ? 5
+    : type == LinearCellType::Wedge    ? 6
+                                       : 8;
+}
+
+// The shape functions' values at r (no derivatives), for a type known when compiling: the walk's
+// samples call these; ShapeFunctions adds the derivatives.
+template <LinearCellType T>
+inline void ShapeWeights(const double r[3], double* w)
+{
+  if constexpr (T == LinearCellType::Tetra)
+  {
+    w[0] = 1.0 - r[0] - r[1] - r[2];
+    w[1] = r[0];
+    w[2] = r[1];
+    w[3] = r[2];
+  }
+  else if constexpr (T == LinearCellType::Wedge)
+  {
+    const double l[3] = { 1.0 - r[0] - r[1], r[0], r[1] };
+    for (int k = 0; k < 3; ++k)
+    {
+      w[k] = l[k] * (1.0 - r[2]);
+      w[k + 3] = l[k] * r[2];
+    }
+  }
+  else if constexpr (T == LinearCellType::Pyramid)
+  {
+    const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
+    w[0] = rm * sm * tm;
+    w[1] = r[0] * sm * tm;
+    w[2] = r[0] * r[1] * tm;
+    w[3] = rm * r[1] * tm;
+    w[4] = r[2];
+  }
+  else
+  {
+    const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
+    const double a = rm * sm, b = r[0] * sm, c = r[0] * r[1], e = rm * r[1];
+    w[0] = a * tm;
+    w[1] = b * tm;
+    w[2] = c * tm;
+    w[3] = e * tm;
+    w[4] = a * r[2];
+    w[5] = b * r[2];
+    w[6] = c * r[2];
+    w[7] = e * r[2];
+  }
+}
+
 void ShapeFunctions(LinearCellType type, const double r[3], double* w, double* d)
 {
   switch (type)
   {
     case LinearCellType::Tetra:
-      w[0] = 1.0 - r[0] - r[1] - r[2];
-      w[1] = r[0];
-      w[2] = r[1];
-      w[3] = r[2];
+      ShapeWeights<LinearCellType::Tetra>(r, w);
       if (d)
       {
         const double dd[12] = { -1, 1, 0, 0, -1, 0, 1, 0, -1, 0, 0, 1 };
@@ -522,34 +595,26 @@ void ShapeFunctions(LinearCellType type, const double r[3], double* w, double* d
       return;
     case LinearCellType::Wedge:
     {
+      ShapeWeights<LinearCellType::Wedge>(r, w);
       const double l[3] = { 1.0 - r[0] - r[1], r[0], r[1] };
       const double dlr[3] = { -1.0, 1.0, 0.0 }, dls[3] = { -1.0, 0.0, 1.0 };
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; d && k < 3; ++k)
       {
-        w[k] = l[k] * (1.0 - r[2]);
-        w[k + 3] = l[k] * r[2];
-        if (d)
-        {
-          d[k] = dlr[k] * (1.0 - r[2]);
-          d[k + 3] = dlr[k] * r[2];
-          d[6 + k] = dls[k] * (1.0 - r[2]);
-          d[6 + k + 3] = dls[k] * r[2];
-          d[12 + k] = -l[k];
-          d[12 + k + 3] = l[k];
-        }
+        d[k] = dlr[k] * (1.0 - r[2]);
+        d[k + 3] = dlr[k] * r[2];
+        d[6 + k] = dls[k] * (1.0 - r[2]);
+        d[6 + k + 3] = dls[k] * r[2];
+        d[12 + k] = -l[k];
+        d[12 + k + 3] = l[k];
       }
       return;
     }
     case LinearCellType::Pyramid:
     {
-      const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
-      w[0] = rm * sm * tm;
-      w[1] = r[0] * sm * tm;
-      w[2] = r[0] * r[1] * tm;
-      w[3] = rm * r[1] * tm;
-      w[4] = r[2];
+      ShapeWeights<LinearCellType::Pyramid>(r, w);
       if (d)
       {
+        const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
         const double dd[15] = { -sm * tm, sm * tm, r[1] * tm, -r[1] * tm, 0.0, //
           -rm * tm, -r[0] * tm, r[0] * tm, rm * tm, 0.0,                       //
           -rm * sm, -r[0] * sm, -r[0] * r[1], -rm * r[1], 1.0 };
@@ -558,22 +623,8 @@ void ShapeFunctions(LinearCellType type, const double r[3], double* w, double* d
       return;
     }
     default:
-      if (!d)
-      {
-        // The common case (a weight per corner, no derivative) without the corner table.
-        const double rm = 1.0 - r[0], sm = 1.0 - r[1], tm = 1.0 - r[2];
-        const double a = rm * sm, b = r[0] * sm, c = r[0] * r[1], e = rm * r[1];
-        w[0] = a * tm;
-        w[1] = b * tm;
-        w[2] = c * tm;
-        w[3] = e * tm;
-        w[4] = a * r[2];
-        w[5] = b * r[2];
-        w[6] = c * r[2];
-        w[7] = e * r[2];
-        return;
-      }
-      for (int k = 0; k < 8; ++k)
+      ShapeWeights<LinearCellType::Hexahedron>(r, w);
+      for (int k = 0; d && k < 8; ++k)
       {
         double f[3], df[3];
         for (int a = 0; a < 3; ++a)
@@ -581,13 +632,9 @@ void ShapeFunctions(LinearCellType type, const double r[3], double* w, double* d
           f[a] = kHexCorner[k][a] != 0.0 ? r[a] : 1.0 - r[a];
           df[a] = kHexCorner[k][a] != 0.0 ? 1.0 : -1.0;
         }
-        w[k] = f[0] * f[1] * f[2];
-        if (d)
-        {
-          d[k] = df[0] * f[1] * f[2];
-          d[8 + k] = f[0] * df[1] * f[2];
-          d[16 + k] = f[0] * f[1] * df[2];
-        }
+        d[k] = df[0] * f[1] * f[2];
+        d[8 + k] = f[0] * df[1] * f[2];
+        d[16 + k] = f[0] * f[1] * df[2];
       }
       return;
   }
@@ -1135,12 +1182,20 @@ void NativeCellWalk::ProjectCell(
 int NativeCellWalk::IntersectFace(
   const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const
 {
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const std::uint16_t order = this->Cells[c].FaceOrders[face];
+  return Faces(this->Cells[c].Type).Size[face] == 3 ? IntersectCorners<3>(projection, order, hits)
+                                                    : IntersectCorners<4>(projection, order, hits);
+}
+
+template <int N>
+int NativeCellWalk::IntersectCorners(
+  const CellProjection& projection, std::uint16_t order, FaceHit hits[2])
+{
   // Every corner was projected once for the ray (the same numbers from every cell that has it):
   // its two coordinates across the ray and its distance along it. The face's corners in the
   // canonical order make the same arithmetic from both cells that share it.
-  const std::size_t c = static_cast<std::size_t>(cell);
-  const std::uint16_t order = this->Cells[c].FaceOrders[face];
-  const int n = Faces(this->Cells[c].Type).Size[face];
+  constexpr int n = N;
   const double* q[4];
   for (int k = 0; k < n; ++k)
   {
@@ -1163,7 +1218,7 @@ int NativeCellWalk::IntersectFace(
   // Inclusive tests with a margin of 1e-9 in the face's own coordinates: a ray through an edge
   // crosses both faces that share it rather than neither.
   const double eps = 1e-9;
-  if (n == 3)
+  if constexpr (N == 3)
   {
     // Solve q0 + u (q1 - q0) + v (q2 - q0) = 0 in the plane across the ray.
     const double e1x = q[1][0] - q[0][0], e1y = q[1][1] - q[0][1];
@@ -1182,79 +1237,82 @@ int NativeCellWalk::IntersectFace(
     hits[0] = FaceHit{ q[0][2] + u * (q[1][2] - q[0][2]) + v * (q[2][2] - q[0][2]), u, v };
     return 1;
   }
-  // The bilinear patch P(u, v) = q0 + u b + v c + u v a through q0 (0,0), q1 (1,0), q2 (1,1),
-  // q3 (0,1): both coordinates across the ray vanish, two bilinear equations whose elimination
-  // leaves a quadratic in u; the distance along the ray is the same bilinear form.
-  double a[3], b[3], cc[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    a[k] = q[2][k] - q[1][k] - q[3][k] + q[0][k];
-    b[k] = q[1][k] - q[0][k];
-    cc[k] = q[3][k] - q[0][k];
-  }
-  const double A1 = a[0], B1 = b[0], C1 = cc[0], D1 = q[0][0];
-  const double A2 = a[1], B2 = b[1], C2 = cc[1], D2 = q[0][1];
-  const double qa = A1 * B2 - A2 * B1;
-  const double qb = A1 * D2 - A2 * D1 + B2 * C1 - B1 * C2;
-  const double qc = C1 * D2 - C2 * D1;
-  double roots[2];
-  int nRoots = 0;
-  const double scale = std::fabs(qb) + std::fabs(qc);
-  if (std::fabs(qa) <= 1e-12 * scale)
-  {
-    if (std::fabs(qb) > 0.0)
-    {
-      roots[nRoots++] = -qc / qb;
-    }
-  }
   else
   {
-    const double disc = qb * qb - 4.0 * qa * qc;
-    if (disc < 0.0)
+    // The bilinear patch P(u, v) = q0 + u b + v c + u v a through q0 (0,0), q1 (1,0), q2 (1,1),
+    // q3 (0,1): both coordinates across the ray vanish, two bilinear equations whose elimination
+    // leaves a quadratic in u; the distance along the ray is the same bilinear form.
+    double a[3], b[3], cc[3];
+    for (int k = 0; k < 3; ++k)
     {
-      return 0;
+      a[k] = q[2][k] - q[1][k] - q[3][k] + q[0][k];
+      b[k] = q[1][k] - q[0][k];
+      cc[k] = q[3][k] - q[0][k];
     }
-    const double sq = std::sqrt(disc);
-    const double root = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
-    roots[nRoots++] = root / qa;
-    if (root != 0.0)
+    const double A1 = a[0], B1 = b[0], C1 = cc[0], D1 = q[0][0];
+    const double A2 = a[1], B2 = b[1], C2 = cc[1], D2 = q[0][1];
+    const double qa = A1 * B2 - A2 * B1;
+    const double qb = A1 * D2 - A2 * D1 + B2 * C1 - B1 * C2;
+    const double qc = C1 * D2 - C2 * D1;
+    double roots[2];
+    int nRoots = 0;
+    const double scale = std::fabs(qb) + std::fabs(qc);
+    if (std::fabs(qa) <= 1e-12 * scale)
     {
-      roots[nRoots++] = qc / root;
-    }
-  }
-  int count = 0;
-  for (int r = 0; r < nRoots; ++r)
-  {
-    const double u = roots[r];
-    if (!(u >= -eps && u <= 1.0 + eps))
-    {
-      continue;
-    }
-    const double d1 = A1 * u + C1, d2 = A2 * u + C2;
-    double v;
-    if (std::fabs(d1) >= std::fabs(d2))
-    {
-      if (!(std::fabs(d1) > 0.0))
+      if (std::fabs(qb) > 0.0)
       {
-        continue;
+        roots[nRoots++] = -qc / qb;
       }
-      v = -(B1 * u + D1) / d1;
     }
     else
     {
-      v = -(B2 * u + D2) / d2;
+      const double disc = qb * qb - 4.0 * qa * qc;
+      if (disc < 0.0)
+      {
+        return 0;
+      }
+      const double sq = std::sqrt(disc);
+      const double root = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
+      roots[nRoots++] = root / qa;
+      if (root != 0.0)
+      {
+        roots[nRoots++] = qc / root;
+      }
     }
-    if (!(v >= -eps && v <= 1.0 + eps))
+    int count = 0;
+    for (int r = 0; r < nRoots; ++r)
     {
-      continue;
+      const double u = roots[r];
+      if (!(u >= -eps && u <= 1.0 + eps))
+      {
+        continue;
+      }
+      const double d1 = A1 * u + C1, d2 = A2 * u + C2;
+      double v;
+      if (std::fabs(d1) >= std::fabs(d2))
+      {
+        if (!(std::fabs(d1) > 0.0))
+        {
+          continue;
+        }
+        v = -(B1 * u + D1) / d1;
+      }
+      else
+      {
+        v = -(B2 * u + D2) / d2;
+      }
+      if (!(v >= -eps && v <= 1.0 + eps))
+      {
+        continue;
+      }
+      hits[count++] = FaceHit{ q[0][2] + u * b[2] + v * cc[2] + u * v * a[2], u, v };
     }
-    hits[count++] = FaceHit{ q[0][2] + u * b[2] + v * cc[2] + u * v * a[2], u, v };
+    if (count == 2 && hits[1].T < hits[0].T)
+    {
+      std::swap(hits[0], hits[1]);
+    }
+    return count;
   }
-  if (count == 2 && hits[1].T < hits[0].T)
-  {
-    std::swap(hits[0], hits[1]);
-  }
-  return count;
 }
 
 std::vector<NativeCellWalk::FaceKey> NativeCellWalk::BoundaryKeys(const PointJoin& join) const
@@ -1731,36 +1789,40 @@ bool NativeCellWalk::FaceParametric(
   return true;
 }
 
+template <LinearCellType T>
 void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples, bool points) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  samples.Type = this->Cells[c].Type;
-  samples.N = NumberOfCellNodes(samples.Type);
+  samples.Type = T;
+  samples.N = NumberOfCellNodes(T);
   const double* inverse = this->Cells[c].Inverse.data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
-  samples.Collapsed = this->Cells[c].Affine == kCollapsedAffine && samples.Inverse;
+  samples.Collapsed =
+    T == LinearCellType::Pyramid && this->Cells[c].Affine == kCollapsedAffine && samples.Inverse;
   samples.Extent = -1.0;
   const std::int32_t* ids = this->CellPoints[c].data();
-  for (int k = 0; k < samples.N; ++k)
+  for (int k = 0; k < NodeCount(T); ++k)
   {
     samples.S[k] = this->PointScalars[static_cast<std::size_t>(ids[k])];
   }
-  for (int k = 0; points && k < samples.N; ++k)
+  for (int k = 0; points && k < NodeCount(T); ++k)
   {
     samples.P[k] = &this->Points[3 * static_cast<std::size_t>(ids[k])];
   }
 }
 
+template <LinearCellType T>
 double NativeCellWalk::SampleScalar(
   const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const
 {
+  constexpr int n = NodeCount(T);
   double w[8];
   if (!exact)
   {
     const double x[3] = { ray.O[0] + t * ray.D[0], ray.O[1] + t * ray.D[1],
       ray.O[2] + t * ray.D[2] };
     bool converged = false;
-    if (samples.Collapsed)
+    if (T == LinearCellType::Pyramid && samples.Collapsed)
     {
       // Closed form: the collapsed coordinates are affine in x.
       const double d[3] = { x[0] - samples.P[0][0], x[1] - samples.P[0][1],
@@ -1783,7 +1845,7 @@ double NativeCellWalk::SampleScalar(
       if (samples.Extent < 0.0)
       {
         samples.Extent = 0.0;
-        for (int k = 1; k < samples.N; ++k)
+        for (int k = 1; k < n; ++k)
         {
           for (int i = 0; i < 3; ++i)
           {
@@ -1795,9 +1857,9 @@ double NativeCellWalk::SampleScalar(
         1e-9 * samples.Extent + 1e-15 * (std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]));
       for (int iteration = 0; iteration < 8; ++iteration)
       {
-        ShapeFunctions(samples.Type, r, w, nullptr);
+        ShapeWeights<T>(r, w);
         double f[3] = { -x[0], -x[1], -x[2] };
-        for (int k = 0; k < samples.N; ++k)
+        for (int k = 0; k < n; ++k)
         {
           for (int i = 0; i < 3; ++i)
           {
@@ -1808,7 +1870,7 @@ double NativeCellWalk::SampleScalar(
         {
           // w are r's weights.
           double s = 0.0;
-          for (int k = 0; k < samples.N; ++k)
+          for (int k = 0; k < n; ++k)
           {
             s += w[k] * samples.S[k];
           }
@@ -1823,12 +1885,12 @@ double NativeCellWalk::SampleScalar(
     }
     if (!converged)
     {
-      NativeParametricCoordinates(samples.Type, samples.P, x, r);
+      NativeParametricCoordinates(T, samples.P, x, r);
     }
   }
-  ShapeFunctions(samples.Type, r, w, nullptr);
+  ShapeWeights<T>(r, w);
   double s = 0.0;
-  for (int k = 0; k < samples.N; ++k)
+  for (int k = 0; k < n; ++k)
   {
     s += w[k] * samples.S[k];
   }
@@ -1970,11 +2032,12 @@ bool CollapsedPyramidChords(const double v[5], const double q0[3], const double 
 }
 }
 
-template <class Sink>
+template <LinearCellType T, class Sink>
 bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0,
   double t1, const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const
 {
-  if (samples.Collapsed)
+  constexpr int nodes = NodeCount(T);
+  if (T == LinearCellType::Pyramid && samples.Collapsed)
   {
     const double q0[3] = { (1.0 - r0[2]) * r0[0], (1.0 - r0[2]) * r0[1], r0[2] };
     const double q1[3] = { (1.0 - r1[2]) * r1[0], (1.0 - r1[2]) * r1[1], r1[2] };
@@ -1991,7 +2054,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
   if (affine)
   {
     double k[8], poly[7];
-    InterpolantCoefficients(samples.Type, samples.S, k);
+    InterpolantCoefficients(T, samples.S, k);
     CubicAlongStraightPath(k, path, poly);
     return CubicChords(poly, t1 - t0, this->Tolerance * this->ScalarSpan, sink);
   }
@@ -2005,13 +2068,13 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     {
       rm[a] = 0.5 * (r0[a] + r1[a]);
     }
-    if (samples.Inverse && !samples.Collapsed)
+    if (samples.Inverse && !(T == LinearCellType::Pyramid && samples.Collapsed))
     {
       double w[8];
-      ShapeFunctions(samples.Type, rm, w, nullptr);
+      ShapeWeights<T>(rm, w);
       double f[3] = { -(ray.O[0] + tm * ray.D[0]), -(ray.O[1] + tm * ray.D[1]),
         -(ray.O[2] + tm * ray.D[2]) };
-      for (int k = 0; k < samples.N; ++k)
+      for (int k = 0; k < nodes; ++k)
       {
         for (int i = 0; i < 3; ++i)
         {
@@ -2026,7 +2089,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     }
     else
     {
-      this->SampleScalar(samples, ray, tm, rm, false);
+      this->SampleScalar<T>(samples, ray, tm, rm, false);
     }
     double worst = 0.0;
     for (int a = 0; a < 3; ++a)
@@ -2037,9 +2100,9 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     if (worst > kBowLimit && depth < 4)
     {
       // The halves' common end must be the ray's point: converge it.
-      this->SampleScalar(samples, ray, tm, rm, false);
-      return this->IntegratePath(samples, ray, t0, tm, r0, rm, false, depth + 1, sink) ||
-        this->IntegratePath(samples, ray, tm, t1, rm, r1, false, depth + 1, sink);
+      this->SampleScalar<T>(samples, ray, tm, rm, false);
+      return this->IntegratePath<T>(samples, ray, t0, tm, r0, rm, false, depth + 1, sink) ||
+        this->IntegratePath<T>(samples, ray, tm, t1, rm, r1, false, depth + 1, sink);
     }
     // The parabola through r0, rm and r1.
     for (int a = 0; a < 3; ++a)
@@ -2050,7 +2113,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
   }
   const double tolerance = this->Tolerance * this->ScalarSpan;
   double coefficients[8];
-  InterpolantCoefficients(samples.Type, samples.S, coefficients);
+  InterpolantCoefficients(T, samples.S, coefficients);
   if (ChordCount(CurvatureBoundAlong(coefficients, path), tolerance) == 1)
   {
     // The cheap bound already allows one chord (the polynomial's own bound is tighter still): the
@@ -2058,7 +2121,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
     return sink.Add(InterpolantAt(coefficients, r0), InterpolantAt(coefficients, r1), t1 - t0);
   }
   double poly[7];
-  NativeScalarAlongPath(samples.Type, samples.S, path, poly);
+  NativeScalarAlongPath(T, samples.S, path, poly);
   const double curvature = SecondDerivativeBound(poly);
   const int n = ChordCount(curvature, tolerance);
   if (n == 0)
@@ -2089,7 +2152,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
       {
         r[a] = path[a][0] + x * (path[a][1] + x * path[a][2]);
       }
-      s = this->SampleScalar(samples, ray, t0 + x * (t1 - t0), r, false);
+      s = this->SampleScalar<T>(samples, ray, t0 + x * (t1 - t0), r, false);
     }
     if (sink.Add(previous, s, length))
     {
@@ -2105,17 +2168,36 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   const SegmentEnd& back, Sink& sink) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  const double t0 = front.T, t1 = back.T;
-  if (!(t1 > t0))
+  if (!(back.T > front.T))
   {
     return false;
   }
   if (!this->CellScalarValues.empty())
   {
     const double s = this->CellScalarValues[c];
-    return sink.Add(s, s, t1 - t0);
+    return sink.Add(s, s, back.T - front.T);
   }
-  const LinearCellType type = this->Cells[c].Type;
+  using Type = LinearCellType;
+  switch (this->Cells[c].Type)
+  {
+    case Type::Tetra:
+      return this->IntegrateCell<Type::Tetra>(ray, cell, front, back, sink);
+    case Type::Wedge:
+      return this->IntegrateCell<Type::Wedge>(ray, cell, front, back, sink);
+    case Type::Pyramid:
+      return this->IntegrateCell<Type::Pyramid>(ray, cell, front, back, sink);
+    default:
+      return this->IntegrateCell<Type::Hexahedron>(ray, cell, front, back, sink);
+  }
+}
+
+template <LinearCellType T, class Sink>
+bool NativeCellWalk::IntegrateCell(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
+  const SegmentEnd& back, Sink& sink) const
+{
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const double t0 = front.T, t1 = back.T;
+  constexpr LinearCellType type = T;
   const bool affine = this->Cells[c].Affine == kAffine;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // The interpolant and any chord lie within the corners' range: a cell whose range is within
@@ -2123,7 +2205,7 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   const bool chord = type == LinearCellType::Tetra || this->Cells[c].Range <= tolerance;
   CellSamples samples;
   // Exact ends need no point (only Newton's method and a curved cell's pieces do).
-  this->PrepareSamples(cell, samples, !(affine || chord) || !front.Exact || !back.Exact);
+  this->PrepareSamples<T>(cell, samples, !(affine || chord) || !front.Exact || !back.Exact);
   double r0[3] = { front.R[0], front.R[1], front.R[2] };
   double r1[3] = { back.R[0], back.R[1], back.R[2] };
   if (chord && front.Exact && back.Exact)
@@ -2136,17 +2218,17 @@ bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const Segm
   double s0 = 0.0, s1 = 0.0;
   if (chord || !front.Exact)
   {
-    s0 = this->SampleScalar(samples, ray, t0, r0, front.Exact);
+    s0 = this->SampleScalar<T>(samples, ray, t0, r0, front.Exact);
   }
   if (chord || !back.Exact)
   {
-    s1 = this->SampleScalar(samples, ray, t1, r1, back.Exact);
+    s1 = this->SampleScalar<T>(samples, ray, t1, r1, back.Exact);
   }
   if (chord)
   {
     return sink.Add(s0, s1, t1 - t0);
   }
-  return this->IntegratePath(samples, ray, t0, t1, r0, r1, affine, 0, sink);
+  return this->IntegratePath<T>(samples, ray, t0, t1, r0, r1, affine, 0, sink);
 }
 
 template <LinearCellType T, class Sink>
@@ -2352,6 +2434,42 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   return CubicChords(poly, b - a, tolerance, sink) ? 1 : 0;
 }
 
+template <LinearCellType T, class Consider>
+void NativeCellWalk::CurvedCrossings(const WalkRay& ray, std::int64_t cell, int face,
+  CellProjection& projection, Consider& consider) const
+{
+  for (int k = 0; k < NodeCount(T); ++k)
+  {
+    this->ProjectCorner(ray, cell, k, projection);
+  }
+  const std::uint16_t* orders = this->Cells[static_cast<std::size_t>(cell)].FaceOrders.data();
+  // Each face with its corners and size known when compiling; a face whose corners all lie on
+  // one side of the ray is not crossed.
+  auto test = [&](auto f)
+  {
+    constexpr int F = decltype(f)::value;
+    constexpr FaceTable table = FacesOf<T>();
+    if (F == face)
+    {
+      return;
+    }
+    const unsigned* sides = projection.Sides;
+    unsigned shared =
+      sides[table.Vertex[F][0]] & sides[table.Vertex[F][1]] & sides[table.Vertex[F][2]];
+    if constexpr (table.Size[F] == 4)
+    {
+      shared &= sides[table.Vertex[F][3]];
+    }
+    if (shared != 0)
+    {
+      return;
+    }
+    FaceHit hits[2];
+    consider(F, hits, IntersectCorners<table.Size[F]>(projection, orders[F], hits));
+  };
+  ForEachFace(test, std::make_integer_sequence<int, FacesOf<T>().Count>());
+}
+
 template <class Sink>
 void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) const
 {
@@ -2477,7 +2595,6 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         {
           // Every corner afresh: the same numbers as from every other cell that has it.
           CellProjection projection;
-          this->ProjectCell(ray, cell, projection);
           // The nearest crossing beyond the entry; failing that (the ray touches the cell at an
           // edge or a vertex), a crossing at the entry into a cell not yet in this touch chain.
           FaceHit best{ std::numeric_limits<double>::infinity(), 0.0, 0.0 };
@@ -2485,36 +2602,8 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
           double touchGap = std::numeric_limits<double>::infinity();
           FaceHit touch = in;
           int touchFace = -1;
-          // A convex cell (an affine one: planar faces) is left through the first face crossed
-          // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
-          // tried first and the search stops there when the ray crosses it.
-          const bool convex = this->Cells[c].Affine != 0;
-          const bool opposed =
-            convex && (table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2));
-          for (int q = 0; q < table.Count; ++q)
+          auto consider = [&](int f, const FaceHit* hits, int n)
           {
-            const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
-            if (f == face)
-            {
-              continue;
-            }
-            if (convex && bestFace >= 0)
-            {
-              break;
-            }
-            const int* vertex = table.Vertex[f];
-            const unsigned* sides = projection.Sides;
-            unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
-            if (table.Size[f] == 4)
-            {
-              shared &= sides[vertex[3]];
-            }
-            if (shared != 0)
-            {
-              continue;
-            }
-            FaceHit hits[2];
-            const int n = this->IntersectFace(projection, cell, f, hits);
             for (int k = 0; k < n; ++k)
             {
               const double t = hits[k].T;
@@ -2542,6 +2631,55 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
                   touchFace = f;
                 }
               }
+            }
+          };
+          // A convex cell (an affine one: planar faces) is left through the first face crossed
+          // beyond the entry, so the face opposite the entry (hexahedra, a wedge's triangles) is
+          // tried first and the search stops there when the ray crosses it. A curved cell's
+          // faces are all tried, by the step compiled for its type.
+          const bool convex = this->Cells[c].Affine != 0;
+          using Type = LinearCellType;
+          if (!convex && record.Type == Type::Hexahedron)
+          {
+            this->CurvedCrossings<Type::Hexahedron>(ray, cell, face, projection, consider);
+          }
+          else if (!convex && record.Type == Type::Wedge)
+          {
+            this->CurvedCrossings<Type::Wedge>(ray, cell, face, projection, consider);
+          }
+          else if (!convex && record.Type == Type::Pyramid)
+          {
+            this->CurvedCrossings<Type::Pyramid>(ray, cell, face, projection, consider);
+          }
+          else
+          {
+            this->ProjectCell(ray, cell, projection);
+            const bool opposed =
+              convex && (table.Count == 6 || (table.Count == 5 && table.Size[0] == 3 && face < 2));
+            for (int q = 0; q < table.Count; ++q)
+            {
+              const int f = !opposed ? q : (q == 0 ? (face ^ 1) : (q == (face ^ 1) ? 0 : q));
+              if (f == face)
+              {
+                continue;
+              }
+              if (convex && bestFace >= 0)
+              {
+                break;
+              }
+              const int* vertex = table.Vertex[f];
+              const unsigned* sides = projection.Sides;
+              unsigned shared = sides[vertex[0]] & sides[vertex[1]] & sides[vertex[2]];
+              if (table.Size[f] == 4)
+              {
+                shared &= sides[vertex[3]];
+              }
+              if (shared != 0)
+              {
+                continue;
+              }
+              FaceHit hits[2];
+              consider(f, hits, this->IntersectFace(projection, cell, f, hits));
             }
           }
           if (bestFace >= 0)

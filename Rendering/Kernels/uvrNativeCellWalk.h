@@ -208,6 +208,15 @@ private:
   /// the projection of (at least) the face's corners.
   int IntersectFace(
     const CellProjection& projection, std::int64_t cell, int face, FaceHit hits[2]) const;
+  /// IntersectFace of a face of N corners in the canonical order `order` (3 bits a corner).
+  template <int N>
+  static int IntersectCorners(
+    const CellProjection& projection, std::uint16_t order, FaceHit hits[2]);
+  /// The curved step's face tests in a cell of type T entered by `face`: the corners projected,
+  /// then consider(f, hits, count) for each face but `face` that the ray may cross.
+  template <LinearCellType T, class Consider>
+  void CurvedCrossings(const WalkRay& ray, std::int64_t cell, int face, CellProjection& projection,
+    Consider& consider) const;
   /// Whether the walk steps cell c as affine (AffineStep: an affine cell with an inverse), and so
   /// enters it at the ray's point rather than at the face's coordinates.
   bool TakesRayPoint(std::size_t c) const;
@@ -270,10 +279,12 @@ private:
     bool Collapsed;        ///< a pyramid whose Inverse is that of its affine collapsed coordinates
     mutable double Extent; ///< the cell's size (for Newton's residual), once needed; -1 before
   };
-  /// The corners' scalars; their points too unless `points` is false.
+  /// The corners' scalars; their points too unless `points` is false (the cell of type T).
+  template <LinearCellType T>
   void PrepareSamples(std::int64_t cell, CellSamples& samples, bool points = true) const;
   /// The scalar at t of the ray in the cell; r carries the parametric guess and result (taken as
   /// it is when exact).
+  template <LinearCellType T>
   double SampleScalar(
     const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const;
   /// A step through an affine cell of type T (a pyramid: on a parallelogram) with a centre
@@ -287,12 +298,16 @@ private:
   /// The part [t0, t1] of a segment, from parametric point r0 to r1, handed to the sink as the
   /// chords of the interpolant along its path (see the integration above); true when the sink
   /// stops the ray.
-  template <class Sink>
+  template <LinearCellType T, class Sink>
   bool IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0, double t1,
     const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const;
   /// The segment between the two ends in the cell handed to the sink as linear pieces.
   template <class Sink>
   bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
+    const SegmentEnd& back, Sink& sink) const;
+  /// Integrate for a cell of type T (its shape functions and corner counts known when compiling).
+  template <LinearCellType T, class Sink>
+  bool IntegrateCell(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
     const SegmentEnd& back, Sink& sink) const;
   void UpdateVisibility();
 
