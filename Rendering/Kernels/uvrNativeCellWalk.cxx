@@ -762,7 +762,8 @@ struct NativeCellWalk::WalkRay
   double TFar;
   int I; // the pixel
   int J;
-  double Margin; // no smaller than any face's margin in IntersectFace's box test
+  double Margin;       // no smaller than any face's margin in IntersectFace's box test
+  double Across[3][2]; // (E1[a], E2[a]): both coordinates across the ray at once
 };
 
 struct NativeCellWalk::Hit
@@ -1132,6 +1133,11 @@ void NativeCellWalk::MakeRay(int i, int j, WalkRay& ray) const
     c /= n;
   }
   Cross(ray.D, ray.E1, ray.E2);
+  for (int a = 0; a < 3; ++a)
+  {
+    ray.Across[a][0] = ray.E1[a];
+    ray.Across[a][1] = ray.E2[a];
+  }
 }
 
 double NativeCellWalk::DistanceOfDepth(int i, int j, double z) const
@@ -1151,19 +1157,24 @@ inline void NativeCellWalk::ProjectCorner(
        ->Points[3 * static_cast<std::size_t>(this->CellPoints[static_cast<std::size_t>(cell)][k])];
   const double d[3] = { p[0] - ray.O[0], p[1] - ray.O[1], p[2] - ray.O[2] };
   double* q = projection.Q[k];
-  q[0] = Dot(d, ray.E1);
-  q[1] = Dot(d, ray.E2);
-  q[2] = Dot(d, ray.D);
   const double m = ray.Margin;
 #if defined(__SSE2__)
-  // Both coordinates compared at once (this runs for every corner of every curved step).
-  const __m128d across = _mm_set_pd(q[1], q[0]);
+  // Both coordinates across the ray at once, each summed in Dot's order, and compared with the
+  // margin at once (this runs for every corner of every curved step).
+  __m128d across = _mm_mul_pd(_mm_set1_pd(d[0]), _mm_loadu_pd(ray.Across[0]));
+  across = _mm_add_pd(across, _mm_mul_pd(_mm_set1_pd(d[1]), _mm_loadu_pd(ray.Across[1])));
+  across = _mm_add_pd(across, _mm_mul_pd(_mm_set1_pd(d[2]), _mm_loadu_pd(ray.Across[2])));
+  _mm_storeu_pd(q, across);
+  q[2] = Dot(d, ray.D);
   const unsigned above =
     static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd(across, _mm_set1_pd(m))));
   const unsigned below =
     static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(across, _mm_set1_pd(-m))));
   projection.Sides[k] = above | (below << 2);
 #else
+  q[0] = Dot(d, ray.E1);
+  q[1] = Dot(d, ray.E2);
+  q[2] = Dot(d, ray.D);
   projection.Sides[k] =
     (q[0] > m ? 1u : 0u) | (q[1] > m ? 2u : 0u) | (q[0] < -m ? 4u : 0u) | (q[1] < -m ? 8u : 0u);
 #endif
@@ -1749,17 +1760,21 @@ void NativeCellWalk::OutwardNormal(std::int64_t cell, int face, double out[3]) c
   }
 }
 
+template <LinearCellType T>
 bool NativeCellWalk::FaceParametric(
   std::int64_t cell, int face, double u, double v, double r[3]) const
 {
   const CellRecord& record = this->Cells[static_cast<std::size_t>(cell)];
-  const CellKind& kind = KindOf(record.Type);
+  const CellKind& kind = KindOf(T);
   const std::uint16_t order = record.FaceOrders[face];
-  const int n = kind.FaceList->Size[face];
+  // A hexahedron's faces are all quadrilaterals, a tetrahedron's all triangles.
+  const int n = T == LinearCellType::Hexahedron ? 4
+    : T == LinearCellType::Tetra                ? 3
+                                                : FacesOf<T>().Size[face];
   const double* c0 = kind.Corners[order & 7];
   const double* c1 = kind.Corners[(order >> 3) & 7];
   const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
-  if (n == 3 && record.Type == LinearCellType::Pyramid)
+  if (T == LinearCellType::Pyramid && n == 3)
   {
     // On a triangle (a, b, apex) the map is (1 - t) ((1 - f) x_a + f x_b) + t x_apex: t is the
     // apex's weight, f the ratio of the base corners' weights.
@@ -2164,38 +2179,44 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
 }
 
 template <class Sink>
-bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
-  const SegmentEnd& back, Sink& sink) const
+bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, int face, const FaceHit& in,
+  int exitFace, const FaceHit& out, double a, double b, Sink& sink) const
+{
+  using Type = LinearCellType;
+  switch (this->Cells[static_cast<std::size_t>(cell)].Type)
+  {
+    case Type::Tetra:
+      return this->IntegrateCell<Type::Tetra>(ray, cell, face, in, exitFace, out, a, b, sink);
+    case Type::Wedge:
+      return this->IntegrateCell<Type::Wedge>(ray, cell, face, in, exitFace, out, a, b, sink);
+    case Type::Pyramid:
+      return this->IntegrateCell<Type::Pyramid>(ray, cell, face, in, exitFace, out, a, b, sink);
+    default:
+      return this->IntegrateCell<Type::Hexahedron>(ray, cell, face, in, exitFace, out, a, b, sink);
+  }
+}
+
+template <LinearCellType T, class Sink>
+bool NativeCellWalk::IntegrateCell(const WalkRay& ray, std::int64_t cell, int face,
+  const FaceHit& in, int exitFace, const FaceHit& out, double a, double b, Sink& sink) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  if (!(back.T > front.T))
+  if (!(b > a))
   {
     return false;
   }
   if (!this->CellScalarValues.empty())
   {
     const double s = this->CellScalarValues[c];
-    return sink.Add(s, s, back.T - front.T);
+    return sink.Add(s, s, b - a);
   }
-  using Type = LinearCellType;
-  switch (this->Cells[c].Type)
-  {
-    case Type::Tetra:
-      return this->IntegrateCell<Type::Tetra>(ray, cell, front, back, sink);
-    case Type::Wedge:
-      return this->IntegrateCell<Type::Wedge>(ray, cell, front, back, sink);
-    case Type::Pyramid:
-      return this->IntegrateCell<Type::Pyramid>(ray, cell, front, back, sink);
-    default:
-      return this->IntegrateCell<Type::Hexahedron>(ray, cell, front, back, sink);
-  }
-}
-
-template <LinearCellType T, class Sink>
-bool NativeCellWalk::IntegrateCell(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
-  const SegmentEnd& back, Sink& sink) const
-{
-  const std::size_t c = static_cast<std::size_t>(cell);
+  // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles); an end
+  // cut by the near plane or a far limit is found by Newton's method.
+  SegmentEnd front, back;
+  front.T = a;
+  back.T = b;
+  front.Exact = this->FaceParametric<T>(cell, face, in.U, in.V, front.R) && a == in.T;
+  back.Exact = this->FaceParametric<T>(cell, exitFace, out.U, out.V, back.R) && b == out.T;
   const double t0 = front.T, t1 = back.T;
   constexpr LinearCellType type = T;
   const bool affine = this->Cells[c].Affine == kAffine;
@@ -2705,16 +2726,7 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
         const double a = std::max(tIn, ray.TNear), b = std::min(out.T, ray.TFar);
         if (b > a && (!compositing || this->Cells[c].Visible == 1) && this->Cells[c].Visible != 0)
         {
-          // The ends' parametric coordinates from the faces (exact but on a pyramid's triangles);
-          // an end cut by the near plane or a far limit is found by Newton's method.
-          SegmentEnd front, back;
-          front.T = a;
-          back.T = b;
-          const bool inExact = this->FaceParametric(cell, face, in.U, in.V, front.R);
-          const bool outExact = this->FaceParametric(cell, exitFace, out.U, out.V, back.R);
-          front.Exact = inExact && a == tIn;
-          back.Exact = outExact && b == out.T;
-          if (this->Integrate(ray, cell, front, back, sink))
+          if (this->Integrate(ray, cell, face, in, exitFace, out, a, b, sink))
           {
             return; // the sink counts the termination
           }

@@ -234,6 +234,7 @@ private:
     const WalkRay& ray, std::int64_t slot, CellProjection& projection, FaceHit hits[2]) const;
   /// The cell's parametric coordinates of the face point (u, v); false where that is only a guess
   /// (a pyramid's triangles).
+  template <LinearCellType T>
   bool FaceParametric(std::int64_t cell, int face, double u, double v, double r[3]) const;
   /// The normal of local face `face` of `cell` (Newell's, over its corners) turned away from the
   /// cell's centroid: a ray against it enters the cell there.
@@ -301,14 +302,15 @@ private:
   template <LinearCellType T, class Sink>
   bool IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0, double t1,
     const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const;
-  /// The segment between the two ends in the cell handed to the sink as linear pieces.
+  /// The part [a, b] of the segment through the cell from `in` (by `face`) to `out` (by
+  /// `exitFace`) handed to the sink as linear pieces; true when the sink stops the ray.
   template <class Sink>
-  bool Integrate(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
-    const SegmentEnd& back, Sink& sink) const;
+  bool Integrate(const WalkRay& ray, std::int64_t cell, int face, const FaceHit& in, int exitFace,
+    const FaceHit& out, double a, double b, Sink& sink) const;
   /// Integrate for a cell of type T (its shape functions and corner counts known when compiling).
   template <LinearCellType T, class Sink>
-  bool IntegrateCell(const WalkRay& ray, std::int64_t cell, const SegmentEnd& front,
-    const SegmentEnd& back, Sink& sink) const;
+  bool IntegrateCell(const WalkRay& ray, std::int64_t cell, int face, const FaceHit& in,
+    int exitFace, const FaceHit& out, double a, double b, Sink& sink) const;
   void UpdateVisibility();
 
   /// What a step through a cell reads, in one record (the corners' ids, which
