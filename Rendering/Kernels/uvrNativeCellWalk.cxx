@@ -527,6 +527,32 @@ bool IsNativeCellType(int vtkType)
 
 namespace
 {
+// f += sum of w[k] p[k] over the N points, each coordinate summed in the order of k (x and y
+// side by side with SSE2: the same numbers).
+template <int N>
+inline void AddWeightedPoints(const double* w, const double* const* p, double f[3])
+{
+#if defined(__SSE2__)
+  __m128d xy = _mm_loadu_pd(f);
+  double z = f[2];
+  for (int k = 0; k < N; ++k)
+  {
+    xy = _mm_add_pd(xy, _mm_mul_pd(_mm_set1_pd(w[k]), _mm_loadu_pd(p[k])));
+    z += w[k] * p[k][2];
+  }
+  _mm_storeu_pd(f, xy);
+  f[2] = z;
+#else
+  for (int k = 0; k < N; ++k)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      f[i] += w[k] * p[k][i];
+    }
+  }
+#endif
+}
+
 // A type's number of corners, when compiling.
 constexpr int NodeCount(LinearCellType type)
 {
@@ -1874,13 +1900,7 @@ double NativeCellWalk::SampleScalar(
       {
         ShapeWeights<T>(r, w);
         double f[3] = { -x[0], -x[1], -x[2] };
-        for (int k = 0; k < n; ++k)
-        {
-          for (int i = 0; i < 3; ++i)
-          {
-            f[i] += w[k] * samples.P[k][i];
-          }
-        }
+        AddWeightedPoints<n>(w, samples.P, f);
         if (std::max({ std::fabs(f[0]), std::fabs(f[1]), std::fabs(f[2]) }) <= tolerance)
         {
           // w are r's weights.
@@ -2089,13 +2109,7 @@ bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ra
       ShapeWeights<T>(rm, w);
       double f[3] = { -(ray.O[0] + tm * ray.D[0]), -(ray.O[1] + tm * ray.D[1]),
         -(ray.O[2] + tm * ray.D[2]) };
-      for (int k = 0; k < nodes; ++k)
-      {
-        for (int i = 0; i < 3; ++i)
-        {
-          f[i] += w[k] * samples.P[k][i];
-        }
-      }
+      AddWeightedPoints<nodes>(w, samples.P, f);
       for (int a = 0; a < 3; ++a)
       {
         rm[a] -= samples.Inverse[3 * a] * f[0] + samples.Inverse[3 * a + 1] * f[1] +
