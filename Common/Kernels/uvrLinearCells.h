@@ -20,7 +20,7 @@ enum class LinearCellType : std::uint8_t
 };
 
 /// Number of nodes of the type (4, 8, 8, 6, 5, 10, 12); 0 for any other value.
-inline int NumberOfCellNodes(LinearCellType type)
+constexpr int NumberOfCellNodes(LinearCellType type)
 {
   switch (type)
   {

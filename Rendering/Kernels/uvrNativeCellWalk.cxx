@@ -157,6 +157,25 @@ inline void ForEachFace(Visit& visit, std::integer_sequence<int, F...>)
   (visit(std::integral_constant<int, F>()), ...);
 }
 
+// visit(std::integral_constant<LinearCellType, T>()) for the walk's type T of `type` (one of
+// its four; voxels are walked as hexahedra), returning what that returns.
+template <class Visit>
+inline decltype(auto) WithCellType(LinearCellType type, Visit&& visit)
+{
+  using Type = LinearCellType;
+  switch (type)
+  {
+    case Type::Tetra:
+      return visit(std::integral_constant<Type, Type::Tetra>());
+    case Type::Wedge:
+      return visit(std::integral_constant<Type, Type::Wedge>());
+    case Type::Pyramid:
+      return visit(std::integral_constant<Type, Type::Pyramid>());
+    default:
+      return visit(std::integral_constant<Type, Type::Hexahedron>());
+  }
+}
+
 // What the walk needs of a type, found by one table lookup (the walk's types are 10 to 14, VTK's
 // numbers; voxels are walked as hexahedra).
 struct CellKind
@@ -166,39 +185,18 @@ struct CellKind
   const FaceFunction* Functions; ///< per face, of the affine map (a pyramid's: collapsed)
   double Centre[3];              ///< a point inside, where the Jacobian is kept
 };
-const CellKind kKinds[5] = { { &kTetraFaces, kTetraCorner, kTetraFunctions, { 0.25, 0.25, 0.25 } },
+constexpr CellKind kKinds[5] = { { &kTetraFaces, kTetraCorner, kTetraFunctions,
+                                   { 0.25, 0.25, 0.25 } },
   { &kHexFaces, kHexCorner, kHexFunctions, { 0.5, 0.5, 0.5 } },
   { &kHexFaces, kHexCorner, kHexFunctions, { 0.5, 0.5, 0.5 } },
   { &kWedgeFaces, kWedgeCorner, kWedgeFunctions, { 1.0 / 3.0, 1.0 / 3.0, 0.5 } },
   { &kPyramidFaces, kPyramidCorner, kPyramidFunctions, { 0.5, 0.5, 0.2 } } };
 
-// A type's faces, when compiling (voxels are walked as hexahedra).
-template <LinearCellType T>
-constexpr const FaceTable& FacesOf()
-{
-  if constexpr (T == LinearCellType::Tetra)
-  {
-    return kTetraFaces;
-  }
-  else if constexpr (T == LinearCellType::Wedge)
-  {
-    return kWedgeFaces;
-  }
-  else if constexpr (T == LinearCellType::Pyramid)
-  {
-    return kPyramidFaces;
-  }
-  else
-  {
-    return kHexFaces;
-  }
-}
-
-inline const CellKind& KindOf(LinearCellType type)
+constexpr const CellKind& KindOf(LinearCellType type)
 {
   return kKinds[static_cast<int>(type) - static_cast<int>(LinearCellType::Tetra)];
 }
-inline const FaceTable& Faces(LinearCellType type)
+constexpr const FaceTable& Faces(LinearCellType type)
 {
   return *KindOf(type).FaceList;
 }
@@ -551,15 +549,6 @@ inline void AddWeightedPoints(const double* w, const double* const* p, double f[
     }
   }
 #endif
-}
-
-// A type's number of corners, when compiling.
-constexpr int NodeCount(LinearCellType type)
-{
-  return type == LinearCellType::Tetra ? 4
-    : type == LinearCellType::Pyramid  ? 5
-    : type == LinearCellType::Wedge    ? 6
-                                       : 8;
 }
 
 // The shape functions' values at r (no derivatives), for a type known when compiling: the walk's
@@ -1796,7 +1785,7 @@ bool NativeCellWalk::FaceParametric(
   // A hexahedron's faces are all quadrilaterals, a tetrahedron's all triangles.
   const int n = T == LinearCellType::Hexahedron ? 4
     : T == LinearCellType::Tetra                ? 3
-                                                : FacesOf<T>().Size[face];
+                                                : Faces(T).Size[face];
   const double* c0 = kind.Corners[order & 7];
   const double* c1 = kind.Corners[(order >> 3) & 7];
   const double* cl = kind.Corners[(order >> (3 * (n - 1))) & 7];
@@ -1834,19 +1823,17 @@ template <LinearCellType T>
 void NativeCellWalk::PrepareSamples(std::int64_t cell, CellSamples& samples, bool points) const
 {
   const std::size_t c = static_cast<std::size_t>(cell);
-  samples.Type = T;
-  samples.N = NumberOfCellNodes(T);
   const double* inverse = this->Cells[c].Inverse.data();
   samples.Inverse = std::isnan(inverse[0]) ? nullptr : inverse;
   samples.Collapsed =
     T == LinearCellType::Pyramid && this->Cells[c].Affine == kCollapsedAffine && samples.Inverse;
   samples.Extent = -1.0;
   const std::int32_t* ids = this->CellPoints[c].data();
-  for (int k = 0; k < NodeCount(T); ++k)
+  for (int k = 0; k < NumberOfCellNodes(T); ++k)
   {
     samples.S[k] = this->PointScalars[static_cast<std::size_t>(ids[k])];
   }
-  for (int k = 0; points && k < NodeCount(T); ++k)
+  for (int k = 0; points && k < NumberOfCellNodes(T); ++k)
   {
     samples.P[k] = &this->Points[3 * static_cast<std::size_t>(ids[k])];
   }
@@ -1856,7 +1843,7 @@ template <LinearCellType T>
 double NativeCellWalk::SampleScalar(
   const CellSamples& samples, const WalkRay& ray, double t, double r[3], bool exact) const
 {
-  constexpr int n = NodeCount(T);
+  constexpr int n = NumberOfCellNodes(T);
   double w[8];
   if (!exact)
   {
@@ -2071,7 +2058,7 @@ template <LinearCellType T, class Sink>
 bool NativeCellWalk::IntegratePath(const CellSamples& samples, const WalkRay& ray, double t0,
   double t1, const double r0[3], const double r1[3], bool affine, int depth, Sink& sink) const
 {
-  constexpr int nodes = NodeCount(T);
+  constexpr int nodes = NumberOfCellNodes(T);
   if (T == LinearCellType::Pyramid && samples.Collapsed)
   {
     const double q0[3] = { (1.0 - r0[2]) * r0[0], (1.0 - r0[2]) * r0[1], r0[2] };
@@ -2196,18 +2183,12 @@ template <class Sink>
 bool NativeCellWalk::Integrate(const WalkRay& ray, std::int64_t cell, int face, const FaceHit& in,
   int exitFace, const FaceHit& out, double a, double b, Sink& sink) const
 {
-  using Type = LinearCellType;
-  switch (this->Cells[static_cast<std::size_t>(cell)].Type)
-  {
-    case Type::Tetra:
-      return this->IntegrateCell<Type::Tetra>(ray, cell, face, in, exitFace, out, a, b, sink);
-    case Type::Wedge:
-      return this->IntegrateCell<Type::Wedge>(ray, cell, face, in, exitFace, out, a, b, sink);
-    case Type::Pyramid:
-      return this->IntegrateCell<Type::Pyramid>(ray, cell, face, in, exitFace, out, a, b, sink);
-    default:
-      return this->IntegrateCell<Type::Hexahedron>(ray, cell, face, in, exitFace, out, a, b, sink);
-  }
+  return WithCellType(this->Cells[static_cast<std::size_t>(cell)].Type,
+    [&](auto type)
+    {
+      return this->IntegrateCell<decltype(type)::value>(
+        ray, cell, face, in, exitFace, out, a, b, sink);
+    });
 }
 
 template <LinearCellType T, class Sink>
@@ -2232,12 +2213,11 @@ bool NativeCellWalk::IntegrateCell(const WalkRay& ray, std::int64_t cell, int fa
   front.Exact = this->FaceParametric<T>(cell, face, in.U, in.V, front.R) && a == in.T;
   back.Exact = this->FaceParametric<T>(cell, exitFace, out.U, out.V, back.R) && b == out.T;
   const double t0 = front.T, t1 = back.T;
-  constexpr LinearCellType type = T;
   const bool affine = this->Cells[c].Affine == kAffine;
   const double tolerance = this->Tolerance * this->ScalarSpan;
   // The interpolant and any chord lie within the corners' range: a cell whose range is within
   // the tolerance is its chord.
-  const bool chord = type == LinearCellType::Tetra || this->Cells[c].Range <= tolerance;
+  const bool chord = T == LinearCellType::Tetra || this->Cells[c].Range <= tolerance;
   CellSamples samples;
   // Exact ends need no point (only Newton's method and a curved cell's pieces do).
   this->PrepareSamples<T>(cell, samples, !(affine || chord) || !front.Exact || !back.Exact);
@@ -2246,7 +2226,7 @@ bool NativeCellWalk::IntegrateCell(const WalkRay& ray, std::int64_t cell, int fa
   if (chord && front.Exact && back.Exact)
   {
     double k[8];
-    InterpolantCoefficients(type, samples.S, k);
+    InterpolantCoefficients(T, samples.S, k);
     return sink.Add(InterpolantAt(k, r0), InterpolantAt(k, r1), t1 - t0);
   }
   // Ends cut by the near plane or a far limit, or on a pyramid's triangles, by Newton's method.
@@ -2278,11 +2258,8 @@ int NativeCellWalk::AffineStep(const WalkRay& ray, std::size_t c, int face, cons
   // A pyramid on a parallelogram walks in its collapsed coordinates q = ((1 - t) r, (1 - t) s, t),
   // affine in x; its corners there are its parametric ones.
   constexpr bool kCollapsed = T == LinearCellType::Pyramid;
-  constexpr const FaceFunction* kFunctions = T == LinearCellType::Tetra ? kTetraFunctions
-    : T == LinearCellType::Wedge                                        ? kWedgeFunctions
-    : T == LinearCellType::Pyramid                                      ? kPyramidFunctions
-                                                                        : kHexFunctions;
-  constexpr int kFaces = T == LinearCellType::Tetra ? 4 : T == LinearCellType::Hexahedron ? 6 : 5;
+  constexpr const FaceFunction* kFunctions = KindOf(T).Functions;
+  constexpr int kFaces = Faces(T).Count;
   const CellKind& kind = KindOf(T);
   const FaceTable& table = *kind.FaceList;
   const CellRecord& cell = this->Cells[c];
@@ -2473,7 +2450,7 @@ template <LinearCellType T, class Consider>
 void NativeCellWalk::CurvedCrossings(const WalkRay& ray, std::int64_t cell, int face,
   CellProjection& projection, Consider& consider) const
 {
-  for (int k = 0; k < NodeCount(T); ++k)
+  for (int k = 0; k < NumberOfCellNodes(T); ++k)
   {
     this->ProjectCorner(ray, cell, k, projection);
   }
@@ -2483,7 +2460,7 @@ void NativeCellWalk::CurvedCrossings(const WalkRay& ray, std::int64_t cell, int 
   auto test = [&](auto f)
   {
     constexpr int F = decltype(f)::value;
-    constexpr FaceTable table = FacesOf<T>();
+    constexpr FaceTable table = Faces(T);
     if (F == face)
     {
       return;
@@ -2502,7 +2479,7 @@ void NativeCellWalk::CurvedCrossings(const WalkRay& ray, std::int64_t cell, int 
     FaceHit hits[2];
     consider(F, hits, IntersectCorners<table.Size[F]>(projection, orders[F], hits));
   };
-  ForEachFace(test, std::make_integer_sequence<int, FacesOf<T>().Count>());
+  ForEachFace(test, std::make_integer_sequence<int, Faces(T).Count>());
 }
 
 template <class Sink>
@@ -2587,29 +2564,12 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
       {
         const bool integrate = (!compositing || record.Visible == 1) && record.Visible != 0;
         // The step compiled for the cell's type.
-        auto step = [&](auto type)
-        {
-          return this->AffineStep<decltype(type)::value>(
-            ray, c, face, in, integrate, out, exitFace, sink);
-        };
-        using Type = LinearCellType;
-        switch (record.Type)
-        {
-          case Type::Tetra:
-            affine = step(std::integral_constant<Type, Type::Tetra>());
-            break;
-          case Type::Wedge:
-            affine = step(std::integral_constant<Type, Type::Wedge>());
-            break;
-          case Type::Hexahedron:
-            affine = step(std::integral_constant<Type, Type::Hexahedron>());
-            break;
-          case Type::Pyramid:
-            affine = step(std::integral_constant<Type, Type::Pyramid>());
-            break;
-          default:
-            break;
-        }
+        affine = WithCellType(record.Type,
+          [&](auto type)
+          {
+            return this->AffineStep<decltype(type)::value>(
+              ray, c, face, in, integrate, out, exitFace, sink);
+          });
       }
       if (affine == 1)
       {
@@ -2673,18 +2633,12 @@ void NativeCellWalk::Walk(const WalkRay& ray, RayCastStats& stats, Sink& sink) c
           // tried first and the search stops there when the ray crosses it. A curved cell's
           // faces are all tried, by the step compiled for its type.
           const bool convex = this->Cells[c].Affine != 0;
-          using Type = LinearCellType;
-          if (!convex && record.Type == Type::Hexahedron)
+          if (!convex)
           {
-            this->CurvedCrossings<Type::Hexahedron>(ray, cell, face, projection, consider);
-          }
-          else if (!convex && record.Type == Type::Wedge)
-          {
-            this->CurvedCrossings<Type::Wedge>(ray, cell, face, projection, consider);
-          }
-          else if (!convex && record.Type == Type::Pyramid)
-          {
-            this->CurvedCrossings<Type::Pyramid>(ray, cell, face, projection, consider);
+            WithCellType(record.Type,
+              [&](auto type) {
+                this->CurvedCrossings<decltype(type)::value>(ray, cell, face, projection, consider);
+              });
           }
           else
           {

@@ -272,8 +272,6 @@ private:
   /// Jacobian (row-major; nullptr when singular) for Newton's method.
   struct CellSamples
   {
-    LinearCellType Type;
-    int N;
     const double* P[8];
     double S[8];
     const double* Inverse;
